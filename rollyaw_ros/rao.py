@@ -1,0 +1,84 @@
+"""Response amplitude operators of roll and yaw (SPEC section 4, the paper's Eqs. 12-17).
+
+All functions are vectorized over any array of wave frequencies and take a :class:`~rollyaw_ros.vessel.Coefficients`
+(SI). RAOs are complex responses per metre of wave amplitude, rad/m, phase relative to the wave with the
+convention ``x(t) = Re(Z e^{i w t})`` of Eq. (1).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RAO:
+    """Uncoupled (Eq. 12) and coupled (Eq. 13) roll and yaw RAOs over ``omega``, rad/m."""
+    omega: np.ndarray
+    Z4: np.ndarray
+    Z6: np.ndarray
+    Z4c: np.ndarray
+    Z6c: np.ndarray
+
+    def columns(self):
+        """Named columns with units, the form the CLI and the ROS shell publish."""
+        out = {'omega_rad_s': self.omega}
+        for name in ('Z4', 'Z6', 'Z4c', 'Z6c'):
+            z = getattr(self, name)
+            out[f'{name}_re_rad_m'] = z.real
+            out[f'{name}_im_rad_m'] = z.imag
+            out[f'{name}_abs_rad_m'] = np.abs(z)
+            out[f'{name}_arg_deg'] = np.degrees(np.angle(z))
+        return out
+
+
+def system_matrix(coef):
+    """H(omega) = -w^2 (M + A) + i w B + C, Eq. (3), shape omega.shape + (2, 2), complex."""
+    mass, damp, restoring = coef.matrices()
+    w = np.asarray(coef.omega, dtype=float)[..., None, None]
+    return -w ** 2 * mass + 1j * w * damp + restoring
+
+
+def coupled_rao(coef):
+    """(Z4c, Z6c): the 2x2 complex system H Z = F (Eq. 13) solved as one batched linear solve."""
+    h = system_matrix(coef)
+    rhs = np.stack(np.broadcast_arrays(coef.F4, coef.F6), axis=-1)[..., None]
+    z = np.linalg.solve(h, rhs)[..., 0]
+    return z[..., 0], z[..., 1]
+
+
+def uncoupled_rao(coef):
+    """(Z4, Z6) of Eq. (12): each mode alone, F_k / (-w^2 m_kk + i w B_kk + C_kk)."""
+    w = np.asarray(coef.omega, dtype=float)
+    z4 = coef.F4 / (-w ** 2 * coef.m44 + 1j * w * coef.B44 + coef.C44)
+    z6 = coef.F6 / (-w ** 2 * coef.m66 + 1j * w * coef.B66)
+    return z4, z6
+
+
+def determinant(coef):
+    """|S| of Eq. (15), written out term by term as the paper does."""
+    w = np.asarray(coef.omega, dtype=float)
+    m44, m46, m66 = coef.m44, coef.m46, coef.m66
+    b44, b46, b66, c44 = coef.B44, coef.B46, coef.B66, coef.C44
+    return (w ** 4 * (m44 * m66 - m46 * m46)
+            - 1j * w ** 3 * (b66 * m44 + b44 * m66 - b46 * m46 - b46 * m46)
+            - w ** 2 * (c44 * m66 + b44 * b66 - b46 * b46)
+            + 1j * w * b66 * c44)
+
+
+def closed_form_rao(coef, d4=1.0, d6=1.0):
+    """(Z4c, Z6c) from the paper's closed form, Eqs. (15)-(17), with wave amplitudes D4, D6 (cross-check)."""
+    w = np.asarray(coef.omega, dtype=float)
+    s = determinant(coef)
+    z4 = ((-w ** 2 * coef.m66 + 1j * w * coef.B66) * coef.F4
+          + (w ** 2 * coef.m46 - 1j * w * coef.B46) * (d6 / d4) * coef.F6) / s
+    z6 = ((w ** 2 * coef.m46 - 1j * w * coef.B46) * (d4 / d6) * coef.F4
+          + (-w ** 2 * coef.m44 + 1j * w * coef.B44 + coef.C44) * coef.F6) / s
+    return z4, z6
+
+
+def compute_rao(coef):
+    """Both RAOs at the frequencies of ``coef`` as one :class:`RAO`."""
+    z4c, z6c = coupled_rao(coef)
+    z4, z6 = uncoupled_rao(coef)
+    return RAO(omega=np.asarray(coef.omega, dtype=float), Z4=z4, Z6=z6, Z4c=z4c, Z6c=z6c)

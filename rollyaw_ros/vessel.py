@@ -1,0 +1,464 @@
+"""Vessel particulars and the frequency-dependent coefficient database (SPEC sections 2, 3, 8).
+
+A vessel file (YAML, format ``rollyaw_vessel/1``, documented in ``docs/vessel_format.md``) declares its unit
+system; :func:`load_vessel` validates every field, names the file, field and row of any fault, and converts
+everything to SI (kg, N, m, s, rad). :meth:`Vessel.coefficients` interpolates the table in wave frequency
+with a shape-preserving PCHIP and an explicit out-of-range policy: never a silent extrapolation.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+from scipy.interpolate import PchipInterpolator
+
+FORMAT = 'rollyaw_vessel/1'
+DEFAULT_VESSEL_FILE = 'baghfalaki2012_150m.yaml'
+
+# Factor from the file's unit to SI, per kind of quantity.
+UNIT_SYSTEMS = {
+    'SI': {'mass': 1.0, 'inertia': 1.0, 'damping': 1.0, 'moment': 1.0, 'density': 1.0},
+    'tonne': {'mass': 1e3, 'inertia': 1e3, 'damping': 1e3, 'moment': 1e3, 'density': 1e3},
+}
+UNIT_NAMES = {
+    'SI': {'mass': 'kg', 'inertia': 'kg*m^2', 'damping': 'kg*m^2/s', 'moment': 'N*m/m', 'density': 'kg/m^3'},
+    'tonne': {'mass': 't', 'inertia': 't*m^2', 'damping': 't*m^2/s', 'moment': 'kN*m/m', 'density': 't/m^3'},
+}
+
+# Table columns: name -> kind of quantity ('omega' and 'phase' are unit-system independent).
+REQUIRED_COLUMNS = {'omega': 'omega', 'A44': 'inertia', 'A46': 'inertia', 'A66': 'inertia',
+                    'B44': 'damping', 'B46': 'damping', 'B66': 'damping'}
+OPTIONAL_COLUMNS = {'B44_visc': 'damping', 'F4_amp': 'moment', 'F4_phase_deg': 'phase',
+                    'F6_amp': 'moment', 'F6_phase_deg': 'phase'}
+EXCITATION_COLUMNS = ('F4_amp', 'F4_phase_deg', 'F6_amp', 'F6_phase_deg')
+TOP_KEYS = {'format', 'name', 'provenance', 'units', 'particulars', 'inertia', 'coefficients', 'excitation'}
+PARTICULAR_KEYS = {'length', 'beam', 'draught', 'mass', 'zg', 'kg', 'gm', 'rho', 'g'}
+INERTIA_KEYS = {'i44', 'i66', 'i46', 'r44', 'r66'}
+
+
+class VesselError(ValueError):
+    """A vessel file or vessel definition is invalid; the message names file, field and row."""
+
+
+class OutOfRangeError(ValueError):
+    """A wave frequency lies outside the vessel's coefficient table and the policy is 'error'."""
+
+
+def _fault(source, fieldname, message, row=None):
+    where = f'{source}: field {fieldname!r}'
+    if row is not None:
+        where += f' row {row}'
+    return VesselError(f'{where}: {message}')
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """Hydrodynamic coefficients at an array of wave frequencies, all SI, shapes equal to ``omega``.
+
+    Paper notation (Eq. 7): ``m44 = I44 + A44``, ``m46 = m64 = -I46 + A46``, ``m66 = I66 + A66``; ``B44``
+    includes the viscous part ``B44_visc``; ``F4``, ``F6`` are complex amplitudes (N*m per m of wave
+    amplitude) with the phase epsilon of Eq. (10). ``clamped`` marks frequencies that were outside the
+    table and evaluated at its nearest end (only with ``out_of_range='clamp'``).
+    """
+    omega: np.ndarray
+    A44: np.ndarray
+    A46: np.ndarray
+    A66: np.ndarray
+    B44: np.ndarray
+    B46: np.ndarray
+    B66: np.ndarray
+    B44_visc: np.ndarray
+    F4: np.ndarray
+    F6: np.ndarray
+    I44: float
+    I66: float
+    I46: float
+    C44: float
+    clamped: np.ndarray
+
+    @property
+    def m44(self):
+        return self.I44 + self.A44
+
+    @property
+    def m66(self):
+        return self.I66 + self.A66
+
+    @property
+    def m46(self):
+        return -self.I46 + self.A46
+
+    def matrices(self):
+        """(M + A, B, C) as arrays of shape omega.shape + (2, 2), in the mode order (roll, yaw)."""
+        shape = np.shape(self.omega) + (2, 2)
+        mass = np.empty(shape)
+        mass[..., 0, 0], mass[..., 0, 1], mass[..., 1, 0], mass[..., 1, 1] = self.m44, self.m46, self.m46, self.m66
+        damp = np.empty(shape)
+        damp[..., 0, 0], damp[..., 0, 1], damp[..., 1, 0], damp[..., 1, 1] = self.B44, self.B46, self.B46, self.B66
+        restoring = np.zeros(shape)
+        restoring[..., 0, 0] = self.C44
+        return mass, damp, restoring
+
+
+@dataclass(frozen=True)
+class Vessel:
+    """A vessel in SI units. Build it with :func:`load_vessel` or :func:`default_vessel`."""
+    name: str
+    provenance: str
+    source: str
+    length: float
+    beam: float
+    draught: float
+    mass: float
+    zg: float
+    gm: float
+    rho: float
+    g: float
+    I44: float
+    I66: float
+    I46: float
+    omega: np.ndarray            # table frequencies, rad/s, strictly increasing
+    table: dict                  # column name -> SI array over omega (A44 ... B66, B44_visc)
+    F4: np.ndarray               # complex exciting roll moment per m wave amplitude at the table rows, N*m/m
+    F6: np.ndarray               # complex exciting yaw moment per m wave amplitude at the table rows, N*m/m
+    warnings: tuple = ()         # physically doubtful but loadable facts (e.g. an indefinite damping matrix)
+    _interp: dict = field(default=None, repr=False, compare=False)
+
+    @property
+    def C44(self):
+        """Roll restoring coefficient, Eq. (9): rho g V GM = mass g GM, N*m/rad."""
+        return self.mass * self.g * self.gm
+
+    @property
+    def volume(self):
+        return self.mass / self.rho
+
+    @property
+    def omega_range(self):
+        return float(self.omega[0]), float(self.omega[-1])
+
+    def in_range(self, omega):
+        """True where ``omega`` (rad/s) lies inside the coefficient table (a 1e-9 rad/s tolerance)."""
+        lo, hi = self.omega_range
+        omega = np.asarray(omega, dtype=float)
+        return (omega >= lo - 1e-9) & (omega <= hi + 1e-9)
+
+    def _interpolants(self):
+        if self._interp is None:
+            cols = {name: self.table[name] for name in (*REQUIRED_COLUMNS, 'B44_visc') if name != 'omega'}
+            for name, value in (('F4', self.F4), ('F6', self.F6)):
+                cols[name + '_abs'] = np.abs(value)
+                cols[name + '_arg'] = np.unwrap(np.angle(value))
+            object.__setattr__(self, '_interp', {k: PchipInterpolator(self.omega, v, extrapolate=False)
+                                                 for k, v in cols.items()})
+        return self._interp
+
+    def coefficients(self, omega, out_of_range='error'):
+        """Coefficients at wave frequencies ``omega`` (rad/s, scalar or array).
+
+        ``out_of_range``: ``'error'`` raises :class:`OutOfRangeError` for any frequency outside the table;
+        ``'clamp'`` evaluates such frequencies at the nearest table end and flags them in ``clamped``.
+        Non-finite or non-positive frequencies always raise ``ValueError``.
+        """
+        w = np.asarray(omega, dtype=float)
+        if not np.all(np.isfinite(w)):
+            raise ValueError('wave frequency must be finite (got NaN or inf)')
+        if np.any(w <= 0):
+            raise ValueError(f'wave frequency must be > 0 rad/s (got {np.min(w):g})')
+        lo, hi = self.omega_range
+        outside = ~self.in_range(w)
+        if out_of_range == 'error':
+            if np.any(outside):
+                bad = w[outside].flat[0]
+                raise OutOfRangeError(f'omega {bad:g} rad/s is outside the coefficient table of '
+                                      f'{self.source} [{lo:g}, {hi:g}] rad/s')
+        elif out_of_range != 'clamp':
+            raise ValueError(f"out_of_range must be 'error' or 'clamp', not {out_of_range!r}")
+        wc = np.clip(w, lo, hi)
+        f = {k: p(wc) for k, p in self._interpolants().items()}
+        return Coefficients(
+            omega=w, A44=f['A44'], A46=f['A46'], A66=f['A66'], B44=f['B44'] + f['B44_visc'], B46=f['B46'],
+            B66=f['B66'], B44_visc=f['B44_visc'], F4=f['F4_abs'] * np.exp(1j * f['F4_arg']),
+            F6=f['F6_abs'] * np.exp(1j * f['F6_arg']), I44=self.I44, I66=self.I66, I46=self.I46, C44=self.C44,
+            clamped=outside)
+
+    def table_coefficients(self):
+        """Coefficients exactly at the table rows (no interpolation)."""
+        return self.coefficients(self.omega)
+
+
+# ----------------------------------------------------------------------------------------------- loading
+
+def vessel_search_paths():
+    """Directories searched for vessel files given by bare name: installed share/, then the source tree."""
+    paths = []
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        paths.append(Path(get_package_share_directory('rollyaw_ros')) / 'config' / 'vessels')
+    except Exception:  # noqa: BLE001 - ament index absent or package not installed there: fine
+        pass
+    paths.append(Path(sys.prefix) / 'share' / 'rollyaw_ros' / 'config' / 'vessels')
+    paths.append(Path(__file__).resolve().parent.parent / 'config' / 'vessels')
+    return paths
+
+
+def resolve_vessel_path(name):
+    """A path as given if it exists, else a bare file name looked up in :func:`vessel_search_paths`."""
+    path = Path(os.path.expanduser(str(name)))
+    if path.is_file():
+        return path
+    if path.parent == Path('.'):
+        for base in vessel_search_paths():
+            if (base / path).is_file():
+                return base / path
+    raise VesselError(f'{name}: vessel file not found (searched the path as given and '
+                      f'{", ".join(str(p) for p in vessel_search_paths())})')
+
+
+def default_vessel():
+    """The paper's 150 m vessel (SPEC section 8), the embedded default."""
+    return load_vessel(resolve_vessel_path(DEFAULT_VESSEL_FILE))
+
+
+def _number(source, fieldname, value, *, positive=False, nonnegative=False, row=None):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        try:
+            value = float(str(value).strip())
+        except (TypeError, ValueError):
+            raise _fault(source, fieldname, f'expected a number, got {value!r}', row) from None
+    value = float(value)
+    if not math.isfinite(value):
+        raise _fault(source, fieldname, f'must be finite, got {value!r}', row)
+    if positive and value <= 0:
+        raise _fault(source, fieldname, f'must be > 0, got {value:g}', row)
+    if nonnegative and value < 0:
+        raise _fault(source, fieldname, f'must be >= 0, got {value:g}', row)
+    return value
+
+
+def _mapping(source, fieldname, value, allowed, required=()):
+    if not isinstance(value, dict):
+        raise _fault(source, fieldname, f'expected a mapping, got {type(value).__name__}')
+    unknown = sorted(set(value) - set(allowed))
+    if unknown:
+        raise _fault(source, fieldname, f'unknown key(s) {", ".join(map(str, unknown))}; '
+                     f'allowed: {", ".join(sorted(allowed))}')
+    missing = [k for k in required if k not in value]
+    if missing:
+        raise _fault(source, fieldname, f'missing required key(s) {", ".join(missing)}')
+    return value
+
+
+def _read_rows(source, spec, base_dir):
+    """The coefficient table as (column names, list of row lists, display name of the table)."""
+    spec = _mapping(source, 'coefficients', spec, {'csv', 'columns', 'rows'})
+    if 'csv' in spec:
+        if 'rows' in spec or 'columns' in spec:
+            raise _fault(source, 'coefficients', "give either 'csv' or 'columns' + 'rows', not both")
+        path = Path(base_dir) / str(spec['csv'])
+        try:
+            with open(path, newline='') as handle:
+                lines = [ln for ln in handle if ln.strip() and not ln.lstrip().startswith('#')]
+        except OSError as exc:
+            raise _fault(source, 'coefficients.csv', f'cannot read {path}: {exc.strerror}') from None
+        reader = list(csv.reader(lines))
+        if not reader:
+            raise _fault(source, 'coefficients.csv', f'{path} has no header and no rows')
+        return [c.strip() for c in reader[0]], reader[1:], str(path)
+    if 'columns' not in spec or 'rows' not in spec:
+        raise _fault(source, 'coefficients', "needs 'csv', or both 'columns' and 'rows'")
+    columns, rows = spec['columns'], spec['rows']
+    if not isinstance(columns, list) or not isinstance(rows, list) or not all(isinstance(r, list) for r in rows):
+        raise _fault(source, 'coefficients', "'columns' must be a list and 'rows' a list of lists")
+    return [str(c).strip() for c in columns], rows, source
+
+
+def _parse_table(source, spec, base_dir, units):
+    columns, rows, where = _read_rows(source, spec, base_dir)
+    allowed = {**REQUIRED_COLUMNS, **OPTIONAL_COLUMNS}
+    unknown = [c for c in columns if c not in allowed]
+    if unknown:
+        raise _fault(where, 'coefficients.columns', f'unknown column(s) {", ".join(unknown)}; '
+                     f'allowed: {", ".join(allowed)}')
+    dup = sorted({c for c in columns if columns.count(c) > 1})
+    if dup:
+        raise _fault(where, 'coefficients.columns', f'duplicate column(s) {", ".join(dup)}')
+    missing = [c for c in REQUIRED_COLUMNS if c not in columns]
+    if missing:
+        raise _fault(where, 'coefficients.columns', f'missing required column(s) {", ".join(missing)}')
+    if len(rows) < 2:
+        raise _fault(where, 'coefficients', f'needs at least 2 rows to interpolate, found {len(rows)}')
+    data = {c: np.empty(len(rows)) for c in columns}
+    for i, row in enumerate(rows, start=1):
+        if len(row) != len(columns):
+            raise _fault(where, 'coefficients', f'has {len(row)} values, header has {len(columns)}', row=i)
+        for c, value in zip(columns, row):
+            data[c][i - 1] = _number(where, c, value, row=i)
+    omega = data['omega']
+    for i in range(len(omega)):
+        if omega[i] <= 0:
+            raise _fault(where, 'omega', f'must be > 0 rad/s, got {omega[i]:g}', row=i + 1)
+        if i and omega[i] <= omega[i - 1]:
+            kind = 'duplicate' if omega[i] == omega[i - 1] else 'decreasing'
+            raise _fault(where, 'omega', f'{kind} frequency {omega[i]:g} after {omega[i - 1]:g}: '
+                         'omega must be strictly increasing', row=i + 1)
+    for c in ('B44', 'B66', 'B44_visc', 'F4_amp', 'F6_amp'):
+        if c in data and np.any(data[c] < 0):
+            i = int(np.argmax(data[c] < 0))
+            raise _fault(where, c, f'must be >= 0, got {data[c][i]:g}', row=i + 1)
+    present = [c for c in EXCITATION_COLUMNS if c in data]
+    if present and len(present) != len(EXCITATION_COLUMNS):
+        raise _fault(where, 'coefficients.columns', 'excitation columns come as a set: '
+                     f'{", ".join(EXCITATION_COLUMNS)} (found only {", ".join(present)})')
+    factors = UNIT_SYSTEMS[units]
+    si = {}
+    for c, values in data.items():
+        kind = allowed[c]
+        si[c] = values * factors[kind] if kind in factors else values
+    return si, where
+
+
+def _parse_excitation(source, spec, table, units, m44, m66):
+    """Complex F4, F6 at the table rows (SI), from table columns or the normalized form of Eq. (35)."""
+    n = len(table['omega'])
+    if 'F4_amp' in table:
+        if spec is not None:
+            raise _fault(source, 'excitation', 'the table already has F4/F6 columns; give one source only')
+        f4 = table['F4_amp'] * np.exp(1j * np.radians(table['F4_phase_deg']))
+        f6 = table['F6_amp'] * np.exp(1j * np.radians(table['F6_phase_deg']))
+        return f4, f6
+    if spec is None:
+        raise _fault(source, 'excitation', 'missing: give F4_amp, F4_phase_deg, F6_amp, F6_phase_deg '
+                     "table columns or an 'excitation: normalized:' block")
+    spec = _mapping(source, 'excitation', spec, {'normalized'}, required=('normalized',))
+    norm = _mapping(source, 'excitation.normalized', spec['normalized'], {'f4', 'f6', 'phase_deg'},
+                    required=('f4', 'f6', 'phase_deg'))
+    out = []
+    for key, m in (('f4', m44), ('f6', m66)):
+        values = norm[key]
+        if not isinstance(values, list) or len(values) != n:
+            raise _fault(source, f'excitation.normalized.{key}',
+                         f'must be a list with one value per table row ({n})')
+        arr = np.array([_number(source, f'excitation.normalized.{key}', v, row=i + 1)
+                        for i, v in enumerate(values)])
+        out.append(arr * m)
+    phase = np.radians(_number(source, 'excitation.normalized.phase_deg', norm['phase_deg']))
+    return out[0] * np.exp(1j * phase), out[1] * np.exp(1j * phase)
+
+
+def load_vessel(path):
+    """Load, validate and convert to SI a vessel file. Raises :class:`VesselError` naming the fault."""
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise VesselError(f'{source}: cannot read vessel file: {exc.strerror}') from None
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        at = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
+        raise VesselError(f'{source}: not valid YAML{at}: {getattr(exc, "problem", exc)}') from None
+    return vessel_from_dict(doc, source=source, base_dir=path.parent)
+
+
+def vessel_from_dict(doc, source='<vessel>', base_dir='.'):
+    """Build a :class:`Vessel` from the parsed YAML mapping of a vessel file (see :func:`load_vessel`)."""
+    doc = _mapping(source, '<top level>', doc, TOP_KEYS,
+                   required=('format', 'units', 'particulars', 'inertia', 'coefficients'))
+    if doc['format'] != FORMAT:
+        raise _fault(source, 'format', f'expected {FORMAT!r}, got {doc["format"]!r}')
+    units = doc['units']
+    if units not in UNIT_SYSTEMS:
+        raise _fault(source, 'units', f'unknown unit system {units!r}; known: {", ".join(UNIT_SYSTEMS)}')
+    fac = UNIT_SYSTEMS[units]
+
+    part = _mapping(source, 'particulars', doc['particulars'], PARTICULAR_KEYS,
+                    required=('length', 'beam', 'draught', 'mass', 'gm', 'rho', 'g'))
+    num = {k: _number(source, f'particulars.{k}', v) for k, v in part.items()}
+    for k in ('length', 'beam', 'draught', 'mass', 'rho', 'g'):
+        if num[k] <= 0:
+            raise _fault(source, f'particulars.{k}', f'must be > 0, got {num[k]:g}')
+    if num['gm'] <= 0:
+        raise _fault(source, 'particulars.gm', f'must be > 0 (an unstable or neutral vessel has no roll '
+                     f'restoring), got {num["gm"]:g}')
+    if ('zg' in num) == ('kg' in num):
+        raise _fault(source, 'particulars', "give exactly one of 'zg' (m above the waterline) or 'kg' "
+                     "(m above the keel)")
+    zg = num['zg'] if 'zg' in num else num['kg'] - num['draught']
+    mass = num['mass'] * fac['mass']
+    rho = num['rho'] * fac['density']
+
+    inert = _mapping(source, 'inertia', doc['inertia'], INERTIA_KEYS)
+    inertia = {}
+    for axis in ('44', '66'):
+        has_i, has_r = f'i{axis}' in inert, f'r{axis}' in inert
+        if has_i == has_r:
+            raise _fault(source, 'inertia', f"give exactly one of 'i{axis}' (moment of inertia) or "
+                         f"'r{axis}' (radius of gyration, m)")
+        if has_i:
+            inertia[axis] = _number(source, f'inertia.i{axis}', inert[f'i{axis}'], positive=True) * fac['inertia']
+        else:
+            inertia[axis] = mass * _number(source, f'inertia.r{axis}', inert[f'r{axis}'], positive=True) ** 2
+    if 'i46' not in inert:
+        raise _fault(source, 'inertia', "missing 'i46' (roll-yaw product of inertia; write 0 if none)")
+    i46 = _number(source, 'inertia.i46', inert['i46']) * fac['inertia']
+
+    table, where = _parse_table(source, doc['coefficients'], base_dir, units)
+    table.setdefault('B44_visc', np.zeros_like(table['omega']))
+    m44, m66 = inertia['44'] + table['A44'], inertia['66'] + table['A66']
+    m46 = -i46 + table['A46']
+    for i in range(len(m44)):
+        if m44[i] <= 0 or m66[i] <= 0 or m44[i] * m66[i] - m46[i] ** 2 <= 0:
+            raise _fault(where, 'A44/A46/A66', 'the virtual-mass matrix M + A is not positive definite '
+                         f'at omega {table["omega"][i]:g} rad/s', row=i + 1)
+    f4, f6 = _parse_excitation(source, doc.get('excitation'), table, units, m44, m66)
+
+    warn = []
+    b44 = table['B44'] + table['B44_visc']
+    det_b = b44 * table['B66'] - table['B46'] ** 2
+    for i in np.flatnonzero(det_b < 0):
+        warn.append(f'{where} row {i + 1}: damping matrix is indefinite at omega {table["omega"][i]:g} rad/s '
+                    f'(B44*B66 - B46^2 = {det_b[i]:.3g} < 0): some roll-yaw motions would draw energy '
+                    'from the water')
+    return Vessel(
+        name=str(doc.get('name', Path(source).stem)), provenance=str(doc.get('provenance', '')).strip(),
+        source=source, length=num['length'], beam=num['beam'], draught=num['draught'], mass=mass, zg=zg,
+        gm=num['gm'], rho=rho, g=num['g'], I44=inertia['44'], I66=inertia['66'], I46=i46,
+        omega=table['omega'], table={k: v for k, v in table.items() if k in REQUIRED_COLUMNS or k == 'B44_visc'},
+        F4=f4, F6=f6, warnings=tuple(warn))
+
+
+# ----------------------------------------------------------------------------------------------- writing
+
+def vessel_to_dict(vessel):
+    """The vessel as a ``rollyaw_vessel/1`` mapping in SI units, table inline with F4/F6 columns."""
+    cols = ['omega', 'A44', 'A46', 'A66', 'B44', 'B46', 'B66', 'B44_visc', *EXCITATION_COLUMNS]
+    values = [vessel.omega, *(vessel.table[c] for c in cols[1:8]), np.abs(vessel.F4),
+              np.degrees(np.angle(vessel.F4)), np.abs(vessel.F6), np.degrees(np.angle(vessel.F6))]
+    rows = [[float(f'{v:.10g}') for v in row] for row in zip(*values)]
+    return {
+        'format': FORMAT, 'name': vessel.name, 'provenance': vessel.provenance, 'units': 'SI',
+        'particulars': {'length': vessel.length, 'beam': vessel.beam, 'draught': vessel.draught,
+                        'mass': vessel.mass, 'zg': vessel.zg, 'gm': vessel.gm, 'rho': vessel.rho, 'g': vessel.g},
+        'inertia': {'i44': vessel.I44, 'i66': vessel.I66, 'i46': vessel.I46},
+        'coefficients': {'columns': cols, 'rows': rows},
+    }
+
+
+def write_vessel(vessel, path, header=''):
+    """Write ``vessel`` as a vessel file that :func:`load_vessel` reads back to the same numbers."""
+    doc = vessel_to_dict(vessel)
+    lines = [f'# {line}'.rstrip() for line in header.splitlines()] if header else []
+    lines.append('# rollyaw_ros vessel file; units SI: kg, kg*m^2, kg*m^2/s, N*m per m of wave amplitude, '
+                 'kg/m^3, rad/s, degrees for phases.')
+    text = '\n'.join(lines) + '\n' + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=120)
+    Path(path).write_text(text)
+    return Path(path)
