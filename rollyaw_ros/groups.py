@@ -1,0 +1,196 @@
+"""Normalized coefficients, the paper's Cases A/B/C, frequency groups and reduced models (SPEC section 6).
+
+Eq. (35) divides the roll row of the equations of motion by m44 = I44 + A44 and the yaw row by
+m66 = I66 + A66. A normalized coefficient is *present* in a case when its magnitude exceeds the case's
+threshold (Case A 1.0, B 0.1, C 0.01, or any value); the exciting terms f4, f6 are always kept. Frequencies
+that keep the same set of terms form a *group*; groups are derived from the coefficients, never listed by
+hand, so another vessel gets its own groups.
+
+The reduced model of a group is the linear system, on the state x = [X4, dX4/dt, X6, dX6/dt],
+
+    [1    a46] [X4'']   [b44 b46] [X4']   [c44 0] [X4]   [D f4(t)]
+    [a64  1  ] [X6''] + [b64 b66] [X6'] + [0   0] [X6] = [D f6(t)]      (Eqs. 33-34, absent terms zero)
+
+written as dx/dt = A x + Bu u, with u = [D f4(t), D f6(t)] and the 2x2 inertia matrix solved exactly.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+CASE_THRESHOLDS = {'A': 1.0, 'B': 0.1, 'C': 0.01}
+# The normalized terms that classification may drop, in the paper's Table 3 column order.
+TERMS = ('b44', 'c44', 'a46', 'b46', 'a64', 'b64', 'b66')
+ROMAN = ('I', 'II', 'III', 'IV', 'V', 'VI', 'VII', 'VIII', 'IX', 'X', 'XI', 'XII')
+
+
+@dataclass(frozen=True)
+class Normalized:
+    """Eq. (35) at each wave frequency (arrays over ``omega``). b: 1/s, c44: 1/s^2, a: dimensionless,
+    f4, f6: complex, rad/s^2 per m of wave amplitude."""
+    omega: np.ndarray
+    b44: np.ndarray
+    c44: np.ndarray
+    a46: np.ndarray
+    b46: np.ndarray
+    a64: np.ndarray
+    b64: np.ndarray
+    b66: np.ndarray
+    f4: np.ndarray
+    f6: np.ndarray
+
+    def at(self, i):
+        """The normalized coefficients at the i-th frequency, as a dict of scalars."""
+        return {name: getattr(self, name)[i] for name in ('omega', *TERMS, 'f4', 'f6')}
+
+
+def normalize(coef):
+    """:class:`Normalized` coefficients of Eq. (35) from :class:`~rollyaw_ros.vessel.Coefficients`."""
+    m44, m66, m46 = coef.m44, coef.m66, coef.m46
+    arr = np.broadcast_to
+    shape = np.shape(m44)
+    return Normalized(
+        omega=np.asarray(coef.omega, dtype=float), b44=coef.B44 / m44, c44=coef.C44 / m44 + np.zeros(shape),
+        a46=m46 / m44, b46=coef.B46 / m44, a64=m46 / m66, b64=coef.B46 / m66, b66=coef.B66 / m66,
+        f4=arr(coef.F4 / m44, shape).copy(), f6=arr(coef.F6 / m66, shape).copy())
+
+
+def threshold_of(case=None, threshold=None):
+    """The classification threshold of a case letter (A, B, C), 'full' (0: keep everything) or a value."""
+    if threshold is not None:
+        if case is not None:
+            raise ValueError('give a case or a threshold, not both')
+        threshold = float(threshold)
+        if not np.isfinite(threshold) or threshold < 0:
+            raise ValueError(f'threshold must be a finite number >= 0, got {threshold!r}')
+        return threshold
+    if case is None:
+        raise ValueError('give a case (A, B, C or full) or a threshold')
+    key = str(case).strip()
+    if key.lower() == 'full':
+        return 0.0
+    if key.upper() not in CASE_THRESHOLDS:
+        raise ValueError(f"unknown case {case!r}: expected A, B, C, full, or a numeric threshold")
+    return CASE_THRESHOLDS[key.upper()]
+
+
+def present_terms(norm, threshold):
+    """Boolean mask per term (dict term -> array over omega): |value| > threshold."""
+    return {t: np.abs(getattr(norm, t)) > threshold for t in TERMS}
+
+
+@dataclass(frozen=True)
+class Group:
+    label: str            # 'I', 'II', ... in order of the lowest frequency that has the term set
+    terms: tuple          # present terms, in TERMS order
+    omega: np.ndarray     # wave frequencies of the group, rad/s
+
+
+def classify(norm, threshold):
+    """(labels per frequency, list of :class:`Group`) for the given threshold."""
+    mask = present_terms(norm, threshold)
+    sets = [tuple(t for t in TERMS if mask[t][i]) for i in range(norm.omega.size)]
+    labels, order = {}, []
+    for s in sets:
+        if s not in labels:
+            labels[s] = ROMAN[len(order)] if len(order) < len(ROMAN) else str(len(order) + 1)
+            order.append(s)
+    groups = [Group(label=labels[s], terms=s, omega=norm.omega[[x == s for x in sets]]) for s in order]
+    return [labels[s] for s in sets], groups
+
+
+def equations(terms):
+    """The reduced equations of a term set, written as in the paper (Eqs. 36-43)."""
+    t = set(terms)
+    roll = ['X4\'\'']
+    roll += [s for name, s in (('b44', "b44 X4'"), ('c44', 'c44 X4'), ('a46', "a46 X6''"), ('b46', "b46 X6'"))
+             if name in t]
+    yaw = [s for name, s in (('a64', "a64 X4''"), ('b64', "b64 X4'")) if name in t] + ["X6''"]
+    yaw += ["b66 X6'"] if 'b66' in t else []
+    return ' + '.join(roll) + ' = D4 f4', ' + '.join(yaw) + ' = D6 f6'
+
+
+@dataclass(frozen=True)
+class ReducedModel:
+    """The state-space form of one frequency's reduced model (see the module docstring).
+
+    ``A`` (4x4, 1/s) and ``Bu`` (4x2) act on x = [X4 (rad), X4' (rad/s), X6 (rad), X6' (rad/s)] and
+    u = [D f4(t), D f6(t)] (rad/s^2). ``coefficients`` holds the kept normalized values (absent ones 0).
+    """
+    omega: float
+    threshold: float
+    terms: tuple
+    coefficients: dict
+    f4: complex
+    f6: complex
+    A: np.ndarray
+    Bu: np.ndarray
+
+    @property
+    def eigenvalues(self):
+        return np.linalg.eigvals(self.A)
+
+    def character(self):
+        """Plain-language facts about the model: restoring, damping, free (rigid-body) modes, stability."""
+        t = set(self.terms)
+        facts = []
+        if 'c44' not in t:
+            facts.append('no roll restoring: roll drifts without bound under constant forcing')
+        if 'b66' not in t and 'b64' not in t:
+            facts.append('no yaw damping: yaw velocity grows linearly under constant forcing')
+        else:
+            facts.append('yaw has no restoring (C66 = 0): a constant yaw moment makes heading drift')
+        if 'c44' in t and 'b44' not in t:
+            facts.append('roll undamped by itself (b44 absent): oscillates at sqrt(c44) unless coupled damping acts')
+        ev = self.eigenvalues
+        zero = int(np.sum(np.abs(ev) < 1e-9))
+        facts.append(f'{zero} zero eigenvalue(s); {self.stability}')
+        return facts
+
+    @property
+    def stability(self):
+        """'stable' (all eigenvalues in the open left half-plane), 'marginal' (simple zero modes: bounded
+        free response), 'unbounded' (repeated zero modes without damping: free response grows like t) or
+        'unstable' (an eigenvalue with positive real part)."""
+        ev = self.eigenvalues
+        if np.any(ev.real > 1e-9):
+            return 'unstable'
+        zero = int(np.sum(np.abs(ev) < 1e-9))
+        if zero == 0:
+            return 'marginal' if np.any(ev.real > -1e-9) else 'stable'
+        geometric = self.A.shape[0] - np.linalg.matrix_rank(self.A, tol=1e-9)
+        return 'unbounded' if geometric < zero else 'marginal'
+
+    def equations(self):
+        return equations(self.terms)
+
+
+def reduced_model(norm, i, threshold):
+    """The :class:`ReducedModel` at the i-th frequency of ``norm`` for a classification threshold."""
+    c = norm.at(i)
+    mask = {t: abs(c[t]) > threshold for t in TERMS}
+    k = {t: (float(c[t]) if mask[t] else 0.0) for t in TERMS}
+    inertia = np.array([[1.0, k['a46']], [k['a64'], 1.0]])
+    damping = np.array([[k['b44'], k['b46']], [k['b64'], k['b66']]])
+    restoring = np.array([[k['c44'], 0.0], [0.0, 0.0]])
+    inv = np.linalg.inv(inertia)
+    a = np.zeros((4, 4))
+    a[0, 1] = a[2, 3] = 1.0
+    acc_x = -inv @ restoring        # acceleration per displacement [X4, X6]
+    acc_v = -inv @ damping          # acceleration per velocity [X4', X6']
+    for row, r in ((1, 0), (3, 1)):
+        a[row, 0], a[row, 2] = acc_x[r]
+        a[row, 1], a[row, 3] = acc_v[r]
+    bu = np.zeros((4, 2))
+    bu[1], bu[3] = inv[0], inv[1]
+    return ReducedModel(omega=float(c['omega']), threshold=float(threshold),
+                        terms=tuple(t for t in TERMS if mask[t]), coefficients=k, f4=complex(c['f4']),
+                        f6=complex(c['f6']), A=a, Bu=bu)
+
+
+def group_model(vessel, omega, case=None, threshold=None, out_of_range='error'):
+    """The reduced model of the vessel at one wave frequency (rad/s) for a case or threshold."""
+    thr = threshold_of(case, threshold)
+    norm = normalize(vessel.coefficients(np.atleast_1d(float(omega)), out_of_range=out_of_range))
+    return reduced_model(norm, 0, thr)
