@@ -62,3 +62,11 @@ def paper_tables():
     """The paper's Tables 1-3 as read from the package's copies and test/data."""
     from test_support import read_paper_tables
     return read_paper_tables()
+
+
+@pytest.fixture(scope='session')
+def colcon_install(tmp_path_factory):
+    """(install dir, sourced environment) of a colcon build of this repository in a scratch workspace."""
+    from colcon_support import colcon_build, sourced_environment
+    install = colcon_build(tmp_path_factory.mktemp('colcon_ws'))
+    return install, sourced_environment(install)

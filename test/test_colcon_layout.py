@@ -1,0 +1,51 @@
+"""The package builds with colcon as an ordinary ament_python package and its executables resolve the
+way ``ros2 run rollyaw_ros <executable>`` resolves them."""
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from colcon_support import PACKAGE, ros2run_resolve
+
+EXECUTABLES = ('rollyaw',)
+
+
+def test_install_tree_is_ament_python(colcon_install):
+    install, _ = colcon_install
+    prefix = install / PACKAGE
+    marker = prefix / 'share' / 'ament_index' / 'resource_index' / 'packages' / PACKAGE
+    assert marker.is_file(), 'resource index marker missing: ros2 cannot find the package'
+    assert (prefix / 'share' / PACKAGE / 'package.xml').is_file()
+    assert (prefix / 'share' / PACKAGE / 'config' / 'vessels' / 'baghfalaki2012_150m.yaml').is_file()
+    assert (prefix / 'share' / PACKAGE / 'config' / 'vessels' / 'baghfalaki2012_table1.csv').is_file()
+
+
+@pytest.mark.parametrize('executable', EXECUTABLES)
+def test_executables_resolve_like_ros2run(colcon_install, executable):
+    install, env = colcon_install
+    prefix, path = ros2run_resolve(executable, env)
+    assert os.path.realpath(prefix) == os.path.realpath(install / PACKAGE)
+    assert path == os.path.join(prefix, 'lib', PACKAGE, executable)
+    assert os.access(path, os.X_OK)
+
+
+def test_installed_cli_runs_from_install_tree(colcon_install):
+    install, env = colcon_install
+    _, path = ros2run_resolve('rollyaw', env)
+    workspace = install.parent  # run from the workspace, as a user would after sourcing
+    proc = subprocess.run([path, 'natfreq', '--format', 'csv'], env=env, cwd=workspace, capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0].startswith('omega_rad_s,wn_rad_s')
+    assert len(lines) == 13  # header + the 12 table frequencies
+    # The default vessel comes from the installed share/ directory and the code from the install tree.
+    proc = subprocess.run([path, 'coefficients', '--format', 'json'], env=env, cwd=workspace,
+                          capture_output=True, text=True, timeout=60)
+    vessel_file = json.loads(proc.stdout)['meta']['vessel_file']
+    assert vessel_file.startswith(str(install / PACKAGE / 'share' / PACKAGE / 'config')), vessel_file
+    probe = subprocess.run([sys.executable, '-c', 'import rollyaw_ros; print(rollyaw_ros.__file__)'], env=env,
+                           cwd=workspace, capture_output=True, text=True, timeout=60, check=True)
+    assert probe.stdout.strip().startswith(str(install / PACKAGE)), probe.stdout
