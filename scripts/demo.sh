@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The main job on the embedded default vessel: set up .venv/, colcon-build the package into build/ and
+# install/, then run the demo wave source and rollyaw_node as two ROS 2 processes (Ctrl-C stops both).
+#   scripts/demo.sh          the node + wave_source (a sweep through resonance with a simulated IMU)
+#   scripts/demo.sh --rao    print the default vessel's RAO table instead
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$root/scripts/setup.sh"
+cd "$root"
+
+if [ "${1:-}" = "--rao" ]; then
+    exec "$root/.venv/bin/rollyaw" rao
+fi
+
+# Build exactly as on a ROS machine: colcon, ament_python install layout.
+"$root/.venv/bin/colcon" --log-base "$root/log" build --base-paths "$root" --build-base "$root/build" \
+    --install-base "$root/install" --event-handlers console_cohesion- >/dev/null
+set +u
+# shellcheck disable=SC1091
+source "$root/install/local_setup.bash"
+set -u
+export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH}:$root/.venv"   # rclpy's own packages live in the venv
+export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+export RCUTILS_COLORIZED_OUTPUT="${RCUTILS_COLORIZED_OUTPUT:-1}"
+
+# Resolve executables as `ros2 run rollyaw_ros <exe>` does: <package prefix>/lib/rollyaw_ros/<exe>.
+prefix="$("$root/.venv/bin/python" -c 'from ament_index_python.packages import get_package_prefix as p; print(p("rollyaw_ros"))')"
+share="$prefix/share/rollyaw_ros/config"
+
+pids=()
+stop() {
+    trap - INT TERM
+    for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+    for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+    exit 0
+}
+trap stop INT TERM
+"$prefix/lib/rollyaw_ros/wave_source" --ros-args --params-file "$share/wave_source.yaml" &
+pids+=($!)
+"$prefix/lib/rollyaw_ros/rollyaw_node" --ros-args --params-file "$share/rollyaw.yaml" &
+pids+=($!)
+echo "demo: wave_source and rollyaw_node running (ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}); Ctrl-C to stop" >&2
+wait -n "${pids[@]}" || true
+stop
