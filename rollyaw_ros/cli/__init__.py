@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from .common import CliError
@@ -43,12 +44,12 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.func(args) or 0
+    except BrokenPipeError:  # e.g. `rollyaw rao | head`: the reader left, which is not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except CliError as exc:
         parser.exit(2, f'rollyaw: error: {exc}\n')
     except (ValueError, OSError) as exc:  # VesselError, OutOfRangeError and bad files are ValueError/OSError
         parser.exit(2, f'rollyaw: error: {exc}\n')
     except KeyboardInterrupt:
         return 130
-    except BrokenPipeError:
-        sys.stderr.close()
-        return 0
