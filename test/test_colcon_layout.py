@@ -49,3 +49,15 @@ def test_installed_cli_runs_from_install_tree(colcon_install):
     probe = subprocess.run([sys.executable, '-c', 'import rollyaw_ros; print(rollyaw_ros.__file__)'], env=env,
                            cwd=workspace, capture_output=True, text=True, timeout=60, check=True)
     assert probe.stdout.strip().startswith(str(install / PACKAGE)), probe.stdout
+
+
+def test_symlink_install_builds_and_resolves(tmp_path):
+    """`colcon build --symlink-install` (the developer route; setuptools >= 80 breaks it) works too."""
+    from colcon_support import colcon_build, sourced_environment
+    install = colcon_build(tmp_path, symlink_install=True)
+    env = sourced_environment(install)
+    _, path = ros2run_resolve('rollyaw', env)
+    proc = subprocess.run([path, 'rao', '--omega', '0.74', '--format', 'csv'], env=env, cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[0].startswith('omega_rad_s,')
