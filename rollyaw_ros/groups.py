@@ -18,10 +18,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import schur, solve_sylvester
 
 CASE_THRESHOLDS = {'A': 1.0, 'B': 0.1, 'C': 0.01}
 # The normalized terms that classification may drop, in the paper's Table 3 column order.
 TERMS = ('b44', 'c44', 'a46', 'b46', 'a64', 'b64', 'b66')
+ZERO_EIG = 1e-9   # |eigenvalue| below this (1/s) counts as zero
 ROMAN = ('I', 'II', 'III', 'IV', 'V', 'VI', 'VII', 'VIII', 'IX', 'X', 'XI', 'XII')
 
 
@@ -131,20 +133,55 @@ class ReducedModel:
     def eigenvalues(self):
         return np.linalg.eigvals(self.A)
 
+    @property
+    def growth_rate(self):
+        """Largest real part (1/s) among the non-zero eigenvalues: < 0 transients decay (time constant
+        -1/growth_rate), > 0 they grow; NaN when every eigenvalue is zero (pure integrator chains)."""
+        ev = self.eigenvalues
+        nonzero = ev[np.abs(ev) >= ZERO_EIG]
+        return float(np.max(nonzero.real)) if nonzero.size else float('nan')
+
+    def drift_orders(self):
+        """{'X4': d4, 'X6': d6}: under constant forcing and generic initial conditions X_k grows like t^d_k
+        (0: stays bounded). Derived from the Jordan structure of the zero eigenvalue of the system augmented
+        with the constant input (see :func:`drift_orders`)."""
+        return drift_orders(self.A, self.Bu @ np.ones(2))
+
     def character(self):
-        """Plain-language facts about the model: restoring, damping, free (rigid-body) modes, stability."""
+        """Plain-language facts about the model, derived from its terms and eigenvalues: restoring, growth
+        under constant forcing, free oscillations and their damping, zero modes and stability."""
         t = set(self.terms)
         facts = []
         if 'c44' not in t:
-            facts.append('no roll restoring: roll drifts without bound under constant forcing')
-        if 'b66' not in t and 'b64' not in t:
-            facts.append('no yaw damping: yaw velocity grows linearly under constant forcing')
+            facts.append('no roll restoring (c44 absent): roll drifts without bound under constant forcing')
         else:
-            facts.append('yaw has no restoring (C66 = 0): a constant yaw moment makes heading drift')
+            facts.append(f'roll restoring c44 = {self.coefficients["c44"]:.4g} 1/s^2 '
+                         f'(uncoupled roll frequency {np.sqrt(self.coefficients["c44"]):.4g} rad/s)')
+        facts.append('yaw has no restoring (C66 = 0): the heading keeps any offset; a constant yaw moment '
+                     'makes it drift')
+        if 'b66' not in t:
+            facts.append('no yaw damping (b66 absent): a constant yaw moment accelerates the yaw rate without '
+                         'bound')
         if 'c44' in t and 'b44' not in t:
-            facts.append('roll undamped by itself (b44 absent): oscillates at sqrt(c44) unless coupled damping acts')
+            facts.append('roll undamped by itself (b44 absent): only coupling (b46, b64, a64) can damp it')
+        d = self.drift_orders()
+        words = {0: 'stays bounded', 1: 'grows like t'}
+        facts.append('under constant forcing ' + ', '.join(
+            f'{k} ' + words.get(v, f'grows like t^{v}') for k, v in d.items()))
         ev = self.eigenvalues
-        zero = int(np.sum(np.abs(ev) < 1e-9))
+        for lam in ev[(ev.imag > 1e-9)]:
+            if lam.real > ZERO_EIG:
+                facts.append(f'UNSTABLE free oscillation at {lam.imag:.4g} rad/s growing as exp({lam.real:.4g} t) '
+                             f'(amplitude doubles every {np.log(2) / lam.real:.4g} s)')
+            elif lam.real > -ZERO_EIG:
+                facts.append(f'undamped free oscillation at {lam.imag:.4g} rad/s (never decays)')
+            else:
+                facts.append(f'free oscillation at {lam.imag:.4g} rad/s decaying as exp({lam.real:.4g} t) '
+                             f'(time constant {-1 / lam.real:.4g} s)')
+        for lam in ev[(np.abs(ev.imag) <= 1e-9) & (np.abs(ev) >= ZERO_EIG)]:
+            kind = 'growing' if lam.real > 0 else 'decaying'
+            facts.append(f'non-oscillatory mode {kind} as exp({lam.real:.4g} t)')
+        zero = int(np.sum(np.abs(ev) < ZERO_EIG))
         facts.append(f'{zero} zero eigenvalue(s); {self.stability}')
         return facts
 
@@ -194,3 +231,36 @@ def group_model(vessel, omega, case=None, threshold=None, out_of_range='error'):
     thr = threshold_of(case, threshold)
     norm = normalize(vessel.coefficients(np.atleast_1d(float(omega)), out_of_range=out_of_range))
     return reduced_model(norm, 0, thr)
+
+
+def drift_orders(a, b):
+    """Polynomial growth order of X4 and X6 for dx/dt = A x + b (b constant) and generic initial states.
+
+    The system is augmented with the constant (z = [x, 1], dz/dt = Az z). Its zero eigenvalue's generalized
+    eigenspace carries the polynomial part of expm(Az t): with P0 the spectral projector on it (ordered
+    Schur form, the other block split off with a Sylvester equation) and N = Az P0 nilpotent,
+    z_poly(t) = sum_j t^j / j! N^j P0 z0. The order of a component is the largest j whose row of N^j P0 is
+    non-zero. Exponential modes (decaying, oscillating or growing) are not counted here: see ``stability``.
+    """
+    n = a.shape[0]
+    az = np.zeros((n + 1, n + 1))
+    az[:n, :n], az[:n, n] = a, b
+    scale = max(1.0, float(np.max(np.abs(az))))
+    tmat, q, k = schur(az, output='real', sort=lambda re, im: np.hypot(re, im) < ZERO_EIG * scale)
+    if k == 0:
+        return {'X4': 0, 'X6': 0}
+    proj = np.zeros_like(az)
+    proj[:k, :k] = np.eye(k)
+    if k < n + 1:
+        x = solve_sylvester(tmat[:k, :k], -tmat[k:, k:], -tmat[:k, k:])
+        proj[:k, k:] = -x
+    p0 = q @ proj @ q.T
+    nil = az @ p0
+    orders, power = {'X4': 0, 'X6': 0}, p0
+    for j in range(k + 1):
+        big = np.abs(power) > 1e-7 * max(1.0, float(np.max(np.abs(power))))
+        for name, row in (('X4', 0), ('X6', 2)):
+            if big[row].any():
+                orders[name] = j
+        power = nil @ power
+    return orders
