@@ -41,3 +41,23 @@ def plot_rao(rao, path, title=''):
         fig.suptitle(title)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_simulation(runs, path, title=''):
+    """The paper's Figs. 5-7 layout: roll X4 (top) and yaw X6 (bottom) against time, one curve per run.
+
+    ``runs`` is a list of (label, :class:`~rollyaw_ros.timedomain.Trajectory`), e.g. I.C.1 and I.C.2."""
+    fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    for label, traj in runs:
+        axes[0].plot(traj.t, traj.x[:, 0], label=label)
+        axes[1].plot(traj.t, traj.x[:, 2], label=label)
+    for ax, name in zip(axes, ('roll amplitude X4 (rad)', 'yaw amplitude X6 (rad)')):
+        ax.axhline(0.0, color='0.6', lw=0.6)
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[1].set_xlabel('time t (s)')
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
