@@ -181,3 +181,21 @@ def fit_harmonic(t, y, omega, poly_degree=0):
     coef, *_ = np.linalg.lstsq(design, y, rcond=None)
     resid = y - design @ coef
     return coef[0] + 1j * coef[1], float(np.sqrt(np.mean(resid ** 2)))
+
+
+def initial_condition_effect(model, forcing, ics=('1', '2'), t_end_s=60.0, dt_s=0.05, window_s=10.0):
+    """How strongly the solution depends on the initial condition (the paper's Figs. 5-7 discussion).
+
+    By linearity the difference of two solutions is the free response from the difference of their initial
+    states. Returned (rad): ``X4_max_1``/``X4_max_2`` max |X4| over the run for each initial condition,
+    ``dX4_first``/``dX4_last`` max |X4_2 - X4_1| over the first/last ``window_s`` seconds (their ratio says
+    whether the initial condition is forgotten), ``X6_end_1``/``X6_end_2`` and ``dX6_end`` yaw at t_end.
+    """
+    t = time_grid(t_end_s, dt_s)
+    a = simulate(model, t, ics[0], forcing).x
+    b = simulate(model, t, ics[1], forcing).x
+    d = b - a
+    first, last = t <= t[0] + window_s, t >= t[-1] - window_s
+    return {'X4_max_1': float(np.max(np.abs(a[:, 0]))), 'X4_max_2': float(np.max(np.abs(b[:, 0]))),
+            'dX4_first': float(np.max(np.abs(d[first, 0]))), 'dX4_last': float(np.max(np.abs(d[last, 0]))),
+            'X6_end_1': float(a[-1, 2]), 'X6_end_2': float(b[-1, 2]), 'dX6_end': float(d[-1, 2])}
