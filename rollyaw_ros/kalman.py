@@ -1,0 +1,489 @@
+"""Kalman-filter propagation of roll and yaw on the active group model (issue 5; docs/kalman.md).
+
+Pure numerics (numpy, scipy, filterpy); the ROS node wraps :class:`RollYawFilter`.
+
+State (7, SI), in this order (``STATE_NAMES``)::
+
+    x = [X4 (rad), X4' (rad/s), y6 (rad), X6' (rad/s), eta_c (m), eta_s (m), h (rad)]
+
+``X4`` roll, ``X6'`` yaw rate, ``y6`` the yaw *about the mean heading*, ``eta_c + i eta_s`` the complex
+wave elevation at the origin (``eta_c`` is the elevation itself, rotating as ``e^{i w t}``), ``h`` the mean
+heading relative to a reference fixed at the first yaw measurement. The mean heading is defined as the
+first-order low-pass (time constant ``tau = FilterConfig.heading_time_constant``) of the total yaw
+``psi = h + y6``, so that, exactly::
+
+    dy6/dt = X6' - y6/tau          dh/dt = y6/tau          d(h + y6)/dt = X6'
+
+i.e. the model's free yaw integrator (C66 = 0) is carried by ``h`` and the oscillation ``y6`` is the yaw
+high-passed by ``s tau / (1 + s tau)``. The group model (``groups.group_model``) has no term in X6 itself,
+so replacing X6 by y6 leaves the roll and yaw-rate rows unchanged. The wave forcing is
+``u = Re((f4, f6) (eta_c + i eta_s))`` (rad/s^2), so a wave of amplitude D drives the model with D f.
+
+Continuous white process noise (PSD, per second) acts on roll and yaw acceleration and on both wave
+states; the process model is discretized exactly (matrix exponential, Van Loan's method for Q).
+"""
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+from filterpy.common import van_loan_discretization
+from filterpy.kalman import KalmanFilter
+from scipy.linalg import solve_sylvester
+from scipy.stats import chi2
+
+from .groups import group_model, threshold_of
+
+STATE_NAMES = ('roll', 'roll_rate', 'yaw', 'yaw_rate', 'wave_c', 'wave_s', 'heading')
+STATE_UNITS = ('rad', 'rad/s', 'rad', 'rad/s', 'm', 'm', 'rad')
+ROLL, ROLL_RATE, YAW, YAW_RATE, WAVE_C, WAVE_S, HEADING = range(7)
+NX = 7
+_WAVE = slice(WAVE_C, WAVE_S + 1)
+
+
+def wrap_angle(a):
+    """Angle(s) wrapped to [-pi, pi)."""
+    return (np.asarray(a) + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass
+class FilterConfig:
+    """Noise, gating and yaw-handling settings of :class:`RollYawFilter` (all SI)."""
+    roll_accel_psd: float = 1e-6          # rad^2/s^3: white noise on roll acceleration X4''
+    yaw_accel_psd: float = 1e-8           # rad^2/s^3: white noise on yaw acceleration X6''
+    wave_psd: float = 1e-6                # m^2/s: diffusion of each wave state (slow phase/amplitude drift)
+    roll_sigma: float = math.radians(0.5)  # rad: roll measurement noise std
+    yaw_sigma: float = math.radians(0.5)   # rad: yaw measurement noise std
+    gate_probability: float = 0.999       # innovations with NIS > chi2(k).ppf(p) are rejected (1: no gate)
+    heading_time_constant: float = 120.0  # s: low-pass time constant that defines the mean heading
+    initial_window: float = 60.0          # s: initial covariance holds the noise response of this window
+    initial_heading_sigma: float = 1.0    # rad: (diffuse) prior std of the mean heading at the first fix
+
+    def validated(self):
+        """A copy with every field checked (ValueError naming the field)."""
+        out = replace(self)
+        for f in fields(self):
+            value = getattr(self, f.name)
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise ValueError(f'FilterConfig.{f.name} must be a number, got {value!r}') from None
+            if not math.isfinite(value):
+                raise ValueError(f'FilterConfig.{f.name} must be finite, got {value!r}')
+            setattr(out, f.name, value)
+        for name in ('roll_accel_psd', 'yaw_accel_psd', 'wave_psd', 'initial_window'):
+            if getattr(out, name) < 0:
+                raise ValueError(f'FilterConfig.{name} must be >= 0, got {getattr(out, name):g}')
+        for name in ('roll_sigma', 'yaw_sigma', 'heading_time_constant', 'initial_heading_sigma'):
+            if getattr(out, name) <= 0:
+                raise ValueError(f'FilterConfig.{name} must be > 0, got {getattr(out, name):g}')
+        if not 0.0 < out.gate_probability <= 1.0:
+            raise ValueError(f'FilterConfig.gate_probability must be in (0, 1], got {out.gate_probability:g}')
+        return out
+
+
+@dataclass
+class Forecast:
+    """Predicted mean and variance of roll and yaw (about the mean heading) at ``t_s`` seconds ahead."""
+    t_s: np.ndarray       # s, the horizons asked for
+    roll_rad: np.ndarray
+    roll_var: np.ndarray  # rad^2
+    yaw_rad: np.ndarray
+    yaw_var: np.ndarray   # rad^2
+
+
+# ------------------------------------------------------------------------------------ continuous model
+
+def continuous_model(model, tau):
+    """The 7x7 continuous system matrix of the filter state for a :class:`~rollyaw_ros.groups.ReducedModel`
+    and mean-heading time constant ``tau`` (s). See the module docstring."""
+    if np.any(model.A[:, 2] != 0.0):
+        raise ValueError('the group model has a yaw restoring term (a column in X6); the yaw/mean-heading '
+                         'split of this filter needs C66 = 0')
+    a = np.zeros((NX, NX))
+    a[:4, :4] = model.A
+    a[YAW, YAW] = -1.0 / tau
+    f = np.array([[model.f4.real, -model.f4.imag], [model.f6.real, -model.f6.imag]])
+    a[:4, _WAVE] = model.Bu @ f
+    a[WAVE_C, WAVE_S] = -model.omega
+    a[WAVE_S, WAVE_C] = model.omega
+    a[HEADING, YAW] = 1.0 / tau
+    return a
+
+
+def process_psd(config):
+    """Diagonal of the continuous process-noise spectral density (per state, unit^2/s)."""
+    q = np.zeros(NX)
+    q[ROLL_RATE] = config.roll_accel_psd
+    q[YAW_RATE] = config.yaw_accel_psd
+    q[_WAVE] = config.wave_psd
+    return q
+
+
+def discretize(a, q_diag, dt):
+    """(Phi, Q) of dx = a x dt + dw, E[dw dw'] = diag(q_diag) dt, over dt seconds: exact.
+
+    Van Loan's method (``filterpy.common.van_loan_discretization``) on a step short enough that
+    ``|a| dt <= 1``; its block exponential holds both e^{a t} and e^{-a t}, which loses every digit for long
+    steps of a model with fast decaying modes, so a long step is that short step doubled ``n`` times:
+    ``Q(2t) = Phi(t) Q(t) Phi(t)' + Q(t)``, ``Phi(2t) = Phi(t)^2`` (the same exact integral)."""
+    n = a.shape[0]
+    if dt == 0.0:
+        return np.eye(n), np.zeros((n, n))
+    size = float(np.abs(a).sum(axis=0).max()) * dt
+    doublings = max(0, int(math.ceil(math.log2(size)))) if size > 1.0 else 0
+    phi, q = van_loan_discretization(a, np.diag(np.sqrt(q_diag)), dt / 2.0 ** doublings)
+    q = 0.5 * (q + q.T)
+    for _ in range(doublings):
+        q = phi @ q @ phi.T + q
+        phi = phi @ phi
+    return phi, 0.5 * (q + q.T)
+
+
+def steady_state_map(a):
+    """T (4x2): the periodic forced response of the physical states, x_phys = T [eta_c, eta_s].
+
+    Solves A_p T - T W = -A_pw (Sylvester), W the wave rotation. Returns None when the model has an
+    eigenvalue at +-i w (an undamped resonance: no periodic solution)."""
+    ap, apw, w = a[:4, :4], a[:4, _WAVE], a[_WAVE, _WAVE]
+    try:
+        t = solve_sylvester(ap, -w, -apw)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    if not np.all(np.isfinite(t)) or np.abs(ap @ t - t @ w + apw).max() > 1e-8 * max(1.0, np.abs(t).max()):
+        return None
+    return t
+
+
+def steady_state_rao(model, tau):
+    """Complex RAO (rad/m, per m of wave amplitude) of [X4, X4', y6, X6'] implied by the filter's model:
+    the response to wave elevation Re(e^{i w t}) is Re(Z e^{i w t})."""
+    t = steady_state_map(continuous_model(model, tau))
+    return None if t is None else t[:, 0] - 1j * t[:, 1]
+
+
+def initial_covariance(a, config, amplitude):
+    """Prior covariance: random-phase wave (variance D^2/2 per wave state), its periodic forced response,
+    plus the response to process noise over ``config.initial_window`` s, and a diffuse mean heading."""
+    sigma = 0.5 * amplitude ** 2
+    p = np.zeros((NX, NX))
+    t = steady_state_map(a)
+    if t is None:
+        t = np.zeros((4, 2))
+    q = process_psd(config)
+    _, noise = discretize(a[:4, :4], q[:4], config.initial_window)
+    p[:4, :4] = sigma * t @ t.T + noise
+    p[:4, _WAVE] = sigma * t
+    p[_WAVE, :4] = sigma * t.T
+    p[_WAVE, _WAVE] = sigma * np.eye(2)
+    p[HEADING, HEADING] = config.initial_heading_sigma ** 2
+    return p
+
+
+# ------------------------------------------------------------------------------------------ the filter
+
+class RollYawFilter:
+    """Kalman filter of roll and yaw on the active group model, with the wave in the state.
+
+    ``vessel`` a :class:`~rollyaw_ros.vessel.Vessel`; ``omega`` wave frequency (rad/s); ``amplitude`` wave
+    amplitude D (m, >= 0); ``case`` 'A', 'B', 'C' or 'full' (every term), or a numeric ``threshold`` instead;
+    ``config`` a :class:`FilterConfig`. The wave phase is unknown at start (mean zero, variance D^2/2 per
+    wave state) unless :meth:`set_wave_phase` is called.
+    """
+
+    _CACHE_SIZE = 32
+
+    def __init__(self, vessel, omega, amplitude, case='C', threshold=None, config=None, out_of_range='error'):
+        self._config = (config if config is not None else FilterConfig()).validated()
+        if threshold is not None:
+            case = None
+        self._out_of_range = out_of_range
+        sea = self._build(vessel, omega, amplitude, case, threshold)
+        self._commit(sea)
+        kf = KalmanFilter(dim_x=NX, dim_z=2)
+        kf.x = np.zeros((NX, 1))
+        kf.P = initial_covariance(self._a, self._config, self._amplitude)
+        kf.H = np.zeros((2, NX))
+        kf.H[0, ROLL] = 1.0
+        kf.H[1, YAW] = kf.H[1, HEADING] = 1.0
+        kf.R = np.diag([self._config.roll_sigma ** 2, self._config.yaw_sigma ** 2])
+        self._kf = kf
+        self._gate = {k: (math.inf if self._config.gate_probability >= 1.0
+                          else float(chi2(k).ppf(self._config.gate_probability))) for k in (1, 2)}
+        self._h1 = {0: kf.H[:1].copy(), 1: kf.H[1:].copy()}
+        self._r1 = {0: kf.R[:1, :1].copy(), 1: kf.R[1:, 1:].copy()}
+        self._yaw_ref = None
+        self._t = 0.0
+        self._accepted = 0
+        self._rejected = 0
+        self._last_nis = math.nan
+
+    # ------------------------------------------------------------------------------------ model switching
+    def _build(self, vessel, omega, amplitude, case, threshold):
+        """Validate and build everything a sea state needs, without touching the filter (atomic switch)."""
+        if vessel is None:
+            raise ValueError('a vessel is required')
+        try:
+            omega = float(omega)
+            amplitude = float(amplitude)
+        except (TypeError, ValueError):
+            raise ValueError(f'wave frequency and amplitude must be numbers, got {omega!r}, {amplitude!r}') \
+                from None
+        if not math.isfinite(omega) or omega <= 0:
+            raise ValueError(f'wave frequency must be a finite number > 0 rad/s, got {omega!r}')
+        if not math.isfinite(amplitude) or amplitude < 0:
+            raise ValueError(f'wave amplitude must be a finite number >= 0 m, got {amplitude!r}')
+        thr = threshold_of(case, threshold)
+        if case is not None:
+            case = str(case).strip()
+            case = 'full' if case.lower() == 'full' else case.upper()
+        model = group_model(vessel, omega, threshold=thr, out_of_range=self._out_of_range)
+        a = continuous_model(model, self._config.heading_time_constant)
+        return dict(vessel=vessel, omega=omega, amplitude=amplitude, case=case, threshold=thr, model=model, a=a)
+
+    def _commit(self, sea):
+        self._vessel = sea['vessel']
+        self._omega = sea['omega']
+        self._amplitude = sea['amplitude']
+        self._case = sea['case']
+        self._threshold = sea['threshold']
+        self._model = sea['model']
+        self._a = sea['a']
+        self._q = process_psd(self._config)
+        self._trans = OrderedDict()       # dt -> (Phi, Q) for the active model
+        self._horizon_cache = OrderedDict()
+
+    def set_sea(self, omega=None, amplitude=None, case=None, threshold=None, vessel=None):
+        """Switch the model (wave frequency rad/s, amplitude m, case or threshold, vessel); unspecified
+        values stay. The state and covariance carry over: the physical states and the wave elevation are
+        kept as they are; an amplitude change scales the wave states (and their covariance rows and
+        columns) by D_new/D_old. Raises ValueError (nothing changed) on a bad value."""
+        if case is not None and threshold is not None:
+            raise ValueError('give a case or a threshold, not both')
+        if case is None and threshold is None:
+            case, threshold = self._case, (None if self._case is not None else self._threshold)
+        sea = self._build(self._vessel if vessel is None else vessel, self._omega if omega is None else omega,
+                          self._amplitude if amplitude is None else amplitude, case, threshold)
+        old = self._amplitude
+        self._commit(sea)
+        new = self._amplitude
+        if new != old:
+            x, p = self._kf.x, self._kf.P
+            if old > 0:
+                r = new / old
+                x[_WAVE] *= r
+                p[_WAVE, :] *= r
+                p[:, _WAVE] *= r
+            else:                       # from a calm sea: a fresh random-phase wave, uncorrelated
+                x[_WAVE] = 0.0
+                p[_WAVE, :] = 0.0
+                p[:, _WAVE] = 0.0
+                p[_WAVE, _WAVE] = 0.5 * new ** 2 * np.eye(2)
+
+    def set_wave_phase(self, phase, sigma=0.0):
+        """Declare the wave known: elevation at the origin now D cos(phase), i.e. [eta_c, eta_s] =
+        D [cos, sin](phase); ``sigma`` (m) the std left on each wave state (0: exactly known)."""
+        phase, sigma = float(phase), float(sigma)
+        if not (math.isfinite(phase) and math.isfinite(sigma)) or sigma < 0:
+            raise ValueError(f'phase must be finite and sigma >= 0, got {phase!r}, {sigma!r}')
+        x, p = self._kf.x, self._kf.P
+        x[WAVE_C, 0] = self._amplitude * math.cos(phase)
+        x[WAVE_S, 0] = self._amplitude * math.sin(phase)
+        p[_WAVE, :] = 0.0
+        p[:, _WAVE] = 0.0
+        p[_WAVE, _WAVE] = sigma ** 2 * np.eye(2)
+
+    # ------------------------------------------------------------------------------------------ propagation
+    def transition(self, dt):
+        """(Phi, Q) of the active model over dt seconds, cached (LRU) per dt."""
+        entry = self._trans.get(dt)
+        if entry is None:
+            entry = discretize(self._a, self._q, dt)
+            self._trans[dt] = entry
+            if len(self._trans) > self._CACHE_SIZE:
+                self._trans.popitem(last=False)
+        else:
+            self._trans.move_to_end(dt)
+        return entry
+
+    def predict(self, dt):
+        """Propagate by dt seconds (>= 0) on the exact discretization of the active model."""
+        dt = float(dt)
+        if not math.isfinite(dt) or dt < 0:
+            raise ValueError(f'dt must be a finite number >= 0 s, got {dt!r}')
+        if dt == 0.0:
+            return
+        phi, q = self.transition(dt)
+        self._kf.predict(F=phi, Q=q)
+        self._t += dt
+
+    def update(self, roll, yaw):
+        """Measurement update from roll and yaw (rad). ``yaw`` is the raw heading/yaw angle, wrapped or not;
+        the filter removes the mean heading itself. Either may be None/NaN (that component is skipped).
+        Returns True if accepted, False if gated out (or if both are missing)."""
+        z = np.array([np.nan if roll is None else float(roll), np.nan if yaw is None else float(yaw)])
+        if np.any(np.isinf(z)):
+            raise ValueError(f'measurements must be finite or NaN (missing), got roll={roll!r}, yaw={yaw!r}')
+        have = ~np.isnan(z)
+        if not have.any():
+            return False
+        x, p = self._kf.x, self._kf.P
+        if have[1]:
+            predicted = x[YAW, 0] + x[HEADING, 0]
+            if self._yaw_ref is None:
+                self._yaw_ref = z[1] - predicted
+            z[1] = predicted + float(wrap_angle(z[1] - self._yaw_ref - predicted))
+        if have.all():
+            h, r, zz, k = self._kf.H, self._kf.R, z.reshape(2, 1), 2
+        else:
+            i = int(np.flatnonzero(have)[0])
+            h, r, zz, k = self._h1[i], self._r1[i], z[i:i + 1].reshape(1, 1), 1
+        innov = zz - h @ x
+        s = h @ p @ h.T + r
+        nis = (innov.T @ np.linalg.solve(s, innov)).item()
+        self._last_nis = nis
+        if nis > self._gate[k]:
+            self._rejected += 1
+            return False
+        self._kf.update(zz, R=r, H=h)
+        self._accepted += 1
+        return True
+
+    # ---------------------------------------------------------------------------------------------- forecast
+    def _horizon_operators(self, horizons):
+        key = horizons.tobytes()
+        entry = self._horizon_cache.get(key)
+        if entry is None:
+            g = np.empty((horizons.size, 2, NX))
+            qd = np.empty((horizons.size, 2))
+            for i, h in enumerate(horizons):
+                phi, q = discretize(self._a, self._q, float(h))
+                g[i, 0], g[i, 1] = phi[ROLL], phi[YAW]
+                qd[i] = q[ROLL, ROLL], q[YAW, YAW]
+            entry = (g, qd)
+            self._horizon_cache[key] = entry
+            if len(self._horizon_cache) > 4:
+                self._horizon_cache.popitem(last=False)
+        return entry
+
+    def forecast(self, horizons):
+        """Mean and variance of roll and yaw (about the mean heading) ``horizons`` seconds ahead (1-D,
+        finite, >= 0), without measurements and without changing the filter."""
+        t = np.array(horizons, dtype=float).reshape(-1) if np.ndim(horizons) <= 1 else None
+        if t is None or not np.all(np.isfinite(t)) or np.any(t < 0):
+            raise ValueError('forecast horizons must be a 1-D array of finite seconds >= 0')
+        g, qd = self._horizon_operators(t)
+        mean = g @ self._kf.x[:, 0]
+        var = ((g @ self._kf.P) * g).sum(axis=-1) + qd
+        return Forecast(t_s=t, roll_rad=mean[:, 0], roll_var=var[:, 0], yaw_rad=mean[:, 1], yaw_var=var[:, 1])
+
+    # --------------------------------------------------------------------------------------------- read-only
+    @property
+    def roll(self):
+        return float(self._kf.x[ROLL, 0])
+
+    @property
+    def roll_rate(self):
+        return float(self._kf.x[ROLL_RATE, 0])
+
+    @property
+    def yaw(self):
+        """Yaw about the mean heading (rad)."""
+        return float(self._kf.x[YAW, 0])
+
+    @property
+    def yaw_rate(self):
+        return float(self._kf.x[YAW_RATE, 0])
+
+    @property
+    def roll_var(self):
+        return float(self._kf.P[ROLL, ROLL])
+
+    @property
+    def roll_rate_var(self):
+        return float(self._kf.P[ROLL_RATE, ROLL_RATE])
+
+    @property
+    def yaw_var(self):
+        return float(self._kf.P[YAW, YAW])
+
+    @property
+    def yaw_rate_var(self):
+        return float(self._kf.P[YAW_RATE, YAW_RATE])
+
+    @property
+    def heading(self):
+        """Mean heading (rad, wrapped to [-pi, pi)); NaN before the first yaw measurement."""
+        if self._yaw_ref is None:
+            return math.nan
+        return float(wrap_angle(self._yaw_ref + self._kf.x[HEADING, 0]))
+
+    @property
+    def heading_var(self):
+        return float(self._kf.P[HEADING, HEADING])
+
+    @property
+    def yaw_reference(self):
+        """The reference the heading state ``h`` is relative to (rad), None before the first yaw fix."""
+        return self._yaw_ref
+
+    @property
+    def x(self):
+        """The state (copy, shape (7,)), order ``STATE_NAMES``."""
+        return self._kf.x[:, 0].copy()
+
+    @property
+    def P(self):
+        """The state covariance (copy, 7x7)."""
+        return self._kf.P.copy()
+
+    @property
+    def model(self):
+        return self._model
+
+    @property
+    def config(self):
+        return replace(self._config)
+
+    @property
+    def accepted(self):
+        return self._accepted
+
+    @property
+    def rejected(self):
+        return self._rejected
+
+    @property
+    def last_nis(self):
+        return self._last_nis
+
+    @property
+    def omega(self):
+        return self._omega
+
+    @property
+    def amplitude(self):
+        return self._amplitude
+
+    @property
+    def case(self):
+        return self._case
+
+    @property
+    def threshold(self):
+        return self._threshold
+
+    @property
+    def vessel(self):
+        return self._vessel
+
+    @property
+    def t(self):
+        """Seconds propagated since construction."""
+        return self._t
+
+    @property
+    def continuous_matrix(self):
+        return self._a.copy()
