@@ -61,3 +61,38 @@ def plot_simulation(runs, path, title=''):
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_kf_eval(doc, path, title=''):
+    """Forecast RMS error of roll and yaw (deg) against horizon (s) for each model of a ``rollyaw kf-eval``
+    JSON document; one row of panels per wave frequency."""
+    import math
+    rows = doc['forecast']
+    omegas = list(dict.fromkeys(r['omega_rad_s'] for r in rows))
+    models = list(dict.fromkeys(r['model'] for r in rows))
+    styles = {'C': ('C0', '-'), 'B': ('C1', '-'), 'A': ('C3', '-'), 'persistence': ('0.4', '--'),
+              'rao': ('C2', ':')}
+    fig, axes = plt.subplots(len(omegas), 2, figsize=(11, 3.2 * len(omegas) + 0.6), squeeze=False, sharex=True)
+    for i, w in enumerate(omegas):
+        for j, q in enumerate(('roll', 'yaw')):
+            ax = axes[i, j]
+            for m in models:
+                pts = sorted((r['horizon_s'], r[f'{q}_rms_rad']) for r in rows
+                             if r['omega_rad_s'] == w and r['model'] == m)
+                h = [p[0] for p in pts]
+                e = [math.degrees(p[1]) if p[1] is not None else float('nan') for p in pts]
+                color, ls = styles.get(m, (None, '-'))
+                label = {'C': 'KF, truth model', 'B': 'KF, Case B', 'A': 'KF, Case A'}.get(m, m)
+                ax.plot(h, e, color=color, ls=ls, label=label)
+            ax.set_yscale('log')
+            ax.set_title(f'{q} forecast, wave frequency {w:g} rad/s', fontsize=10)
+            ax.set_ylabel('RMS error (deg)')
+            ax.grid(alpha=0.3, which='both')
+            if i == 0 and j == 0:
+                ax.legend(fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel('forecast horizon (s)')
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

@@ -1,0 +1,184 @@
+"""``rollyaw kf-eval`` and ``rollyaw plot kf-eval``: Monte Carlo evaluation of the roll/yaw Kalman filter."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+from .common import CliError, add_format_option, add_vessel_options, parse_omega, positive_float, \
+    vessel_from_args, write_columns
+
+
+def _horizons(text):
+    """'START:STOP:STEP' (s, STOP included when on the grid) or a comma list of seconds >= 0."""
+    text = text.strip()
+    try:
+        if ':' in text:
+            start, stop, step = (float(p) for p in text.split(':'))
+            if not all(map(math.isfinite, (start, stop, step))) or step <= 0 or stop < start or start < 0:
+                raise argparse.ArgumentTypeError(f'--horizon {text!r}: need 0 <= START <= STOP and STEP > 0 (s)')
+            n = int(math.floor((stop - start) / step + 1e-9)) + 1
+            if n > 10_000:
+                raise argparse.ArgumentTypeError(f'--horizon {text!r}: {n} horizons is too many (max 10000)')
+            values = np.round(start + step * np.arange(n), 10)
+        else:
+            values = np.array([float(p) for p in text.split(',') if p.strip()])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'--horizon {text!r}: expected START:STOP:STEP or a comma list of '
+                                         'seconds') from None
+    if values.size == 0 or not np.all(np.isfinite(values)) or np.any(values < 0):
+        raise argparse.ArgumentTypeError(f'--horizon {text!r}: horizons must be finite seconds >= 0')
+    return values
+
+
+def _nonnegative(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f'{text!r} must be a finite number >= 0')
+    return value
+
+
+def _whole(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a whole number') from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f'{text!r} must be >= 1')
+    return value
+
+
+def _probability(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not 0 < value <= 1:
+        raise argparse.ArgumentTypeError(f'{text!r} must be in (0, 1]')
+    return value
+
+
+def _add_run_options(p):
+    from ..kalman import FilterConfig
+    d = FilterConfig()
+    add_vessel_options(p, omega=False)
+    p.add_argument('--omega', type=parse_omega, default=parse_omega('0.5,0.74,1.0'),
+                   metavar='W1,W2,...|START:STOP:STEP', help='wave frequencies, rad/s (default 0.5,0.74,1.0)')
+    p.add_argument('--amplitude', type=positive_float, default=0.5, help='wave amplitude D, m (default 0.5)')
+    p.add_argument('--seed', type=int, default=0, help='random seed (default 0)')
+    p.add_argument('--duration', type=positive_float, default=300.0, help='length of each run, s (default 300)')
+    p.add_argument('--imu-rate', type=positive_float, default=10.0, help='IMU rate, Hz (default 10)')
+    p.add_argument('--runs', type=_whole, default=10, help='Monte Carlo runs per frequency (default 10)')
+    p.add_argument('--burn-in', type=_nonnegative, default=60.0,
+                   help='seconds excluded from RMS errors and forecast origins (default 60)')
+    p.add_argument('--horizon', type=_horizons, default=_horizons('0:30:0.5'), metavar='START:STOP:STEP',
+                   help='forecast horizons, s, multiples of the IMU period (default 0:30:0.5)')
+    p.add_argument('--forecast-every', type=positive_float, default=1.0,
+                   help='interval between forecast origins, s (default 1)')
+    p.add_argument('--truth', choices=('full', 'C'), default='full',
+                   help="truth model, also the 'C' filter's model: full (every term, default) or Case C "
+                        '(threshold 0.01)')
+    p.add_argument('--roll-sigma-deg', type=positive_float, default=math.degrees(d.roll_sigma),
+                   help='roll measurement noise std, deg (default 0.5)')
+    p.add_argument('--yaw-sigma-deg', type=positive_float, default=math.degrees(d.yaw_sigma),
+                   help='yaw measurement noise std, deg (default 0.5)')
+    p.add_argument('--roll-accel-psd', type=_nonnegative, default=d.roll_accel_psd,
+                   help=f'roll acceleration noise PSD, rad^2/s^3 (truth and filters; default {d.roll_accel_psd:g})')
+    p.add_argument('--yaw-accel-psd', type=_nonnegative, default=d.yaw_accel_psd,
+                   help=f'yaw acceleration noise PSD, rad^2/s^3 (default {d.yaw_accel_psd:g})')
+    p.add_argument('--wave-psd', type=_nonnegative, default=d.wave_psd,
+                   help=f'filter wave-state diffusion PSD, m^2/s (the truth wave is harmonic; default {d.wave_psd:g})')
+    p.add_argument('--gate-probability', type=_probability, default=d.gate_probability,
+                   help=f'innovation gate probability (default {d.gate_probability:g}; 1 = no gate)')
+    p.add_argument('--heading-time-constant', type=positive_float, default=d.heading_time_constant,
+                   help=f'mean-heading low-pass time constant, s (default {d.heading_time_constant:g})')
+
+
+def register(commands, plots):
+    p = commands.add_parser('kf-eval', help='Monte Carlo evaluation of the roll/yaw Kalman filter on the full '
+                            'model, Case B and Case A, against persistence and the RAO predictor')
+    _add_run_options(p)
+    add_format_option(p)
+    p.set_defaults(func=cmd_kf_eval)
+
+    p = plots.add_parser('kf-eval', help='forecast RMS error of roll and yaw against horizon for each model')
+    p.add_argument('--input', metavar='FILE.json', help='plot a saved `rollyaw kf-eval --format json` output '
+                   'instead of running the evaluation')
+    _add_run_options(p)
+    p.add_argument('--out', required=True, metavar='FILE.png', help='output image (png, pdf or svg)')
+    p.set_defaults(func=cmd_plot_kf_eval)
+
+
+def _evaluate(args):
+    from ..kalman import FilterConfig
+    from ..kfeval import evaluate
+    vessel = vessel_from_args(args)
+    lo, hi = vessel.omega_range
+    bad = [w for w in args.omega if not vessel.in_range(w)]
+    if bad:
+        raise CliError(f'--omega {bad[0]:g} rad/s is outside the coefficient table of {vessel.source} '
+                       f'[{lo:g}, {hi:g}] rad/s')
+    config = FilterConfig(roll_accel_psd=args.roll_accel_psd, yaw_accel_psd=args.yaw_accel_psd,
+                          wave_psd=args.wave_psd, roll_sigma=math.radians(args.roll_sigma_deg),
+                          yaw_sigma=math.radians(args.yaw_sigma_deg), gate_probability=args.gate_probability,
+                          heading_time_constant=args.heading_time_constant)
+    if args.burn_in >= args.duration:
+        raise CliError(f'--burn-in {args.burn_in:g} s must be shorter than --duration {args.duration:g} s')
+    try:
+        return evaluate(vessel, args.omega, amplitude=args.amplitude, config=config, duration=args.duration,
+                        rate=args.imu_rate, runs=args.runs, seed=args.seed, burn_in=args.burn_in,
+                        horizons=args.horizon, forecast_every=args.forecast_every, truth_case=args.truth)
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
+
+
+def cmd_kf_eval(args):
+    ev = _evaluate(args)
+    doc = ev.to_json()
+    if args.format == 'json':
+        print(json.dumps(doc, indent=1))
+        return
+    rows = doc['forecast']
+    if args.format == 'csv':
+        write_columns({k: [r[k] for r in rows] for k in rows[0]}, 'csv')
+        return
+    n = doc['nees']
+    meta = dict(doc['meta'])
+    meta['nees (C, at end of run)'] = (f"mean {n['mean']:.3f}, 95% bounds [{n['lower']:.3f}, {n['upper']:.3f}] "
+                                       f"for {n['runs']} runs x {n['dof']} states")
+    est = doc['estimation']
+    write_columns({'model': [e['model'] for e in est], 'omega_rad_s': [e['omega_rad_s'] for e in est],
+                   'roll_rms_rad': [e['roll_rms_rad'] for e in est], 'yaw_rms_rad': [e['yaw_rms_rad'] for e in est],
+                   'nees_mean': [e['nees_mean'] for e in est], 'accepted': [e['accepted'] for e in est],
+                   'rejected': [e['rejected'] for e in est], 'terms': [e['group_terms'] for e in est]},
+                  'table', meta=meta)
+    print()
+    print('# forecast RMS error against horizon, rad')
+    models = list(dict.fromkeys(r['model'] for r in rows))
+    keys = list(dict.fromkeys((r['omega_rad_s'], r['horizon_s']) for r in rows))
+    table = {(r['omega_rad_s'], r['horizon_s'], r['model']): r for r in rows}
+    cols = {'omega_rad_s': [k[0] for k in keys], 'horizon_s': [k[1] for k in keys]}
+    for q in ('roll', 'yaw'):
+        for m in models:
+            cols[f'{q}_{m}'] = [table[(k[0], k[1], m)][f'{q}_rms_rad'] for k in keys]
+    write_columns(cols, 'table')
+
+
+def cmd_plot_kf_eval(args):
+    from ..plots import plot_kf_eval
+    if args.input:
+        try:
+            with open(args.input) as handle:
+                doc = json.load(handle)
+            doc['forecast'][0]['horizon_s']
+        except (OSError, ValueError, KeyError, IndexError, TypeError) as exc:
+            raise CliError(f'{args.input}: not a `rollyaw kf-eval --format json` output ({exc})') from None
+    else:
+        doc = _evaluate(args).to_json()
+    path = plot_kf_eval(doc, args.out, title=doc.get('meta', {}).get('vessel', ''))
+    print(f'wrote {path}')
