@@ -163,7 +163,11 @@ class ReducedModel:
             facts.append('no yaw damping (b66 absent): a constant yaw moment accelerates the yaw rate without '
                          'bound')
         if 'c44' in t and 'b44' not in t:
-            facts.append('roll undamped by itself (b44 absent): only coupling (b46, b64, a64) can damp it')
+            if t & {'a64', 'b64'}:
+                facts.append('roll undamped by itself (b44 absent): only the yaw feedback (a64, b64) can damp it')
+            else:
+                facts.append('roll undamped by itself (b44 absent) and yaw does not feed back (a64, b64 absent): '
+                             'a roll oscillation never decays')
         d = self.drift_orders()
         words = {0: 'stays bounded', 1: 'grows like t'}
         facts.append('under constant forcing ' + ', '.join(
