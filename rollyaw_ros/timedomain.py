@@ -119,8 +119,8 @@ def time_grid(t_end_s, dt_s):
     if not (np.isfinite(t_end) and np.isfinite(dt)) or dt <= 0 or t_end < 0:
         raise ValueError(f'need t_end >= 0 and dt > 0 (got t_end={t_end_s!r} s, dt={dt_s!r} s)')
     n = int(np.floor(t_end / dt + 1e-9))
-    if n > 50_000_000:
-        raise ValueError(f'{n} time steps is too many (max 5e7)')
+    if n > 10_000_000:
+        raise ValueError(f'{n} time steps is too many (max 1e7): raise dt or lower t_end')
     return dt * np.arange(n + 1)
 
 

@@ -43,6 +43,16 @@ def _nonnegative(text):
     return value
 
 
+def _finite(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'{text!r} must be finite')
+    return value
+
+
 def _ic(text):
     try:
         initial_state(text)
@@ -80,7 +90,7 @@ def _add_simulation_options(parser, plot):
                              'Appendix closed form (A.2)-(A.8), constant forcing, groups that have one')
     parser.add_argument('--wave-amplitude', type=_nonnegative, default=1.0, metavar='M',
                         help='wave amplitude D, m (default 1.0: responses per metre of wave amplitude)')
-    parser.add_argument('--phase-deg', type=float, default=0.0, metavar='DEG',
+    parser.add_argument('--phase-deg', type=_finite, default=0.0, metavar='DEG',
                         help='phase eps of the harmonic forcing, degrees (default 0; the paper\'s '
                              'sin(wt + eps_p) form is eps = eps_p - 90)')
 
