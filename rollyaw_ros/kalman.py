@@ -122,6 +122,34 @@ def process_psd(config):
     return q
 
 
+_GATES = {}
+_SHARED = OrderedDict()
+
+
+def _gate_threshold(dof, probability):
+    """chi2(dof).ppf(probability), inf for probability 1 (memoized: scipy.stats is slow to set up)."""
+    key = (dof, probability)
+    if key not in _GATES:
+        _GATES[key] = math.inf if probability >= 1.0 else float(chi2(dof).ppf(probability))
+    return _GATES[key]
+
+
+def shared_discretize(a, q_diag, dt):
+    """:func:`discretize` memoized across filters (read-only arrays), for Monte Carlo runs and restarts."""
+    key = (a.tobytes(), np.asarray(q_diag, dtype=float).tobytes(), float(dt))
+    entry = _SHARED.get(key)
+    if entry is None:
+        entry = discretize(a, q_diag, dt)
+        for m in entry:
+            m.flags.writeable = False
+        _SHARED[key] = entry
+        if len(_SHARED) > 256:
+            _SHARED.popitem(last=False)
+    else:
+        _SHARED.move_to_end(key)
+    return entry
+
+
 def discretize(a, q_diag, dt):
     """(Phi, Q) of dx = a x dt + dw, E[dw dw'] = diag(q_diag) dt, over dt seconds: exact.
 
@@ -173,7 +201,7 @@ def initial_covariance(a, config, amplitude):
     if t is None:
         t = np.zeros((4, 2))
     q = process_psd(config)
-    _, noise = discretize(a[:4, :4], q[:4], config.initial_window)
+    _, noise = shared_discretize(np.ascontiguousarray(a[:4, :4]), q[:4], config.initial_window)
     p[:4, :4] = sigma * t @ t.T + noise
     p[:4, _WAVE] = sigma * t
     p[_WAVE, :4] = sigma * t.T
@@ -210,8 +238,7 @@ class RollYawFilter:
         kf.H[1, YAW] = kf.H[1, HEADING] = 1.0
         kf.R = np.diag([self._config.roll_sigma ** 2, self._config.yaw_sigma ** 2])
         self._kf = kf
-        self._gate = {k: (math.inf if self._config.gate_probability >= 1.0
-                          else float(chi2(k).ppf(self._config.gate_probability))) for k in (1, 2)}
+        self._gate = {k: _gate_threshold(k, self._config.gate_probability) for k in (1, 2)}
         self._h1 = {0: kf.H[:1].copy(), 1: kf.H[1:].copy()}
         self._r1 = {0: kf.R[:1, :1].copy(), 1: kf.R[1:, 1:].copy()}
         self._yaw_ref = None
@@ -300,7 +327,7 @@ class RollYawFilter:
         """(Phi, Q) of the active model over dt seconds, cached (LRU) per dt."""
         entry = self._trans.get(dt)
         if entry is None:
-            entry = discretize(self._a, self._q, dt)
+            entry = shared_discretize(self._a, self._q, dt)
             self._trans[dt] = entry
             if len(self._trans) > self._CACHE_SIZE:
                 self._trans.popitem(last=False)
@@ -323,26 +350,34 @@ class RollYawFilter:
         """Measurement update from roll and yaw (rad). ``yaw`` is the raw heading/yaw angle, wrapped or not;
         the filter removes the mean heading itself. Either may be None/NaN (that component is skipped).
         Returns True if accepted, False if gated out (or if both are missing)."""
-        z = np.array([np.nan if roll is None else float(roll), np.nan if yaw is None else float(yaw)])
-        if np.any(np.isinf(z)):
+        zr = math.nan if roll is None else float(roll)
+        zy = math.nan if yaw is None else float(yaw)
+        if math.isinf(zr) or math.isinf(zy):
             raise ValueError(f'measurements must be finite or NaN (missing), got roll={roll!r}, yaw={yaw!r}')
-        have = ~np.isnan(z)
-        if not have.any():
+        have_r, have_y = not math.isnan(zr), not math.isnan(zy)
+        if not (have_r or have_y):
             return False
         x, p = self._kf.x, self._kf.P
-        if have[1]:
+        if have_y:
             predicted = x[YAW, 0] + x[HEADING, 0]
             if self._yaw_ref is None:
-                self._yaw_ref = z[1] - predicted
-            z[1] = predicted + float(wrap_angle(z[1] - self._yaw_ref - predicted))
-        if have.all():
-            h, r, zz, k = self._kf.H, self._kf.R, z.reshape(2, 1), 2
+                self._yaw_ref = zy - predicted
+            zy = predicted + (zy - self._yaw_ref - predicted + math.pi) % (2.0 * math.pi) - math.pi
+        # innovation and its covariance S = H P H' + R, written out for the two fixed rows of H
+        vr, vy = zr - x[ROLL, 0], zy - predicted if have_y else math.nan
+        s_rr = p[ROLL, ROLL] + self._kf.R[0, 0]
+        s_yy = p[YAW, YAW] + 2.0 * p[YAW, HEADING] + p[HEADING, HEADING] + self._kf.R[1, 1]
+        if have_r and have_y:
+            s_ry = p[ROLL, YAW] + p[ROLL, HEADING]
+            nis = (s_yy * vr * vr - 2.0 * s_ry * vr * vy + s_rr * vy * vy) / (s_rr * s_yy - s_ry * s_ry)
+            h, r, zz, k = self._kf.H, self._kf.R, np.array([[zr], [zy]]), 2
+        elif have_r:
+            nis = vr * vr / s_rr
+            h, r, zz, k = self._h1[0], self._r1[0], np.array([[zr]]), 1
         else:
-            i = int(np.flatnonzero(have)[0])
-            h, r, zz, k = self._h1[i], self._r1[i], z[i:i + 1].reshape(1, 1), 1
-        innov = zz - h @ x
-        s = h @ p @ h.T + r
-        nis = (innov.T @ np.linalg.solve(s, innov)).item()
+            nis = vy * vy / s_yy
+            h, r, zz, k = self._h1[1], self._r1[1], np.array([[zy]]), 1
+        nis = float(nis)
         self._last_nis = nis
         if nis > self._gate[k]:
             self._rejected += 1
@@ -359,7 +394,7 @@ class RollYawFilter:
             g = np.empty((horizons.size, 2, NX))
             qd = np.empty((horizons.size, 2))
             for i, h in enumerate(horizons):
-                phi, q = discretize(self._a, self._q, float(h))
+                phi, q = shared_discretize(self._a, self._q, float(h))
                 g[i, 0], g[i, 1] = phi[ROLL], phi[YAW]
                 qd[i] = q[ROLL, ROLL], q[YAW, YAW]
             entry = (g, qd)
