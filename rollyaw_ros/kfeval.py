@@ -27,6 +27,20 @@ from .kalman import NX, FilterConfig, RollYawFilter, wrap_angle
 from .rao import coupled_rao
 
 FILTER_MODELS = ('C', 'B', 'A')
+# Filter labels and the group-model case each one runs: 'C' is the filter on the truth model; 'paper-C' the
+# paper's Case C (threshold 0.01), which differs from the full model below 0.6 rad/s on the default vessel.
+EXTRA_FILTERS = ('paper-C', 'full')
+
+
+def filter_case(label, truth_case):
+    """The group-model case of a filter label (see FILTER_MODELS, EXTRA_FILTERS)."""
+    if label == 'C':
+        return truth_case
+    if label == 'paper-C':
+        return 'C'
+    if label in ('B', 'A', 'full'):
+        return label
+    raise ValueError(f"unknown filter {label!r}: expected one of {', '.join(FILTER_MODELS + EXTRA_FILTERS)}")
 ALL_MODELS = ('C', 'B', 'A', 'persistence', 'rao')
 DEFAULT_HORIZONS = np.round(np.arange(0.0, 30.0 + 1e-9, 0.5), 10)
 
@@ -171,7 +185,7 @@ class RunResult:
 
 def run_filter(vessel, omega, amplitude, case, config, truth, run, origins, horizons, truth_case='full'):
     """One filter through one truth realization: estimates, forecasts at ``origins`` (sample indices)."""
-    filt = RollYawFilter(vessel, omega, amplitude, case=(truth_case if case == 'C' else case), config=config)
+    filt = RollYawFilter(vessel, omega, amplitude, case=filter_case(case, truth_case), config=config)
     steps = truth.t.size - 1
     dt = truth.t[1] - truth.t[0]
     roll = np.empty(steps + 1)
@@ -253,6 +267,8 @@ def evaluate(vessel, omegas, amplitude=0.5, config=None, duration=300.0, rate=10
     if not 0 <= burn_in < duration:
         raise ValueError(f'burn-in ({burn_in:g} s) must be >= 0 and shorter than the duration ({duration:g} s)')
     h, hidx = _check_horizons(horizons, rate)
+    for m in models:
+        filter_case(m, truth_case)
     steps = int(round(duration * rate))
     first = max(1, int(math.ceil(burn_in * rate)))
     every = max(1, int(round(forecast_every * rate)))
@@ -298,7 +314,7 @@ def evaluate(vessel, omegas, amplitude=0.5, config=None, duration=300.0, rate=10
                 'yaw_rms_rad': float(np.sqrt(np.mean(np.square(est_y)))),
                 'nees_mean': float(np.mean(nees_v)), 'accepted': acc, 'rejected': rej,
                 'group_terms': ' '.join(group_model(vessel, omega, threshold=threshold_of(
-                    truth_case if m == 'C' else m)).terms)})
+                    filter_case(m, truth_case))).terms)})
             if m == 'C':
                 pooled += float(np.sum(nees_v))
                 pooled_n += runs

@@ -71,7 +71,7 @@ def plot_kf_eval(doc, path, title=''):
     omegas = list(dict.fromkeys(r['omega_rad_s'] for r in rows))
     models = list(dict.fromkeys(r['model'] for r in rows))
     styles = {'C': ('C0', '-'), 'B': ('C1', '-'), 'A': ('C3', '-'), 'persistence': ('0.4', '--'),
-              'rao': ('C2', ':')}
+              'rao': ('C2', ':'), 'paper-C': ('C4', '-.'), 'full': ('C5', '-.')}
     fig, axes = plt.subplots(len(omegas), 2, figsize=(11, 3.2 * len(omegas) + 0.6), squeeze=False, sharex=True)
     for i, w in enumerate(omegas):
         for j, q in enumerate(('roll', 'yaw')):

@@ -63,6 +63,16 @@ def _probability(text):
     return value
 
 
+def _filters(text):
+    from ..kfeval import EXTRA_FILTERS, FILTER_MODELS
+    names = tuple(dict.fromkeys(n.strip() for n in text.split(',') if n.strip()))
+    bad = [n for n in names if n not in FILTER_MODELS + EXTRA_FILTERS]
+    if not names or bad:
+        raise argparse.ArgumentTypeError(f"--filters {text!r}: expected a comma list of "
+                                         f"{', '.join(FILTER_MODELS + EXTRA_FILTERS)}")
+    return names
+
+
 def _add_run_options(p):
     from ..kalman import FilterConfig
     d = FilterConfig()
@@ -83,6 +93,9 @@ def _add_run_options(p):
     p.add_argument('--truth', choices=('full', 'C'), default='full',
                    help="truth model, also the 'C' filter's model: full (every term, default) or Case C "
                         '(threshold 0.01)')
+    p.add_argument('--filters', type=_filters, default=('C', 'B', 'A'), metavar='C,B,A',
+                   help="filters to evaluate (default C,B,A): C = on the truth model, B, A = the paper's cases; "
+                        "also paper-C (threshold 0.01 even where it differs from the full model) and full")
     p.add_argument('--roll-sigma-deg', type=positive_float, default=math.degrees(d.roll_sigma),
                    help='roll measurement noise std, deg (default 0.5)')
     p.add_argument('--yaw-sigma-deg', type=positive_float, default=math.degrees(d.yaw_sigma),
@@ -132,7 +145,8 @@ def _evaluate(args):
     try:
         return evaluate(vessel, args.omega, amplitude=args.amplitude, config=config, duration=args.duration,
                         rate=args.imu_rate, runs=args.runs, seed=args.seed, burn_in=args.burn_in,
-                        horizons=args.horizon, forecast_every=args.forecast_every, truth_case=args.truth)
+                        horizons=args.horizon, forecast_every=args.forecast_every, truth_case=args.truth,
+                        models=args.filters)
     except ValueError as exc:
         raise CliError(str(exc)) from None
 
@@ -149,8 +163,9 @@ def cmd_kf_eval(args):
         return
     n = doc['nees']
     meta = dict(doc['meta'])
-    meta['nees (C, at end of run)'] = (f"mean {n['mean']:.3f}, 95% bounds [{n['lower']:.3f}, {n['upper']:.3f}] "
-                                       f"for {n['runs']} runs x {n['dof']} states")
+    if n:
+        meta['nees (C, at end of run)'] = (f"mean {n['mean']:.3f}, 95% bounds [{n['lower']:.3f}, "
+                                           f"{n['upper']:.3f}] for {n['runs']} runs x {n['dof']} states")
     est = doc['estimation']
     write_columns({'model': [e['model'] for e in est], 'omega_rad_s': [e['omega_rad_s'] for e in est],
                    'roll_rms_rad': [e['roll_rms_rad'] for e in est], 'yaw_rms_rad': [e['yaw_rms_rad'] for e in est],
