@@ -1,0 +1,165 @@
+"""The node's pieces without DDS: quaternion conversion, IMU checks, parameter rules and the params file,
+the per-frequency response cache, the resonance rule and the estimator clock."""
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import Imu
+
+from rollyaw_ros import params as P
+from rollyaw_ros.groups import classify, group_model, normalize
+from rollyaw_ros.kalman import FilterConfig
+from rollyaw_ros.natfreq import natural_frequencies
+from rollyaw_ros.node_core import (ERROR, OK, WARN, Estimator, InputClock, ResponseCache, check_amplitude,
+                                   check_frequency, resonance)
+from rollyaw_ros.rao import compute_rao
+from rollyaw_ros.ros_convert import fill_state, imu_roll_yaw, new_state_message, quaternion_from_roll_yaw, \
+    roll_pitch_yaw
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+# ------------------------------------------------------------------------------------------ conversion
+
+def test_quaternions_match_scipy_zyx_and_round_trip():
+    rng = np.random.default_rng(3)
+    for roll, pitch, yaw in rng.uniform([-3, -1.5, -3], [3, 1.5, 3], size=(200, 3)):
+        q = quaternion_from_roll_yaw(roll, yaw, pitch)
+        ref = Rotation.from_euler('ZYX', [yaw, pitch, roll]).as_quat()      # (x, y, z, w)
+        assert np.allclose(q, ref) or np.allclose(q, -ref)
+        assert roll_pitch_yaw(*q) == pytest.approx((roll, pitch, yaw), abs=1e-9)
+
+
+def test_imu_orientation_checks():
+    msg = Imu()
+    o = msg.orientation
+    o.x, o.y, o.z, o.w = quaternion_from_roll_yaw(0.1, -2.0)
+    assert imu_roll_yaw(msg) == pytest.approx((0.1, -2.0))
+    o.x, o.y, o.z, o.w = (2 * c for c in quaternion_from_roll_yaw(0.1, -2.0))
+    with pytest.raises(ValueError, match='norm'):
+        imu_roll_yaw(msg)
+    o.x = math.nan
+    with pytest.raises(ValueError, match='NaN'):
+        imu_roll_yaw(msg)
+    o.x, o.y, o.z, o.w = 0.0, 0.0, 0.0, 1.0
+    msg.orientation_covariance[0] = -1.0
+    with pytest.raises(ValueError, match='no orientation'):
+        imu_roll_yaw(msg)
+
+
+def test_state_message_fills_roll_yaw_axes_and_marks_unused_fields():
+    msg = new_state_message('base_link')
+    fill_state(msg, msg.header.stamp, 0.1, 1.0, 0.01, 0.02, ((4.0, 0.5), (0.5, 9.0)), ((1.0, 0.1), (0.1, 2.0)))
+    assert list(msg.orientation_covariance) == [4.0, 0, 0.5, 0, 1e6, 0, 0.5, 0, 9.0]
+    assert list(msg.angular_velocity_covariance) == [1.0, 0, 0.1, 0, 1e6, 0, 0.1, 0, 2.0]
+    assert (msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z) == (0.01, 0.0, 0.02)
+    assert msg.linear_acceleration_covariance[0] == -1.0
+
+
+# ------------------------------------------------------------------------------------------ parameters
+
+def test_defaults_are_valid_and_rules_give_reasons():
+    values = P.defaults()
+    reasons, vessel = P.check(values)
+    assert reasons == [] and vessel.omega_range == (0.3, 1.2)
+    bad = dict(values, roll_limit_angle=0.1)
+    assert 'must be >= roll_warning_angle' in P.check(bad, ['roll_limit_angle'])[0][0]
+    assert 'outside [0.1, 200]' in P.check(dict(values, update_rate=0.0), ['update_rate'])[0][0]
+    assert 'must be a number' in P.check(dict(values, update_rate='fast'), ['update_rate'])[0][0]
+    assert P.case_and_threshold(dict(values, case='custom', threshold=0.2)) == (None, 0.2)
+    assert P.case_and_threshold(values) == ('C', None)
+    assert P.filter_config(dict(values, roll_sigma=0.1)).roll_sigma == 0.1
+    assert P.filter_config(values).initial_window == FilterConfig().initial_window
+
+
+def test_params_file_sets_every_parameter_documented_with_unit_or_range():
+    path = ROOT / 'config' / 'rollyaw.yaml'
+    doc = yaml.safe_load(path.read_text())
+    got = doc['rollyaw_node']['ros__parameters']
+    assert set(got) == set(P.BY_NAME)
+    for name, value in got.items():
+        default = P.BY_NAME[name].default
+        assert type(value) is type(default), f'{name}: {value!r} is not a {type(default).__name__}'
+        assert value == pytest.approx(default) if isinstance(default, float) else value == default, name
+    # Every parameter line has a comment block right above it (or shares the block of the line above).
+    lines = path.read_text().splitlines()
+    for i, line in enumerate(lines):
+        m = re.match(r'^    (\w+):', line)
+        if m:
+            j = i - 1
+            while j >= 0 and re.match(r'^    \w+:', lines[j]):
+                j -= 1
+            assert lines[j].strip().startswith('#'), f'{m.group(1)} is not documented where it is set'
+    assert P.check(dict(P.defaults(), **got))[0] == []
+
+
+# ------------------------------------------------------------------------------------------ response cache
+
+def test_response_cache_equals_core_and_is_lru(vessel):
+    cache = ResponseCache(vessel, case='C', maxsize=3)
+    labels, _ = classify(normalize(vessel.table_coefficients()), 0.01)
+    for i, w in enumerate(vessel.omega):
+        r = cache.get(float(w))
+        assert r.group == labels[i]
+    r = cache.get(0.55)
+    coef = vessel.coefficients(0.55)
+    assert r.Z4c == pytest.approx(complex(compute_rao(coef).Z4c))
+    assert r.wn == pytest.approx(float(natural_frequencies(coef).wn))
+    assert r.terms == group_model(vessel, 0.55, case='C').terms
+    hits = cache.hits
+    assert cache.get(0.55 + 1e-12) is r and cache.hits == hits + 1        # same key at 1e-9 rad/s
+    for w in (0.6, 0.7, 0.8):
+        cache.get(w)
+    misses = cache.misses
+    cache.get(0.55)                                                         # evicted
+    assert cache.misses == misses + 1
+
+
+def test_input_rules(vessel):
+    assert check_frequency(0.5, vessel) is None
+    assert check_frequency(math.nan, vessel)[0] == 'frequency_nonfinite'
+    assert check_frequency(0.0, vessel)[0] == 'frequency_nonpositive'
+    assert check_frequency(1.3, vessel)[0] == 'frequency_out_of_table'
+    assert check_amplitude(0.0) is None
+    assert check_amplitude(-1e-9)[0] == 'amplitude_negative'
+    assert check_amplitude(math.inf)[0] == 'amplitude_nonfinite'
+    clock = InputClock(('a',))
+    assert clock.age('a', 5.0) == math.inf and clock.stale('a', 5.0, 1.0)
+    clock.seen('a', 4.5)
+    assert clock.age('a', 5.0) == 0.5 and not clock.stale('a', 5.0, 1.0)
+
+
+def test_resonance_rule(vessel):
+    cache = ResponseCache(vessel, case='C')
+    assert resonance(cache.get(0.40), 0.5, 0.1, 0.2618, 0.5236).level == OK
+    assert resonance(cache.get(0.40), 1.0, 0.1, 0.2618, 0.5236).level == WARN     # 16.7 deg > 15 deg
+    assert resonance(cache.get(0.74), 0.5, 0.1, 0.2618, 0.5236).level == ERROR
+    near = resonance(cache.get(0.74), 1e-3, 0.1, 0.2618, 0.5236)
+    assert near.level == WARN and 'near resonance' in near.message
+    assert resonance(cache.get(0.74), 1e-3, 0.0, 0.2618, 0.5236).level == OK       # band 0: ratio ignored
+
+
+# ------------------------------------------------------------------------------------------ estimator
+
+def test_estimator_steps_whole_milliseconds_and_survives_clock_jumps(vessel):
+    est = Estimator(vessel, 0.4, 0.5, 'C', None, FilterConfig(), now=100.0)
+    est.advance(100.0504)
+    assert est.filter.t == pytest.approx(0.050) and est.t == pytest.approx(100.050)
+    est.advance(100.1006)
+    assert est.filter.t == pytest.approx(0.101)                              # remainder carried over
+    est.advance(50.0)                                                         # clock went back
+    assert est.t == 50.0 and est.filter.t == pytest.approx(0.101)
+    assert est.measure(50.05, 0.0, 0.3) is True
+
+
+def test_estimator_restarts_a_filter_that_overflowed_on_the_unstable_model(vessel):
+    est = Estimator(vessel, 0.70, 0.5, 'C', None, FilterConfig(), now=0.0)
+    assert est.filter.model.stability == 'unstable'
+    with np.errstate(all='ignore'):
+        est.advance(1e6)                      # exp(2 * 0.0065 * 1e6): the covariance overflows
+    assert est.resets == 1
+    assert np.all(np.isfinite(est.filter.P)) and np.all(np.isfinite(est.state()[4]))
