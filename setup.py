@@ -38,6 +38,8 @@ setup(
     entry_points={
         'console_scripts': [
             'rollyaw = rollyaw_ros.cli:main',
+            'rollyaw_node = rollyaw_ros.node:main',
+            'wave_source = rollyaw_ros.wave_source:main',
         ],
     },
 )

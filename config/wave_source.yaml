@@ -1,0 +1,59 @@
+# wave_source parameters (ROS 2 params file): the demo sea for rollyaw_node.
+#
+#   ros2 run rollyaw_ros wave_source --ros-args --params-file $(ros2 pkg prefix rollyaw_ros)/share/rollyaw_ros/config/wave_source.yaml
+#
+# Publishes wave/frequency (rad/s) and wave/amplitude (m), and optionally imu (sensor_msgs/Imu) simulated
+# from the full model. Units SI; write floating-point values with a decimal point. Parameters marked
+# "startup only" are read-only after start; the others can be changed at runtime (ros2 param set).
+wave_source:
+  ros__parameters:
+    # Vessel file (path or bare name in share/rollyaw_ros/config/vessels); gives the sweep range and the
+    # simulated ship. Use the same vessel as rollyaw_node. Startup only.
+    vessel: baghfalaki2012_150m.yaml
+
+    # sweep: frequency goes sweep_start -> sweep_end in sweep_period seconds and back, repeating;
+    # fixed: frequency stays at 'frequency'. One of: sweep, fixed.
+    mode: sweep
+
+    # Wave frequency of the fixed sea state. rad/s, inside the vessel table ([0.30, 1.20] on the default
+    # vessel). 0.40 is far from resonance; 0.74 is at resonance.
+    frequency: 0.40
+
+    # Wave amplitude D (half the wave height). m, [0.0, 20.0].
+    amplitude: 0.5
+
+    # Sweep limits. rad/s, inside the vessel table; 0.0 means the table's end (0.30 and 1.20 here).
+    sweep_start: 0.0
+    sweep_end: 0.0
+
+    # Time of one pass sweep_start -> sweep_end (the way back takes as long). s, [1.0, 3600.0].
+    # With 30.0 s the default sweep passes resonance (0.74 rad/s) about 15 s after start.
+    sweep_period: 30.0
+
+    # Rate of wave/frequency and wave/amplitude. Hz, [0.1, 1000.0]. Startup only.
+    publish_rate: 10.0
+
+    # Publish a simulated imu (roll and heading of the full model under the current wave, plus noise).
+    # Startup only.
+    simulate_imu: true
+
+    # Rate of the simulated imu. Hz, [0.1, 1000.0]. Startup only.
+    imu_rate: 20.0
+
+    # Standard deviation of the white noise added to the simulated roll and heading. rad, [0.0, 1.0].
+    # 0.0087 rad = 0.5 deg.
+    roll_noise: 0.0087
+    yaw_noise: 0.0087
+
+    # Heading the simulated yaw oscillates about. rad, [-pi, pi].
+    mean_heading: 0.0
+
+    # header.frame_id of the simulated imu.
+    frame_id: imu_link
+
+    # Seed of the noise generator (integer, [0, 2^31 - 1]). Startup only.
+    seed: 0
+
+    # Period of the one-line INFO log (frequency, amplitude, simulated roll). s, [0.0, 3600.0]; 0.0: off.
+    # Startup only.
+    log_period: 5.0

@@ -1,0 +1,228 @@
+"""``ros2 run rollyaw_ros wave_source``: a demo sea for rollyaw_node (parameters in config/wave_source.yaml).
+
+Publishes ``wave/frequency`` (std_msgs/Float64, rad/s) and ``wave/amplitude`` (Float64, m) at
+``publish_rate``: a fixed sea state, or a triangular sweep across the vessel's table that passes resonance
+(0.74 rad/s on the default vessel) about 15 s after start. With ``simulate_imu`` it also publishes ``imu``
+(sensor_msgs/Imu): roll and heading of the full (every-term) model driven by the current wave, solved
+exactly over each IMU period (matrix exponential of the model augmented with the wave oscillator, from
+:mod:`rollyaw_ros.timedomain`), plus white measurement noise.
+
+The simulation is quasi-static in frequency: the model at the current frequency drives the state carried
+over from the previous one. Between about 0.62 and 0.73 rad/s the default vessel's full model is unstable
+(Table 1's damping matrix is indefinite at 0.7 rad/s): a fixed sea state there makes the simulated roll
+grow (doubling time about 100 s); a sweep crosses that band in seconds.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+import rclpy
+import rclpy.exceptions
+import rclpy.logging
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, qos_profile_sensor_data
+from scipy.linalg import expm
+from sensor_msgs.msg import Imu
+from std_msgs.msg import Float64
+
+from .groups import group_model
+from .ros_convert import quaternion_from_roll_yaw
+from .timedomain import augmented, make_forcing
+from .vessel import DEFAULT_VESSEL_FILE, VesselError, load_vessel, resolve_vessel_path
+
+NODE_NAME = 'wave_source'
+
+
+def _range(lo, hi):
+    return {'floating_point_range': [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]}
+
+
+# name: (default, description, descriptor extras, changeable at runtime)
+PARAMETERS = {
+    'vessel': (DEFAULT_VESSEL_FILE, 'Vessel file (path or bare name in share/rollyaw_ros/config/vessels)', {},
+               False),
+    'mode': ('sweep', "'sweep' (triangle between sweep_start and sweep_end) or 'fixed' (frequency)",
+             {'additional_constraints': 'one of: sweep, fixed'}, True),
+    'frequency': (0.40, 'Wave frequency of the fixed sea state [rad/s]', _range(0.01, 10.0), True),
+    'amplitude': (0.5, 'Wave amplitude D [m]', _range(0.0, 20.0), True),
+    'sweep_start': (0.0, 'Sweep start [rad/s]; 0: the vessel table minimum', _range(0.0, 10.0), True),
+    'sweep_end': (0.0, 'Sweep end [rad/s]; 0: the vessel table maximum', _range(0.0, 10.0), True),
+    'sweep_period': (30.0, 'Time from sweep_start to sweep_end (and as long back) [s]', _range(1.0, 3600.0),
+                     True),
+    'publish_rate': (10.0, 'Rate of wave/frequency and wave/amplitude [Hz]', _range(0.1, 1000.0), False),
+    'simulate_imu': (True, 'Publish a simulated imu from the full model', {}, False),
+    'imu_rate': (20.0, 'Rate of the simulated imu [Hz]', _range(0.1, 1000.0), False),
+    'roll_noise': (0.0087, 'Std of the white noise on simulated roll [rad]', _range(0.0, 1.0), True),
+    'yaw_noise': (0.0087, 'Std of the white noise on simulated heading [rad]', _range(0.0, 1.0), True),
+    'mean_heading': (0.0, 'Heading the simulated yaw oscillates about [rad]', _range(-math.pi, math.pi), True),
+    'frame_id': ('imu_link', 'header.frame_id of the simulated imu', {}, True),
+    'seed': (0, 'Seed of the measurement-noise generator', {'integer_range': [IntegerRange(
+        from_value=0, to_value=2 ** 31 - 1, step=1)]}, False),
+    'log_period': (5.0, 'Period of the one-line INFO log [s]; 0: off', _range(0.0, 3600.0), False),
+}
+
+
+def triangle(t, period):
+    """0 -> 1 over ``period`` s, back to 0 over the next ``period`` s, repeating."""
+    phase = (t / period) % 2.0
+    return phase if phase <= 1.0 else 2.0 - phase
+
+
+class SeaSimulator:
+    """Exact piecewise solution of the full model under a regular wave whose frequency may change.
+
+    State z = [X4, X4', X6, X6', cos(phi), sin(phi)] with phi the wave phase; the wave oscillator carries
+    the phase continuously across frequency changes.
+    """
+
+    def __init__(self, vessel):
+        self.vessel = vessel
+        self.z = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+        self._key = None
+        self._phi = None
+
+    def step(self, omega, amplitude, dt):
+        key = (round(omega, 9), amplitude, dt)
+        if key != self._key:
+            model = group_model(self.vessel, omega, case='full')
+            az, _ = augmented(model, make_forcing(model, 'harmonic', amplitude))
+            self._phi, self._key = expm(az * dt), key
+        self.z = self._phi @ self.z
+        c, s = self.z[4], self.z[5]
+        norm = math.hypot(c, s)
+        self.z[4], self.z[5] = c / norm, s / norm
+        return self.z[:4]
+
+
+class WaveSource(Node):
+    def __init__(self, node_name=NODE_NAME, **kwargs):
+        super().__init__(node_name, **kwargs)
+        self._p = {}
+        for name, (default, text, extra, runtime) in PARAMETERS.items():
+            desc = ParameterDescriptor(description=text, read_only=not runtime, **extra)
+            self._p[name] = self.declare_parameter(name, default, desc).value
+        problem = self._check(self._p)
+        if problem:
+            raise ValueError(problem)
+        self._vessel = load_vessel(resolve_vessel_path(self._p['vessel']))
+        self._sim = SeaSimulator(self._vessel)
+        self._rng = np.random.default_rng(self._p['seed'])
+        self._t0 = self._now()
+        self._omega = self._frequency_at(0.0)
+        self._pub_w = self.create_publisher(Float64, 'wave/frequency', QoSProfile(depth=10))
+        self._pub_d = self.create_publisher(Float64, 'wave/amplitude', QoSProfile(depth=10))
+        self.create_timer(1.0 / self._p['publish_rate'], self._on_wave)
+        self._imu_msg = None
+        if self._p['simulate_imu']:
+            self._pub_imu = self.create_publisher(Imu, 'imu', qos_profile_sensor_data)
+            self._imu_msg = Imu()
+            self._imu_msg.linear_acceleration_covariance[0] = -1.0
+            self.create_timer(1.0 / self._p['imu_rate'], self._on_imu)
+        if self._p['log_period'] > 0:
+            self.create_timer(self._p['log_period'], self._on_log)
+        self.add_on_set_parameters_callback(self._validate)
+        self.add_post_set_parameters_callback(self._apply)
+        lo, hi = self._sweep_range()
+        what = (f'sweep {lo:g} -> {hi:g} rad/s every {self._p["sweep_period"]:g} s' if self._p['mode'] == 'sweep'
+                else f'fixed {self._p["frequency"]:g} rad/s')
+        self.get_logger().info(f'{self._vessel.name}: {what}, D {self._p["amplitude"]:g} m, simulated imu '
+                               f'{"on" if self._imu_msg is not None else "off"}')
+
+    def _now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _check(self, p):
+        if p['mode'] not in ('sweep', 'fixed'):
+            return f"mode {p['mode']!r}: expected sweep or fixed"
+        if not p['frame_id'] or ' ' in p['frame_id']:
+            return 'frame_id must be non-empty, without spaces'
+        try:
+            vessel = getattr(self, '_vessel', None) or load_vessel(resolve_vessel_path(p['vessel']))
+        except VesselError as exc:
+            return f'vessel: {exc}'
+        lo, hi = vessel.omega_range
+        start, end = p['sweep_start'] or lo, p['sweep_end'] or hi
+        for name, value in (('sweep_start', start), ('sweep_end', end), ('frequency', p['frequency'])):
+            if not bool(vessel.in_range(value)):
+                return f'{name} {value:g} rad/s is outside the vessel table [{lo:g}, {hi:g}] rad/s'
+        return None
+
+    def _validate(self, parameters):
+        merged = dict(self._p, **{prm.name: prm.value for prm in parameters if prm.name in self._p})
+        problem = self._check(merged)
+        return SetParametersResult(successful=problem is None, reason=problem or '')
+
+    def _apply(self, parameters):
+        for prm in parameters:
+            if prm.name in self._p:
+                self._p[prm.name] = prm.value
+
+    def _sweep_range(self):
+        lo, hi = self._vessel.omega_range
+        return self._p['sweep_start'] or lo, self._p['sweep_end'] or hi
+
+    def _frequency_at(self, t):
+        if self._p['mode'] == 'fixed':
+            return float(self._p['frequency'])
+        lo, hi = self._sweep_range()
+        return lo + (hi - lo) * triangle(t, self._p['sweep_period'])
+
+    def _on_wave(self):
+        self._omega = self._frequency_at(self._now() - self._t0)
+        self._pub_w.publish(Float64(data=self._omega))
+        self._pub_d.publish(Float64(data=float(self._p['amplitude'])))
+
+    def _on_imu(self):
+        try:
+            x = self._sim.step(self._omega, float(self._p['amplitude']), 1.0 / self._p['imu_rate'])
+        except ValueError as exc:
+            self.get_logger().error(f'simulation: {exc}', throttle_duration_sec=5.0)
+            return
+        p, msg = self._p, self._imu_msg
+        roll = x[0] + p['roll_noise'] * self._rng.standard_normal()
+        yaw = p['mean_heading'] + x[2] + p['yaw_noise'] * self._rng.standard_normal()
+        msg.header.stamp = self.get_clock().now().to_msg()
+        msg.header.frame_id = p['frame_id']
+        o = msg.orientation
+        o.x, o.y, o.z, o.w = quaternion_from_roll_yaw(roll, math.remainder(yaw, 2.0 * math.pi))
+        cov = msg.orientation_covariance
+        cov[0], cov[4], cov[8] = p['roll_noise'] ** 2, p['roll_noise'] ** 2, p['yaw_noise'] ** 2
+        v = msg.angular_velocity
+        v.x, v.y, v.z = float(x[1]), 0.0, float(x[3])
+        self._pub_imu.publish(msg)
+
+    def _on_log(self):
+        x = self._sim.z
+        self.get_logger().info(f'omega {self._omega:.3f} rad/s, D {self._p["amplitude"]:g} m'
+                               + (f', simulated roll {math.degrees(x[0]):+.1f} deg, yaw {math.degrees(x[2]):+.1f} deg'
+                                  if self._imu_msg is not None else ''))
+
+
+def main(args=None):
+    """Entry point of ``ros2 run rollyaw_ros wave_source [--ros-args ...]``; returns the exit code."""
+    rclpy.init(args=args)
+    try:
+        node = WaveSource()
+    except (ValueError, rclpy.exceptions.ParameterException) as exc:
+        rclpy.logging.get_logger(NODE_NAME).fatal(f'cannot start: {exc}')
+        rclpy.try_shutdown()
+        return 1
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,203 @@
+"""Shared harness of the node tests (imported by test_node*.py and test_wave_source*.py), with its own checks.
+
+A :class:`Probe` is a plain rclpy node that publishes the rollyaw_node inputs and records every output
+(with receive times). :func:`spin_until` spins an executor until a condition holds, so no test sleeps a
+fixed time. Real DDS on localhost, in the domain conftest.py locked for this run.
+"""
+import time
+
+import pytest
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import Imu
+from std_msgs.msg import Bool, Float64, Float64MultiArray
+
+from rclpy.parameter import Parameter
+
+from rollyaw_ros.node import RollYawNode
+from rollyaw_ros.ros_convert import level_of, quaternion_from_roll_yaw
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+_COUNTER = [0]
+
+
+def spin_until(executor, predicate, timeout=5.0, step=0.02):
+    """Spin ``executor`` until ``predicate()`` is true (True) or ``timeout`` seconds pass (False)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        if predicate():
+            return True
+        if time.monotonic() > deadline:
+            return False
+        executor.spin_once(timeout_sec=step)
+
+
+def spin_for(executor, seconds, step=0.02):
+    """Spin for a while (only where a test must show that something does NOT happen)."""
+    spin_until(executor, lambda: False, timeout=seconds, step=step)
+
+
+class Probe:
+    """Publishes wave/frequency, wave/amplitude, imu (under ``namespace``) and records all outputs."""
+
+    def __init__(self, context, namespace=''):
+        _COUNTER[0] += 1
+        self.node = rclpy.create_node(f'probe_{_COUNTER[0]}', namespace=namespace or '/', context=context)
+        n = self.node
+        self.freq = n.create_publisher(Float64, 'wave/frequency', 10)
+        self.amp = n.create_publisher(Float64, 'wave/amplitude', 10)
+        self.imu = n.create_publisher(Imu, 'imu', qos_profile_sensor_data)
+        self.got = {k: [] for k in ('state', 'forecast', 'rao', 'resonance', 'diagnostics', 'frequency', 'imu_in')}
+        self._sub(Imu, 'rollyaw/state', 'state', 10)
+        self._sub(Float64MultiArray, 'rollyaw/forecast', 'forecast', 10)
+        self._sub(Float64MultiArray, 'rollyaw/rao', 'rao', LATCHED)
+        self._sub(Bool, 'rollyaw/resonance', 'resonance', LATCHED)
+        self._sub(DiagnosticArray, '/diagnostics', 'diagnostics', 50)
+
+    def _sub(self, kind, topic, key, qos):
+        self.node.create_subscription(kind, topic, lambda m: self.got[key].append((time.monotonic(), m)), qos)
+
+    def listen(self, kind, topic, key, qos=10):
+        """Record another topic under ``key``."""
+        self.got.setdefault(key, [])
+        self._sub(kind, topic, key, qos)
+
+    def sea(self, omega, amplitude=None):
+        self.freq.publish(Float64(data=float(omega)))
+        if amplitude is not None:
+            self.amp.publish(Float64(data=float(amplitude)))
+
+    def publish_imu(self, roll, yaw, covariance=1e-4, raw=None):
+        msg = Imu()
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        msg.header.frame_id = 'imu_link'
+        o = msg.orientation
+        o.x, o.y, o.z, o.w = raw if raw is not None else quaternion_from_roll_yaw(roll, yaw)
+        msg.orientation_covariance[0] = covariance
+        msg.linear_acceleration_covariance[0] = -1.0
+        self.imu.publish(msg)
+
+    def last(self, key):
+        return self.got[key][-1][1] if self.got[key] else None
+
+    def count(self, key):
+        return len(self.got[key])
+
+    def statuses(self, name, since=0):
+        """Every DiagnosticStatus named ``name`` received after the ``since``-th diagnostics message."""
+        return [s for _, arr in self.got['diagnostics'][since:] for s in arr.status if s.name == name]
+
+    def status(self, name):
+        found = self.statuses(name)
+        return found[-1] if found else None
+
+    def destroy(self):
+        self.node.destroy_node()
+
+
+def values(status):
+    """{key: value} of a DiagnosticStatus."""
+    return {kv.key: kv.value for kv in status.values}
+
+
+def rao_fields(msg):
+    """{field name: value} of a rollyaw/rao message (names from its layout)."""
+    names = msg.layout.dim[-1].label.split(',')
+    return dict(zip(names, msg.data))
+
+
+@pytest.fixture(scope='module')
+def ros_context():
+    """A private rclpy context for one test module (no signal handlers; shut down at the end)."""
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    yield ctx
+    rclpy.try_shutdown(context=ctx)
+
+
+def make_executor(context, *nodes):
+    executor = SingleThreadedExecutor(context=context)
+    for n in nodes:
+        executor.add_node(n)
+    return executor
+
+
+FAST = {'update_rate': 50.0, 'diagnostic_period': 0.1, 'summary_period': 0.0}
+
+
+class Rig:
+    """A rollyaw_node (parameter overrides) + a probe on one executor, connected before use."""
+
+    def __init__(self, context, namespace='', **overrides):
+        params = dict(FAST, **overrides)
+        kwargs = {'namespace': namespace} if namespace else {}
+        self.node = RollYawNode(context=context, parameter_overrides=[Parameter(k, value=v) for k, v in
+                                                                      params.items()], **kwargs)
+        self.probe = Probe(context, namespace=namespace)
+        self.executor = make_executor(context, self.node, self.probe.node)
+        p = self.probe
+        assert self.until(lambda: p.freq.get_subscription_count() and p.amp.get_subscription_count()
+                          and p.imu.get_subscription_count() and p.count('diagnostics')), 'probe never connected'
+
+    def until(self, predicate, timeout=5.0):
+        return spin_until(self.executor, predicate, timeout)
+
+    def sea(self, omega, amplitude):
+        """Publish a sea state and wait until the node runs on it."""
+        self.probe.sea(omega, amplitude)
+        assert self.until(lambda: self.node.response is not None and self.node.response.omega == omega
+                          and self.node.estimator is not None and self.node.estimator.filter.amplitude == amplitude)
+
+    def fresh_status(self, name, predicate=lambda s: True, timeout=5.0):
+        """The first status named ``name`` published from now on that satisfies ``predicate``."""
+        start = self.probe.count('diagnostics')
+        found = []
+
+        def check():
+            found[:] = [s for s in self.probe.statuses(name, since=start) if predicate(s)]
+            return bool(found)
+        assert self.until(check, timeout), f'no {name} status satisfying the condition; last: ' \
+                                           f'{self.probe.status(name)}'
+        return found[0]
+
+    def close(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        self.probe.destroy()
+
+
+@pytest.fixture
+def rig(ros_context, request):
+    overrides = getattr(request, 'param', {})
+    r = Rig(ros_context, **overrides)
+    yield r
+    r.close()
+
+
+# ------------------------------------------------------------------------------------ the harness's own checks
+
+def test_spin_until_reports_timeout_and_success(ros_context):
+    probe = Probe(ros_context)
+    executor = make_executor(ros_context, probe.node)
+    try:
+        t0 = time.monotonic()
+        assert spin_until(executor, lambda: False, timeout=0.2) is False
+        assert 0.2 <= time.monotonic() - t0 < 1.0
+        got = []
+        probe.node.create_subscription(Float64, 'wave/frequency', lambda m: got.append(m.data), 10)
+        assert spin_until(executor, lambda: probe.freq.get_subscription_count() > 0, timeout=5.0)
+        probe.sea(0.5)
+        assert spin_until(executor, lambda: got, timeout=5.0)
+        assert got == [0.5]
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        probe.destroy()
+
+
+def test_level_of_reads_byte_levels():
+    from diagnostic_msgs.msg import DiagnosticStatus
+    s = DiagnosticStatus()
+    s.level = DiagnosticStatus.ERROR
+    assert level_of(s) == 2
