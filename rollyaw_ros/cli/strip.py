@@ -1,0 +1,177 @@
+"""``rollyaw strip``: strip theory from a hull file to a vessel file (issue 7, docs/strip_theory.md)."""
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+
+import numpy as np
+
+from ..strip.hull import load_hull
+from ..strip.integrate import build_vessel, integrate
+from ..strip.viscous import fraction_of_critical, ikeda
+from ..vessel import load_vessel, write_vessel
+from .common import CliError, add_format_option, parse_omega, positive_float, write_columns
+
+DEFAULT_RHO = 1025.0
+DEFAULT_G = 9.81
+
+
+def _x_ref(text):
+    if text == 'lcb':
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--x-ref {text!r}: expected 'lcb' or a station x in m") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError('--x-ref must be finite')
+    return value
+
+
+def _fraction(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not 0 <= value < 1:
+        raise argparse.ArgumentTypeError(f'{text!r}: a fraction of critical damping must be in [0, 1)')
+    return value
+
+
+def _finite(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'{text!r} must be finite')
+    return value
+
+
+def _panels(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'--panels {text!r} is not an integer') from None
+    if not 4 <= value <= 400:
+        raise argparse.ArgumentTypeError(f'--panels {value}: must be in 4..400 panels per half section')
+    return value
+
+
+def register(commands, plots):
+    p = commands.add_parser(
+        'strip', help='strip theory (Salvesen-Tuck-Faltinsen; Frank close-fit or Lewis sections): '
+        'a hull file to a vessel file')
+    p.add_argument('hull', metavar='HULL', help='hull file: YAML (rollyaw_hull/1) or CSV of offsets / Lewis '
+                   'sections, lengths in m (docs/strip_theory.md)')
+    p.add_argument('--omega', type=parse_omega, required=True, metavar='START:STOP:STEP|W1,W2,...',
+                   help='wave frequencies of the coefficient table, rad/s (strictly increasing)')
+    p.add_argument('--out', required=True, metavar='VESSEL.yaml', help='vessel file to write (SI)')
+    p.add_argument('--kg', type=_finite, metavar='M', help='KG, centre of gravity above the keel, m '
+                   '(or mass_properties.kg in HULL)')
+    p.add_argument('--r44', type=positive_float, metavar='M', help='roll radius of gyration about the x axis, m')
+    p.add_argument('--r66', type=positive_float, metavar='M', help='yaw radius of gyration about the yaw axis, m')
+    p.add_argument('--i46', type=_finite, metavar='KG_M2', help='roll-yaw product of inertia, kg m^2 '
+                   '(enters M as -I46, Eq. 7); required, write 0 if none')
+    p.add_argument('--method', choices=('frank', 'lewis'), default='frank',
+                   help='2-D sections: frank (close-fit panels, default) or lewis (Lewis form of each '
+                   "section's B, T, area; Ursell-Tasai multipoles)")
+    p.add_argument('--panels', type=_panels, default=32, metavar='N',
+                   help='Frank panels per half section (default 32)')
+    p.add_argument('--no-lid', action='store_true',
+                   help='Frank without the interior lid (irregular frequencies are then not removed)')
+    p.add_argument('--rho', type=positive_float, metavar='KG_M3',
+                   help=f'water density, kg/m^3 (default: HULL rho, else {DEFAULT_RHO:g})')
+    p.add_argument('--g', type=positive_float, metavar='M_S2',
+                   help=f'gravity, m/s^2 (default: HULL g, else {DEFAULT_G:g})')
+    p.add_argument('--x-ref', type=_x_ref, default='lcb', metavar='lcb|X',
+                   help='x of the yaw axis in the hull frame, m, or lcb (default: the centre of buoyancy)')
+    visc = p.add_mutually_exclusive_group()
+    visc.add_argument('--b44-visc-fraction', type=_fraction, metavar='ZETA',
+                      help='viscous roll damping B44* as a fraction of critical at the roll natural frequency')
+    visc.add_argument('--b44-visc-ikeda', type=positive_float, metavar='PHI_A_DEG',
+                      help='viscous roll damping B44* by Ikeda (friction + eddy making, zero speed, naked '
+                      'hull) linearised at this roll amplitude, degrees')
+    p.add_argument('--sections-out', metavar='FILE.csv', help='also write the 2-D sectional coefficients (SI)')
+    add_format_option(p)
+    p.set_defaults(func=cmd_strip)
+
+
+def _mass_property(args, hull, key, what):
+    value = getattr(args, key)
+    if value is None:
+        value = hull.mass_properties.get(key)
+    if value is None:
+        raise CliError(f'missing --{key} ({what}) and no mass_properties.{key} in {hull.source}')
+    return float(value)
+
+
+def cmd_strip(args):
+    hull = load_hull(args.hull)
+    rho = args.rho or hull.rho or DEFAULT_RHO
+    g = args.g or hull.g or DEFAULT_G
+    kg = _mass_property(args, hull, 'kg', 'KG above the keel, m')
+    r44 = _mass_property(args, hull, 'r44', 'roll radius of gyration, m')
+    r66 = _mass_property(args, hull, 'r66', 'yaw radius of gyration, m')
+    i46 = _mass_property(args, hull, 'i46', 'roll-yaw product of inertia, kg m^2; write 0 if none')
+    if np.any(np.diff(args.omega) <= 0):
+        raise CliError('--omega must be strictly increasing')
+    if len(args.omega) < 2:
+        raise CliError('--omega needs at least 2 frequencies (the vessel table is interpolated)')
+    hs = hull.hydrostatics()
+    if not hs.gm(kg) > 0:
+        raise CliError(f'GM = KM - KG = {hs.km:.4g} - {kg:.4g} = {hs.gm(kg):.4g} m is not > 0 (unstable)')
+    res = integrate(hull, args.omega, rho, g, x_ref=args.x_ref, method=args.method, n_panels=args.panels,
+                    lid=not args.no_lid)
+    mass = rho * hs.volume
+    i44 = mass * r44 ** 2
+    c44 = mass * g * hs.gm(kg)
+    visc, visc_note = None, 'none'
+    if args.b44_visc_fraction is not None:
+        b, wn, inside = fraction_of_critical(args.b44_visc_fraction, res.omega, res.A44, i44, c44)
+        visc = np.full_like(res.omega, b)
+        visc_note = (f'{args.b44_visc_fraction:g} of critical at omega_n = {wn:.4g} rad/s'
+                     + ('' if inside else ' (outside the table: A44 clamped to its end)'))
+    elif args.b44_visc_ikeda is not None:
+        visc, parts = ikeda(hull, res.omega, rho, math.radians(args.b44_visc_ikeda), hs.keel_z + kg)
+        visc_note = f'Ikeda friction + eddy making at roll amplitude {args.b44_visc_ikeda:g} deg'
+    method = (f'Frank close-fit, {args.panels} panels per half section'
+              + (', no lid' if args.no_lid else ', interior lid') if args.method == 'frank'
+              else 'Lewis forms (Ursell-Tasai multipoles)')
+    provenance = (f'Strip theory (Salvesen, Tuck & Faltinsen 1970) of {hull.source}: {len(hull.sections)} stations, '
+                  f'{method}; beam seas, zero speed, deep water, waves travelling to port. rho {rho:g} kg/m^3, '
+                  f'g {g:g} m/s^2. Yaw axis at x = {res.x_ref:.6g} m (hull frame). Hydrostatics: V {hs.volume:.6g} m^3, '
+                  f'KB {hs.kb:.5g} m, BM {hs.bm:.5g} m, KG {kg:.5g} m, GM {hs.gm(kg):.5g} m. Inertia: r44 {r44:g} m, '
+                  f'r66 {r66:g} m, I46 {i46:g} kg m^2. B44*: {visc_note}. ' + hull.provenance).strip()
+    vessel = build_vessel(hull, res, rho, g, kg, r44, r66, i46, b44_visc=visc, source=str(args.out),
+                          provenance=provenance)
+    write_vessel(vessel, args.out, header=f'written by rollyaw strip from {hull.source}')
+    check = load_vessel(args.out)        # the core must read back what was written
+    for w in check.warnings:
+        print(f'# warning: {w}')
+    if args.sections_out:
+        _write_sections(args.sections_out, res)
+    columns = {'omega_rad_s': res.omega, 'A44_kg_m2': res.A44, 'A46_kg_m2': res.A46, 'A66_kg_m2': res.A66,
+               'B44_kg_m2_s': res.B44, 'B44_visc_kg_m2_s': vessel.table['B44_visc'], 'B46_kg_m2_s': res.B46,
+               'B66_kg_m2_s': res.B66, 'F4_abs_N_m_per_m': np.abs(res.F4),
+               'F4_arg_deg': np.degrees(np.angle(res.F4)), 'F6_abs_N_m_per_m': np.abs(res.F6),
+               'F6_arg_deg': np.degrees(np.angle(res.F6))}
+    meta = {'hull': hull.source, 'vessel_file': str(args.out), 'method': method,
+            'volume_m3': round(hs.volume, 6), 'KB_m': round(hs.kb, 6), 'BM_m': round(hs.bm, 6),
+            'GM_m': round(hs.gm(kg), 6), 'C44_N_m_rad': round(c44, 3), 'x_ref_m': round(res.x_ref, 6),
+            'B44_visc': visc_note}
+    write_columns(columns, args.format, meta=meta)
+
+
+def _write_sections(path, res):
+    names = ['x_m', 'omega_rad_s', 'a22_kg_m', 'b22_kg_m_s', 'a24_kg', 'b24_kg_s', 'a44_kg_m', 'b44_kg_m_s',
+             'F2_re_N_m_per_m', 'F2_im_N_m_per_m', 'F4_re_N_per_m', 'F4_im_N_per_m']
+    with open(path, 'w', newline='') as handle:
+        out = csv.writer(handle, lineterminator='\n')
+        out.writerow(names)
+        for x, c in zip(res.x, res.sections):
+            for i in range(len(c.omega)):
+                out.writerow([repr(float(v)) for v in (x, c.omega[i], c.a22[i], c.b22[i], c.a24[i], c.b24[i],
+                                                       c.a44[i], c.b44[i], c.f2[i].real, c.f2[i].imag,
+                                                       c.f4[i].real, c.f4[i].imag)])

@@ -1,0 +1,126 @@
+"""Viscous roll damping B44* (SPEC section 3, Eq. 8: B44 = int b44 dxi + B44*).
+
+Two options, both explicit (nothing is added unless asked for):
+
+- ``fraction_of_critical(zeta, ...)``: B44* = 2 zeta sqrt(C44 (I44 + A44(omega_n))), a constant, with
+  omega_n the undamped roll natural frequency found on the computed A44(omega) (fixed point of
+  omega_n^2 = C44 / (I44 + A44(omega_n)), A44 interpolated, clamped to the table ends).
+- ``ikeda(...)``: the zero-speed, naked-hull components of Ikeda's method for a roll amplitude phi_a,
+  linearised (equivalent linear damping, frequency dependent):
+  friction after Kato (1958), B_F = (4/3pi) rho S r_f^3 phi_a omega C_f, C_f = 1.328 (3.22 r_f^2 phi_a^2
+  omega / nu)^-1/2, with S the wetted surface and r_f the mean distance of the wetted contour from the
+  roll axis (computed from the sections, not from Ikeda's regression);
+  eddy making after Ikeda (1978), per section B_E' = (4/3pi) rho d^4 omega phi_a C_R with C_R from the
+  section's Lewis form (a1, a3), its area coefficient, the bilge radius estimate and OG (the depth of the
+  roll axis below the waterline), integrated over the length. Wave damping is the potential part already
+  in B44; lift and bilge-keel components (forward speed, appendages) are not included.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .lewis import lewis_parameters
+
+NU_SEA = 1.19e-6      # kinematic viscosity of sea water at 15 deg C, m^2/s
+
+
+def natural_roll_frequency(omega, a44, i44, c44, iterations=200):
+    """Undamped roll natural frequency omega_n (rad/s) on the table A44(omega) and whether it was
+    inside the table."""
+    omega, a44 = np.asarray(omega, float), np.asarray(a44, float)
+    w = math.sqrt(c44 / (i44 + float(np.interp(omega[len(omega) // 2], omega, a44))))
+    for _ in range(iterations):
+        w_new = math.sqrt(c44 / (i44 + float(np.interp(w, omega, a44))))
+        if abs(w_new - w) < 1e-12 * w:
+            break
+        w = 0.5 * (w + w_new)
+    return w, bool(omega[0] <= w <= omega[-1])
+
+
+def fraction_of_critical(zeta, omega, a44, i44, c44):
+    """(B44* in kg m^2/s, omega_n in rad/s, omega_n inside the table?) for damping ratio zeta."""
+    if not 0 <= zeta < 1:
+        raise ValueError(f'viscous roll damping fraction of critical must be in [0, 1), got {zeta:g}')
+    wn, inside = natural_roll_frequency(omega, a44, i44, c44)
+    a_n = float(np.interp(wn, omega, a44))
+    return 2.0 * zeta * math.sqrt(c44 * (i44 + a_n)), wn, inside
+
+
+def _bilge_radius(beam, d, h0, sigma):
+    """Ikeda's estimate of the bilge radius of a section (m)."""
+    s = min(sigma, 0.99)
+    rb = 2.0 * d * math.sqrt(max(h0 * (s - 1.0) / (math.pi - 4.0), 0.0))
+    if h0 >= 1.0 and rb > d:
+        rb = d
+    if h0 < 1.0 and rb > h0 * d:
+        rb = 0.5 * beam
+    return rb
+
+
+def eddy_coefficient(a1, a3, m, d, sigma, og):
+    """Ikeda's eddy-making coefficient C_R of a Lewis section (half breadth M(1 + a1 + a3), draught d,
+    area coefficient sigma) rolling about a point OG below the waterline (m)."""
+    beam = 2.0 * m * (1.0 + a1 + a3)
+    h0 = 0.5 * beam / d
+    f1 = 0.5 * (1.0 + math.tanh(20.0 * (sigma - 0.7)))
+    f2 = 0.5 * (1.0 - math.cos(math.pi * sigma)) - 1.5 * (1.0 - math.exp(-5.0 * (1.0 - sigma))) * math.sin(math.pi * sigma) ** 2
+    f3 = 1.0 + 4.0 * math.exp(-1.65e5 * (1.0 - sigma) ** 2)
+    h0p = h0 * d / (d - og)
+    sp = (sigma * d - og) / (d - og)
+
+    def r_of(psi):     # distance from O of the contour point at angle psi from the downward vertical
+        return m * math.hypot((1 + a1) * math.sin(psi) - a3 * math.sin(3 * psi),
+                              (1 - a1) * math.cos(psi) + a3 * math.cos(3 * psi))
+
+    candidates = [0.0]
+    if a3 != 0 and abs(a1 * (1 + a3) / (4 * a3)) <= 1:
+        candidates.append(0.5 * math.acos(a1 * (1 + a3) / (4 * a3)))
+    psi = max(candidates, key=r_of)
+    r_max = r_of(psi)
+    a_ = (-2 * a3 * math.cos(5 * psi) + a1 * (1 - a3) * math.cos(3 * psi)
+          + ((6 - 3 * a1) * a3 ** 2 + (a1 ** 2 - 3 * a1) * a3 + a1 ** 2) * math.cos(psi))
+    b_ = (-2 * a3 * math.sin(5 * psi) + a1 * (1 - a3) * math.sin(3 * psi)
+          + ((6 + 3 * a1) * a3 ** 2 + (3 * a1 + a1 ** 2) * a3 + a1 ** 2) * math.sin(psi))
+    h = 1 + a1 ** 2 + 9 * a3 ** 2 + 2 * a1 * (1 - 3 * a3) * math.cos(2 * psi) - 6 * a3 * math.cos(4 * psi)
+    gamma = math.sqrt(math.pi) * f3 * (r_max + 2 * m / h * math.hypot(a_, b_)) / (2 * d * (1 - og / d) * math.sqrt(h0p * sp))
+    cp = 0.5 * (0.87 * math.exp(-gamma) - 4 * math.exp(-0.187 * gamma) + 3)
+    rb = _bilge_radius(beam, d, h0, sigma)
+    shape = (1 - f1 * rb / d) * (1 - og / d - f1 * rb / d) + f2 * (h0 - f1 * rb / d) ** 2
+    return max((r_max / d) ** 2 * cp * shape, 0.0)
+
+
+def ikeda(hull, omega, rho, roll_amplitude, zg, nu=NU_SEA):
+    """Friction + eddy-making B44* (kg m^2/s) on the frequency grid for roll amplitude ``roll_amplitude``
+    (rad) about the axis at height ``zg`` (m, z of G, negative below the waterline)."""
+    omega = np.asarray(omega, float)
+    if not roll_amplitude > 0:
+        raise ValueError('Ikeda roll damping needs a roll amplitude > 0')
+    og = -zg                                          # depth of the roll axis below the waterline
+    x = hull.x
+    cr = np.zeros(len(x))
+    d4 = np.zeros(len(x))
+    rbar = np.zeros(len(x))
+    girth = np.zeros(len(x))
+    for i, s in enumerate(hull.sections):
+        if s.empty:
+            continue
+        d = s.draught
+        if og >= d:
+            raise ValueError(f'Ikeda roll damping: the roll axis ({og:g} m below the waterline) is not above '
+                             f'the keel of {s.label}')
+        a1, a3, m = s.lewis_fit() if s.lewis is not None else lewis_parameters(2 * s.half_breadth, d,
+                                                                              min(s.area_coefficient, 0.999))
+        cr[i] = eddy_coefficient(a1, a3, m, d, min(s.area_coefficient, 0.999), og)
+        d4[i] = d ** 4
+        seg = np.hypot(np.diff(s.y), np.diff(s.z))
+        my, mz = 0.5 * (s.y[1:] + s.y[:-1]), 0.5 * (s.z[1:] + s.z[:-1])
+        rbar[i] = np.sum(np.hypot(my, mz - zg) * seg) / np.sum(seg)
+        girth[i] = 2 * np.sum(seg)
+    eddy = np.trapezoid(d4 * cr, x) * 4.0 / (3.0 * math.pi) * rho * omega * roll_amplitude
+    area = np.trapezoid(girth, x)
+    rf = np.trapezoid(girth * rbar, x) / area
+    cf = 1.328 * (3.22 * rf ** 2 * roll_amplitude ** 2 * omega / nu) ** -0.5
+    friction = 4.0 / (3.0 * math.pi) * rho * area * rf ** 3 * roll_amplitude * omega * cf
+    return friction + eddy, {'friction': friction, 'eddy': eddy, 'r_f_m': rf, 'wetted_surface_m2': area}
