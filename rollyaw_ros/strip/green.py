@@ -137,7 +137,9 @@ class WaveTerms:
         if np.any(du == 0):
             raise ValueError('free-surface Green function: a field point coincides with a source point on '
                              'the free surface')
+        _check(du)
         self.sign = np.where(d.imag.ravel() < 0, -1.0, 1.0)
+        self.min_real = float(np.min(du.real))
         self.du = du
         self.log_du = np.log(du)
         self.scale = float(np.max(np.abs(du)))
@@ -146,10 +148,11 @@ class WaveTerms:
     def evaluate(self, k):
         k = np.atleast_1d(np.asarray(k, dtype=float))
         xu = k[:, None] * self.du[None, :]
-        _check(xu)
+        if np.max(k) * self.min_real < -MAX_ABS_REAL:
+            _check(xu)
         ks = np.minimum(k * self.scale, 1e4)
         coef = _SERIES_COEF[None, :] * (ks[:, None] ** _N[None, :])
-        ee1 = coef @ self.powers                                           # S(X)
+        ee1 = coef.astype(complex) @ self.powers                           # S(X)
         ln = np.log(k)[:, None] + self.log_du[None, :]
         ee1 -= ln
         ee1 -= EULER_GAMMA

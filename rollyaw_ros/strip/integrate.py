@@ -66,7 +66,15 @@ def integrate(hull, omega, rho, g, x_ref='lcb', method='frank', n_panels=32, lid
         raise ValueError('strip: --omega must be strictly increasing')
     x = hull.x
     xr = hull.hydrostatics().lcb if x_ref == 'lcb' else float(x_ref)
-    secs = tuple(section_coefficients(s, omega, rho, g, method, n_panels, lid) for s in hull.sections)
+    cache = {}          # identical sections (a parallel middle body) are solved once
+
+    def solve(s):
+        key = (s.y.tobytes(), s.z.tobytes(), s.lewis)
+        if key not in cache:
+            cache[key] = section_coefficients(s, omega, rho, g, method, n_panels, lid)
+        return cache[key]
+
+    secs = tuple(solve(s) for s in hull.sections)
     xi = (x - xr)[:, None]
 
     def integral(name, power=0):
