@@ -1,5 +1,4 @@
 """Strip theory (issue 7): 21 sections x 50 frequencies, and how the cost grows with panels per section."""
-import time
 
 import numpy as np
 

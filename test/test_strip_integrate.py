@@ -1,5 +1,4 @@
 """Strip integration to a vessel file, the rollyaw strip CLI, viscous roll damping (SPEC sections 3, 8)."""
-from pathlib import Path
 
 import numpy as np
 import pytest
