@@ -29,7 +29,7 @@ from std_msgs.msg import Bool, Float64, Float64MultiArray
 from . import params as P
 from . import ros_convert as rc
 from .groups import TERMS
-from .node_core import (ERROR, OK, REJECT_CLASSES, STALE, WARN, Estimator, InputClock, ResponseCache,
+from .node_core import (ERROR, LOCKOUT, OK, REJECT_CLASSES, STALE, WARN, Estimator, InputClock, ResponseCache,
                         check_amplitude, check_frequency, resonance)
 
 NODE_NAME = 'rollyaw_node'
@@ -65,6 +65,7 @@ class RollYawNode(Node):
         self._inputs = InputClock(INPUTS)
         self._rejected = dict.fromkeys(REJECT_CLASSES, 0)
         self._recent = {}             # class -> (count, last reason) since the last inputs report
+        self._imu_accepted = 0
         self._faults = 0
         self._last_fault = ''
         self._character = (None, ())  # (omega, model.character()) of the last model report
@@ -155,9 +156,16 @@ class RollYawNode(Node):
             self._inputs.seen('imu', now)
             if self._est is None or not self._p['use_imu']:
                 return
-            if not self._est.measure(now, roll, yaw):
+            lockouts = self._est.lockouts
+            accepted = self._est.measure(now, roll, yaw)
+            if self._est.lockouts > lockouts:
+                self.get_logger().warning(f'filter diverged ({LOCKOUT} IMU updates in a row gated out): restarted '
+                                          'from its prior', throttle_duration_sec=THROTTLE_S)
+            if accepted:
+                self._imu_accepted += 1
+            else:
                 self._reject('imu_gated', f'imu: roll {roll:.4g} rad, yaw {yaw:.4g} rad gated out by the filter '
-                                          f'(NIS {self._est.filter.last_nis:.3g})')
+                                          f'(NIS {self._est.last_nis:.3g})')
                 self.get_logger().warning('imu update gated out (innovation too unlikely for the model)',
                                           throttle_duration_sec=THROTTLE_S)
         except Exception as exc:  # noqa: BLE001
@@ -315,8 +323,9 @@ class RollYawNode(Node):
                    ('stability', model.stability), ('growth_rate_1_s', growth), ('roll_equation', roll_eq),
                    ('yaw_equation', yaw_eq), ('character', '; '.join(self._character[1])),
                    ('roll_std_rad', math.sqrt(max(f.roll_var, 0.0))), ('yaw_std_rad', math.sqrt(max(f.yaw_var, 0.0))),
-                   ('imu_updates_accepted', f.accepted), ('imu_updates_gated', f.rejected),
-                   ('last_nis', f.last_nis), ('filter_resets', self._est.resets),
+                   ('imu_updates_accepted', self._imu_accepted), ('imu_updates_gated', self._rejected['imu_gated']),
+                   ('last_nis', self._est.last_nis), ('filter_resets', self._est.resets),
+                   ('filter_lockout_restarts', self._est.lockouts),
                    ('cache_hits', cache.hits), ('cache_misses', cache.misses)]
         text = f'group {resp.group} [{" ".join(model.terms)}], {model.stability}'
         level = OK

@@ -7,9 +7,10 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.stats import chi2
 
 from .groups import classify, normalize, reduced_model, threshold_of
 from .kalman import HEADING, ROLL, ROLL_RATE, YAW, YAW_RATE, RollYawFilter
@@ -175,27 +176,49 @@ class InputClock:
 
 DT_QUANTUM = 1e-3    # s: filter steps are whole milliseconds (the remainder carries over), so the filter's
                      # per-dt transition cache hits despite timer jitter
+LOCKOUT = 10         # consecutive gated IMU updates that mean divergence (a consistent filter at gate
+                     # probability 0.999 does this with probability 1e-30)
 
 
 class Estimator:
-    """:class:`~rollyaw_ros.kalman.RollYawFilter` driven by event times (s, the node's clock).
+    """:class:`~rollyaw_ros.kalman.RollYawFilter` driven by event times (s, the node's clock), with the
+    node's divergence policy.
 
-    Every event (timer tick, IMU message) first predicts the filter to its time. Non-finite filter state
-    (possible after hours of prediction on an unstable model with no measurements) restarts the filter from
-    its prior at the current sea state; ``resets`` counts that.
+    Every event (timer tick, IMU message) first predicts the filter to its time. The chi-square gate on IMU
+    updates is applied here, not in the filter (which runs with gate_probability 1), with the same
+    normalized innovation squared as ``RollYawFilter.update``, so that a diverged filter can be recovered:
+
+    * gate lock-out, :data:`LOCKOUT` consecutive updates gated out (the filter is confidently wrong, e.g.
+      after a model mismatch): the filter restarts from its prior and the next :data:`LOCKOUT` updates are
+      taken ungated to re-acquire the ship's motion (counted in ``lockouts``);
+    * non-finite state (possible after hours of prediction on an unstable model without measurements):
+      the filter restarts from its prior (counted in ``resets``).
     """
 
     def __init__(self, vessel, omega, amplitude, case, threshold, config, now):
-        self._args = dict(vessel=vessel, case=case, threshold=threshold, config=config)
-        self.filter = RollYawFilter(vessel, omega, amplitude, case=case, threshold=threshold, config=config)
+        self._args = dict(vessel=vessel, case=case, threshold=threshold)
+        self._set_config(config)
+        self.filter = self._new_filter(omega, amplitude)
         self.t = float(now)
-        self.resets = 0
+        self.resets = self.lockouts = 0
+        self.gated_in_a_row = 0
+        self.ungated_left = 0
+        self.last_nis = math.nan
+
+    def _set_config(self, config):
+        self.config = config
+        self._filter_config = replace(config, gate_probability=1.0)
+        p = config.gate_probability
+        self._gate = {k: (math.inf if p >= 1.0 else float(chi2(k).ppf(p))) for k in (1, 2)}
+
+    def _new_filter(self, omega, amplitude):
+        a = self._args
+        return RollYawFilter(a['vessel'], omega, amplitude, case=a['case'], threshold=a['threshold'],
+                             config=self._filter_config)
 
     def _rebuild(self):
-        f = self.filter
-        a = self._args
-        self.filter = RollYawFilter(a['vessel'], f.omega, f.amplitude, case=a['case'], threshold=a['threshold'],
-                                    config=a['config'])
+        self.gated_in_a_row = 0
+        self.filter = self._new_filter(self.filter.omega, self.filter.amplitude)
 
     def advance(self, now):
         """Predict to ``now``; a clock that went backwards restarts the time base and keeps the state."""
@@ -211,9 +234,39 @@ class Estimator:
                 self.resets += 1
                 self._rebuild()
 
+    def nis(self, roll, yaw):
+        """(normalized innovation squared, degrees of freedom) of a roll and raw-heading measurement (rad),
+        exactly as RollYawFilter.update computes it (yaw wrapped about the prediction; roll only before the
+        filter has a heading reference)."""
+        f = self.filter
+        x, p = f.x, f.P
+        c = self.config
+        vr = roll - x[ROLL]
+        s_rr = p[ROLL, ROLL] + c.roll_sigma ** 2
+        ref = f.yaw_reference
+        if ref is None:
+            return vr * vr / s_rr, 1
+        predicted = x[YAW] + x[HEADING]
+        vy = (yaw - ref - predicted + math.pi) % (2.0 * math.pi) - math.pi
+        s_yy = p[YAW, YAW] + 2.0 * p[YAW, HEADING] + p[HEADING, HEADING] + c.yaw_sigma ** 2
+        s_ry = p[ROLL, YAW] + p[ROLL, HEADING]
+        return float((s_yy * vr * vr - 2.0 * s_ry * vr * vy + s_rr * vy * vy) / (s_rr * s_yy - s_ry * s_ry)), 2
+
     def measure(self, now, roll, yaw):
         """Predict to ``now`` and update with roll and raw heading (rad); True if accepted, False if gated."""
         self.advance(now)
+        nis, dof = self.nis(roll, yaw)
+        self.last_nis = nis
+        if self.ungated_left > 0:
+            self.ungated_left -= 1
+        elif nis > self._gate[dof]:
+            self.gated_in_a_row += 1
+            if self.gated_in_a_row < LOCKOUT:
+                return False
+            self.lockouts += 1
+            self._rebuild()
+            self.ungated_left = LOCKOUT - 1
+        self.gated_in_a_row = 0
         return self.filter.update(roll, yaw)
 
     def set_sea(self, **kwargs):
@@ -229,7 +282,7 @@ class Estimator:
 
     def reconfigure(self, config):
         """New noise/gate settings: the filter restarts from its prior (RollYawFilter has no config setter)."""
-        self._args['config'] = config
+        self._set_config(config)
         self._rebuild()
 
     def state(self):

@@ -31,7 +31,7 @@ from std_msgs.msg import Float64
 
 from .groups import group_model
 from .ros_convert import quaternion_from_roll_yaw
-from .timedomain import augmented, make_forcing
+from .timedomain import augmented, make_forcing, steady_state
 from .vessel import DEFAULT_VESSEL_FILE, VesselError, load_vessel, resolve_vessel_path
 
 NODE_NAME = 'wave_source'
@@ -75,8 +75,10 @@ def triangle(t, period):
 class SeaSimulator:
     """Exact piecewise solution of the full model under a regular wave whose frequency may change.
 
-    State z = [X4, X4', X6, X6', cos(phi), sin(phi)] with phi the wave phase; the wave oscillator carries
-    the phase continuously across frequency changes.
+    State z = [X4, X4', X6, X6', cos(phi), sin(phi)] with phi the wave phase (0 at the start: elevation
+    D cos(omega t)); the wave oscillator carries the phase continuously across frequency changes. The ship
+    starts in the steady state of the first wave it meets (it has been at sea, not dropped into the water
+    at rest), given by :meth:`start`; without it the first :meth:`step` starts from rest.
     """
 
     def __init__(self, vessel):
@@ -84,6 +86,16 @@ class SeaSimulator:
         self.z = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
         self._key = None
         self._phi = None
+
+    @staticmethod
+    def steady_state(model, amplitude):
+        """Real state x(0) = Re(Xs) of the periodic forced response to D cos(omega t) (phase 0)."""
+        return steady_state(model, make_forcing(model, 'harmonic', amplitude)).real
+
+    def start(self, omega, amplitude):
+        """Put the ship in the steady state of a wave of ``omega`` rad/s and ``amplitude`` m, phase 0."""
+        self.z = np.concatenate([self.steady_state(group_model(self.vessel, omega, case='full'), amplitude),
+                                 [1.0, 0.0]])
 
     def step(self, omega, amplitude, dt):
         key = (round(omega, 9), amplitude, dt)
@@ -113,6 +125,7 @@ class WaveSource(Node):
         self._rng = np.random.default_rng(self._p['seed'])
         self._t0 = self._now()
         self._omega = self._frequency_at(0.0)
+        self._sim.start(self._omega, float(self._p['amplitude']))
         self._pub_w = self.create_publisher(Float64, 'wave/frequency', QoSProfile(depth=10))
         self._pub_d = self.create_publisher(Float64, 'wave/amplitude', QoSProfile(depth=10))
         self.create_timer(1.0 / self._p['publish_rate'], self._on_wave)

@@ -9,7 +9,7 @@ import pytest
 
 from colcon_support import PACKAGE, ros2run_resolve
 
-EXECUTABLES = ('rollyaw',)
+EXECUTABLES = ('rollyaw', 'rollyaw_node', 'wave_source')
 
 
 def test_install_tree_is_ament_python(colcon_install):

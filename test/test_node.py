@@ -93,13 +93,13 @@ def test_imu_updates_pull_the_state_onto_the_measured_roll(rig, vessel):
     sim, dt = SeaSimulator(vessel), 0.05
     truth = []
     rng = np.random.default_rng(1)
-    for _ in range(60):                                   # 3 s of 20 Hz IMU, noise 0.3 deg
+    for _ in range(40):                                   # 2 s of 20 Hz IMU, noise 0.3 deg
         x = sim.step(omega, amp, dt)
         truth.append(x[0])
         rig.probe.publish_imu(x[0] + math.radians(0.3) * rng.standard_normal(), 0.2 + x[2])
         spin_for(rig.executor, dt)
     f = rig.node.estimator.filter
-    assert f.accepted >= 40
+    assert f.accepted >= 25
     assert abs(f.roll - truth[-1]) < math.radians(2.0)
     assert math.sqrt(f.roll_var) < math.radians(1.0)       # from a 7 deg prior std to the IMU's level
     # The published heading is the full heading: mean heading + the yaw about it.

@@ -14,7 +14,7 @@ from rollyaw_ros import params as P
 from rollyaw_ros.groups import classify, group_model, normalize
 from rollyaw_ros.kalman import FilterConfig
 from rollyaw_ros.natfreq import natural_frequencies
-from rollyaw_ros.node_core import (ERROR, OK, WARN, Estimator, InputClock, ResponseCache, check_amplitude,
+from rollyaw_ros.node_core import (ERROR, LOCKOUT, OK, WARN, Estimator, InputClock, ResponseCache, check_amplitude,
                                    check_frequency, resonance)
 from rollyaw_ros.rao import compute_rao
 from rollyaw_ros.ros_convert import fill_state, imu_roll_yaw, new_state_message, quaternion_from_roll_yaw, \
@@ -163,3 +163,15 @@ def test_estimator_restarts_a_filter_that_overflowed_on_the_unstable_model(vesse
         est.advance(1e6)                      # exp(2 * 0.0065 * 1e6): the covariance overflows
     assert est.resets == 1
     assert np.all(np.isfinite(est.filter.P)) and np.all(np.isfinite(est.state()[4]))
+
+
+def test_estimator_restarts_after_a_gate_lockout(vessel):
+    est = Estimator(vessel, 0.40, 0.5, 'C', None, FilterConfig(), now=0.0)
+    for k in range(20):
+        assert est.measure(0.05 * (k + 1), 0.0, 0.0)
+    for k in range(LOCKOUT - 1):                      # a confident filter meets a roll of 0.3 rad
+        assert not est.measure(1.0 + 0.05 * k, 0.3, 0.0)
+    assert est.lockouts == 0 and est.gated_in_a_row == LOCKOUT - 1
+    assert est.measure(1.5, 0.3, 0.0)                 # the 10th: restart from the prior, then accepted
+    assert est.lockouts == 1 and est.gated_in_a_row == 0 and est.ungated_left == LOCKOUT - 1
+    assert est.filter.roll == pytest.approx(0.3, abs=0.02)
