@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from test_support import run_cli
-from rollyaw_ros.groups import TERMS, normalize, reduced_model
+from rollyaw_ros.groups import normalize, reduced_model
 from rollyaw_ros.timedomain import make_forcing, simulate, time_grid
 
 UNIT_NAMES = {'b44': 'b44_1_s', 'c44': 'c44_1_s2', 'a46': 'a46', 'b46': 'b46_1_s', 'a64': 'a64',

@@ -1,12 +1,11 @@
 """Vessel file loading, validation, unit conversion and interpolation policy."""
 import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 
-from rollyaw_ros.vessel import (OutOfRangeError, VesselError, default_vessel, load_vessel, resolve_vessel_path,
+from rollyaw_ros.vessel import (OutOfRangeError, VesselError, load_vessel, resolve_vessel_path,
                                 write_vessel)
 
 from test_support import ROOT, run_cli

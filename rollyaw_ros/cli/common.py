@@ -17,9 +17,13 @@ class CliError(Exception):
     """A user error: printed as one line, exit status 2."""
 
 
-def parse_omega(text):
-    """'START:STOP:STEP' (STOP included when it falls on the grid) or a comma list, rad/s -> array."""
+def parse_grid(text, option, unit, *, allow_zero=False, max_count=10_000_000):
+    """'START:STOP:STEP' (STOP included when it falls on the grid) or a comma list -> array.
+
+    Values must be finite and > 0 (>= 0 with ``allow_zero``); ``option`` and ``unit`` name them in errors.
+    """
     text = text.strip()
+    bound = '>= 0' if allow_zero else '> 0'
     try:
         if ':' in text:
             parts = [float(p) for p in text.split(':')]
@@ -28,33 +32,64 @@ def parse_omega(text):
             start, stop, step = parts
             if not all(map(math.isfinite, parts)) or step <= 0 or stop < start:
                 raise argparse.ArgumentTypeError(
-                    f'--omega {text!r}: need finite START <= STOP and STEP > 0 (rad/s)')
+                    f'{option} {text!r}: need finite START <= STOP and STEP > 0 ({unit})')
             n = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if n > 10_000_000:
-                raise argparse.ArgumentTypeError(f'--omega {text!r}: {n} frequencies is too many (max 1e7)')
-            values = start + step * np.arange(n)
+            if n > max_count:
+                raise argparse.ArgumentTypeError(f'{option} {text!r}: {n} values is too many (max {max_count:g})')
+            values = np.round(start + step * np.arange(n), 12)
         else:
             values = np.array([float(p) for p in text.split(',') if p.strip()])
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f'--omega {text!r}: expected START:STOP:STEP or a comma list of frequencies in rad/s') from None
+            f'{option} {text!r}: expected START:STOP:STEP or a comma list of values in {unit}') from None
     if values.size == 0:
-        raise argparse.ArgumentTypeError('--omega: no frequencies given')
+        raise argparse.ArgumentTypeError(f'{option}: no values given')
     if not np.all(np.isfinite(values)):
-        raise argparse.ArgumentTypeError(f'--omega {text!r}: frequencies must be finite')
-    if np.any(values <= 0):
-        raise argparse.ArgumentTypeError(f'--omega {text!r}: frequencies must be > 0 rad/s')
+        raise argparse.ArgumentTypeError(f'{option} {text!r}: values must be finite')
+    if np.any(values < 0) or (not allow_zero and np.any(values == 0)):
+        raise argparse.ArgumentTypeError(f'{option} {text!r}: values must be {bound} {unit}')
     return values
 
 
-def positive_float(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f'{text!r} must be a finite number > 0')
-    return value
+def parse_omega(text):
+    """Wave frequencies in rad/s: 'START:STOP:STEP' or a comma list, every one > 0."""
+    return parse_grid(text, '--omega', 'rad/s')
+
+
+def number(low=None, high=None, *, integer=False, low_open=False, high_open=False):
+    """An argparse type: a finite number (a whole number with ``integer``) within [low, high]; an end
+    flagged open is excluded. ``None`` leaves that side unbounded."""
+    lo_sign, hi_sign = ('>' if low_open else '>='), ('<' if high_open else '<=')
+    if low is not None and high is not None:
+        need = f"in {'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+    elif low is not None:
+        need = f'{lo_sign} {low:g}'
+    elif high is not None:
+        need = f'{hi_sign} {high:g}'
+    else:
+        need = ''
+
+    def convert(text):
+        try:
+            value = int(text) if integer else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is not {'a whole number' if integer else 'a number'}") from None
+        ok = math.isfinite(value)
+        if ok and low is not None:
+            ok = value > low if low_open else value >= low
+        if ok and high is not None:
+            ok = value < high if high_open else value <= high
+        if not ok:
+            kind = 'whole number' if integer else 'finite number'
+            raise argparse.ArgumentTypeError(f'{text!r} must be a {kind} {need}'.rstrip())
+        return value
+    return convert
+
+
+positive_float = number(0.0, low_open=True)
+nonnegative_float = number(0.0)
+finite_float = number()
 
 
 def add_vessel_options(parser, omega=True):

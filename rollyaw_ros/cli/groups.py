@@ -7,10 +7,10 @@ import math
 import numpy as np
 
 from ..closedform import family, solve_closed
-from ..groups import TERMS, classify, normalize, reduced_model, threshold_of
+from ..groups import classify, normalize, reduced_model, threshold_of
 from ..timedomain import initial_state, make_forcing, simulate, time_grid
-from .common import (CliError, add_format_option, add_vessel_options, omega_from_args, parse_omega,
-                     positive_float, vessel_from_args, write_columns)
+from .common import (CliError, add_format_option, add_vessel_options, finite_float, nonnegative_float,
+                     omega_from_args, parse_omega, positive_float, vessel_from_args, write_columns)
 
 # Table-3 column order, with the unit of each normalized term in its column name.
 TABLE_COLUMNS = (('b44', 'b44_1_s'), ('c44', 'c44_1_s2'), ('a46', 'a46'), ('b46', 'b46_1_s'),
@@ -31,26 +31,6 @@ def _threshold(text):
         return threshold_of(None, text)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
-
-
-def _nonnegative(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f'{text!r} must be a finite number >= 0')
-    return value
-
-
-def _finite(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f'{text!r} must be finite')
-    return value
 
 
 def _ic(text):
@@ -80,7 +60,7 @@ def _add_simulation_options(parser, plot):
     parser.add_argument('--out-of-range', choices=('error', 'clamp'), default='error',
                         help='omega outside the vessel table: error (default) or clamp to the table end')
     _add_case_options(parser, required=False)
-    parser.add_argument('--t-end', type=_nonnegative, default=60.0, metavar='S', help='end time, s (default 60)')
+    parser.add_argument('--t-end', type=nonnegative_float, default=60.0, metavar='S', help='end time, s (default 60)')
     parser.add_argument('--dt', type=positive_float, default=0.05, metavar='S', help='output step, s (default 0.05)')
     parser.add_argument('--forcing', choices=('constant', 'harmonic', 'none'), default='constant',
                         help='constant D f (the paper\'s Appendix, default), harmonic D Re(f e^{i(wt+eps)}), '
@@ -88,9 +68,9 @@ def _add_simulation_options(parser, plot):
     parser.add_argument('--method', choices=('numeric', 'closed'), default='numeric',
                         help='numeric: exact matrix-exponential solver (any group, default); closed: the '
                              'Appendix closed form (A.2)-(A.8), constant forcing, groups that have one')
-    parser.add_argument('--wave-amplitude', type=_nonnegative, default=1.0, metavar='M',
+    parser.add_argument('--wave-amplitude', type=nonnegative_float, default=1.0, metavar='M',
                         help='wave amplitude D, m (default 1.0: responses per metre of wave amplitude)')
-    parser.add_argument('--phase-deg', type=_finite, default=0.0, metavar='DEG',
+    parser.add_argument('--phase-deg', type=finite_float, default=0.0, metavar='DEG',
                         help='phase eps of the harmonic forcing, degrees (default 0; the paper\'s '
                              'sin(wt + eps_p) form is eps = eps_p - 90)')
 

@@ -5,62 +5,14 @@ import argparse
 import json
 import math
 
-import numpy as np
 
-from .common import CliError, add_format_option, add_vessel_options, parse_omega, positive_float, \
-    vessel_from_args, write_columns
+from .common import (CliError, add_format_option, add_vessel_options, nonnegative_float, number, parse_grid,
+                     parse_omega, positive_float, vessel_from_args, write_columns)
 
 
 def _horizons(text):
     """'START:STOP:STEP' (s, STOP included when on the grid) or a comma list of seconds >= 0."""
-    text = text.strip()
-    try:
-        if ':' in text:
-            start, stop, step = (float(p) for p in text.split(':'))
-            if not all(map(math.isfinite, (start, stop, step))) or step <= 0 or stop < start or start < 0:
-                raise argparse.ArgumentTypeError(f'--horizon {text!r}: need 0 <= START <= STOP and STEP > 0 (s)')
-            n = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if n > 10_000:
-                raise argparse.ArgumentTypeError(f'--horizon {text!r}: {n} horizons is too many (max 10000)')
-            values = np.round(start + step * np.arange(n), 10)
-        else:
-            values = np.array([float(p) for p in text.split(',') if p.strip()])
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'--horizon {text!r}: expected START:STOP:STEP or a comma list of '
-                                         'seconds') from None
-    if values.size == 0 or not np.all(np.isfinite(values)) or np.any(values < 0):
-        raise argparse.ArgumentTypeError(f'--horizon {text!r}: horizons must be finite seconds >= 0')
-    return values
-
-
-def _nonnegative(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value) or value < 0:
-        raise argparse.ArgumentTypeError(f'{text!r} must be a finite number >= 0')
-    return value
-
-
-def _whole(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a whole number') from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f'{text!r} must be >= 1')
-    return value
-
-
-def _probability(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not 0 < value <= 1:
-        raise argparse.ArgumentTypeError(f'{text!r} must be in (0, 1]')
-    return value
+    return parse_grid(text, '--horizon', 's', allow_zero=True, max_count=10_000)
 
 
 def _filters(text):
@@ -83,8 +35,8 @@ def _add_run_options(p):
     p.add_argument('--seed', type=int, default=0, help='random seed (default 0)')
     p.add_argument('--duration', type=positive_float, default=300.0, help='length of each run, s (default 300)')
     p.add_argument('--imu-rate', type=positive_float, default=10.0, help='IMU rate, Hz (default 10)')
-    p.add_argument('--runs', type=_whole, default=10, help='Monte Carlo runs per frequency (default 10)')
-    p.add_argument('--burn-in', type=_nonnegative, default=60.0,
+    p.add_argument('--runs', type=number(1, integer=True), default=10, help='Monte Carlo runs per frequency (default 10)')
+    p.add_argument('--burn-in', type=nonnegative_float, default=60.0,
                    help='seconds excluded from RMS errors and forecast origins (default 60)')
     p.add_argument('--horizon', type=_horizons, default=_horizons('0:30:0.5'), metavar='START:STOP:STEP',
                    help='forecast horizons, s, multiples of the IMU period (default 0:30:0.5)')
@@ -100,13 +52,13 @@ def _add_run_options(p):
                    help='roll measurement noise std, deg (default 0.5)')
     p.add_argument('--yaw-sigma-deg', type=positive_float, default=math.degrees(d.yaw_sigma),
                    help='yaw measurement noise std, deg (default 0.5)')
-    p.add_argument('--roll-accel-psd', type=_nonnegative, default=d.roll_accel_psd,
+    p.add_argument('--roll-accel-psd', type=nonnegative_float, default=d.roll_accel_psd,
                    help=f'roll acceleration noise PSD, rad^2/s^3 (truth and filters; default {d.roll_accel_psd:g})')
-    p.add_argument('--yaw-accel-psd', type=_nonnegative, default=d.yaw_accel_psd,
+    p.add_argument('--yaw-accel-psd', type=nonnegative_float, default=d.yaw_accel_psd,
                    help=f'yaw acceleration noise PSD, rad^2/s^3 (default {d.yaw_accel_psd:g})')
-    p.add_argument('--wave-psd', type=_nonnegative, default=d.wave_psd,
+    p.add_argument('--wave-psd', type=nonnegative_float, default=d.wave_psd,
                    help=f'filter wave-state diffusion PSD, m^2/s (the truth wave is harmonic; default {d.wave_psd:g})')
-    p.add_argument('--gate-probability', type=_probability, default=d.gate_probability,
+    p.add_argument('--gate-probability', type=number(0.0, 1.0, low_open=True), default=d.gate_probability,
                    help=f'innovation gate probability (default {d.gate_probability:g}; 1 = no gate)')
     p.add_argument('--heading-time-constant', type=positive_float, default=d.heading_time_constant,
                    help=f'mean-heading low-pass time constant, s (default {d.heading_time_constant:g})')

@@ -11,7 +11,7 @@ from ..strip.hull import load_hull
 from ..strip.integrate import build_vessel, integrate
 from ..strip.viscous import fraction_of_critical, ikeda
 from ..vessel import load_vessel, write_vessel
-from .common import CliError, add_format_option, parse_omega, positive_float, write_columns
+from .common import CliError, add_format_option, finite_float, number, parse_omega, positive_float, write_columns
 
 DEFAULT_RHO = 1025.0
 DEFAULT_G = 9.81
@@ -29,36 +29,6 @@ def _x_ref(text):
     return value
 
 
-def _fraction(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not 0 <= value < 1:
-        raise argparse.ArgumentTypeError(f'{text!r}: a fraction of critical damping must be in [0, 1)')
-    return value
-
-
-def _finite(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f'{text!r} must be finite')
-    return value
-
-
-def _panels(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'--panels {text!r} is not an integer') from None
-    if not 4 <= value <= 400:
-        raise argparse.ArgumentTypeError(f'--panels {value}: must be in 4..400 panels per half section')
-    return value
-
-
 def register(commands, plots):
     p = commands.add_parser(
         'strip', help='strip theory (Salvesen-Tuck-Faltinsen; Frank close-fit or Lewis sections): '
@@ -68,16 +38,16 @@ def register(commands, plots):
     p.add_argument('--omega', type=parse_omega, required=True, metavar='START:STOP:STEP|W1,W2,...',
                    help='wave frequencies of the coefficient table, rad/s (strictly increasing)')
     p.add_argument('--out', required=True, metavar='VESSEL.yaml', help='vessel file to write (SI)')
-    p.add_argument('--kg', type=_finite, metavar='M', help='KG, centre of gravity above the keel, m '
+    p.add_argument('--kg', type=finite_float, metavar='M', help='KG, centre of gravity above the keel, m '
                    '(or mass_properties.kg in HULL)')
     p.add_argument('--r44', type=positive_float, metavar='M', help='roll radius of gyration about the x axis, m')
     p.add_argument('--r66', type=positive_float, metavar='M', help='yaw radius of gyration about the yaw axis, m')
-    p.add_argument('--i46', type=_finite, metavar='KG_M2', help='roll-yaw product of inertia, kg m^2 '
+    p.add_argument('--i46', type=finite_float, metavar='KG_M2', help='roll-yaw product of inertia, kg m^2 '
                    '(enters M as -I46, Eq. 7); required, write 0 if none')
     p.add_argument('--method', choices=('frank', 'lewis'), default='frank',
                    help='2-D sections: frank (close-fit panels, default) or lewis (Lewis form of each '
                    "section's B, T, area; Ursell-Tasai multipoles)")
-    p.add_argument('--panels', type=_panels, default=32, metavar='N',
+    p.add_argument('--panels', type=number(4, 400, integer=True), default=32, metavar='N',
                    help='Frank panels per half section (default 32)')
     p.add_argument('--no-lid', action='store_true',
                    help='Frank without the interior lid (irregular frequencies are then not removed)')
@@ -88,7 +58,7 @@ def register(commands, plots):
     p.add_argument('--x-ref', type=_x_ref, default='lcb', metavar='lcb|X',
                    help='x of the yaw axis in the hull frame, m, or lcb (default: the centre of buoyancy)')
     visc = p.add_mutually_exclusive_group()
-    visc.add_argument('--b44-visc-fraction', type=_fraction, metavar='ZETA',
+    visc.add_argument('--b44-visc-fraction', type=number(0.0, 1.0, high_open=True), metavar='ZETA',
                       help='viscous roll damping B44* as a fraction of critical at the roll natural frequency')
     visc.add_argument('--b44-visc-ikeda', type=positive_float, metavar='PHI_A_DEG',
                       help='viscous roll damping B44* by Ikeda (friction + eddy making, zero speed, naked '
