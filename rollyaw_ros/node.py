@@ -12,9 +12,15 @@ counted, and the timer keeps publishing the last good state.
 from __future__ import annotations
 
 import math
+import os
 import sys
 
-import numpy as np
+# The node's matrices are 4x4 to 14x14: BLAS threads gain nothing there and, competing with DDS threads
+# and other nodes for the cores, made each matrix exponential 10x to 100x slower in measurements. Set before
+# the first numpy import (an explicit OPENBLAS_NUM_THREADS in the environment wins).
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+
+import numpy as np  # noqa: E402
 import rclpy
 import rclpy.exceptions
 import rclpy.logging
@@ -59,6 +65,7 @@ class RollYawNode(Node):
         self._vessel = vessel
         self._cache = ResponseCache(vessel, *P.case_and_threshold(self._p))
         self._est = None              # Estimator, once a valid frequency and amplitude have arrived
+        self._pending_sea = {}        # sea-state change for the filter at the next tick
         self._omega = self._amplitude = self._response = None
         self._res = None              # node_core.Resonance of the current sea state
         self._res_flag = None         # last published rollyaw/resonance value
@@ -172,7 +179,11 @@ class RollYawNode(Node):
             self._fault('imu', exc)
 
     def _sea_changed(self, **change):
-        """A new valid frequency or amplitude (or model parameters): update the filter and the resonance."""
+        """A new valid frequency or amplitude: resonance now, the filter's model at the next timer tick.
+
+        Coalescing model switches to the update rate keeps a fast wave input cheap (a switch costs the filter
+        a new discretization); outputs computed from the cache (rollyaw/rao, resonance) follow every input.
+        """
         if self._omega is None or self._amplitude is None:
             return
         if self._est is None:
@@ -181,10 +192,15 @@ class RollYawNode(Node):
                                   P.filter_config(self._p), self._now())
             self.get_logger().info(f'sea state received: omega {self._omega:g} rad/s, amplitude '
                                    f'{self._amplitude:g} m; filter running')
-        elif change:
-            self._est.advance(self._now())
-            self._est.set_sea(**change)
+        else:
+            self._pending_sea.update(change)
         self._update_resonance()
+
+    def _apply_pending_sea(self, now):
+        if self._pending_sea:
+            self._est.advance(now)
+            self._est.set_sea(**self._pending_sea)
+            self._pending_sea = {}
 
     # ------------------------------------------------------------------------------------------ resonance
     def _update_resonance(self):
@@ -228,14 +244,16 @@ class RollYawNode(Node):
             if self._est is None:
                 return
             now = self.get_clock().now()
-            self._est.advance(now.nanoseconds * 1e-9)
+            t = now.nanoseconds * 1e-9
+            self._apply_pending_sea(t)
+            self._est.advance(t)
             roll, yaw, roll_rate, yaw_rate, cov_o, cov_r = self._est.state()
             rc.fill_state(self._state_msg, now.to_msg(), roll, yaw, roll_rate, yaw_rate, cov_o, cov_r)
             self._pub_state.publish(self._state_msg)
-            if self._horizons.size:
-                f = self._est.filter.forecast(self._horizons)
+            rows = self._horizons.size
+            if rows:
                 buf = self._forecast_buf
-                buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = f.roll_rad, f.roll_var, f.yaw_rad, f.yaw_var
+                buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = self._est.forecast(self._p['forecast_step'], rows)
                 self._forecast_msg.data = buf.ravel()
             self._pub_forecast.publish(self._forecast_msg)
         except Exception as exc:  # noqa: BLE001
@@ -410,6 +428,7 @@ class RollYawNode(Node):
                 self._response = self._cache.get(self._omega)
                 self._publish_rao()
             if self._est is not None:
+                self._apply_pending_sea(self._now())
                 self._est.advance(self._now())
                 self._est.set_sea(vessel=self._vessel, case=case, threshold=threshold)
             self.get_logger().info(f'model: {self._vessel.name}, case {p["case"]} (threshold '

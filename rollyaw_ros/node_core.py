@@ -204,6 +204,7 @@ class Estimator:
         self.gated_in_a_row = 0
         self.ungated_left = 0
         self.last_nis = math.nan
+        self._fc_key = self._fc_ops = None
 
     def _set_config(self, config):
         self.config = config
@@ -279,6 +280,32 @@ class Estimator:
             self._args['threshold'] = None
         if kwargs.get('threshold') is not None:
             self._args['case'] = None
+
+    def forecast(self, step, rows):
+        """(roll, roll_var, yaw, yaw_var) arrays at step, 2 step, ... rows * step seconds ahead: the same
+        mean and variance as ``RollYawFilter.forecast`` (yaw about the mean heading), built from powers of
+        the one-step transition, Phi(k h) = Phi(h)^k and Q(k h) = Phi(h) Q((k-1) h) Phi(h)' + Q(h), which is
+        exact. The per-row operators are cached per model, so a model switch costs one matrix exponential
+        and ``rows`` small products instead of one exponential per row."""
+        f = self.filter
+        key = self._fc_key
+        if key is None or key[0] is not f.model or key[1:] != (step, rows):
+            phi, q = f.transition(step)
+            g = np.empty((rows, 2, phi.shape[0]))
+            qd = np.empty((rows, 2))
+            power, acc = phi.copy(), q.copy()
+            for k in range(rows):
+                if k:
+                    power = phi @ power
+                    acc = phi @ acc @ phi.T + q
+                g[k, 0], g[k, 1] = power[ROLL], power[YAW]
+                qd[k] = acc[ROLL, ROLL], acc[YAW, YAW]
+            self._fc_key, self._fc_ops = (f.model, step, rows), (g, qd)
+        g, qd = self._fc_ops
+        x, p = f.x, f.P
+        mean = g @ x
+        var = ((g @ p) * g).sum(axis=-1) + qd
+        return mean[:, 0], var[:, 0], mean[:, 1], var[:, 1]
 
     def reconfigure(self, config):
         """New noise/gate settings: the filter restarts from its prior (RollYawFilter has no config setter)."""

@@ -15,9 +15,15 @@ grow (doubling time about 100 s); a sweep crosses that band in seconds.
 from __future__ import annotations
 
 import math
+import os
 import sys
 
-import numpy as np
+# The node's matrices are 4x4 to 14x14: BLAS threads gain nothing there and, competing with DDS threads
+# and other nodes for the cores, made each matrix exponential 10x to 100x slower in measurements. Set before
+# the first numpy import (an explicit OPENBLAS_NUM_THREADS in the environment wins).
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+
+import numpy as np  # noqa: E402
 import rclpy
 import rclpy.exceptions
 import rclpy.logging

@@ -84,7 +84,7 @@ def test_outputs_match_core_library_at_same_omega(rig, vessel):
     want = est.filter.forecast(np.arange(1, 31) * 1.0)
     np.testing.assert_allclose(table[:, 0], np.arange(1, 31))
     np.testing.assert_allclose(table[:, 1:], np.stack([want.roll_rad, want.roll_var, want.yaw_rad,
-                                                       want.yaw_var], axis=1), rtol=1e-12, atol=0)
+                                                       want.yaw_var], axis=1), rtol=1e-9, atol=1e-15)
 
 
 def test_imu_updates_pull_the_state_onto_the_measured_roll(rig, vessel):
