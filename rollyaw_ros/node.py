@@ -20,13 +20,13 @@ import sys
 # the first numpy import (an explicit OPENBLAS_NUM_THREADS in the environment wins).
 os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
+from .ros_main import quiet_startup_signals, run  # noqa: E402 - light; before the heavy imports below
+
+quiet_startup_signals('rollyaw_node')
+
 import numpy as np  # noqa: E402
-import rclpy
-import rclpy.exceptions
-import rclpy.logging
 from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import Imu
@@ -112,6 +112,8 @@ class RollYawNode(Node):
         self._recent[cls] = (count + 1, reason)
 
     def _fault(self, where, exc):
+        if not self.context.ok():       # shutting down (a signal): publishers and timers are going away
+            return
         self._faults += 1
         self._last_fault = f'{where}: {type(exc).__name__}: {exc}'
         self.get_logger().error(f'internal fault in {self._last_fault}', throttle_duration_sec=THROTTLE_S)
@@ -462,24 +464,7 @@ class RollYawNode(Node):
 
 def main(args=None):
     """Entry point of ``ros2 run rollyaw_ros rollyaw_node [--ros-args ...]``; returns the exit code."""
-    rclpy.init(args=args)
-    try:
-        node = RollYawNode()
-    except (ConfigError, rclpy.exceptions.ParameterException) as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'cannot start: {exc}')
-        rclpy.try_shutdown()
-        return 1
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run(RollYawNode, NODE_NAME, startup_errors=(ConfigError,), args=args)
 
 
 if __name__ == '__main__':

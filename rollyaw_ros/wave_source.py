@@ -23,12 +23,12 @@ import sys
 # the first numpy import (an explicit OPENBLAS_NUM_THREADS in the environment wins).
 os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
+from .ros_main import quiet_startup_signals, run  # noqa: E402 - light; before the heavy imports below
+
+quiet_startup_signals('wave_source')
+
 import numpy as np  # noqa: E402
-import rclpy
-import rclpy.exceptions
-import rclpy.logging
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, qos_profile_sensor_data
 from scipy.linalg import expm
@@ -223,24 +223,7 @@ class WaveSource(Node):
 
 def main(args=None):
     """Entry point of ``ros2 run rollyaw_ros wave_source [--ros-args ...]``; returns the exit code."""
-    rclpy.init(args=args)
-    try:
-        node = WaveSource()
-    except (ValueError, rclpy.exceptions.ParameterException) as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(f'cannot start: {exc}')
-        rclpy.try_shutdown()
-        return 1
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return run(WaveSource, NODE_NAME, startup_errors=(ValueError,), args=args)
 
 
 if __name__ == '__main__':

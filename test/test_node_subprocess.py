@@ -1,9 +1,10 @@
 """The colcon-installed rollyaw_node, started exactly as ``ros2 run rollyaw_ros rollyaw_node --ros-args
 --params-file ...`` starts it, driven over topics from this process and stopped by SIGINT or SIGTERM with
-exit code 0 and no traceback."""
+exit code 0 and no traceback (also when the signal arrives while it is starting up)."""
 import re
 import signal
 import subprocess
+import time
 
 import pytest
 import yaml
@@ -83,3 +84,17 @@ def test_installed_node_refuses_an_invalid_params_file(colcon_install, tmp_path)
     assert proc.returncode == 1
     assert 'roll_limit_angle 0.5 rad must be >= roll_warning_angle 0.6 rad' in proc.stderr + proc.stdout
     assert 'Traceback' not in proc.stderr + proc.stdout
+
+
+@pytest.mark.parametrize('delay', [0.3, 0.9])
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_signal_while_starting_up_exits_0_without_traceback(colcon_install, sig, delay):
+    """A signal during the imports (0.3 s) or while rclpy starts and the node is built (0.9 s) ends the
+    process as quietly as one during spin."""
+    _, env = colcon_install
+    _, exe = ros2run_resolve('rollyaw_node', env)
+    proc = subprocess.Popen([exe], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    time.sleep(delay)
+    proc.send_signal(sig)
+    out, _ = proc.communicate(timeout=20)
+    assert proc.returncode == 0 and 'Traceback' not in out, out
