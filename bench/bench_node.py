@@ -272,6 +272,7 @@ def rows(quick):
         lock.close()
     ms = 1e3
     mem_note = (f'{mem_rate} Hz distinct omega + 50 Hz imu; {"QUICK: 20 s vs 5 s" if quick else "600 s vs 60 s"}; '
+                f'growth {rss_late - rss_early:+d} KiB; '
                 f'relay RSS {relay_rss / 1024:.0f} MiB; exit codes {codes["node"]}/{codes["relay"]} on SIGINT')
     return [
         Row('node latency median, new omega (cache miss)', miss['node'][0] * ms, 'bare relay median',
