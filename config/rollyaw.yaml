@@ -64,8 +64,8 @@ rollyaw_node:
     # this mean, the yaw in rollyaw/state the full heading. s, [1.0, 36000.0].
     heading_time_constant: 120.0
 
-    # A runtime change of any filter parameter above restarts the filter from its prior (the estimate is
-    # rebuilt from the next IMU messages); model and timing parameters keep the filter state.
+    # A runtime change of any filter parameter above takes effect at the next step; the filter keeps its
+    # state and covariance (as it does for model and timing parameters).
 
     # ---------------------------------------------------------------- resonance warning
     # Resonance WARN while |omega/wn - 1| < resonance_band, wn the coupled natural frequency of Eq. (31) at

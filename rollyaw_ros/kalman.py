@@ -231,21 +231,43 @@ class RollYawFilter:
         sea = self._build(vessel, omega, amplitude, case, threshold)
         self._commit(sea)
         kf = KalmanFilter(dim_x=NX, dim_z=2)
-        kf.x = np.zeros((NX, 1))
-        kf.P = initial_covariance(self._a, self._config, self._amplitude)
         kf.H = np.zeros((2, NX))
         kf.H[0, ROLL] = 1.0
         kf.H[1, YAW] = kf.H[1, HEADING] = 1.0
-        kf.R = np.diag([self._config.roll_sigma ** 2, self._config.yaw_sigma ** 2])
         self._kf = kf
-        self._gate = {k: _gate_threshold(k, self._config.gate_probability) for k in (1, 2)}
         self._h1 = {0: kf.H[:1].copy(), 1: kf.H[1:].copy()}
-        self._r1 = {0: kf.R[:1, :1].copy(), 1: kf.R[1:, 1:].copy()}
-        self._yaw_ref = None
+        self._apply_noise()
         self._t = 0.0
         self._accepted = 0
         self._rejected = 0
+        self.reset()
+
+    def _apply_noise(self):
+        """Measurement noise and gate thresholds from the configuration."""
+        kf = self._kf
+        kf.R = np.diag([self._config.roll_sigma ** 2, self._config.yaw_sigma ** 2])
+        self._r1 = {0: kf.R[:1, :1].copy(), 1: kf.R[1:, 1:].copy()}
+        self._gate = {k: _gate_threshold(k, self._config.gate_probability) for k in (1, 2)}
+
+    def reset(self):
+        """Restart from the prior of the current sea (random-phase wave, unknown mean heading); the sea, the
+        configuration and the accepted/rejected counts stay. For recovery from divergence."""
+        self._kf.x = np.zeros((NX, 1))
+        self._kf.P = initial_covariance(self._a, self._config, self._amplitude)
+        self._yaw_ref = None
         self._last_nis = math.nan
+
+    def set_config(self, config):
+        """New noise, gate and mean-heading settings; the state and covariance carry over. Raises ValueError
+        (nothing changed) on a bad value."""
+        config = config.validated()
+        a = self._a
+        if config.heading_time_constant != self._config.heading_time_constant:
+            a = continuous_model(self._model, config.heading_time_constant)
+        self._config = config
+        self._commit(dict(vessel=self._vessel, omega=self._omega, amplitude=self._amplitude, case=self._case,
+                          threshold=self._threshold, model=self._model, a=a))
+        self._apply_noise()
 
     # ------------------------------------------------------------------------------------ model switching
     def _build(self, vessel, omega, amplitude, case, threshold):
@@ -346,23 +368,22 @@ class RollYawFilter:
         self._kf.predict(F=phi, Q=q)
         self._t += dt
 
-    def update(self, roll, yaw):
-        """Measurement update from roll and yaw (rad). ``yaw`` is the raw heading/yaw angle, wrapped or not;
-        the filter removes the mean heading itself. Either may be None/NaN (that component is skipped).
-        Returns True if accepted, False if gated out (or if both are missing)."""
+    def _innovation(self, roll, yaw):
+        """(rows of H, R, z, v, nis, dof) of a roll / raw-yaw measurement (rad; None/NaN = missing), or None
+        when both are missing. The yaw is unwrapped about the prediction; the first yaw fixes the
+        reference of the mean heading (so before it the yaw innovation is zero)."""
         zr = math.nan if roll is None else float(roll)
         zy = math.nan if yaw is None else float(yaw)
         if math.isinf(zr) or math.isinf(zy):
             raise ValueError(f'measurements must be finite or NaN (missing), got roll={roll!r}, yaw={yaw!r}')
         have_r, have_y = not math.isnan(zr), not math.isnan(zy)
         if not (have_r or have_y):
-            return False
+            return None
         x, p = self._kf.x, self._kf.P
+        predicted = x[YAW, 0] + x[HEADING, 0]
         if have_y:
-            predicted = x[YAW, 0] + x[HEADING, 0]
-            if self._yaw_ref is None:
-                self._yaw_ref = zy - predicted
-            zy = predicted + (zy - self._yaw_ref - predicted + math.pi) % (2.0 * math.pi) - math.pi
+            ref = zy - predicted if self._yaw_ref is None else self._yaw_ref
+            zy = predicted + (zy - ref - predicted + math.pi) % (2.0 * math.pi) - math.pi
         # innovation and its covariance S = H P H' + R, written out for the two fixed rows of H
         vr, vy = zr - x[ROLL, 0], zy - predicted if have_y else math.nan
         s_rr = p[ROLL, ROLL] + self._kf.R[0, 0]
@@ -370,37 +391,70 @@ class RollYawFilter:
         if have_r and have_y:
             s_ry = p[ROLL, YAW] + p[ROLL, HEADING]
             nis = (s_yy * vr * vr - 2.0 * s_ry * vr * vy + s_rr * vy * vy) / (s_rr * s_yy - s_ry * s_ry)
-            h, r, zz, k = self._kf.H, self._kf.R, np.array([[zr], [zy]]), 2
-        elif have_r:
-            nis = vr * vr / s_rr
-            h, r, zz, k = self._h1[0], self._r1[0], np.array([[zr]]), 1
-        else:
-            nis = vy * vy / s_yy
-            h, r, zz, k = self._h1[1], self._r1[1], np.array([[zy]]), 1
-        nis = float(nis)
+            return self._kf.H, self._kf.R, np.array([[zr], [zy]]), float(nis), 2, ref if have_y else None
+        if have_r:
+            return self._h1[0], self._r1[0], np.array([[zr]]), float(vr * vr / s_rr), 1, None
+        return self._h1[1], self._r1[1], np.array([[zy]]), float(vy * vy / s_yy), 1, ref
+
+    def nis(self, roll, yaw):
+        """(normalized innovation squared, degrees of freedom) the measurement would have; no side effects.
+        (nan, 0) when both are missing."""
+        inn = self._innovation(roll, yaw)
+        return (math.nan, 0) if inn is None else (inn[3], inn[4])
+
+    def update(self, roll, yaw, gate=True):
+        """Measurement update from roll and yaw (rad). ``yaw`` is the raw heading/yaw angle, wrapped or not;
+        the filter removes the mean heading itself. Either may be None/NaN (that component is skipped).
+        With ``gate`` (default) an innovation beyond the chi-square gate is rejected; ``gate=False`` takes it
+        regardless (re-acquisition after :meth:`reset`). Returns True if accepted, False if gated out (or if
+        both are missing)."""
+        inn = self._innovation(roll, yaw)
+        if inn is None:
+            return False
+        h, r, z, nis, dof, ref = inn
         self._last_nis = nis
-        if nis > self._gate[k]:
+        if gate and nis > self._gate[dof]:
             self._rejected += 1
             return False
-        self._kf.update(zz, R=r, H=h)
+        if ref is not None:
+            self._yaw_ref = ref
+        self._kf.update(z, R=r, H=h)
         self._accepted += 1
         return True
 
     # ---------------------------------------------------------------------------------------------- forecast
     def _horizon_operators(self, horizons):
+        """Per-horizon rows of Phi (roll, yaw) and Q diagonals, cached per horizon grid for the active model.
+
+        A uniform grid h, 2h, ... (optionally starting at 0) uses powers of the one-step transition,
+        Phi(kh) = Phi(h)^k, Q(kh) = Phi(h) Q((k-1)h) Phi(h)' + Q(h), which is exact and costs one matrix
+        exponential per grid instead of one per horizon."""
         key = horizons.tobytes()
         entry = self._horizon_cache.get(key)
-        if entry is None:
-            g = np.empty((horizons.size, 2, NX))
-            qd = np.empty((horizons.size, 2))
+        if entry is not None:
+            return entry
+        g = np.empty((horizons.size, 2, NX))
+        qd = np.empty((horizons.size, 2))
+        start = 1 if horizons.size and horizons[0] == 0.0 else 0
+        step = horizons[start] if horizons.size > start else 0.0
+        uniform = step > 0 and np.allclose(horizons[start:], step * np.arange(1, horizons.size - start + 1),
+                                           rtol=0, atol=1e-12 * max(1.0, horizons[-1]))
+        if uniform:
+            phi, q = self.transition(float(step))
+            power, acc = np.eye(NX), np.zeros((NX, NX))
+            if start:
+                g[0], qd[0] = power[[ROLL, YAW]], 0.0
+            for i in range(start, horizons.size):
+                power, acc = phi @ power, phi @ acc @ phi.T + q
+                g[i], qd[i] = power[[ROLL, YAW]], (acc[ROLL, ROLL], acc[YAW, YAW])
+        else:
             for i, h in enumerate(horizons):
                 phi, q = shared_discretize(self._a, self._q, float(h))
-                g[i, 0], g[i, 1] = phi[ROLL], phi[YAW]
-                qd[i] = q[ROLL, ROLL], q[YAW, YAW]
-            entry = (g, qd)
-            self._horizon_cache[key] = entry
-            if len(self._horizon_cache) > 4:
-                self._horizon_cache.popitem(last=False)
+                g[i], qd[i] = phi[[ROLL, YAW]], (q[ROLL, ROLL], q[YAW, YAW])
+        entry = (g, qd)
+        self._horizon_cache[key] = entry
+        if len(self._horizon_cache) > 4:
+            self._horizon_cache.popitem(last=False)
         return entry
 
     def forecast(self, horizons):

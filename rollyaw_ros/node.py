@@ -437,7 +437,7 @@ class RollYawNode(Node):
                                    f'{self._cache.threshold:g}), table groups {self._table_groups()}')
         if changed & set(P.FILTER_FIELDS) and self._est is not None:
             self._est.reconfigure(P.filter_config(p))
-            self.get_logger().info('filter noise/gate settings changed: filter restarted from its prior')
+            self.get_logger().info('filter noise/gate settings changed; the filter keeps its state')
         if changed & {'forecast_horizon', 'forecast_step'}:
             self._configure_forecast()
         if 'frame_id' in changed:

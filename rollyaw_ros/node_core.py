@@ -7,10 +7,9 @@ from __future__ import annotations
 
 import math
 from collections import OrderedDict
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import chi2
 
 from .groups import classify, normalize, reduced_model, threshold_of
 from .kalman import HEADING, ROLL, ROLL_RATE, YAW, YAW_RATE, RollYawFilter
@@ -184,42 +183,29 @@ class Estimator:
     """:class:`~rollyaw_ros.kalman.RollYawFilter` driven by event times (s, the node's clock), with the
     node's divergence policy.
 
-    Every event (timer tick, IMU message) first predicts the filter to its time. The chi-square gate on IMU
-    updates is applied here, not in the filter (which runs with gate_probability 1), with the same
-    normalized innovation squared as ``RollYawFilter.update``, so that a diverged filter can be recovered:
+    Every event (timer tick, IMU message) first predicts the filter to its time. Divergence recovery:
 
-    * gate lock-out, :data:`LOCKOUT` consecutive updates gated out (the filter is confidently wrong, e.g.
-      after a model mismatch): the filter restarts from its prior and the next :data:`LOCKOUT` updates are
-      taken ungated to re-acquire the ship's motion (counted in ``lockouts``);
+    * gate lock-out, :data:`LOCKOUT` consecutive IMU updates gated out (the filter is confidently wrong,
+      e.g. after a model mismatch): the filter restarts from its prior (``RollYawFilter.reset``) and takes
+      that update and the next ``LOCKOUT - 1`` ungated to re-acquire the ship's motion (``lockouts``);
     * non-finite state (possible after hours of prediction on an unstable model without measurements):
       the filter restarts from its prior (counted in ``resets``).
     """
 
     def __init__(self, vessel, omega, amplitude, case, threshold, config, now):
-        self._args = dict(vessel=vessel, case=case, threshold=threshold)
-        self._set_config(config)
-        self.filter = self._new_filter(omega, amplitude)
+        self.filter = RollYawFilter(vessel, omega, amplitude, case=case, threshold=threshold, config=config)
         self.t = float(now)
         self.resets = self.lockouts = 0
         self.gated_in_a_row = 0
         self.ungated_left = 0
-        self.last_nis = math.nan
-        self._fc_key = self._fc_ops = None
 
-    def _set_config(self, config):
-        self.config = config
-        self._filter_config = replace(config, gate_probability=1.0)
-        p = config.gate_probability
-        self._gate = {k: (math.inf if p >= 1.0 else float(chi2(k).ppf(p))) for k in (1, 2)}
+    @property
+    def config(self):
+        return self.filter.config
 
-    def _new_filter(self, omega, amplitude):
-        a = self._args
-        return RollYawFilter(a['vessel'], omega, amplitude, case=a['case'], threshold=a['threshold'],
-                             config=self._filter_config)
-
-    def _rebuild(self):
-        self.gated_in_a_row = 0
-        self.filter = self._new_filter(self.filter.omega, self.filter.amplitude)
+    @property
+    def last_nis(self):
+        return self.filter.last_nis
 
     def advance(self, now):
         """Predict to ``now``; a clock that went backwards restarts the time base and keeps the state."""
@@ -233,84 +219,42 @@ class Estimator:
             self.t += steps * DT_QUANTUM
             if not (np.all(np.isfinite(self.filter.x)) and np.all(np.isfinite(self.filter.P))):
                 self.resets += 1
-                self._rebuild()
-
-    def nis(self, roll, yaw):
-        """(normalized innovation squared, degrees of freedom) of a roll and raw-heading measurement (rad),
-        exactly as RollYawFilter.update computes it (yaw wrapped about the prediction; roll only before the
-        filter has a heading reference)."""
-        f = self.filter
-        x, p = f.x, f.P
-        c = self.config
-        vr = roll - x[ROLL]
-        s_rr = p[ROLL, ROLL] + c.roll_sigma ** 2
-        ref = f.yaw_reference
-        if ref is None:
-            return vr * vr / s_rr, 1
-        predicted = x[YAW] + x[HEADING]
-        vy = (yaw - ref - predicted + math.pi) % (2.0 * math.pi) - math.pi
-        s_yy = p[YAW, YAW] + 2.0 * p[YAW, HEADING] + p[HEADING, HEADING] + c.yaw_sigma ** 2
-        s_ry = p[ROLL, YAW] + p[ROLL, HEADING]
-        return float((s_yy * vr * vr - 2.0 * s_ry * vr * vy + s_rr * vy * vy) / (s_rr * s_yy - s_ry * s_ry)), 2
+                self.gated_in_a_row = 0
+                self.filter.reset()
 
     def measure(self, now, roll, yaw):
-        """Predict to ``now`` and update with roll and raw heading (rad); True if accepted, False if gated."""
+        """Predict to ``now`` and update with roll and raw heading (rad); True if accepted, False if gated.
+        The :data:`LOCKOUT`-th rejection in a row restarts the filter, which then takes that measurement
+        and the next ``LOCKOUT - 1`` ungated."""
         self.advance(now)
-        nis, dof = self.nis(roll, yaw)
-        self.last_nis = nis
-        if self.ungated_left > 0:
+        gate = self.ungated_left == 0
+        if not gate:
             self.ungated_left -= 1
-        elif nis > self._gate[dof]:
-            self.gated_in_a_row += 1
-            if self.gated_in_a_row < LOCKOUT:
-                return False
-            self.lockouts += 1
-            self._rebuild()
-            self.ungated_left = LOCKOUT - 1
+        if self.filter.update(roll, yaw, gate=gate):
+            self.gated_in_a_row = 0
+            return True
+        self.gated_in_a_row += 1
+        if self.gated_in_a_row < LOCKOUT:
+            return False
+        self.lockouts += 1
         self.gated_in_a_row = 0
-        return self.filter.update(roll, yaw)
+        self.filter.reset()
+        self.ungated_left = LOCKOUT - 1
+        return self.filter.update(roll, yaw, gate=False)
 
     def set_sea(self, **kwargs):
-        """Model switch keeping the state (RollYawFilter.set_sea); vessel/case/threshold are remembered."""
+        """Model switch keeping the state (RollYawFilter.set_sea)."""
         self.filter.set_sea(**kwargs)
-        for key in ('vessel', 'case', 'threshold'):
-            if key in kwargs:
-                self._args[key] = kwargs[key]
-        if kwargs.get('case') is not None:
-            self._args['threshold'] = None
-        if kwargs.get('threshold') is not None:
-            self._args['case'] = None
 
     def forecast(self, step, rows):
-        """(roll, roll_var, yaw, yaw_var) arrays at step, 2 step, ... rows * step seconds ahead: the same
-        mean and variance as ``RollYawFilter.forecast`` (yaw about the mean heading), built from powers of
-        the one-step transition, Phi(k h) = Phi(h)^k and Q(k h) = Phi(h) Q((k-1) h) Phi(h)' + Q(h), which is
-        exact. The per-row operators are cached per model, so a model switch costs one matrix exponential
-        and ``rows`` small products instead of one exponential per row."""
-        f = self.filter
-        key = self._fc_key
-        if key is None or key[0] is not f.model or key[1:] != (step, rows):
-            phi, q = f.transition(step)
-            g = np.empty((rows, 2, phi.shape[0]))
-            qd = np.empty((rows, 2))
-            power, acc = phi.copy(), q.copy()
-            for k in range(rows):
-                if k:
-                    power = phi @ power
-                    acc = phi @ acc @ phi.T + q
-                g[k, 0], g[k, 1] = power[ROLL], power[YAW]
-                qd[k] = acc[ROLL, ROLL], acc[YAW, YAW]
-            self._fc_key, self._fc_ops = (f.model, step, rows), (g, qd)
-        g, qd = self._fc_ops
-        x, p = f.x, f.P
-        mean = g @ x
-        var = ((g @ p) * g).sum(axis=-1) + qd
-        return mean[:, 0], var[:, 0], mean[:, 1], var[:, 1]
+        """(roll, roll_var, yaw, yaw_var) arrays at step, 2 step, ... rows * step seconds ahead (yaw about
+        the mean heading): ``RollYawFilter.forecast``, which caches the uniform grid's operators per model."""
+        fc = self.filter.forecast(step * np.arange(1, rows + 1))
+        return fc.roll_rad, fc.roll_var, fc.yaw_rad, fc.yaw_var
 
     def reconfigure(self, config):
-        """New noise/gate settings: the filter restarts from its prior (RollYawFilter has no config setter)."""
-        self._set_config(config)
-        self._rebuild()
+        """New noise/gate settings; the filter keeps its state (RollYawFilter.set_config)."""
+        self.filter.set_config(config)
 
     def state(self):
         """(roll, yaw, roll_rate, yaw_rate, orientation covariance 2x2, rate covariance 2x2), rad and rad/s.

@@ -122,6 +122,51 @@ def test_forecast_is_side_effect_free_and_equals_prediction(vessel):
     assert filt.forecast([]).roll_rad.size == 0
 
 
+def test_uniform_forecast_grid_uses_powers_of_one_step_exactly(vessel):
+    """A uniform grid is built from powers of the one-step transition; an irregular grid from one matrix
+    exponential per horizon. Both give the same forecast."""
+    filt = RollYawFilter(vessel, 0.9, 0.5)
+    for _ in range(50):
+        filt.predict(0.1)
+        filt.update(0.01, 0.2)
+    grid = np.arange(0, 61) * 0.5
+    uniform = filt.forecast(grid)
+    irregular = filt.forecast(np.append(grid, 30.7))      # not uniform: per-horizon exponentials
+    for name in ('roll_rad', 'yaw_rad', 'roll_var', 'yaw_var'):
+        np.testing.assert_allclose(getattr(uniform, name), getattr(irregular, name)[:-1], rtol=1e-8,
+                                   atol=1e-14)
+
+
+def test_ungated_update_reset_and_new_config(vessel):
+    filt = RollYawFilter(vessel, 1.0, 0.5)
+    filt.predict(0.1)
+    assert filt.update(0.01, 0.0)
+    nis, dof = filt.nis(math.radians(60.0), 0.0)
+    assert dof == 2 and nis > 1e3
+    x = filt.x
+    assert filt.update(math.radians(60.0), 0.0) is False and np.array_equal(filt.x, x)
+    assert filt.update(math.radians(60.0), 0.0, gate=False) is True and filt.last_nis == pytest.approx(nis)
+    counts = filt.accepted, filt.rejected
+    filt.reset()
+    assert np.array_equal(filt.x, np.zeros(NX)) and filt.yaw_reference is None
+    assert (filt.accepted, filt.rejected) == counts and math.isnan(filt.last_nis)
+    filt.predict(0.1)
+    filt.update(0.01, 0.3)
+    x, p = filt.x, filt.P
+    before = filt.nis(0.05, None)[0]
+    filt.set_config(FilterConfig(roll_sigma=math.radians(2.0), gate_probability=0.99))
+    assert np.array_equal(filt.x, x) and np.array_equal(filt.P, p)        # the state carries over
+    assert filt.config.roll_sigma == pytest.approx(math.radians(2.0))
+    s_old = p[ROLL, ROLL] + math.radians(0.5) ** 2
+    s_new = p[ROLL, ROLL] + math.radians(2.0) ** 2
+    assert filt.nis(0.05, None)[0] == pytest.approx(before * s_old / s_new)   # the new R is in use
+    with pytest.raises(ValueError, match='roll_sigma'):
+        filt.set_config(FilterConfig(roll_sigma=-1.0))
+    assert filt.config.roll_sigma == pytest.approx(math.radians(2.0))
+    filt.set_config(FilterConfig(heading_time_constant=30.0))
+    assert filt.continuous_matrix[YAW, YAW] == pytest.approx(-1.0 / 30.0)
+
+
 def test_transitions_are_cached_per_dt_and_dropped_on_a_switch(vessel):
     filt = RollYawFilter(vessel, 1.0, 0.5)
     first = filt.transition(0.1)

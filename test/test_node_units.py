@@ -178,14 +178,17 @@ def test_estimator_restarts_after_a_gate_lockout(vessel):
 
 
 @pytest.mark.parametrize('omega, step, rows', [(0.40, 1.0, 30), (0.70, 0.5, 600), (0.74, 2.0, 300), (1.1, 0.05, 20)])
-def test_estimator_forecast_equals_the_filters(vessel, omega, step, rows):
+def test_estimator_forecast_rows_are_exact(vessel, omega, step, rows):
+    """The published rows (powers of the one-step transition, up to 600 rows, the unstable 0.70 rad/s
+    included) equal one independent matrix exponential per horizon; a model switch is picked up."""
     est = Estimator(vessel, omega, 0.5, 'C', None, FilterConfig(), now=0.0)
     for k in range(1, 30):                                 # some state and covariance structure first
         est.measure(0.05 * k, 0.02 * math.sin(omega * 0.05 * k), 0.1)
-    want = est.filter.forecast(step * np.arange(1, rows + 1))
+    grid = step * np.arange(1, rows + 1)
+    want = est.filter.forecast(np.append(grid, grid[-1] + step / 3))   # irregular grid: per-horizon expm
     got = est.forecast(step, rows)
     for g, w in zip(got, (want.roll_rad, want.roll_var, want.yaw_rad, want.yaw_var)):
-        np.testing.assert_allclose(g, w, rtol=1e-8, atol=1e-14)
-    est.set_sea(omega=omega + 0.01)                        # a model switch invalidates the cached operators
-    want = est.filter.forecast(step * np.arange(1, rows + 1))
-    np.testing.assert_allclose(est.forecast(step, rows)[1], want.roll_var, rtol=1e-8)
+        np.testing.assert_allclose(g, w[:-1], rtol=1e-8, atol=1e-14)
+    est.set_sea(omega=omega + 0.01)
+    want = est.filter.forecast(np.append(grid, grid[-1] + step / 3))
+    np.testing.assert_allclose(est.forecast(step, rows)[1], want.roll_var[:-1], rtol=1e-8)
