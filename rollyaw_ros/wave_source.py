@@ -8,7 +8,7 @@ exactly over each IMU period (matrix exponential of the model augmented with the
 :mod:`rollyaw_ros.timedomain`), plus white measurement noise.
 
 The simulation is quasi-static in frequency: the model at the current frequency drives the state carried
-over from the previous one. Between about 0.62 and 0.73 rad/s the default vessel's full model is unstable
+over from the previous one. Between 0.640 and 0.736 rad/s the default vessel's full model is unstable
 (Table 1's damping matrix is indefinite at 0.7 rad/s): a fixed sea state there makes the simulated roll
 grow (doubling time about 100 s); a sweep crosses that band in seconds.
 """
