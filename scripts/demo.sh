@@ -13,8 +13,13 @@ if [ "${1:-}" = "--rao" ]; then
 fi
 
 # Build exactly as on a ROS machine: colcon, ament_python install layout.
-"$root/.venv/bin/colcon" --log-base "$root/log" build --base-paths "$root" --build-base "$root/build" \
-    --install-base "$root/install" --event-handlers console_cohesion- >/dev/null
+mkdir -p "$root/log"
+if ! "$root/.venv/bin/colcon" --log-base "$root/log" build --base-paths "$root" --build-base "$root/build" \
+        --install-base "$root/install" >"$root/log/demo-build.txt" 2>&1; then
+    cat "$root/log/demo-build.txt" >&2
+    echo "demo: colcon build failed (log above, also in log/demo-build.txt)" >&2
+    exit 1
+fi
 set +u
 # shellcheck disable=SC1091
 source "$root/install/local_setup.bash"
