@@ -287,14 +287,18 @@ def lewis_section(x, beam, draught, sigma, label=''):
     return Section(x=float(x), y=y, z=z, lewis=(a1, a3, m), label=label)
 
 
+def _check_keys(where, mapping, allowed):
+    unknown = sorted(set(mapping) - set(allowed))
+    if unknown:
+        raise HullError(f'{where}: unknown key(s) {", ".join(map(str, unknown))}; allowed: '
+                        f'{", ".join(sorted(allowed))}')
+
+
 def _section_from_mapping(source, i, item):
     where = f'{source}: sections[{i}]'
     if not isinstance(item, dict):
         raise HullError(f'{where}: expected a mapping with x and offsets, lewis or empty')
-    unknown = sorted(set(item) - SECTION_KEYS)
-    if unknown:
-        raise HullError(f'{where}: unknown key(s) {", ".join(map(str, unknown))}; allowed: '
-                        f'{", ".join(sorted(SECTION_KEYS))}')
+    _check_keys(where, item, SECTION_KEYS)
     if 'x' not in item:
         raise HullError(f'{where}: missing x (station, m)')
     x = _num(where, 'x', item['x'])
@@ -392,10 +396,7 @@ def sections_from_csv(path):
 def hull_from_dict(doc, source='<hull>'):
     if not isinstance(doc, dict):
         raise HullError(f'{source}: expected a YAML mapping')
-    unknown = sorted(set(doc) - TOP_KEYS)
-    if unknown:
-        raise HullError(f'{source}: unknown key(s) {", ".join(map(str, unknown))}; allowed: '
-                        f'{", ".join(sorted(TOP_KEYS))}')
+    _check_keys(source, doc, TOP_KEYS)
     if doc.get('format') != FORMAT:
         raise HullError(f'{source}: format must be {FORMAT!r}, got {doc.get("format")!r}')
     if doc.get('units', 'SI') != 'SI':
