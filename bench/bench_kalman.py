@@ -65,6 +65,9 @@ def rows(quick):
     qd = np.array([0, 1e-6, 0, 1e-8, 1e-6, 1e-6, 0.0])
     t_miss = best_of(lambda: discretize(a, qd, 0.1 + 1e-9 * rng.random()), repeat=5, number=20 if quick else 100)
     t_grid = best_of(lambda: [discretize(a, qd, float(hh)) for hh in horizons], repeat=3, number=1)
+    # A new uniform grid through the filter (a fresh step each call, so neither cache hits): one Van Loan
+    # for the step, then powers of it.
+    t_uniform = best_of(lambda: filt.forecast(horizons * (1.0 + 1e-6 * rng.random())), repeat=5, number=5)
     return [
         Row('KF predict+update, 7 states, 2 meas (filterpy + gate)', t_step * 1e6,
             'bare numpy KF step, same products', t_bare * 1e6, 'us', 'cached Phi, Q; the node timer path'),
@@ -73,5 +76,8 @@ def rows(quick):
         Row('transition cache miss (Van Loan expm 14x14)', t_miss * 1e6, 'KF predict+update (cache hit)',
             t_step * 1e6, 'us', 'a new dt: paid once per distinct dt'),
         Row(f'forecast operators for a new grid ({horizons.size} Van Loan)', t_grid * 1e6,
-            'one forecast (cached)', t_fc * 1e6, 'us', 'paid once per model and grid'),
+            'one forecast (cached)', t_fc * 1e6, 'us', 'an irregular grid: paid once per model and grid'),
+        Row(f'forecast on a new uniform grid ({horizons.size} horizons)', t_uniform * 1e6,
+            f'{horizons.size} Van Loan (irregular grid)', t_grid * 1e6, 'us',
+            'one Van Loan for the step, then powers Phi(h)^k; paid once per model and grid'),
     ]
