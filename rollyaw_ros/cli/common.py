@@ -103,6 +103,10 @@ def add_vessel_options(parser, omega=True):
                                  'nearest table end and flag the row (column "clamped")')
 
 
+def add_plot_output(parser):
+    parser.add_argument('--out', required=True, metavar='FILE.png', help='output image (png, pdf or svg)')
+
+
 def add_format_option(parser):
     parser.add_argument('--format', choices=('table', 'csv', 'json'), default='table',
                         help='output format (default: an aligned table)')

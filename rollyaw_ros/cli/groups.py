@@ -9,8 +9,9 @@ import numpy as np
 from ..closedform import family, solve_closed
 from ..groups import classify, normalize, reduced_model, threshold_of
 from ..timedomain import initial_state, make_forcing, simulate, time_grid
-from .common import (CliError, add_format_option, add_vessel_options, finite_float, nonnegative_float,
-                     omega_from_args, parse_omega, positive_float, vessel_from_args, write_columns)
+from .common import (CliError, add_format_option, add_plot_output, add_vessel_options, finite_float,
+                     nonnegative_float, omega_from_args, parse_omega, positive_float, vessel_from_args,
+                     write_columns)
 
 # Table-3 column order, with the unit of each normalized term in its column name.
 TABLE_COLUMNS = (('b44', 'b44_1_s'), ('c44', 'c44_1_s2'), ('a46', 'a46'), ('b46', 'b46_1_s'),
@@ -96,7 +97,7 @@ def register(commands, plots):
     _add_simulation_options(p, plot=True)
     p.add_argument('--ic', type=_ic, action='append', metavar='1|2|p0,p1,q0,q1',
                    help='initial condition to draw (repeatable; default: I.C.1 and I.C.2)')
-    p.add_argument('--out', required=True, metavar='FILE.png', help='output image (png, pdf or svg)')
+    add_plot_output(p)
     p.set_defaults(func=cmd_plot_simulate)
 
 

@@ -5,7 +5,8 @@ import numpy as np
 
 from ..natfreq import natural_frequencies, peak_response_frequency, resonance_frequency
 from ..rao import compute_rao
-from .common import add_format_option, add_vessel_options, omega_from_args, vessel_from_args, write_columns
+from .common import (add_format_option, add_plot_output, add_vessel_options, omega_from_args, vessel_from_args,
+                     write_columns)
 
 
 def register(commands, plots):
@@ -28,7 +29,7 @@ def register(commands, plots):
     p = plots.add_parser('rao', help="the paper's Fig. 4: real, imaginary part and norm of the uncoupled "
                          'and coupled roll and yaw RAO')
     add_vessel_options(p)
-    p.add_argument('--out', required=True, metavar='FILE.png', help='output image (png, pdf or svg)')
+    add_plot_output(p)
     p.set_defaults(func=cmd_plot_rao)
 
 

@@ -6,8 +6,8 @@ import json
 import math
 
 
-from .common import (CliError, add_format_option, add_vessel_options, nonnegative_float, number, parse_grid,
-                     parse_omega, positive_float, vessel_from_args, write_columns)
+from .common import (CliError, add_format_option, add_plot_output, add_vessel_options, nonnegative_float, number,
+                     parse_grid, parse_omega, positive_float, vessel_from_args, write_columns)
 
 
 def _horizons(text):
@@ -75,7 +75,7 @@ def register(commands, plots):
     p.add_argument('--input', metavar='FILE.json', help='plot a saved `rollyaw kf-eval --format json` output '
                    'instead of running the evaluation')
     _add_run_options(p)
-    p.add_argument('--out', required=True, metavar='FILE.png', help='output image (png, pdf or svg)')
+    add_plot_output(p)
     p.set_defaults(func=cmd_plot_kf_eval)
 
 
