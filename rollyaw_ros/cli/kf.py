@@ -83,11 +83,7 @@ def _evaluate(args):
     from ..kalman import FilterConfig
     from ..kfeval import evaluate
     vessel = vessel_from_args(args)
-    lo, hi = vessel.omega_range
-    bad = [w for w in args.omega if not vessel.in_range(w)]
-    if bad:
-        raise CliError(f'--omega {bad[0]:g} rad/s is outside the coefficient table of {vessel.source} '
-                       f'[{lo:g}, {hi:g}] rad/s')
+    vessel.coefficients(args.omega)  # OutOfRangeError names the frequency and the table's range
     config = FilterConfig(roll_accel_psd=args.roll_accel_psd, yaw_accel_psd=args.yaw_accel_psd,
                           wave_psd=args.wave_psd, roll_sigma=math.radians(args.roll_sigma_deg),
                           yaw_sigma=math.radians(args.yaw_sigma_deg), gate_probability=args.gate_probability,
