@@ -285,3 +285,17 @@ def test_the_progress_bar_goes_to_stderr_not_into_the_table(tmp_path):
     assert status == 0
     assert len(json.loads(out.getvalue())['rows']) == 2
     assert 'BEM' in err.getvalue() and '2/2' in err.getvalue()
+
+
+def test_a_tiny_panel_size_on_a_mesh_file_is_refused_before_the_lid_is_built(tmp_path):
+    # Before: the interior lid of 1e6 panels was generated before the budget check (9.5 GB, > 2 min).
+    hull_file = tmp_path / 'box.yaml'
+    hull_file.write_text('format: rollyaw_hull/1\nsections:\n  - {x: -20, offsets: [[5, -5], [5, 0]]}\n'
+                         '  - {x: 20, offsets: [[5, -5], [5, 0]]}\n')
+    gdf = tmp_path / 'box.gdf'
+    _write_gdf(gdf, hull_half_mesh(load_hull(hull_file), 2.5, use_fore_aft_symmetry=False))
+    status, _, err = run_cli('bem', '--mesh', gdf, '--panel-size', '0.02', '--omega', '0.6,1.0', '--kg', '2.5',
+                             '--r44', '3.5', '--r66', '11', '--i46', '0', '--no-progress', '--x-ref', '0',
+                             '--out', tmp_path / 'o.yaml')
+    assert status == 2 and 'budget' in err and 'panels' in err and 'Traceback' not in err
+    assert not (tmp_path / 'o.yaml').exists()

@@ -86,10 +86,12 @@ def body_from_hull(hull, panel_size, x_ref, lid=True, use_symmetry=True):
     return _finish_body(cpt, mesh, x_ref - shift, lid, hull.hydrostatics().draught, panel_size), shift, symmetry
 
 
-def body_from_mesh_file(path, x_ref, lid=True, panel_size=None):
+def body_from_mesh_file(path, x_ref, lid=True, panel_size=None, check_panels=None):
     """A Capytaine FloatingBody from a mesh file Capytaine can read (STL, GDF, Nemoh .dat, ...), in this
     project's frame (x forward, y to port, z up, z = 0 the waterline); only the part below z = 0 is kept.
-    ``x_ref``: yaw axis x (m), or None for the centre of buoyancy.
+    ``x_ref``: yaw axis x (m), or None for the centre of buoyancy. ``check_panels``, if given, is called
+    with an upper bound of the panel count (the file's panels plus a lid over the bounding rectangle of the
+    waterplane) before the lid is built, so that a budget can refuse a tiny ``panel_size`` first.
     """
     cpt = _capytaine()
     try:
@@ -104,6 +106,10 @@ def body_from_mesh_file(path, x_ref, lid=True, panel_size=None):
         x_ref = float(probe.center_of_buoyancy[0])
     draught = -float(mesh.vertices[:, 2].min())
     h = panel_size or float(np.mean(mesh.faces_radiuses) * math.sqrt(2))
+    if check_panels is not None:
+        v = mesh.vertices
+        waterplane_bound = float(np.ptp(v[:, 0])) * 2.0 * float(np.max(np.abs(v[:, 1])))
+        check_panels(int(mesh.nb_faces) + (waterplane_bound / h ** 2 if lid else 0.0))
     from capytaine.meshes.symmetric_meshes import ReflectionSymmetricMesh
     symmetry = 'none (mesh file)'
     if isinstance(mesh, ReflectionSymmetricMesh):

@@ -177,7 +177,8 @@ def cmd_bem(args):
         x_ref = None if args.x_ref == 'lcb' else float(args.x_ref)
 
         def make(h):
-            return body_from_mesh_file(args.mesh, x_ref, lid=lid, panel_size=h)
+            return body_from_mesh_file(args.mesh, x_ref, lid=lid, panel_size=h,
+                                       check_panels=lambda n: budget.check('bem', budget.bem(n, len(omega))))
     import time
     t0 = time.perf_counter()
     try:
