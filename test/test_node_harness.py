@@ -119,7 +119,13 @@ def make_executor(context, *nodes):
     return executor
 
 
-FAST = {'update_rate': 50.0, 'diagnostic_period': 0.1, 'summary_period': 0.0}
+# The paper's vessel (linear damping only): the numbers these tests compare with the core are the paper's.
+# The node's default vessel adds quadratic roll damping (equivalent linear damping at the sea state), tested in
+# test_node_sea.py. The pair timeout is short: Rig.sea sends a frequency and then its amplitude, and a test
+# that changes only one of them would otherwise wait 2 s for its partner.
+PAPER_VESSEL = 'baghfalaki2012_150m.yaml'
+FAST = {'update_rate': 50.0, 'diagnostic_period': 0.1, 'summary_period': 0.0, 'vessel': PAPER_VESSEL,
+        'sea_pair_timeout': 0.3}
 
 
 class Rig:

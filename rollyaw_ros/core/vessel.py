@@ -159,6 +159,13 @@ class Vessel:
         omega = np.asarray(omega, dtype=float)
         return (omega >= lo - 1e-9) & (omega <= hi + 1e-9)
 
+    def interpolants(self):
+        """{column: scipy PPoly} the coefficients are evaluated with (PCHIP over the table, no extrapolation):
+        the table columns A44 ... B66, B44_visc and F4_abs, F4_arg, F6_abs, F6_arg (unwrapped phase). Built
+        once per vessel; callers must not modify them.
+        """
+        return self._interpolants()
+
     def _interpolants(self):
         if self._interp is None:
             cols = {name: self.table[name] for name in (*REQUIRED_COLUMNS, 'B44_visc') if name != 'omega'}

@@ -18,6 +18,7 @@ from ..core.vessel import VesselError
 from ..estimation.kalman import FilterConfig
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
 from .frames import CONVENTIONS
+from .sea_inputs import SEA_MODES
 
 DEFAULT_VESSEL_MAX_BYTES = 256 * 1024     # a 1000-row table; parsing it takes ~1.6 s at most (docs/node.md)
 
@@ -119,8 +120,27 @@ SPECS = (
          '|Z4c| D exceeds this (0.2618 rad = 15 deg)', 0.0, math.pi),
     Spec('roll_limit_angle', 0.5236, 'rad', 'Resonance ERROR when the predicted roll amplitude exceeds this '
          '(0.5236 rad = 30 deg); must be >= roll_warning_angle', 0.0, math.pi),
+    Spec('sea_mode', 'auto', '-', 'Which sea-state inputs the node uses: regular (wave/frequency and '
+         'wave/amplitude), spectral (wave/significant_height and wave/peak_period, JONSWAP, or wave/spectrum), '
+         'or auto (the spectral sea while its inputs are fresh, else the regular wave)', choices=SEA_MODES),
+    Spec('gamma', 3.3, '-', 'JONSWAP peak enhancement factor of the spectral sea given by '
+         'wave/significant_height and wave/peak_period (1.0: Pierson-Moskowitz)', 1.0, 20.0),
+    Spec('sea_pair_timeout', 2.0, 's', 'A change of one input of a pair (frequency and amplitude; '
+         'significant height and peak period) waits this long for its partner\'s next message, then is '
+         'applied alone (0: at once)', 0.0, 60.0),
+    Spec('exceedance_duration', 3600.0, 's', 'Spectral sea: the duration of the probability that the roll '
+         'exceeds roll_limit_angle at least once (the resonance rule and rollyaw/sea_statistics)', 1.0, 86400.0),
+    Spec('exceedance_warning_probability', 0.01, '-', 'Spectral sea: resonance WARN when the exceedance '
+         'probability of roll_limit_angle within exceedance_duration reaches this', 1e-4, 1.0),
+    Spec('exceedance_error_probability', 0.1, '-', 'Spectral sea: resonance ERROR when the exceedance '
+         'probability reaches this; must be >= exceedance_warning_probability', 1e-4, 1.0),
     Spec('frequency_timeout', 5.0, 's', 'wave/frequency is reported stale after this silence', 0.1, 3600.0),
     Spec('amplitude_timeout', 5.0, 's', 'wave/amplitude is reported stale after this silence', 0.1, 3600.0),
+    Spec('significant_height_timeout', 5.0, 's', 'wave/significant_height is reported stale after this '
+         'silence (sea_mode auto: the spectral sea is used while it and wave/peak_period are fresh)', 0.1, 3600.0),
+    Spec('peak_period_timeout', 5.0, 's', 'wave/peak_period is reported stale after this silence', 0.1, 3600.0),
+    Spec('spectrum_timeout', 60.0, 's', 'wave/spectrum is reported stale after this silence (sea_mode auto: '
+         'used while fresh)', 0.1, 36000.0),
     Spec('imu_timeout', 1.0, 's', 'imu is reported stale after this silence (a WARN only if use_imu)',
          0.01, 3600.0),
     Spec('use_imu', True, '-', 'Fuse imu roll and heading into the filter when it arrives (false: ignore the '
@@ -200,6 +220,9 @@ def check(values, changed=None, load=True):
     if values['roll_limit_angle'] < values['roll_warning_angle']:
         reasons.append(f'roll_limit_angle {values["roll_limit_angle"]:g} rad must be >= roll_warning_angle '
                        f'{values["roll_warning_angle"]:g} rad')
+    if values['exceedance_error_probability'] < values['exceedance_warning_probability']:
+        reasons.append(f'exceedance_error_probability {values["exceedance_error_probability"]:g} must be >= '
+                       f'exceedance_warning_probability {values["exceedance_warning_probability"]:g}')
     if forecast_rows(values['forecast_horizon'], values['forecast_step']) > MAX_FORECAST_ROWS:
         reasons.append(f'forecast_horizon / forecast_step gives more than {MAX_FORECAST_ROWS} rows')
     vessel = None

@@ -33,3 +33,23 @@ def resonance(response, amplitude, band, warning_angle, limit_angle):
         return Resonance(WARN, f'near resonance: omega/wn = {ratio:.3f} within +/-{band:g}; predicted roll '
                                f'amplitude {deg:.1f} deg', ratio, roll)
     return Resonance(OK, f'omega/wn = {ratio:.3f}; predicted roll amplitude {deg:.1f} deg', ratio, roll)
+
+
+def spectral_resonance(response, statistics, warning_probability, error_probability):
+    """The spectral-sea rule: ERROR when the probability that |roll| exceeds the limit angle at least once in
+    the duration (``statistics['roll_exceedance_probability']``, Rice/Poisson, core.statistics) reaches
+    ``error_probability``, WARN when it reaches ``warning_probability``. ``roll_amplitude`` is the significant
+    roll amplitude 2 sqrt(m0); ``ratio`` the spectral peak (clamped to the table) over wn.
+    """
+    ratio = response.omega / response.wn
+    p = statistics['roll_exceedance_probability']
+    sig = statistics['roll_significant_amplitude_rad']
+    text = (f'P(|roll| > {math.degrees(statistics["angle_rad"]):.1f} deg within {statistics["duration_s"]:g} s) '
+            f'= {p:.3g}; significant roll amplitude {math.degrees(sig):.1f} deg (peak omega/wn = {ratio:.3f})')
+    if not math.isfinite(p):
+        return Resonance(WARN, 'exceedance probability undefined: ' + text, ratio, sig)
+    if p >= error_probability:
+        return Resonance(ERROR, f'{text} reaches {error_probability:g}', ratio, sig)
+    if p >= warning_probability:
+        return Resonance(WARN, f'{text} reaches {warning_probability:g}', ratio, sig)
+    return Resonance(OK, text, ratio, sig)

@@ -1,12 +1,15 @@
 """The node's per-wave-frequency results: RAO, natural frequencies and reduced model, LRU-cached.
 
 Pure numerics (no ROS): the ROS shell asks :class:`ResponseCache` for the :class:`Response` at each new
-wave frequency and publishes it.
+wave frequency and publishes it. ``extra_b44`` (kg m^2/s) is linear roll damping added to the table's
+B44 at every frequency: the equivalent linear damping of the vessel's quadratic roll damping at the current
+sea state (:func:`rollyaw_ros.core.damping.equivalent_vessel` adds the same constant to the table's
+``B44_visc`` column, so the results equal the core's on the equivalent vessel; :mod:`.sea_model`).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -32,11 +35,12 @@ class Response:
     wnI: float
     wn4: float
     rao_row: tuple           # RAO row in the order of rollyaw_ros.ros.convert.RAO_FIELDS
-    derive: object = field(default=None, repr=False, compare=False)   # omega -> (ReducedModel, group label)
+    derive: object = field(default=None, repr=False, compare=False)   # (omega, extra) -> (ReducedModel, label)
+    extra_b44: float = 0.0   # kg m^2/s: equivalent linear roll damping added to the table's B44
 
     @cached_property
     def _model_and_group(self):
-        return self.derive(self.omega)
+        return self.derive(self.omega, self.extra_b44)
 
     @property
     def model(self):
@@ -73,7 +77,7 @@ class _ScalarPath:
     """
 
     def __init__(self, vessel):
-        interp = vessel._interpolants()          # the core's own interpolants (one PPoly per column)
+        interp = vessel.interpolants()           # the core's own interpolants (one PPoly per column)
         self.names = tuple(interp)
         first = interp[self.names[0]]
         self.x = np.asarray(first.x, dtype=float)
@@ -81,14 +85,14 @@ class _ScalarPath:
         self.I44, self.I66, self.I46, self.C44 = (float(getattr(vessel, n)) for n in ('I44', 'I66', 'I46', 'C44'))
         self.lo, self.hi = float(self.x[0]), float(self.x[-1])
 
-    def row(self, omega):
+    def row(self, omega, extra_b44=0.0):
         w = min(max(omega, self.lo), self.hi)
         i = min(max(int(np.searchsorted(self.x, w, side='right')) - 1, 0), self.x.size - 2)
         dx = w - self.x[i]
         c = self.c[:, i, :]
         v = dict(zip(self.names, (((c[0] * dx + c[1]) * dx + c[2]) * dx + c[3]).tolist()))
         m44, m66, m46 = self.I44 + v['A44'], self.I66 + v['A66'], -self.I46 + v['A46']
-        b44, b46, b66, c44 = v['B44'] + v['B44_visc'], v['B46'], v['B66'], self.C44
+        b44, b46, b66, c44 = v['B44'] + v['B44_visc'] + extra_b44, v['B46'], v['B66'], self.C44
         f4 = v['F4_abs'] * complex(math.cos(v['F4_arg']), math.sin(v['F4_arg']))
         f6 = v['F6_abs'] * complex(math.cos(v['F6_arg']), math.sin(v['F6_arg']))
         w2 = omega * omega
@@ -119,15 +123,25 @@ class ResponseCache:
         self.threshold = threshold_of(case, threshold)
         self.maxsize = int(maxsize)
         self._cached = lru_cache(maxsize=self.maxsize)(self._compute)
-        labels, groups = classify(normalize(vessel.table_coefficients()), self.threshold)
-        self.table_labels = tuple(labels)
-        self.groups = tuple(groups)
-        self._label_of_terms = {g.terms: g.label for g in groups}
+        self._classified = lru_cache(maxsize=32)(self._classify)
+        self.table_labels, self.groups, _ = self._classified(0.0)
         self._scalar = _ScalarPath(vessel)
 
-    def get(self, omega):
-        """The :class:`Response` at ``omega`` (rad/s, validated: inside the table)."""
-        return self._cached(round(float(omega), OMEGA_DECIMALS))
+    def get(self, omega, extra_b44=0.0):
+        """The :class:`Response` at ``omega`` (rad/s, validated: inside the table) with ``extra_b44``."""
+        return self._cached(round(float(omega), OMEGA_DECIMALS), float(extra_b44))
+
+    def groups_at(self, extra_b44=0.0):
+        """The table's groups with ``extra_b44`` added to B44 (classified once per value)."""
+        return self._classified(float(extra_b44))[1]
+
+    def _coefficients(self, omega, extra):
+        coef = self.vessel.coefficients(omega)
+        return replace(coef, B44=coef.B44 + extra, B44_visc=coef.B44_visc + extra) if extra else coef
+
+    def _classify(self, extra):
+        labels, groups = classify(normalize(self._coefficients(self.vessel.omega, extra)), self.threshold)
+        return tuple(labels), tuple(groups), {g.terms: g.label for g in groups}
 
     @property
     def hits(self):
@@ -137,13 +151,13 @@ class ResponseCache:
     def misses(self):
         return self._cached.cache_info().misses
 
-    def _derive(self, omega):
-        model = reduced_model(normalize(self.vessel.coefficients(np.atleast_1d(omega))), 0, self.threshold)
-        return model, self._label_of_terms.get(model.terms, 'none')
+    def _derive(self, omega, extra=0.0):
+        model = reduced_model(normalize(self._coefficients(np.atleast_1d(omega), extra)), 0, self.threshold)
+        return model, self._classified(extra)[2].get(model.terms, 'none')
 
-    def _compute(self, omega):
-        z4c, z6c, z4, z6, wn, wnr, wni, wn4 = self._scalar.row(omega)
+    def _compute(self, omega, extra=0.0):
+        z4c, z6c, z4, z6, wn, wnr, wni, wn4 = self._scalar.row(omega, extra)
         row = (omega, abs(z4c), math.atan2(z4c.imag, z4c.real), abs(z6c), math.atan2(z6c.imag, z6c.real),
                abs(z4), abs(z6), wn, wnr, wni)
         return Response(omega=omega, Z4c=z4c, Z6c=z6c, Z4=z4, Z6=z6, wn=wn, wnR=wnr, wnI=wni, wn4=wn4,
-                        rao_row=row, derive=self._derive)
+                        rao_row=row, derive=self._derive, extra_b44=extra)

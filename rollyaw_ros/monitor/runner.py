@@ -10,6 +10,8 @@ therefore applied even when the step that was to apply them failed: the rebuilt 
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..estimation.estimator import Estimator
@@ -35,19 +37,31 @@ class FilterRunner:
         self.config = config
         self.kind = kind
         self.omega = self.amplitude = None
+        self.hs = self.tp = None        # a spectral sea (m, s), None for a regular wave
         self.estimator = None
         self._pending = {}
         self.lost_resets = self.lost_lockouts = self.lost_inflations = 0   # of estimators replaced by a recovery
 
     # ------------------------------------------------------------------------------------------ inputs
-    def set_sea(self, now, omega=None, amplitude=None):
-        """A validated frequency (rad/s) and/or amplitude (m); True when this starts the filter."""
+    def set_sea(self, now, omega=None, amplitude=None, vessel=None, hs=None, tp=None):
+        """A validated frequency (rad/s) and/or amplitude (m); ``vessel`` the model at this sea state (the
+        equivalent vessel, :mod:`.sea_model`); ``hs`` (m) and ``tp`` (s) a spectral sea (NaN: regular again).
+        True when this starts the filter.
+        """
         if omega is not None:
             self.omega = omega
             self._pending['omega'] = omega
         if amplitude is not None:
             self.amplitude = amplitude
             self._pending['amplitude'] = amplitude
+        if vessel is not None and vessel is not self.model[0]:
+            self.model = (vessel, *self.model[1:])
+            self._pending['vessel'] = vessel
+        for name, value in (('hs', hs), ('tp', tp)):
+            new = None if value is None or math.isnan(value) else float(value)
+            if value is not None and new != getattr(self, name):
+                setattr(self, name, new)
+                self._pending[name] = value          # NaN: the spectral filter's "regular wave again"
         if self.estimator is None and self.omega is not None and self.amplitude is not None:
             self._rebuild(now)
             return True
@@ -135,7 +149,7 @@ class FilterRunner:
         vessel, case, threshold = self.model
         self._pending = {}
         self.estimator = Estimator(vessel, self.omega, self.amplitude, case, threshold, self.config, now,
-                                   kind=self.kind)
+                                   kind=self.kind, hs=self.hs, tp=self.tp)
 
     # ------------------------------------------------------------------------------------------ read-only
     @property

@@ -44,6 +44,26 @@ def resonance_status(res, response, amplitude, band, warning_angle, limit_angle,
     return Status(res.level, message, values)
 
 
+def spectral_resonance_status(res, response, result, warning_probability, error_probability, wave_stale):
+    """The resonance status of a spectral sea: ``result`` the :class:`~.sea_model.SeaResult` (statistics)."""
+    st = result.statistics
+    values = (('sea', result.sea.describe()), ('significant_height_m', st['hs_m']), ('peak_period_s', st['tp_s']),
+              ('gamma', st['gamma']), ('peak_omega_rad_per_s', response.omega), ('wn_rad_per_s', response.wn),
+              ('peak_omega_over_wn', res.ratio),
+              ('roll_significant_amplitude_rad', st['roll_significant_amplitude_rad']),
+              ('roll_significant_amplitude_deg', math.degrees(st['roll_significant_amplitude_rad'])),
+              ('roll_exceedance_probability', st['roll_exceedance_probability']),
+              ('exceedance_duration_s', st['duration_s']), ('roll_limit_angle_rad', st['angle_rad']),
+              ('roll_mpm_rad', st['roll_mpm_rad']), ('B44_eq_kg_m2_per_s', result.b44_eq),
+              ('wave_outside_table_fraction', st['wave_below_table_fraction'] + st['wave_above_table_fraction']),
+              ('exceedance_warning_probability', warning_probability),
+              ('exceedance_error_probability', error_probability))
+    message = res.message
+    if wave_stale:
+        message += ' (spectral inputs stale: judged on the last good values)'
+    return Status(res.level, message, values)
+
+
 @dataclass(frozen=True)
 class InputState:
     """What the inputs status needs to know about one input."""
@@ -54,6 +74,7 @@ class InputState:
     received: int        # messages received
     required: bool       # never receiving it is a problem (the wave inputs; the IMU when imu_required)
     used: bool = True    # the node uses it (the IMU only when use_imu); an unused input is never a problem
+    absent: str = 'model-only estimate'     # what never receiving it (not required) means ('': say nothing)
 
 
 def inputs_status(inputs, counters, use_imu, imu_required=False):
@@ -72,8 +93,8 @@ def inputs_status(inputs, counters, use_imu, imu_required=False):
         elif s.received == 0:
             if s.required:
                 problems.append(f'{s.topic} never received')
-            else:
-                notes.append(f'no {s.topic} received (not required): model-only estimate')
+            elif s.absent:
+                notes.append(f'no {s.topic} received (not required): {s.absent}')
         elif s.age > s.timeout:
             problems.append(f'{s.topic} stale ({s.age:.1f} s > {s.timeout:g} s)')
     for cls, (count, reason) in sorted(counters.recent.items()):
@@ -99,10 +120,11 @@ def table_groups_text(groups):
 def model_status(vessel, case, cache, response, estimator, counters, use_imu, extra=()):
     """The model status: the vessel and case always; with a sea state (``response`` and ``estimator`` not
     None) the group model at its frequency, its stability and the filter's figures. WARN for an unstable
-    model, saying what bounds the estimate.
+    model, saying what bounds the estimate. The table groups are those at the response's equivalent damping.
     """
+    groups = cache.groups_at(response.extra_b44) if response is not None else cache.groups
     values = (('vessel', vessel.name), ('vessel_file', vessel.source), ('case', case),
-              ('threshold', cache.threshold), ('table_groups', table_groups_text(cache.groups)))
+              ('threshold', cache.threshold), ('table_groups', table_groups_text(groups)))
     values += tuple((f'vessel_warning_{i + 1}', w) for i, w in enumerate(vessel.warnings)) + tuple(extra)
     if response is None or estimator is None:
         return Status(STALE, 'no sea state yet', values)
@@ -119,7 +141,8 @@ def model_status(vessel, case, cache, response, estimator, counters, use_imu, ex
                ('imu_updates_gated', counters.rejected['imu_gated']), ('last_nis', estimator.last_nis),
                ('filter_resets', estimator.resets), ('filter_lockout_restarts', estimator.lockouts),
                ('filter_model', estimator.kind), ('filter_inflations', estimator.inflations),
-               ('filter_recoveries', counters.recoveries), ('cache_hits', cache.hits),
+               ('filter_recoveries', counters.recoveries), ('B44_eq_kg_m2_per_s', response.extra_b44),
+               ('cache_hits', cache.hits),
                ('cache_misses', cache.misses))
     if counters.last_recovery:
         values += (('last_filter_recovery', counters.last_recovery),)

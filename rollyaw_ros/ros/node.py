@@ -1,8 +1,10 @@
 """``ros2 run rollyaw_ros rollyaw_node``: the ROS 2 shell around the roll-yaw core (topics in docs/node.md).
 
-In: ``wave/frequency`` (std_msgs/Float64, rad/s), ``wave/amplitude`` (Float64, m), ``imu`` (sensor_msgs/Imu).
-Out: ``rollyaw/state`` (Imu), ``rollyaw/forecast`` and ``rollyaw/rao`` (PointCloud2 tables with named
-columns, stamped), ``rollyaw/resonance`` (Bool, transient local, on change), ``/diagnostics``.
+In: ``wave/frequency`` (std_msgs/Float64, rad/s), ``wave/amplitude`` (Float64, m), ``wave/significant_height``
+(Float64, m), ``wave/peak_period`` (Float64, s), ``wave/spectrum`` (Float64MultiArray), ``imu``
+(sensor_msgs/Imu). Out: ``rollyaw/state`` (Imu), ``rollyaw/forecast``, ``rollyaw/rao`` and
+``rollyaw/sea_statistics`` (PointCloud2 tables with named columns, stamped), ``rollyaw/resonance`` (Bool,
+transient local, on change), ``/diagnostics``. The sea-state side is :class:`~rollyaw_ros.ros.sea.SeaSide`.
 
 This module only wires ROS to the core. Inputs are validated in one place
 (:mod:`rollyaw_ros.monitor.inputs`), before any arithmetic; outputs are built in one place
@@ -31,25 +33,28 @@ import numpy as np  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
 from sensor_msgs.msg import Imu, PointCloud2
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Bool, Float64, Float64MultiArray
 
 from ..core.errors import bounded
 from ..estimation.estimator import LOCKOUT
 from ..monitor import params as P
 from ..monitor import status as st
-from ..monitor.inputs import InputClock, InputCounters, check_amplitude, check_frequency
+from ..monitor.inputs import InputClock, InputCounters
 from ..monitor.levels import ERROR, LEVEL_NAMES, WARN
-from ..monitor.resonance import resonance
+from ..monitor.resonance import resonance, spectral_resonance
 from ..monitor.response import ResponseCache
 from ..monitor.runner import FilterRunner
+from ..monitor.sea_model import SEA_STATISTICS_FIELDS
 from . import convert as rc
 from . import params as ros_params
 from . import qos
 from .reconfigure import Reconfigure
+from .sea import SeaSide
 
 NODE_NAME = 'rollyaw_node'
 THROTTLE_S = 2.0
-INPUTS = {'frequency': 'wave/frequency', 'amplitude': 'wave/amplitude', 'imu': 'imu'}
+INPUTS = {'frequency': 'wave/frequency', 'amplitude': 'wave/amplitude', 'significant_height': 'wave/significant_height',
+          'peak_period': 'wave/peak_period', 'spectrum': 'wave/spectrum', 'imu': 'imu'}
 STATUS_KINDS = ('resonance', 'inputs', 'model')
 
 
@@ -79,7 +84,7 @@ def status_name(fully_qualified_name, kind):
     return f'{fully_qualified_name.lstrip("/")}: {kind}'
 
 
-class RollYawNode(Reconfigure, Node):
+class RollYawNode(SeaSide, Reconfigure, Node):
     """The rollyaw_node. Keyword arguments go to :class:`rclpy.node.Node` (context, parameter_overrides...)."""
 
     def __init__(self, node_name=NODE_NAME, **kwargs):
@@ -97,6 +102,7 @@ class RollYawNode(Reconfigure, Node):
         self._res = None              # monitor.resonance.Resonance of the current sea state
         self._res_flag = None         # last published rollyaw/resonance value
         self._inputs = InputClock(INPUTS)
+        self._init_sea()
         self._log_times = {}          # throttle key -> (last log time, suppressed since)
         self.status_names = {k: status_name(self.get_fully_qualified_name(), k) for k in STATUS_KINDS}
         try:
@@ -105,6 +111,7 @@ class RollYawNode(Reconfigure, Node):
             raise ConfigError(bounded(f'cannot create topics: {type(exc).__name__}: {exc}', 2000)) from exc
         self._state_msg = rc.new_state_message(self._p['frame_id'])
         self._rao_table = rc.Table(rc.RAO_FIELDS, 1, self._p['frame_id'])
+        self._statistics_table = rc.Table(SEA_STATISTICS_FIELDS, 1, self._p['frame_id'])
         self._forecast_table = rc.Table(rc.FORECAST_FIELDS, 0, self._p['frame_id'])
         self._configure_forecast()
         self._my_timers = {}
@@ -121,12 +128,16 @@ class RollYawNode(Reconfigure, Node):
         opts, quiet = qos.overridable, qos.no_default_events
         pubs = {'state': (Imu, 'rollyaw/state', qos.OUTPUT), 'forecast': (PointCloud2, 'rollyaw/forecast', qos.OUTPUT),
                 'rao': (PointCloud2, 'rollyaw/rao', qos.LATCHED), 'resonance': (Bool, 'rollyaw/resonance', qos.LATCHED),
+                'sea_statistics': (PointCloud2, 'rollyaw/sea_statistics', qos.LATCHED),
                 'diag': (DiagnosticArray, '/diagnostics', qos.OUTPUT)}
         for key, (kind, topic, profile) in pubs.items():
             setattr(self, f'_pub_{key}', self.create_publisher(kind, topic, qos.copy(profile), event_callbacks=quiet(),
                                                                qos_overriding_options=opts()))
         subs = {'frequency': (Float64, self._on_frequency, qos.INPUT),
-                'amplitude': (Float64, self._on_amplitude, qos.INPUT), 'imu': (Imu, self._on_imu, qos.IMU)}
+                'amplitude': (Float64, self._on_amplitude, qos.INPUT),
+                'significant_height': (Float64, self._on_significant_height, qos.INPUT),
+                'peak_period': (Float64, self._on_peak_period, qos.INPUT),
+                'spectrum': (Float64MultiArray, self._on_spectrum, qos.INPUT), 'imu': (Imu, self._on_imu, qos.IMU)}
         self._subs = {name: self.create_subscription(kind, INPUTS[name], callback, qos.copy(profile),
                                                      qos_overriding_options=opts())
                       for name, (kind, callback, profile) in subs.items()}
@@ -148,8 +159,14 @@ class RollYawNode(Reconfigure, Node):
         self._log_times[key] = (now, 0)
         return f' ({skipped} more since the last report)' if skipped else ''
 
-    def _reject(self, cls, reason, keeping='the last good sea state'):
+    def _reject(self, cls, reason, keeping='the last good sea state', quiet=False):
+        """Count a rejected input; log it (WARN, throttled per class), or with ``quiet`` at DEBUG only (a single
+        gated IMU update is the filter working: counted and shown in the inputs diagnostic).
+        """
         self._counters.reject(cls, reason)
+        if quiet:
+            self.get_logger().debug(f'rejected {reason}; keeping {keeping}')
+            return
         more = self._due(cls)
         if more is not None:
             self.get_logger().warning(f'rejected {reason}; keeping {keeping}{more}')
@@ -164,27 +181,23 @@ class RollYawNode(Reconfigure, Node):
 
     @guarded('wave/frequency')
     def _on_frequency(self, msg):
-        omega, bad = check_frequency(msg.data, self._vessel, self.topics['frequency'])
-        if bad:
-            return self._reject(*bad)
-        now = self.get_clock().now()
-        t = now.nanoseconds * 1e-9
-        self._inputs.seen('frequency', t)
-        response = self._cache.get(omega)
-        self._pub_rao.publish(self._rao_table.serialize(now.seconds_nanoseconds(), response.rao_row))
-        if self._response is None or self._response.omega != response.omega:
-            self._response = response
-            self._sea_changed(t, omega=response.omega)
+        self._frequency(msg)
 
     @guarded('wave/amplitude')
     def _on_amplitude(self, msg):
-        amplitude, bad = check_amplitude(msg.data, self.topics['amplitude'])
-        if bad:
-            return self._reject(*bad)
-        t = self._now()
-        self._inputs.seen('amplitude', t)
-        if self._run.amplitude != amplitude:
-            self._sea_changed(t, amplitude=amplitude)
+        self._amplitude(msg)
+
+    @guarded('wave/significant_height')
+    def _on_significant_height(self, msg):
+        self._significant_height(msg)
+
+    @guarded('wave/peak_period')
+    def _on_peak_period(self, msg):
+        self._peak_period(msg)
+
+    @guarded('wave/spectrum')
+    def _on_spectrum(self, msg):
+        self._spectrum(msg)
 
     @guarded('imu')
     def _on_imu(self, msg):
@@ -196,10 +209,15 @@ class RollYawNode(Reconfigure, Node):
         self._inputs.seen('imu', now)
         if not p['use_imu']:
             return
-        lockouts = self._run.lockouts
+        lockouts, inflations, resets = self._run.lockouts, self._run.inflations, self._run.resets
         accepted = self._run.measure(now, *angles)
         if accepted is None:
             return
+        if self._run.inflations > inflations or self._run.resets > resets:
+            more = self._due('inflation')
+            if more is not None:
+                self.get_logger().warning(f'filter covariance inflated or reset after IMU updates gated in a row '
+                                          f'(inflations {self._run.inflations}, resets {self._run.resets}){more}')
         if self._run.lockouts > lockouts:
             more = self._due('lockout')
             if more is not None:
@@ -212,24 +230,19 @@ class RollYawNode(Reconfigure, Node):
         else:
             roll, yaw = angles
             self._reject('imu_gated', f'{self.topics["imu"]}: roll {roll:.4g} rad, yaw {yaw:.4g} rad gated out '
-                                      f'by the filter (NIS {self._run.last_nis:.3g})', keeping='the filter state')
-
-    def _sea_changed(self, t, omega=None, amplitude=None):
-        """A new valid frequency or amplitude: resonance now, the filter's model at the next timer tick
-        (coalescing model switches to the update rate keeps a fast wave input cheap).
-        """
-        if self._run.set_sea(t, omega=omega, amplitude=amplitude):
-            self.get_logger().info(f'sea state received: omega {self._run.omega:g} rad/s, amplitude '
-                                   f'{self._run.amplitude:g} m; {self._run.kind} filter running')
-        self._update_resonance()
+                                      f'by the filter (NIS {self._run.last_nis:.3g})', keeping='the filter state', quiet=True)
 
     # ------------------------------------------------------------------------------------------ resonance
     def _update_resonance(self):
-        if self._response is None or self._run.amplitude is None:
+        result, p = self._result, self._p
+        if self._response is None or result is None:
             return
-        p = self._p
-        new = resonance(self._response, self._run.amplitude, p['resonance_band'], p['roll_warning_angle'],
-                        p['roll_limit_angle'])
+        if result.spectral:
+            new = spectral_resonance(self._response, result.statistics, p['exceedance_warning_probability'],
+                                     p['exceedance_error_probability'])
+        else:
+            new = resonance(self._response, result.sea.amplitude, p['resonance_band'], p['roll_warning_angle'],
+                            p['roll_limit_angle'])
         old, self._res = self._res, new
         # A level change is logged at once; a sea state flapping across a threshold logs each level at most
         # once per THROTTLE_S (with the count of changes in between), not at the input rate.
@@ -261,6 +274,7 @@ class RollYawNode(Reconfigure, Node):
     @guarded('update timer')
     def _on_update(self):
         self._poll_vessel()
+        self._poll_sea()
         run = self._run
         if run.estimator is None:
             return
@@ -279,6 +293,7 @@ class RollYawNode(Reconfigure, Node):
     @guarded('diagnostics timer')
     def _on_diagnostics(self):
         self._poll_vessel()
+        self._poll_sea()
         now = self.get_clock().now()
         msg = DiagnosticArray()
         msg.header.stamp = now.to_msg()
@@ -291,29 +306,43 @@ class RollYawNode(Reconfigure, Node):
     def statuses(self, t):
         """[(kind, monitor.status.Status)] of the three statuses at time ``t`` (s, the node's clock)."""
         p, clock = self._p, self._inputs
-        wave_stale = (clock.stale('frequency', t, p['frequency_timeout'])
-                      or clock.stale('amplitude', t, p['amplitude_timeout']))
         inputs = {name: st.InputState(self.topics[name], clock.age(name, t), p[f'{name}_timeout'], clock.count[name],
-                                      required=name != 'imu' or p['imu_required'],
-                                      used=name != 'imu' or p['use_imu'])
-                  for name in INPUTS}
+                                      required=required, used=used, absent=absent)
+                  for name, (required, used, absent) in self._input_roles(t).items()}
         est = self._run if self._run.estimator is not None else None
         return [
-            ('resonance', st.resonance_status(self._res, self._response, self._run.amplitude, p['resonance_band'],
-                                              p['roll_warning_angle'], p['roll_limit_angle'], wave_stale)),
+            ('resonance', self._resonance_status(t)),
             ('inputs', st.inputs_status(inputs, self._counters, p['use_imu'], p['imu_required'])),
             ('model', st.model_status(self._vessel, p['case'], self._cache, self._response, est, self._counters,
                                       p['use_imu'], extra=self._vessel_values())),
         ]
+
+    def _resonance_status(self, t):
+        p, result = self._p, self._result
+        if result is not None and result.spectral and self._res is not None:
+            return st.spectral_resonance_status(self._res, self._response, result,
+                                                p['exceedance_warning_probability'],
+                                                p['exceedance_error_probability'], self._sea_stale(t))
+        amplitude = result.sea.amplitude if result is not None else None
+        return st.resonance_status(self._res, self._response, amplitude, p['resonance_band'], p['roll_warning_angle'],
+                                   p['roll_limit_angle'], self._sea_stale(t))
 
     @guarded('summary timer')
     def _on_summary(self):
         if self._run.estimator is None or self._res is None:
             self.get_logger().info(f'waiting for a valid {self.topics["frequency"]} and {self.topics["amplitude"]}')
             return
-        resp, f, r = self._response, self._run.filter, self._res
+        resp, f, r, result = self._response, self._run.filter, self._res, self._result
+        if result.spectral:
+            s = result.statistics
+            self.get_logger().info(
+                f'{result.sea.describe()}: significant roll amplitude {math.degrees(r.roll_amplitude):.1f} deg, '
+                f'P(|roll| > {math.degrees(s["angle_rad"]):.1f} deg in {s["duration_s"]:g} s) '
+                f'{s["roll_exceedance_probability"]:.3g}, peak omega/wn {r.ratio:.3f}, group {resp.group}, '
+                f'filtered roll {math.degrees(f.roll):+.1f} deg, resonance {LEVEL_NAMES[r.level]}')
+            return
         self.get_logger().info(
-            f'omega {resp.omega:.3f} rad/s (omega/wn {r.ratio:.3f}), D {self._run.amplitude:.2f} m, group '
+            f'omega {resp.omega:.3f} rad/s (omega/wn {r.ratio:.3f}), D {result.sea.amplitude:.2f} m, group '
             f'{resp.group} {resp.stability}, predicted roll amplitude {math.degrees(r.roll_amplitude):.1f} deg, '
             f'filtered roll {math.degrees(f.roll):+.1f} deg '
             f'(std {math.degrees(math.sqrt(max(f.roll_var, 0))):.1f}), resonance {LEVEL_NAMES[r.level]}')
@@ -334,6 +363,7 @@ class RollYawNode(Reconfigure, Node):
     # ------------------------------------------------------------------------------------------ read-only
     def destroy_node(self):
         self._loader.shutdown()
+        self._sea_model.shutdown()
         return super().destroy_node()
 
     @property

@@ -102,6 +102,7 @@ class Reconfigure:
     def _use_vessel(self, vessel, value):
         self._vessel, self._vessel_value = vessel, value
         self._apply_model()
+        self._sea_parameters({'vessel'})
         self._update_resonance()
 
     def _apply_model(self):
@@ -109,10 +110,10 @@ class Reconfigure:
         case, threshold = P.case_and_threshold(p)
         self._cache = ResponseCache(self._vessel, case, threshold)
         now = self.get_clock().now()
-        if self._response is not None:
-            self._response = self._cache.get(self._response.omega)
-            self._pub_rao.publish(self._rao_table.serialize(now.seconds_nanoseconds(), self._response.rao_row))
         self._run.set_model(now.nanoseconds * 1e-9, self._vessel, case, threshold)
+        if self._result is not None:           # the RAO in use, on the new cache (the sea side re-linearizes)
+            self._response = self._cache.get(self._result.omega, self._result.b44_eq)
+            self._pub_rao.publish(self._rao_table.serialize(now.seconds_nanoseconds(), self._response.rao_row))
         groups = st.table_groups_text(self._cache.groups)
         self.get_logger().info(f'model: {self._vessel.name}, case {p["case"]} (threshold '
                                f'{self._cache.threshold:g}), table groups {groups}')
@@ -124,6 +125,7 @@ class Reconfigure:
                 self._vessel, self._vessel_value = self._pending_vessel, p['vessel']
                 self._pending_vessel = None
             self._apply_model()
+        self._sea_parameters(changed)
         if 'filter_model' in changed and self._run.kind != p['filter_model']:
             self._run.reconfigure(P.filter_config(p))
             self._run.set_kind(self.get_clock().now().nanoseconds * 1e-9, p['filter_model'])
@@ -135,12 +137,13 @@ class Reconfigure:
             self._configure_forecast()
         if 'frame_id' in changed:
             self._state_msg.header.frame_id = p['frame_id']
-            for table in (self._rao_table, self._forecast_table):
+            for table in (self._rao_table, self._forecast_table, self._statistics_table):
                 table.resize(table.rows, p['frame_id'])
         timers = changed & {'update_rate', 'diagnostic_period', 'summary_period'}
         if timers:
             self._configure_timers(timers)
-        if changed & {'vessel', 'case', 'threshold', 'resonance_band', 'roll_warning_angle', 'roll_limit_angle'}:
+        if changed & {'vessel', 'case', 'threshold', 'resonance_band', 'roll_warning_angle', 'roll_limit_angle',
+                      'exceedance_warning_probability', 'exceedance_error_probability'}:
             self._update_resonance()
 
     def _vessel_values(self):

@@ -1,0 +1,157 @@
+"""The node's model at the current sea state (no ROS): equivalent linear roll damping and, for a spectral
+sea, the response statistics, computed off the executor thread.
+
+With quadratic viscous roll damping B44q in the vessel file the RAO depends on the sea state. For each sea
+state the node uses :func:`rollyaw_ros.core.damping.equivalent_vessel`: harmonic linearization at
+(omega, D) for a regular wave, stochastic linearization for a spectral sea. Its equivalent damping dB44 is
+added to B44 for the published RAO, the natural frequencies, the group classification and the resonance
+rule (:class:`~.response.ResponseCache` with ``extra_b44``), and the equivalent vessel is the filter's
+model. A vessel without B44q has dB44 = 0: every number is the linear table's, unchanged.
+
+Cost and caching (docs/node.md, *Sea state*): the harmonic fixed point takes ~1.5 ms and is done in the
+callback, LRU-cached per (omega rounded to 1e-9 rad/s, D rounded to 1e-6 m; the amplitude is evaluated at
+its rounded value), so repeated identical inputs cost a dictionary look-up. A spectral sea needs the
+stochastic fixed point and :func:`~rollyaw_ros.core.statistics.response_statistics` (~20 ms, more on a busy
+machine): :meth:`SeaModel.submit` runs them in one worker thread and :meth:`SeaModel.poll` (the node's
+timers) returns the result of the latest submitted sea; results of seas superseded meanwhile are dropped.
+"""
+from __future__ import annotations
+
+import math
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from ..core.damping import equivalent_vessel
+from ..core.errors import bounded
+from ..core.seastate import RegularWave
+from ..core.statistics import response_statistics
+
+AMPLITUDE_DECIMALS = 6      # cache key: D rounded to 1e-6 m (and linearized there)
+OMEGA_DECIMALS = 9
+
+# The one-row rollyaw/sea_statistics table: names of core.statistics.ResponseStatistics.columns(degrees=False)
+SEA_STATISTICS_FIELDS = (
+    'hs_m', 'tp_s', 'gamma', 'wave_moment0_m2', 'wave_below_table_fraction', 'wave_above_table_fraction',
+    'roll_std_rad', 'roll_rate_std_rad_per_s', 'roll_significant_amplitude_rad', 'roll_tz_s', 'roll_mpm_rad',
+    'roll_upcrossing_rate_per_s', 'roll_exceedance_probability', 'roll_exceedance_probability_one_side',
+    'yaw_std_rad', 'yaw_significant_amplitude_rad', 'yaw_tz_s', 'yaw_mpm_rad', 'duration_s', 'angle_rad',
+    'B44_eq_kg_m2_per_s', 'linearization_iterations', 'linearization_converged')
+
+
+@dataclass(frozen=True)
+class SeaResult:
+    """The model at one sea state: ``sea``; ``omega`` (rad/s) where the RAO is evaluated (the wave's, or
+    the spectral peak clamped to the table); ``vessel`` the equivalent vessel (the filter's model);
+    ``b44_eq`` (kg m^2/s); ``linearization`` the core's record; ``statistics`` {field: value} in the order of
+    :data:`SEA_STATISTICS_FIELDS` (spectral seas only, else None).
+    """
+
+    sea: object
+    omega: float
+    vessel: object
+    b44_eq: float
+    linearization: object
+    statistics: dict = None
+
+    @property
+    def spectral(self):
+        return self.statistics is not None
+
+
+def peak_in_table(sea, vessel):
+    """The spectral peak 2 pi / Tp clamped to the vessel's table (rad/s)."""
+    lo, hi = vessel.omega_range
+    return min(max(float(sea.omega_peak), lo), hi)
+
+
+def spectral_result(vessel, sea, duration, angle):
+    """:class:`SeaResult` of a spectral sea (the heavy part: stochastic linearization and statistics)."""
+    eq, info = equivalent_vessel(vessel, sea)
+    if sea.m0 > 0:
+        stats = response_statistics(vessel, sea, duration=duration, angle=angle if angle > 0 else None).columns(
+            degrees=False)
+        row = {name: float(stats[name]) for name in SEA_STATISTICS_FIELDS}
+    else:                       # calm: no roll, no exceedance; periods undefined
+        row = dict.fromkeys(SEA_STATISTICS_FIELDS, 0.0)
+        for name in ('roll_tz_s', 'roll_mpm_rad', 'yaw_tz_s', 'yaw_mpm_rad'):
+            row[name] = math.nan
+        row.update(hs_m=sea.hs, tp_s=sea.tp, gamma=float(getattr(sea, 'gamma', math.nan)), duration_s=duration,
+                   angle_rad=angle, linearization_converged=1.0)
+    return SeaResult(sea=sea, omega=peak_in_table(sea, vessel), vessel=eq, b44_eq=info.B44_eq,
+                     linearization=info, statistics=row)
+
+
+class SeaModel:
+    """Equivalent damping and statistics per sea state for one vessel; ``duration`` (s) and ``angle`` (rad)
+    of the exceedance probability.
+    """
+
+    def __init__(self, vessel, duration, angle):
+        self.vessel, self.duration, self.angle = vessel, float(duration), float(angle)
+        self._regular = lru_cache(maxsize=256)(self._harmonic)
+        self._pool = None
+        self._lock = threading.Lock()
+        self._job = None            # (sea, future) of the latest submitted spectral sea
+        self.computed = 0           # spectral results computed (for the model status)
+        self.last_error = ''
+
+    def regular(self, wave):
+        """:class:`SeaResult` of a :class:`RegularWave` (cached; fast when repeated)."""
+        return self._regular(round(wave.omega, OMEGA_DECIMALS), round(wave.amplitude, AMPLITUDE_DECIMALS))
+
+    def _harmonic(self, omega, amplitude):
+        wave = RegularWave(omega, amplitude)
+        eq, info = equivalent_vessel(self.vessel, wave)
+        return SeaResult(sea=wave, omega=omega, vessel=eq, b44_eq=info.B44_eq, linearization=info)
+
+    def submit(self, sea):
+        """Start the spectral result of ``sea`` in the worker thread (replaces any earlier request)."""
+        with self._lock:
+            if self._pool is None:
+                self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='rollyaw_sea')
+            future = self._pool.submit(spectral_result, self.vessel, sea, self.duration, self.angle)
+            self._job = (sea, future)
+
+    def busy(self):
+        return self._job is not None
+
+    def poll(self):
+        """The finished :class:`SeaResult` of the latest submitted sea, once (None while it runs or if none);
+        a failure is kept in :attr:`last_error` (bounded) and gives None.
+        """
+        job = self._job
+        if job is None or not job[1].done():
+            return None
+        self._job = None
+        try:
+            out = job[1].result()
+        except Exception as exc:  # noqa: BLE001 - the numerics' failure is reported, the node goes on
+            self.last_error = bounded(f'{job[0].describe()}: {type(exc).__name__}: {exc}')
+            return None
+        self.computed += 1
+        self.last_error = ''
+        return out
+
+    def wait(self, timeout):
+        """Wait up to ``timeout`` s for the running job (offline replay); True when it is done."""
+        job = self._job
+        if job is None:
+            return True
+        try:
+            job[1].exception(timeout=timeout)
+        except TimeoutError:
+            return False
+        return True
+
+    def shutdown(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+
+
+def statistics_row(result):
+    """The statistics of a spectral :class:`SeaResult` as a float64 row of :data:`SEA_STATISTICS_FIELDS`."""
+    return np.array([result.statistics[name] for name in SEA_STATISTICS_FIELDS], dtype=float)
