@@ -141,11 +141,44 @@
     # >= roll_warning_angle. 0.5236 rad = 30 deg.
     roll_limit_angle: 0.5236
 
+    # ---------------------------------------------------------------- sea state (docs/node.md, "Sea state")
+    # Which sea-state inputs the node uses. regular: wave/frequency and wave/amplitude (one regular wave).
+    # spectral: wave/significant_height and wave/peak_period (a JONSWAP sea with gamma below), or a
+    # tabulated wave/spectrum (a fresh one wins over Hs/Tp). auto: the spectral sea while its inputs are fresh
+    # (within their timeouts), else the regular wave. One of: auto, regular, spectral.
+    sea_mode: auto
+
+    # JONSWAP peak enhancement factor of the sea given by wave/significant_height and wave/peak_period.
+    # Dimensionless, [1.0, 20.0]; 1.0 = Pierson-Moskowitz, 3.3 = the mean JONSWAP value.
+    gamma: 3.3
+
+    # Pair rule: frequency and amplitude (and significant height and peak period) are applied together.
+    # A change of one waits for its partner's next message (a repeated value confirms) at most this long,
+    # then it is applied alone. s, [0.0, 60.0]; 0.0 applies every value at once.
+    sea_pair_timeout: 2.0
+
+    # Spectral sea: the resonance diagnostic judges the sea by the probability that |roll| exceeds
+    # roll_limit_angle at least once within this duration (Rice upcrossing rate, Poisson; also on
+    # rollyaw/sea_statistics). s, [1.0, 86400.0]; 3600.0 = the next hour.
+    exceedance_duration: 3600.0
+
+    # Spectral sea: resonance WARN when that exceedance probability reaches this. Dimensionless, [1.0e-04, 1.0].
+    exceedance_warning_probability: 0.01
+
+    # Spectral sea: resonance ERROR when the exceedance probability reaches this. Dimensionless,
+    # [1.0e-04, 1.0], and >= exceedance_warning_probability.
+    exceedance_error_probability: 0.1
+
     # ---------------------------------------------------------------- inputs
-    # An input silent for longer than its timeout is reported stale in the inputs diagnostic (WARN); the node
-    # keeps propagating with the last good values. s, [0.1, 3600.0] (imu: [0.01, 3600.0]).
+    # An input silent for longer than its timeout is reported stale in the inputs diagnostic (WARN, for the
+    # inputs the sea_mode uses); the node keeps propagating with the last good values. In sea_mode auto the
+    # spectral sea is used while wave/significant_height and wave/peak_period (or wave/spectrum) are fresh.
+    # s, [0.1, 3600.0] (imu: [0.01, 3600.0]; spectrum: [0.1, 36000.0]).
     frequency_timeout: 5.0
     amplitude_timeout: 5.0
+    significant_height_timeout: 5.0
+    peak_period_timeout: 5.0
+    spectrum_timeout: 60.0
     imu_timeout: 1.0
 
     # Fuse the imu topic's roll and heading into the filter whenever it arrives. false: propagate the model
