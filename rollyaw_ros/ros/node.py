@@ -230,7 +230,8 @@ class RollYawNode(SeaSide, Reconfigure, Node):
         else:
             roll, yaw = angles
             self._reject('imu_gated', f'{self.topics["imu"]}: roll {roll:.4g} rad, yaw {yaw:.4g} rad gated out '
-                                      f'by the filter (NIS {self._run.last_nis:.3g})', keeping='the filter state', quiet=True)
+                                      f'by the filter (NIS {self._run.last_nis:.3g})', keeping='the filter state',
+                         quiet=True)
 
     # ------------------------------------------------------------------------------------------ resonance
     def _update_resonance(self):
