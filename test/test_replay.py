@@ -13,8 +13,10 @@ import yaml
 from test_node_harness import FAST, Probe, make_executor, spin_until
 from test_support import run_cli
 
-from rollyaw_ros.analysis.replay import NodeReplay, columns, load_params, read_bag, read_csv, score
+from rollyaw_ros.analysis.replay import Event, NodeReplay, columns, load_params, read_bag, read_csv, score
 from rollyaw_ros.analysis.truth import Scenario, simulate
+from rollyaw_ros.core.damping import equivalent_vessel
+from rollyaw_ros.core.seastate import SpectralSea
 
 HORIZONS = (1.0, 5.0)
 CONFIG = str(Path(__file__).resolve().parent.parent / 'config' / 'rollyaw.yaml')
@@ -38,18 +40,20 @@ def write_params(path, **values):
     return path
 
 
-def test_replay_equals_the_node_fed_over_dds(ros_context, vessel, tmp_path):
+@pytest.mark.parametrize('vessel_file', ['baghfalaki2012_150m.yaml', 'baghfalaki2012_150m_viscous.yaml'])
+def test_replay_equals_the_node_fed_over_dds(ros_context, vessel, tmp_path, vessel_file):
     from rosgraph_msgs.msg import Clock
     csv_path = tmp_path / 'sim.csv'
     write_sim_csv(csv_path, vessel)
-    values, v = load_params(write_params(tmp_path / 'p.yaml', **FAST))
+    params = dict(FAST, vessel=vessel_file)            # the viscous one: equivalent damping on both sides
+    values, v = load_params(write_params(tmp_path / 'p.yaml', **params))
     offline = NodeReplay(values, v).run(read_csv(csv_path), HORIZONS)
 
     from rclpy.parameter import Parameter
 
     from rollyaw_ros.ros.node import RollYawNode
     node = RollYawNode(context=ros_context, parameter_overrides=[
-        Parameter(k, value=v) for k, v in dict(FAST, use_sim_time=True).items()])
+        Parameter(k, value=v) for k, v in dict(params, use_sim_time=True).items()])
     probe = Probe(ros_context)
     executor = make_executor(ros_context, node, probe.node)
     rig = SimpleNamespace(node=node, probe=probe, executor=executor)
@@ -166,3 +170,16 @@ def test_replay_reads_rosbag2(vessel, tmp_path, storage):
     assert from_bag.shape == from_csv.shape == (30, 13)
     np.testing.assert_allclose(from_bag, from_csv, rtol=1e-9, atol=1e-12)
     assert score([list(r) + [math.nan, math.nan] for r in from_bag], HORIZONS) is None
+
+
+def test_replay_takes_the_spectral_inputs_with_the_node_rules():
+    values, vessel = load_params(None)                 # the node's defaults: the viscous vessel, sea_mode auto
+    events = [Event(0.0, 'omega', 0.6), Event(0.0, 'amplitude', 1.0), Event(0.0, 'hs', 4.0), Event(0.0, 'tp', 8.5),
+              Event(0.1, 'hs', -1.0), Event(0.1, 'tp', 0.5)]
+    rep = NodeReplay(values, vessel)
+    rep.run(events, HORIZONS)
+    f = rep.est.filter
+    assert (f.hs, f.tp) == (4.0, 8.5)                                   # auto: the fresh spectral sea
+    eq, info = equivalent_vessel(vessel, SpectralSea(4.0, 8.5, values['gamma']))
+    assert info.B44_eq > 0 and np.array_equal(f._vessel.table['B44_visc'], eq.table['B44_visc'])
+    assert rep.rejected['significant_height'] == 1 and rep.rejected['peak_period'] == 1

@@ -4,7 +4,11 @@
 (``monitor.inputs``), the same parameters (a ``config/rollyaw.yaml``-format file through
 ``monitor.params``), the same :class:`~rollyaw_ros.estimation.estimator.Estimator`, created at the first time
 both a valid frequency and amplitude are known; later sea-state changes take effect at the next timer tick
-(ticks at t_first + k / update_rate), as in the node; IMU messages are measured at their time.
+(ticks at t_first + k / update_rate), as in the node; IMU messages are measured at their time. The sea-state
+rules are the node's (:class:`~rollyaw_ros.monitor.sea_inputs.SeaInputs`: checks, the pair rule, ``sea_mode``,
+``gamma``) and so is the model at the sea state (the equivalent vessel of
+:mod:`rollyaw_ros.monitor.sea_model`); a spectral sea's equivalent vessel is computed at once here, where the
+node computes it in a worker thread and applies it at a timer tick a few tens of ms later.
 
 Inputs: a CSV (``t_s, roll_rad, yaw_rad`` and optional ``omega_rad_s``, ``amplitude_m``, ``hs_m``, ``tp_s``,
 ``roll_true_rad``, ``yaw_true_rad``; empty cell = no message at that time; sea-state values forward-filled)
@@ -21,10 +25,14 @@ from pathlib import Path
 import numpy as np
 
 from ..core.angles import wrap_angle
+from ..core.damping import equivalent_vessel
 from ..core.errors import InputError, bounded
+from ..core.seastate import RegularWave
 from ..estimation.estimator import Estimator
 from ..monitor import params as P
 from ..monitor.inputs import check_amplitude, check_frequency, orientation_roll_yaw
+from ..monitor.sea_inputs import check_peak_period, check_significant_height, from_params
+from ..monitor.sea_model import SeaModel, peak_in_table
 
 SEA_COLUMNS = {'omega_rad_s': 'omega', 'amplitude_m': 'amplitude', 'hs_m': 'hs', 'tp_s': 'tp'}
 
@@ -107,8 +115,9 @@ def read_csv(path, max_events=None):
     return events
 
 
-BAG_TOPICS = {'wave/frequency': 'omega', 'wave/amplitude': 'amplitude', 'wave/hs': 'hs', 'wave/tp': 'tp',
-              'imu': 'imu'}
+BAG_TOPICS = {'wave/frequency': 'omega', 'wave/amplitude': 'amplitude', 'wave/significant_height': 'hs',
+              'wave/peak_period': 'tp', 'wave/hs': 'hs', 'wave/tp': 'tp', 'imu': 'imu'}
+SEA_INPUT = {'omega': 'frequency', 'amplitude': 'amplitude', 'hs': 'significant_height', 'tp': 'peak_period'}
 
 
 def read_bag(path, max_events=None):
@@ -159,14 +168,17 @@ class NodeReplay:
     def __init__(self, values, vessel):
         self.p, self.vessel = values, vessel
         self.est = None
-        self.sea = {'omega': None, 'amplitude': None, 'hs': None, 'tp': None}
+        self.inputs = from_params(values)
+        self.model = SeaModel(vessel, values['exceedance_duration'], values['roll_limit_angle'])
+        self.sea = None                  # the sea state the filter runs on
         self.pending = {}
         self.period = 1.0 / values['update_rate']
         self.next_tick = None
-        self.rejected = {'frequency': 0, 'amplitude': 0, 'imu_invalid': 0}
+        self.rejected = {'frequency': 0, 'amplitude': 0, 'significant_height': 0, 'peak_period': 0, 'imu_invalid': 0}
         self.accepted = self.gated = 0
 
     def _tick(self, t):
+        self._apply_sea(t)
         if self.est is not None:
             if self.pending:
                 self.est.advance(t)
@@ -182,30 +194,42 @@ class NodeReplay:
             self.next_tick += self.period
 
     def _sea_input(self, t, kind, value):
-        if kind == 'omega':
-            value, bad = check_frequency(value, self.vessel)          # the node's rule (monitor.inputs)
-            if bad:
-                self.rejected['frequency'] += 1
-                return
-        elif kind == 'amplitude':
-            value, bad = check_amplitude(value)                       # D = 0 below the calm threshold
-            if bad:
-                self.rejected['amplitude'] += 1
-                return
-        elif not (math.isfinite(value) and value > 0):
+        checks = {'omega': lambda v: check_frequency(v, self.vessel), 'amplitude': check_amplitude,
+                  'hs': check_significant_height, 'tp': lambda v: check_peak_period(v, self.vessel)}
+        value, bad = checks[kind](value)                      # the node's rules (monitor.inputs, sea_inputs)
+        if bad:
+            self.rejected[SEA_INPUT[kind]] += 1
             return
-        if self.sea[kind] == value:
+        self.inputs.offer(SEA_INPUT[kind], value, t)
+        self._apply_sea(t)
+
+    def _apply_sea(self, t):
+        """The node's SeaSide._sea_update: the sea in use, its equivalent vessel, the filter's sea."""
+        self.inputs.poll(t)
+        sea = self.inputs.sea(t)
+        if sea is None or sea == self.sea:
             return
-        self.sea[kind] = value
-        s = self.sea
-        if s['omega'] is None or s['amplitude'] is None:
-            return
+        self.sea = sea
+        if isinstance(sea, RegularWave):
+            result = self.model.regular(sea)
+            change = dict(omega=sea.omega, amplitude=sea.amplitude, vessel=result.vessel, hs=math.nan, tp=math.nan)
+        else:
+            eq, _ = equivalent_vessel(self.vessel, sea)
+            change = dict(omega=peak_in_table(sea, self.vessel), amplitude=0.5 * sea.hs, vessel=eq, hs=sea.hs,
+                          tp=sea.tp)
         if self.est is None:
             case, threshold = P.case_and_threshold(self.p)
-            self.est = Estimator(self.vessel, s['omega'], s['amplitude'], case, threshold, P.filter_config(self.p),
-                                 t, kind=self.p['filter_model'], hs=s['hs'], tp=s['tp'])
+            spectral = not isinstance(sea, RegularWave)
+            self.est = Estimator(change['vessel'], change['omega'], change['amplitude'], case, threshold,
+                                 P.filter_config(self.p), t, kind=self.p['filter_model'],
+                                 hs=change['hs'] if spectral else None, tp=change['tp'] if spectral else None)
+            self._vessel_in_use = change['vessel']
         else:
-            self.pending[{'omega': 'omega', 'amplitude': 'amplitude', 'hs': 'hs', 'tp': 'tp'}[kind]] = value
+            if change['vessel'] is self._vessel_in_use:
+                del change['vessel']
+            else:
+                self._vessel_in_use = change['vessel']
+            self.pending.update(change)
 
     def run(self, events, horizons):
         """Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,

@@ -114,6 +114,17 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
     return sea, None
 
 
+SEA_TIMEOUTS = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum')
+
+
+def from_params(values):
+    """The :class:`SeaInputs` of a node parameter set (``sea_mode``, ``gamma``, ``sea_pair_timeout``, the
+    ``*_timeout`` of each sea input).
+    """
+    return SeaInputs(values['sea_mode'], values['gamma'], values['sea_pair_timeout'],
+                     {n: values[f'{n}_timeout'] for n in SEA_TIMEOUTS})
+
+
 class Pair:
     """Two inputs applied together (see the module docstring): ``values`` the applied ones."""
 

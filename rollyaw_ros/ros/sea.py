@@ -8,17 +8,11 @@ import math
 
 from ..core.seastate import RegularWave, SpectralSea
 from ..monitor.inputs import check_amplitude, check_frequency
-from ..monitor.sea_inputs import SeaInputs, check_peak_period, check_significant_height, parse_spectrum
+from ..monitor.sea_inputs import SEA_TIMEOUTS, check_peak_period, check_significant_height, from_params, parse_spectrum
 from ..monitor.sea_model import SeaModel, statistics_row
 
-SEA_TIMEOUTS = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum')
 SEA_PARAMETERS = {'sea_mode', 'gamma', 'sea_pair_timeout', *(f'{n}_timeout' for n in SEA_TIMEOUTS)}
 STATISTICS_PARAMETERS = {'exceedance_duration', 'roll_limit_angle'}
-
-
-def new_sea_inputs(p):
-    return SeaInputs(p['sea_mode'], p['gamma'], p['sea_pair_timeout'],
-                     {n: p[f'{n}_timeout'] for n in SEA_TIMEOUTS})
 
 
 def new_sea_model(vessel, p):
@@ -29,7 +23,7 @@ class SeaSide:
     """Mixin of :class:`~rollyaw_ros.ros.node.RollYawNode`: sea-state inputs and the model at the sea."""
 
     def _init_sea(self):
-        self._sea = new_sea_inputs(self._p)
+        self._sea = from_params(self._p)
         self._sea_model = new_sea_model(self._vessel, self._p)
         self._result = None           # monitor.sea_model.SeaResult in use
         self._requested = None        # the spectral sea submitted to the worker last
