@@ -12,6 +12,8 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import Float64
 from test_node_harness import rao_fields, values
 
+from rollyaw_ros.monitor.sea_inputs import SEA_REJECT_CLASSES
+
 
 def _stamps(rig, key, n0):
     return [m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec for _, m in rig.probe.got[key][n0:]]
@@ -79,8 +81,9 @@ def test_a_failing_filter_is_rebuilt_counted_and_pending_inputs_applied(rig):
     def overflow(now):
         raise OverflowError('Numerical result out of range')
     est.advance = overflow                                # this estimator can no longer predict
-    rig.probe.amp.publish(Float64(data=0.7))              # pending at the next tick
+    rig.probe.amp.publish(Float64(data=0.7))              # applied alone after sea_pair_timeout (pair rule)
     _state_keeps_coming(rig)
+    assert rig.until(lambda: rig.node.estimator.filter.amplitude == 0.7)
     assert rig.node.estimator is not est and rig.node.estimator.filter.amplitude == 0.7
     assert int(values(rig.fresh_status('inputs'))['internal_faults']) == 0
     model = values(rig.fresh_status('model', lambda s: 'filter_recoveries' in values(s)))
@@ -133,7 +136,8 @@ def test_topic_fuzz_ten_thousand_mixed_messages(rig):
     rig.until(lambda: seen() - start >= sent, timeout=2.0)
     elapsed = time.monotonic() - t0
     assert seen() - start >= 9_900, seen() - start          # (a best-effort IMU message may be dropped)
-    assert all(c.rejected[k] > 0 for k in c.rejected if k not in ('imu_gated', 'frequency_nonpositive')), c.rejected
+    fuzzed = [k for k in c.rejected if k not in ('imu_gated', 'frequency_nonpositive') + SEA_REJECT_CLASSES]
+    assert all(c.rejected[k] > 0 for k in fuzzed), c.rejected          # (spectral inputs: test_node_sea.py)
     assert c.faults == 0, c.last_fault
     assert c.recoveries == 0, c.last_recovery
     periods = _state_keeps_coming(rig, 15)

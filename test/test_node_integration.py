@@ -66,6 +66,8 @@ def test_messages_name_the_topics_as_remapped(ros_context):
               imu_required=True)
     try:
         assert rig.node.topics == {'frequency': '/sea/omega', 'amplitude': '/ship3/wave/amplitude',
+                                   'significant_height': '/ship3/wave/significant_height',
+                                   'peak_period': '/ship3/wave/peak_period', 'spectrum': '/ship3/wave/spectrum',
                                    'imu': '/ship3/sensors/imu'}
         st = rig.fresh_status('inputs')
         assert '/sea/omega never received' in st.message and '/ship3/sensors/imu never received' in st.message
@@ -188,7 +190,8 @@ def test_the_shipped_params_file_applies_under_any_namespace(ros_context, tmp_pa
             want = dict(P.defaults(), frequency_timeout=7.0, hardware_id='from the file')
             assert got['frequency_timeout'] == 7.0 and got['hardware_id'] == 'from the file'
             for name in P.BY_NAME:
-                if name not in ('diagnostic_period', 'summary_period', 'update_rate'):   # the rig's overrides win
+                if name not in ('diagnostic_period', 'summary_period', 'update_rate', 'vessel',
+                                'sea_pair_timeout'):                               # the rig's overrides win
                     assert got[name] == pytest.approx(want[name]) if isinstance(want[name], float) \
                         else got[name] == want[name], name
         finally:

@@ -14,6 +14,10 @@ from colcon_support import ros2run_resolve
 from startup_support import Traced, parse_trace, run_cycle
 from test_node_harness import Probe, make_executor, rao_fields, spin_until, values
 
+from rollyaw_ros.core.damping import equivalent_vessel
+from rollyaw_ros.core.rao import compute_rao
+from rollyaw_ros.core.seastate import RegularWave
+from rollyaw_ros.io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
 from rollyaw_ros.ros.convert import level_of
 from rollyaw_ros.ros.node import status_name
 
@@ -47,12 +51,16 @@ def test_installed_node_over_topics_then_signal_exits_0(colcon_install, ros_cont
         probe.sea(0.74, 0.5)
         assert spin_until(executor, lambda: probe.count('rao') and probe.count('state') and probe.count('forecast')
                           and probe.count('resonance') and probe.last('resonance').data is True, timeout=10)
-        assert rao_fields(probe.last('rao'))['Z4c_abs_rad_per_m'] == pytest.approx(54.84, rel=1e-3)
+        # The shipped default vessel has quadratic roll damping: the RAO at (0.74 rad/s, 0.5 m) is the
+        # equivalent-linear one, 0.58 rad/m (16.7 deg at 0.5 m), not the linear table's 54.84 rad/m.
+        eq, _ = equivalent_vessel(load_vessel(resolve_vessel_path(NODE_VESSEL_FILE)), RegularWave(0.74, 0.5))
+        want = abs(compute_rao(eq.coefficients(0.74)).Z4c)
+        assert rao_fields(probe.last('rao'))['Z4c_abs_rad_per_m'] == pytest.approx(want, rel=1e-9)
         assert probe.last('state').header.frame_id == 'hull'       # -p after the files wins
         assert spin_until(executor, lambda: probe.count('diagnostics') >= 10, timeout=3)  # 0.2 s from the file
         assert probe.last('forecast').width == 30
         assert spin_until(executor, lambda: probe.status(STATUS_RESONANCE) is not None
-                          and level_of(probe.status(STATUS_RESONANCE)) == 2, timeout=5)
+                          and level_of(probe.status(STATUS_RESONANCE)) == 1, timeout=5)   # in the band
         assert probe.status(STATUS_RESONANCE).hardware_id == 'MV Test'
         model = values(probe.status(STATUS_MODEL))
         assert model['vessel_file'].startswith(str(install)), model['vessel_file']   # from the install tree
@@ -74,7 +82,7 @@ def test_installed_node_over_topics_then_signal_exits_0(colcon_install, ros_cont
     assert proc.returncode == 0, out
     assert 'Traceback' not in out, out
     assert 'another node named' not in out, out    # no namesake on the graph (probes are named probe_N)
-    assert 'resonance ERROR' in out and 'resonance OK' in out          # the level changes were logged
+    assert 'resonance WARN' in out and 'resonance OK' in out           # the level changes were logged
     assert re.search(r'omega 0\.\d{3} rad/s \(omega/wn [\d.]+\), D 0\.50 m, group', out)   # periodic summary
 
 

@@ -97,7 +97,9 @@ class SeaSide:
             self._use_result(t, result)
 
     def _use_result(self, t, result):
-        new = self._result is None or self._result.sea != result.sea or self._result.spectral != result.spectral
+        # Logged at the start, on a change between regular and spectral, and per spectral sea (a sweeping
+        # regular wave changes at the input rate: the summary line reports it instead).
+        new = self._result is None or self._result.spectral != result.spectral or result.spectral
         self._result = result
         response = self._cache.get(result.omega, result.b44_eq)
         now = self.get_clock().now()
