@@ -217,12 +217,15 @@ class NodeReplay:
             eq, _ = equivalent_vessel(self.vessel, sea)
             change = dict(omega=peak_in_table(sea, self.vessel), amplitude=0.5 * sea.hs, vessel=eq, hs=sea.hs,
                           tp=sea.tp)
+            if getattr(sea, 'gamma', None) is not None:
+                change['gamma'] = sea.gamma
         if self.est is None:
             case, threshold = P.case_and_threshold(self.p)
             spectral = not isinstance(sea, RegularWave)
             self.est = Estimator(change['vessel'], change['omega'], change['amplitude'], case, threshold,
                                  P.filter_config(self.p), t, kind=self.p['filter_model'],
-                                 hs=change['hs'] if spectral else None, tp=change['tp'] if spectral else None)
+                                 hs=change['hs'] if spectral else None, tp=change['tp'] if spectral else None,
+                                 gamma=change.get('gamma', 3.3))
             self._vessel_in_use = change['vessel']
         else:
             if change['vessel'] is self._vessel_in_use:

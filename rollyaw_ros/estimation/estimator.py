@@ -23,7 +23,8 @@ class Estimator:
 
     ``kind`` 'spectral' (default; :class:`~rollyaw_ros.estimation.spectral.SpectralFilter`, issue 12) or
     'group' (:class:`~rollyaw_ros.estimation.kalman.RollYawFilter`, the issue-5 filter on the group model).
-    ``hs`` (m) and ``tp`` (s) make the spectral filter's sea irregular (JONSWAP); the group filter ignores them.
+    ``hs`` (m) and ``tp`` (s) make the spectral filter's sea irregular (JONSWAP, peak enhancement ``gamma``);
+    the group filter ignores them.
     Every event (timer tick, IMU message) first predicts the filter to its time. Divergence recovery:
 
     * spectral: the filter itself inflates its covariance after ``inflate_after`` gated updates in a row
@@ -35,13 +36,14 @@ class Estimator:
       filter from its prior (``resets``).
     """
 
-    def __init__(self, vessel, omega, amplitude, case, threshold, config, now, kind='spectral', hs=None, tp=None):
+    def __init__(self, vessel, omega, amplitude, case, threshold, config, now, kind='spectral', hs=None, tp=None,
+                 gamma=3.3):
         if kind not in FILTER_KINDS:
             raise InputError(f"filter kind must be one of {', '.join(FILTER_KINDS)}, got {kind!r}")
         self.kind = kind
         if kind == 'spectral':
             self.filter = SpectralFilter(vessel, omega, amplitude, case=case, threshold=threshold, config=config,
-                                         hs=hs, tp=tp)
+                                         hs=hs, tp=tp, gamma=gamma)
         else:
             self.filter = RollYawFilter(vessel, omega, amplitude, case=case, threshold=threshold, config=config)
         self.t = float(now)
@@ -116,6 +118,7 @@ class Estimator:
         if self.kind != 'spectral':
             kwargs.pop('hs', None)
             kwargs.pop('tp', None)
+            kwargs.pop('gamma', None)
         self.filter.set_sea(**kwargs)
 
     def forecast(self, step, rows, full_heading=False):

@@ -71,7 +71,7 @@ class SpectralFilter(Adaptation, Readout):
     """
 
     def __init__(self, vessel, omega, amplitude, case='C', threshold=None, config=None, hs=None, tp=None,
-                 out_of_range='error'):
+                 out_of_range='error', gamma=3.3):
         if vessel is None:
             raise InputError('a vessel is required')
         self._config = (config if config is not None else FilterConfig()).validated()
@@ -80,13 +80,13 @@ class SpectralFilter(Adaptation, Readout):
         self._case, self._threshold = (None, threshold_of(None, threshold)) if threshold is not None else \
             (case, threshold_of(case))
         self._omega, self._amplitude = _check_sea(vessel, omega, amplitude, out_of_range)
-        self._hs, self._tp = hs, tp
+        self._hs, self._tp, self._gamma = hs, tp, float(gamma)
         self._wn = natural_frequency(vessel)
         self._t = 0.0
         self._pending_dt = 0.0
         self._accepted = self._rejected = self.inflations = 0
         self.gated_in_a_row = 0
-        self._install(build_bank(vessel, self._config, omega, amplitude, hs, tp, wn=self._wn))
+        self._install(build_bank(vessel, self._config, omega, amplitude, hs, tp, wn=self._wn, gamma=self._gamma))
         self.reset()
 
     # ---------------------------------------------------------------------------------------- structure
@@ -173,11 +173,12 @@ class SpectralFilter(Adaptation, Readout):
         self._transitions.clear()
         if any(getattr(config, f) != getattr(old, f) for f in BANK_FIELDS):
             self._switch(build_bank(self._vessel, config, self._omega, self._amplitude, self._hs, self._tp,
-                                    wn=self._wn))
+                                    gamma=self._gamma, wn=self._wn))
         self._r = np.array([config.roll_sigma ** 2, config.yaw_sigma ** 2])
         self._gate = {d: gate_threshold(d, config.gate_probability) for d in (1, 2)}
 
-    def set_sea(self, omega=None, amplitude=None, case=None, threshold=None, vessel=None, hs=None, tp=None):
+    def set_sea(self, omega=None, amplitude=None, case=None, threshold=None, vessel=None, hs=None, tp=None,
+                gamma=None):
         """New sea state (and/or vessel, case); the heel, heading and turn carry over, the roll and yaw
         oscillation carry over component by component (nearest frequency) with each component's learned
         variance kept as a ratio to its prior. Raises InputError (nothing changed) on a bad value.
@@ -190,12 +191,14 @@ class SpectralFilter(Adaptation, Readout):
         hs = self._hs if hs is None else (None if not math.isfinite(float(hs)) else float(hs))
         tp = self._tp if tp is None else (None if not math.isfinite(float(tp)) else float(tp))
         wn = self._wn if vessel is self._vessel else natural_frequency(vessel)
-        bank = build_bank(vessel, self._config, omega, amplitude, hs, tp, wn=wn)
+        gamma = self._gamma if gamma is None else float(gamma)
+        bank = build_bank(vessel, self._config, omega, amplitude, hs, tp, wn=wn, gamma=gamma)
         if case is not None:
             self._case, self._threshold = case, threshold_of(case)
         elif threshold is not None:
             self._case, self._threshold = None, threshold_of(None, threshold)
         self._vessel, self._omega, self._amplitude, self._hs, self._tp, self._wn = vessel, omega, amplitude, hs, tp, wn
+        self._gamma = gamma
         self._switch(bank)
 
     def _switch(self, bank):
@@ -401,6 +404,7 @@ class SpectralFilter(Adaptation, Readout):
     amplitude = property(lambda self: self._amplitude)
     hs = property(lambda self: self._hs)
     tp = property(lambda self: self._tp)
+    gamma = property(lambda self: self._gamma)
     case = property(lambda self: self._case)
     threshold = property(lambda self: self._threshold)
     vessel = property(lambda self: self._vessel)

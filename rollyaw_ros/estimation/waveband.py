@@ -6,8 +6,8 @@ response is the wave component seen through the coupled roll RAO at w_k, and who
 Z6c(w_k)/Z4c(w_k) times it plus a part of its own:
 
 * regular wave (frequency w, amplitude D): one component at w, prior roll variance (|Z4c(w)| D)^2 / 2;
-* spectral sea (Hs, Tp; JONSWAP): ``components`` frequencies at equal-energy quantiles of the roll response
-  spectrum |Z4c|^2 S(w) over the vessel's table, each carrying its cell's response variance and a bandwidth of
+* spectral sea (Hs, Tp, gamma; JONSWAP of :mod:`rollyaw_ros.core.spectra`): ``components`` frequencies at
+  equal-energy quantiles of the roll response spectrum |Z4c|^2 S(w) over the vessel's table, each carrying its cell's response variance and a bandwidth of
   half its cell;
 * always, the ship's free roll mode at the coupled natural frequency (transients, start from rest), with the
   bandwidth ``free_mode_damping`` * w_n.
@@ -24,26 +24,9 @@ import numpy as np
 
 from ..core.natfreq import natural_frequencies, resonance_frequency
 from ..core.rao import coupled_rao
+from ..core.spectra import jonswap
 
 YAW_RATIO_MAX = 1.0     # |Z6c / Z4c| used for the coupled yaw prior, capped (a roll RAO zero would blow it up)
-
-
-def jonswap(omega, hs, tp, gamma=3.3):
-    """One-sided JONSWAP spectrum, m^2 s/rad, at ``omega`` rad/s (Hs m, Tp s), normalized numerically to
-    m0 = Hs^2/16. The minimal spectrum the filter needs; the core's spectral sea (issue 11) may replace it.
-    """
-    wp = 2.0 * math.pi / tp
-
-    def shape(w):
-        w = np.asarray(w, dtype=float)
-        with np.errstate(divide='ignore', over='ignore', invalid='ignore'):
-            pm = np.where(w > 0, w ** -5.0 * np.exp(-1.25 * (w / wp) ** -4.0), 0.0)
-        sig = np.where(w <= wp, 0.07, 0.09)
-        return pm * gamma ** np.exp(-(w - wp) ** 2 / (2.0 * sig ** 2 * wp ** 2))
-    grid = np.linspace(0.2 * wp, 6.0 * wp, 4000)
-    vals = shape(grid)
-    m0 = float(np.sum(0.5 * (vals[1:] + vals[:-1]) * np.diff(grid)))
-    return hs ** 2 / 16.0 * shape(omega) / m0
 
 
 @dataclass(frozen=True)
@@ -91,9 +74,10 @@ def damped_rao(vessel, omega, zeta):
     return coupled_rao(replace(c, B44=c.B44 + extra))
 
 
-def build_bank(vessel, config, omega=None, amplitude=None, hs=None, tp=None, wn=None):
+def build_bank(vessel, config, omega=None, amplitude=None, hs=None, tp=None, wn=None, gamma=3.3):
     """The component bank of a regular wave (``omega``, ``amplitude``) or, when ``hs`` and ``tp`` are given
-    (finite, > 0), of a JONSWAP sea.
+    (finite, > 0), of a JONSWAP sea with peak enhancement ``gamma`` (:func:`rollyaw_ros.core.spectra.jonswap`,
+    m0 = Hs^2/16).
     """
     lo, hi = vessel.omega_range
     cap = config.max_roll_std ** 2
@@ -102,7 +86,7 @@ def build_bank(vessel, config, omega=None, amplitude=None, hs=None, tp=None, wn=
     if spectral:
         grid = np.linspace(lo, hi, 400)
         z4, z6 = damped_rao(vessel, grid, config.free_mode_damping)
-        dens = np.abs(z4) ** 2 * jonswap(grid, hs, tp)
+        dens = np.abs(z4) ** 2 * jonswap(grid, hs, tp, gamma)
         cum = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(grid))])
         # cells at equal quantiles of dens^placement_power: 1 = equal energy, < 1 spreads cells into the tails
         flat = dens ** config.placement_power

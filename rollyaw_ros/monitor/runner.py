@@ -38,14 +38,16 @@ class FilterRunner:
         self.kind = kind
         self.omega = self.amplitude = None
         self.hs = self.tp = None        # a spectral sea (m, s), None for a regular wave
+        self.gamma = 3.3                # its JONSWAP peak enhancement
         self.estimator = None
         self._pending = {}
         self.lost_resets = self.lost_lockouts = self.lost_inflations = 0   # of estimators replaced by a recovery
 
     # ------------------------------------------------------------------------------------------ inputs
-    def set_sea(self, now, omega=None, amplitude=None, vessel=None, hs=None, tp=None):
+    def set_sea(self, now, omega=None, amplitude=None, vessel=None, hs=None, tp=None, gamma=None):
         """A validated frequency (rad/s) and/or amplitude (m); ``vessel`` the model at this sea state (the
-        equivalent vessel, :mod:`.sea_model`); ``hs`` (m) and ``tp`` (s) a spectral sea (NaN: regular again).
+        equivalent vessel, :mod:`.sea_model`); ``hs`` (m), ``tp`` (s) and ``gamma`` a spectral sea (hs, tp NaN:
+        regular again).
         True when this starts the filter.
         """
         if omega is not None:
@@ -62,6 +64,9 @@ class FilterRunner:
             if value is not None and new != getattr(self, name):
                 setattr(self, name, new)
                 self._pending[name] = value          # NaN: the spectral filter's "regular wave again"
+        if gamma is not None and float(gamma) != self.gamma:
+            self.gamma = float(gamma)
+            self._pending['gamma'] = self.gamma
         if self.estimator is None and self.omega is not None and self.amplitude is not None:
             self._rebuild(now)
             return True
@@ -149,7 +154,7 @@ class FilterRunner:
         vessel, case, threshold = self.model
         self._pending = {}
         self.estimator = Estimator(vessel, self.omega, self.amplitude, case, threshold, self.config, now,
-                                   kind=self.kind, hs=self.hs, tp=self.tp)
+                                   kind=self.kind, hs=self.hs, tp=self.tp, gamma=self.gamma)
 
     # ------------------------------------------------------------------------------------------ read-only
     @property

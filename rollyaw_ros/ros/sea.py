@@ -112,7 +112,7 @@ class SeaSide:
                                         hs=math.nan, tp=math.nan)
         else:
             started = self._run.set_sea(t, omega=result.omega, amplitude=0.5 * sea.hs, vessel=result.vessel,
-                                        hs=sea.hs, tp=sea.tp)
+                                        hs=sea.hs, tp=sea.tp, gamma=getattr(sea, 'gamma', None))
             self._pub_sea_statistics.publish(self._statistics_table.serialize(now.seconds_nanoseconds(),
                                                                               statistics_row(result)[None]))
         if started or new:
