@@ -7,8 +7,8 @@ Z6c(w_k)/Z4c(w_k) times it plus a part of its own:
 
 * regular wave (frequency w, amplitude D): one component at w, prior roll variance (|Z4c(w)| D)^2 / 2;
 * spectral sea (Hs, Tp, gamma; JONSWAP of :mod:`rollyaw_ros.core.spectra`): ``components`` frequencies at
-  equal-energy quantiles of the roll response spectrum |Z4c|^2 S(w) over the vessel's table, each carrying its cell's response variance and a bandwidth of
-  half its cell;
+  equal-energy quantiles of the roll response spectrum |Z4c|^2 S(w) over the vessel's table, each carrying
+  its cell's response variance and a bandwidth of half its cell;
 * always, the ship's free roll mode at the coupled natural frequency (transients, start from rest), with the
   bandwidth ``free_mode_damping`` * w_n.
 
