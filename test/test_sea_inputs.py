@@ -133,3 +133,14 @@ def test_sea_model_regular_equals_the_core_and_is_cached(vessel):
     out = model.poll()
     assert out.spectral and out.statistics['roll_significant_amplitude_rad'] > 0
     model.shutdown()
+
+
+def test_sea_model_keeps_at_most_one_job_behind(vessel):
+    from rollyaw_ros.io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
+    model = SeaModel(load_vessel(resolve_vessel_path(NODE_VESSEL_FILE)), 3600.0, 0.5236)
+    for hs in (1.0, 2.0, 3.0, 4.0, 5.0):                  # faster than the worker computes them
+        model.submit(SpectralSea(hs, 9.0))
+    assert model.wait(30.0)
+    out = model.poll()
+    assert out.sea == SpectralSea(5.0, 9.0) and model.computed == 1 and model.poll() is None
+    model.shutdown()

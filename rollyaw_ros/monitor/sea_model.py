@@ -13,7 +13,8 @@ callback, LRU-cached per (omega rounded to 1e-9 rad/s, D rounded to 1e-6 m; the 
 its rounded value), so repeated identical inputs cost a dictionary look-up. A spectral sea needs the
 stochastic fixed point and :func:`~rollyaw_ros.core.statistics.response_statistics` (~20 ms, more on a busy
 machine): :meth:`SeaModel.submit` runs them in one worker thread and :meth:`SeaModel.poll` (the node's
-timers) returns the result of the latest submitted sea; results of seas superseded meanwhile are dropped.
+timers) returns the result of the latest submitted sea; a superseded request that has not started is
+cancelled, one that runs finishes unused, so a sea state changing at the input rate queues at most one job.
 """
 from __future__ import annotations
 
@@ -113,6 +114,8 @@ class SeaModel:
         with self._lock:
             if self._pool is None:
                 self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='rollyaw_sea')
+            if self._job is not None:
+                self._job[1].cancel()            # not started yet: never computed (a running one finishes unused)
             future = self._pool.submit(spectral_result, self.vessel, sea, self.duration, self.angle)
             self._job = (sea, future)
 
