@@ -144,3 +144,11 @@ def test_sea_model_keeps_at_most_one_job_behind(vessel):
     out = model.poll()
     assert out.sea == SpectralSea(5.0, 9.0) and model.computed == 1 and model.poll() is None
     model.shutdown()
+
+
+def test_a_calm_spectral_sea_has_no_roll_and_no_exceedance(vessel):
+    from rollyaw_ros.monitor.sea_model import spectral_result
+    out = spectral_result(vessel, SpectralSea(0.0, 9.0), 3600.0, 0.5236)
+    st_ = out.statistics
+    assert st_['roll_significant_amplitude_rad'] == 0.0 and st_['roll_exceedance_probability'] == 0.0
+    assert math.isnan(st_['roll_tz_s']) and out.b44_eq == 0.0

@@ -27,6 +27,7 @@ class SeaSide:
         self._sea_model = new_sea_model(self._vessel, self._p)
         self._result = None           # monitor.sea_model.SeaResult in use
         self._requested = None        # the spectral sea submitted to the worker last
+        self._rao_sent = False        # rollyaw/rao published while handling the current message
 
     # ------------------------------------------------------------------------------------------ callbacks
     def _offer(self, name, value):
@@ -39,8 +40,9 @@ class SeaSide:
         omega, bad = check_frequency(msg.data, self._vessel, self.topics['frequency'])
         if bad:
             return self._reject(*bad)
+        self._rao_sent = False
         self._offer('frequency', omega)
-        if self._response is not None:      # the RAO in use, at every frequency message (latched)
+        if self._response is not None and not self._rao_sent:   # the RAO in use, once per frequency message
             self._pub_rao.publish(self._rao_table.serialize(self.get_clock().now().seconds_nanoseconds(),
                                                             self._response.rao_row))
 
@@ -106,6 +108,7 @@ class SeaSide:
         if self._response is None or self._response != response or self._response.extra_b44 != response.extra_b44:
             self._response = response
             self._pub_rao.publish(self._rao_table.serialize(now.seconds_nanoseconds(), response.rao_row))
+            self._rao_sent = True
         sea = result.sea
         if isinstance(sea, RegularWave):
             started = self._run.set_sea(t, omega=sea.omega, amplitude=sea.amplitude, vessel=result.vessel,
