@@ -21,11 +21,12 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, os.pardir, 'test'))
-from fuzz_inputs import fuzz_messages  # noqa: E402
+from fuzz_inputs import TOPICS, fuzz_messages, make_message  # noqa: E402
 from ros_domain import claim_domain  # noqa: E402
 
 UPDATE_RATE = 20.0
 NODE = 'fuzz/rollyaw_node'
+SPECTRAL_TIMEOUT = 5.0     # s: wave/spectrum's timeout here, as Hs's and Tp's defaults
 
 
 def _rate(stamps):
@@ -53,7 +54,8 @@ def main(argv=None):
     log_path = os.path.join('/tmp', f'fuzz_node_{os.getpid()}.log')
     log = open(log_path, 'w')
     proc = subprocess.Popen([sys.executable, '-m', 'rollyaw_ros.ros.node', '--ros-args', '-r', '__ns:=/fuzz', '-p',
-                             f'update_rate:={UPDATE_RATE}', '-p', 'summary_period:=0.0'], env=env, stdout=log,
+                             f'update_rate:={UPDATE_RATE}', '-p', 'summary_period:=0.0',
+                             '-p', f'spectrum_timeout:={SPECTRAL_TIMEOUT}'], env=env, stdout=log,
                             stderr=subprocess.STDOUT)
 
     import rclpy
@@ -67,8 +69,8 @@ def main(argv=None):
 
     rclpy.init()
     node = rclpy.create_node('fuzzer')
-    pubs = {t: node.create_publisher(Float64, f'/fuzz/wave/{t}', 10) for t in ('frequency', 'amplitude')}
-    pubs['imu'] = node.create_publisher(Imu, '/fuzz/imu', qos_profile_sensor_data)
+    pubs = {t: node.create_publisher(kind, f'/fuzz/{name}', qos_profile_sensor_data if t == 'imu' else 10)
+            for t, (kind, name) in TOPICS.items()}
     lock_ = threading.Lock()
     got = {'states': [], 'rao': None, 'diag': {}}
 
@@ -126,18 +128,11 @@ def main(argv=None):
         for k, (topic, value) in enumerate(fuzz_messages(args.seed, args.messages)):
             while time.perf_counter() < t0 + k / args.rate:
                 time.sleep(0.0002)
-            if topic == 'imu':
-                q, cov = value
-                msg = Imu()
-                o = msg.orientation
-                o.x, o.y, o.z, o.w = q
-                msg.orientation_covariance = cov
-                pubs['imu'].publish(msg)
-            else:
-                pubs[topic].publish(Float64(data=value))
+            pubs[topic].publish(make_message(topic, value))
             if (k + 1) % 10_000 == 0:
                 print(f'{k + 1} messages sent ({time.perf_counter() - t0:.0f} s)', file=sys.stderr, flush=True)
         t_end = time.time()
+        time.sleep(SPECTRAL_TIMEOUT + 1.0)     # the spectral inputs go stale: sea_mode auto is back on the regular wave
         sea(0.55, 0.5)
         time.sleep(args.after)
         with lock_:
@@ -149,7 +144,7 @@ def main(argv=None):
         (rate_during, gap_during), (rate_after, gap_after) = _rate(during), _rate(after)
         inputs, model = diag.get('inputs', {}), diag.get('model', {})
         faults = int(inputs.get('internal_faults', -1))
-        seen = sum(int(inputs.get(f'{n}_received', 0)) for n in ('frequency', 'amplitude', 'imu')) + sum(
+        seen = sum(int(inputs.get(f'{n}_received', 0)) for n in TOPICS) + sum(
             int(v) for k, v in inputs.items() if k.startswith('rejected_') and k != 'rejected_imu_gated')
         log.flush()
         logged = open(log_path).read().count('internal fault')

@@ -1,14 +1,23 @@
 """Mixed valid / invalid rollyaw_node inputs for the topic fuzz test and ``scripts/fuzz_node.py``.
 
-:func:`fuzz_messages` yields ``(topic, value)``: ``('frequency' | 'amplitude', float)`` or
-``('imu', (quaternion, orientation_covariance))``; about half are valid, the rest every class of bad value,
-including the sequences that stopped the node before issue 15 (subnormal then huge amplitudes).
+:func:`fuzz_messages` yields ``(topic, value)``: ``('frequency' | 'amplitude' | 'significant_height' |
+'peak_period', float)``, ``('imu', (quaternion, orientation_covariance))`` or ``('spectrum', (data, labels,
+sizes))`` (a ``wave/spectrum`` Float64MultiArray: data and its layout.dim labels and sizes); about half are
+valid, the rest every class of bad value, including the sequences that stopped the node before issue 15
+(subnormal then huge amplitudes). ``spectral=False`` gives the regular-wave and IMU topics only.
 """
 import math
 
 import numpy as np
+from sensor_msgs.msg import Imu
+from std_msgs.msg import Float64, Float64MultiArray, MultiArrayDimension
 
 from rollyaw_ros.monitor.frames import quaternion_from_roll_yaw
+
+# topic key -> (message type, topic name relative to the node's namespace)
+TOPICS = {'frequency': (Float64, 'wave/frequency'), 'amplitude': (Float64, 'wave/amplitude'),
+          'significant_height': (Float64, 'wave/significant_height'), 'peak_period': (Float64, 'wave/peak_period'),
+          'spectrum': (Float64MultiArray, 'wave/spectrum'), 'imu': (Imu, 'imu')}
 
 NASTY = (math.nan, math.inf, -math.inf, 0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e308, -1e308,
          1.7976931348623157e308, 2.2250738585072014e-308)
@@ -54,11 +63,83 @@ def _imu(rng):
     return q, cov
 
 
-def fuzz_messages(seed, n):
+def _significant_height(rng):
+    r = rng.random()
+    if r < 0.55:
+        return float(rng.uniform(0.0, 30.0))
+    if r < 0.7:
+        return float(rng.choice([5e-324, 1e-6, 9.9e-7, 30.0, 30.000001, 1e308, 4.0]))
+    if r < 0.85:
+        return float(rng.choice(NASTY))
+    return float(rng.normal(0.0, 1e3))
+
+
+def _peak_period(rng):
+    r = rng.random()
+    if r < 0.55:
+        return float(rng.uniform(5.3, 20.0))           # peak 0.31-1.19 rad/s: inside the table
+    if r < 0.7:
+        return float(rng.choice([1.0, 40.0, 0.99, 40.01, 2 * math.pi / 1.2, 2 * math.pi / 0.3, 4.0, 30.0]))
+    if r < 0.85:
+        return float(rng.choice(NASTY))
+    return float(rng.normal(0.0, 1e3))
+
+
+LABELS = ['omega_rad_per_s', 'density_m2_s_per_rad']
+
+
+def _spectrum(rng):
+    n = int(rng.integers(2, 65))
+    w = np.sort(rng.uniform(0.2, 1.6, n))
+    w = w[np.concatenate(([True], np.diff(w) > 1e-9))]
+    n = w.size
+    s = rng.uniform(0.0, 3.0, n) * float(rng.choice([1.0, 1e-300, 1e3, 1e300]))
+    labels, sizes = (LABELS, [n, n]) if rng.random() < 0.5 else ([], [])
+    r = rng.random()
+    if r < 0.5:
+        pass                                                       # valid (if it has energy in the table)
+    elif r < 0.6:
+        w = w[::-1].copy()                                         # not increasing (or a single point)
+    elif r < 0.7:
+        s[int(rng.integers(n))] = -float(rng.uniform(0.0, 1e3))    # negative density
+    elif r < 0.78:
+        (w if rng.random() < 0.5 else s)[int(rng.integers(n))] = float(rng.choice(NASTY))
+    elif r < 0.86:
+        w = w + float(rng.choice([2.0, -0.19 - w.max()]))          # outside the table, or <= 0
+    elif r < 0.93:
+        labels, sizes = (['omega', 'density'], [n, n]) if rng.random() < 0.5 else (LABELS, [n, n + 1])
+    else:
+        data = [float(x) for x in rng.normal(0.0, 1.0, int(rng.choice([0, 1, 3, 2049])))]
+        return data, labels, sizes
+    return [float(x) for x in (*w, *s)], labels, sizes
+
+
+def fuzz_messages(seed, n, spectral=True):
     """``n`` mixed inputs from a seeded generator."""
     rng = np.random.default_rng(seed)
     makers = {'frequency': _frequency, 'amplitude': _amplitude, 'imu': _imu}
+    if spectral:
+        makers.update(significant_height=_significant_height, peak_period=_peak_period, spectrum=_spectrum)
     topics = list(makers)
     for _ in range(n):
-        topic = topics[int(rng.integers(3))]
+        topic = topics[int(rng.integers(len(topics)))]
         yield topic, makers[topic](rng)
+
+
+def make_message(topic, value, stamp=None):
+    """The ROS message of one :func:`fuzz_messages` input (``stamp``: the IMU header stamp, a Time message)."""
+    if topic == 'spectrum':
+        data, labels, sizes = value
+        msg = Float64MultiArray(data=data)
+        msg.layout.dim = [MultiArrayDimension(label=lab, size=size) for lab, size in zip(labels, sizes)]
+        return msg
+    if topic == 'imu':
+        q, cov = value
+        msg = Imu()
+        if stamp is not None:
+            msg.header.stamp = stamp
+        o = msg.orientation
+        o.x, o.y, o.z, o.w = q
+        msg.orientation_covariance = cov
+        return msg
+    return Float64(data=value)

@@ -6,13 +6,11 @@ import time
 
 import numpy as np
 import pytest
-from fuzz_inputs import fuzz_messages
+from fuzz_inputs import TOPICS, fuzz_messages, make_message
+from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from sensor_msgs.msg import Imu
 from std_msgs.msg import Float64
 from test_node_harness import rao_fields, values
-
-from rollyaw_ros.monitor.sea_inputs import SEA_REJECT_CLASSES
 
 
 def _stamps(rig, key, n0):
@@ -91,28 +89,15 @@ def test_a_failing_filter_is_rebuilt_counted_and_pending_inputs_applied(rig):
     assert model['last_filter_recovery'] == 'prediction failed: OverflowError: Numerical result out of range'
 
 
-def _publish(pubs, probe, topic, value):
-    """Publish one fuzz input on ``pubs[topic]``."""
-    if topic == 'imu':
-        q, cov = value
-        msg = Imu()
-        msg.header.stamp = probe.node.get_clock().now().to_msg()
-        o = msg.orientation
-        o.x, o.y, o.z, o.w = q
-        msg.orientation_covariance = cov
-        pubs['imu'].publish(msg)
-    else:
-        pubs[topic].publish(Float64(data=value))
-
-
-DEEP = {f'qos_overrides./{t}.subscription.depth': 200 for t in ('wave/frequency', 'wave/amplitude', 'imu')}
+DEEP = {f'qos_overrides./{name}.subscription.depth': 200 for _, name in TOPICS.values()}
 
 
 @pytest.mark.parametrize('rig', [dict(DEEP, update_rate=20.0)], indirect=True)
 def test_topic_fuzz_ten_thousand_mixed_messages(rig):
-    """10,000 mixed valid / invalid messages over DDS (seeded, every rejection class and the issue's amplitude
-    sequences): no internal fault, no filter recovery, the state still at its rate afterwards (from header
-    stamps), and the same RAO for a valid sea state as before.
+    """10,000 mixed valid / invalid messages on the six input topics over DDS (seeded, every rejection class,
+    the issue's amplitude sequences, spectral seas in sea_mode auto): no internal fault, no filter recovery,
+    the state still at its rate afterwards (from header stamps), and the same RAO for a valid regular sea
+    state as before.
     """
     p, node = rig.probe, rig.node
     rig.sea(0.55, 0.5)
@@ -123,25 +108,27 @@ def test_topic_fuzz_ten_thousand_mixed_messages(rig):
     def seen():                                  # messages that reached the node's checks
         return sum(node._inputs.count.values()) + sum(c.rejected.values()) - c.rejected['imu_gated']
     deep, best_effort = QoSProfile(depth=200), QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT)
-    pubs = {t: p.node.create_publisher(Float64, f'wave/{t}', deep) for t in ('frequency', 'amplitude')}
-    pubs['imu'] = p.node.create_publisher(Imu, 'imu', best_effort)
+    pubs = {t: p.node.create_publisher(kind, name, best_effort if t == 'imu' else deep)
+            for t, (kind, name) in TOPICS.items()}
     assert rig.until(lambda: all(pub.get_subscription_count() for pub in pubs.values()))
     t0 = time.monotonic()
     start, sent = seen(), 0
     for topic, value in fuzz_messages(seed=15, n=10_000):
-        _publish(pubs, p, topic, value)
+        pubs[topic].publish(make_message(topic, value, p.node.get_clock().now().to_msg()))
         sent += 1
         if sent % 100 == 0:                      # bursts the (overridden, depth 200) reader queues hold
             rig.until(lambda: seen() - start >= sent, timeout=2.0)
     rig.until(lambda: seen() - start >= sent, timeout=2.0)
     elapsed = time.monotonic() - t0
     assert seen() - start >= 9_900, seen() - start          # (a best-effort IMU message may be dropped)
-    fuzzed = [k for k in c.rejected if k not in ('imu_gated', 'frequency_nonpositive') + SEA_REJECT_CLASSES]
-    assert all(c.rejected[k] > 0 for k in fuzzed), c.rejected          # (spectral inputs: test_node_sea.py)
+    fuzzed = [k for k in c.rejected if k not in ('imu_gated', 'frequency_nonpositive')]
+    assert all(c.rejected[k] > 0 for k in fuzzed), c.rejected
     assert c.faults == 0, c.last_fault
     assert c.recoveries == 0, c.last_recovery
+    assert node._sea_model.last_error == '', node._sea_model.last_error
     periods = _state_keeps_coming(rig, 15)
     assert float(np.median(periods)) == pytest.approx(0.05, rel=0.1), periods
+    assert node.set_parameters([Parameter('sea_mode', value='regular')])[0].successful
     rig.sea(0.55, 0.5)
     p.sea(0.55)
     assert rig.until(lambda: rao_fields(p.last('rao'))['omega_rad_per_s'] == 0.55)

@@ -13,6 +13,7 @@ from rollyaw_ros.core.seastate import RegularWave, SpectralSea, TabulatedSpectru
 from rollyaw_ros.monitor.response import ResponseCache
 from rollyaw_ros.monitor.sea_inputs import (
     DENSITY_LABEL,
+    MAX_SIGNIFICANT_HEIGHT_M,
     MAX_SPECTRUM_POINTS,
     OMEGA_LABEL,
     SEA_REJECT_CLASSES,
@@ -152,3 +153,18 @@ def test_a_calm_spectral_sea_has_no_roll_and_no_exceedance(vessel):
     st_ = out.statistics
     assert st_['roll_significant_amplitude_rad'] == 0.0 and st_['roll_exceedance_probability'] == 0.0
     assert math.isnan(st_['roll_tz_s']) and out.b44_eq == 0.0
+
+
+@pytest.mark.parametrize('scale', [1e300, 1.7e308])
+def test_a_spectrum_above_the_physical_maximum_is_refused(vessel, scale):
+    # Before: accepted (finite values) although its m0 overflows or means Hs of 1e150 m: NaN statistics.
+    w = [0.5, 0.6, 0.7]
+    sea, bad = parse_spectrum([*w, scale, scale, scale], [], [], vessel)
+    assert sea is None and bad[0] == 'spectrum_too_large' and 'Hs' in bad[1] and len(bad[1]) < 300
+
+
+def test_a_spectrum_at_the_physical_maximum_is_accepted(vessel):
+    w = np.linspace(0.4, 1.0, 7)
+    s = np.full(7, (MAX_SIGNIFICANT_HEIGHT_M / 4.0) ** 2 / 0.6 * 0.999)       # Hs just under 30 m
+    sea, bad = parse_spectrum([*w, *s], [], [], vessel)
+    assert bad is None and sea.hs == pytest.approx(0.999 ** 0.5 * MAX_SIGNIFICANT_HEIGHT_M)

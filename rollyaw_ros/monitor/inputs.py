@@ -31,14 +31,14 @@ QUATERNION_NORM_TOLERANCE = 0.1
 OMEGA_TOLERANCE = 1e-9         # rad/s, as core.vessel.Vessel.in_range
 
 
+# The spectral sea-state inputs' classes (checked in monitor.sea_inputs, which re-exports this tuple).
+SEA_REJECT_CLASSES = ('significant_height_nonfinite', 'significant_height_negative', 'significant_height_too_large',
+                      'peak_period_nonfinite', 'peak_period_out_of_range', 'peak_period_out_of_table',
+                      'spectrum_malformed', 'spectrum_nonfinite', 'spectrum_not_increasing', 'spectrum_negative',
+                      'spectrum_outside_table', 'spectrum_too_large')
 REJECT_CLASSES = ('frequency_nonfinite', 'frequency_nonpositive', 'frequency_out_of_table',
                   'amplitude_nonfinite', 'amplitude_negative', 'amplitude_too_large',
-                  'imu_invalid', 'imu_out_of_bounds', 'imu_gated',
-                  # the spectral sea-state inputs (monitor.sea_inputs.SEA_REJECT_CLASSES)
-                  'significant_height_nonfinite', 'significant_height_negative', 'significant_height_too_large',
-                  'peak_period_nonfinite', 'peak_period_out_of_range', 'peak_period_out_of_table',
-                  'spectrum_malformed', 'spectrum_nonfinite', 'spectrum_not_increasing', 'spectrum_negative',
-                  'spectrum_outside_table')
+                  'imu_invalid', 'imu_out_of_bounds', 'imu_gated') + SEA_REJECT_CLASSES
 
 
 def _is_float(value):

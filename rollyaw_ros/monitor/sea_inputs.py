@@ -27,7 +27,7 @@ import numpy as np
 
 from ..core.errors import bounded, excerpt
 from ..core.seastate import RegularWave, SpectralSea, TabulatedSpectrum
-from .inputs import _is_float
+from .inputs import SEA_REJECT_CLASSES, _is_float  # noqa: F401 - SEA_REJECT_CLASSES re-exported
 
 MAX_SIGNIFICANT_HEIGHT_M = 30.0   # above the largest significant wave heights ever measured (~19-20 m)
 CALM_SIGNIFICANT_HEIGHT_M = 1e-6  # m: below this the sea is calm (Hs = 0)
@@ -36,11 +36,6 @@ MAX_PEAK_PERIOD_S = 40.0          # s: longer than any swell peak period observe
 MAX_SPECTRUM_POINTS = 1024        # frequencies of a wave/spectrum message
 OMEGA_LABEL, DENSITY_LABEL = 'omega_rad_per_s', 'density_m2_s_per_rad'
 SEA_MODES = ('auto', 'regular', 'spectral')
-
-SEA_REJECT_CLASSES = ('significant_height_nonfinite', 'significant_height_negative',
-                      'significant_height_too_large', 'peak_period_nonfinite', 'peak_period_out_of_range',
-                      'peak_period_out_of_table', 'spectrum_malformed', 'spectrum_nonfinite',
-                      'spectrum_not_increasing', 'spectrum_negative', 'spectrum_outside_table')
 
 
 def check_significant_height(value, topic='wave/significant_height'):
@@ -79,7 +74,8 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
     Layout: ``data`` = N frequencies (rad/s, strictly increasing, > 0), then N densities (m^2 s/rad, >= 0),
     2 <= N <= :data:`MAX_SPECTRUM_POINTS`; ``labels``/``sizes`` are ``layout.dim``'s: either empty or two
     dimensions labelled :data:`OMEGA_LABEL` and :data:`DENSITY_LABEL`, each of size N. The spectrum must
-    carry energy inside the vessel's table (m0 of the part inside it > 0).
+    carry energy inside the vessel's table (m0 of the part inside it > 0) and its significant height 4 sqrt(m0)
+    must not exceed :data:`MAX_SIGNIFICANT_HEIGHT_M`, the bound of ``wave/significant_height``.
     """
     def bad(cls, why):
         return None, (cls, bounded(f'{topic}: {why}'))
@@ -105,6 +101,13 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
                                               f'after {w[i - 1]:g} rad/s)')
     if np.any(s < 0.0):
         return bad('spectrum_negative', f'density {float(s.min()):g} m^2 s/rad is negative')
+    # m0 by the trapezoid rule on densities scaled by their maximum: no overflow for any finite input
+    peak = float(s.max())
+    with np.errstate(over='ignore'):            # a sum beyond the float range is inf: refused below
+        m0 = peak * float(np.trapezoid(s / peak, w)) if peak > 0 else 0.0
+    if not m0 <= (MAX_SIGNIFICANT_HEIGHT_M / 4.0) ** 2:
+        return bad('spectrum_too_large', f'Hs = 4 sqrt(m0) is above the physical maximum '
+                                         f'{MAX_SIGNIFICANT_HEIGHT_M:g} m (m0 {m0:.3g} m^2)')
     lo, hi = vessel.omega_range
     sea = TabulatedSpectrum(w, s, name=topic)
     inside = np.linspace(max(lo, w[0]), min(hi, w[-1]), 201) if w[0] < hi and w[-1] > lo else None
