@@ -1,0 +1,182 @@
+"""One window of binned IMU roll and yaw -> :class:`~rollyaw_ros.identification.result.SeaStateEstimate`.
+
+The checks, in order, each with its reason (``valid`` False): window too short; too many gaps; sampling too slow
+for a noise floor; too few frequency bins in the table; too little signal above the noise; energy at
+out-of-table frequencies; fit not converged; response dominated by the natural frequency (the wave peak not
+separable). The plain roll-response peak is reported whenever there is a spectrum; GM and its verdict
+whenever the fit converged (the natural frequency is what a resonance-dominated window measures best).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.damping import equivalent_vessel
+from ..core.seastate import SpectralSea
+from ..core.spectra import jonswap_cumulative
+from .fit import WhittleFit, from_x, run_fit
+from .model import gm_from_natural_frequency
+from .result import SeaStateEstimate
+from .spectrum import KERNEL_HALF_BINS, fill_gaps, segment_length, smoothing_kernel, welch_spectra, welch_statistics
+from .stability import verdict
+
+
+@dataclass(frozen=True)
+class Options:
+    """Analysis options (SI). See :class:`~rollyaw_ros.identification.estimator.SeaStateEstimator`."""
+
+    window: float = 1200.0
+    min_window: float = 300.0
+    gm_tolerance: float = 0.10
+    gm_sigmas: float = 2.0
+    segment: float = 256.0
+    rate_hz: float = 2.0
+    gamma: float = None                  # None: fitted in [1, 7]; a number: held fixed
+    use_yaw: bool = True
+    max_gap_fraction: float = 0.2
+    min_snr: float = 1.0
+    out_of_table_max: float = 0.2
+    noise_band_factor: float = 1.5       # noise floor from omega > factor x the table's top
+    resonance_tp_sigma: float = 0.2      # Tp relative sigma beyond which a wave peak near wn is 'not separable'
+    resonance_band: float = 0.15         # |wp - wn| / wn within which a wave peak counts as 'at resonance'
+
+
+def _peak(omega, s, mask):
+    """The peak frequency of ``s`` inside ``mask``, refined by a parabola through log s (rad/s)."""
+    idx = np.flatnonzero(mask)
+    if idx.size < 3:
+        return math.nan
+    i = idx[int(np.argmax(s[idx]))]
+    if i in (idx[0], idx[-1]) or np.any(s[i - 1:i + 2] <= 0):
+        return float(omega[i])
+    a, b, c = np.log(s[i - 1:i + 2])
+    den = a - 2.0 * b + c
+    shift = 0.5 * (a - c) / den if den < 0 else 0.0
+    return float(omega[i] + np.clip(shift, -0.5, 0.5) * (omega[1] - omega[0]))
+
+
+def _derived(vessel, fit_model, p):
+    """[hs, tp, gamma, gm, wn, zeta_total] of parameters ``p``."""
+    zeta, wn = fit_model.natural.damping_ratio(p['gm_factor'], p['zeta_added'], fit_model.b_ref)
+    return np.array([p['hs'], p['tp'], p['gamma'], vessel.gm * p['gm_factor'], wn, zeta])
+
+
+def _sigmas(vessel, res, fit_model):
+    """One-sigma of the derived quantities by the delta method on the free parameters' covariance."""
+    fixed = {k: v for k, v in res.params.items() if k not in res.free}
+    base = _derived(vessel, fit_model, res.params)
+    jac = np.zeros((base.size, res.x.size))
+    for i in range(res.x.size):
+        d = np.zeros_like(res.x)
+        d[i] = 1e-4
+        jac[:, i] = (_derived(vessel, fit_model, from_x(res.x + d, res.free, fixed))
+                     - _derived(vessel, fit_model, from_x(res.x - d, res.free, fixed))) / 2e-4
+    var = np.einsum('ij,jk,ik->i', jac, res.cov_x, jac)
+    return base, np.sqrt(np.where(var >= 0, var, np.nan))
+
+
+def _excess(s, noise, mask, d_omega):
+    return float(np.sum(s[mask] - noise) * d_omega)
+
+
+def analyze(vessel, t, roll, yaw, now, opt, samples=0):
+    """The estimate of the window (now - opt.window, now] of binned samples (t s, roll rad, yaw rad)."""
+    keep = (t > now - opt.window) & (t <= now)
+    t, roll, yaw = t[keep], roll[keep], yaw[keep]
+    span = t.size / opt.rate_hz
+    out = {'time_s': float(now), 'window_s': span, 'samples': int(samples), 'gm_file_m': vessel.gm}
+
+    def fail(reason, **more):
+        why = reason.split(':')[0]
+        status, msg = verdict(math.nan, math.nan, vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span, False, why)
+        return SeaStateEstimate(valid=False, reason=reason, stability=status, stability_message=msg,
+                                **{**out, **more})
+
+    if span < opt.min_window:
+        return fail(f'window too short: {span:.0f} s of IMU data, {opt.min_window:.0f} s needed')
+    roll, roll_gap = fill_gaps(roll)
+    yaw, yaw_gap = fill_gaps(yaw)
+    if roll_gap > opt.max_gap_fraction:
+        return fail(f'too many gaps: {100 * roll_gap:.0f} % of the window has no roll sample')
+    use_yaw = opt.use_yaw and yaw_gap <= opt.max_gap_fraction
+    nper = segment_length(span, opt.segment, opt.rate_hz)
+    w, s_roll = welch_spectra(roll, opt.rate_hz, nper)
+    _, s_yaw = welch_spectra(yaw, opt.rate_hz, nper) if use_yaw else (w, None)
+    _, nu, r = welch_statistics(roll.size, nper)
+    dw = float(w[1] - w[0])
+    out.update(heel_rad=float(np.mean(roll)), roll_std_rad=float(np.std(roll - np.polyval(
+        np.polyfit(np.arange(roll.size), roll, 1), np.arange(roll.size)))), degrees_of_freedom=nu,
+        segment_s=nper / opt.rate_hz)
+    lo, hi = vessel.omega_range
+    table = (w >= lo) & (w <= hi)
+    out['response_peak_omega_rad_per_s'] = _peak(w, s_roll, table)
+    if use_yaw:
+        out['yaw_response_peak_omega_rad_per_s'] = _peak(w, s_yaw, table)
+    noise_band = (w > opt.noise_band_factor * hi) & (w < 0.8 * math.pi * opt.rate_hz)
+    if np.count_nonzero(noise_band) < 4:
+        return fail(f'sampling too slow for a noise floor: {opt.rate_hz:g} Hz, IMU rate at least '
+                    f'{opt.noise_band_factor * hi / (0.8 * math.pi) * 1.5:.2g} Hz needed')
+    noise = [float(np.mean(s_roll[noise_band]))] + ([float(np.mean(s_yaw[noise_band]))] if use_yaw else [])
+    out['roll_noise_std_rad'] = math.sqrt(noise[0] * math.pi * opt.rate_hz)
+    band = (w >= lo + KERNEL_HALF_BINS * dw - 1e-9) & (w <= hi - KERNEL_HALF_BINS * dw + 1e-9)
+    if np.count_nonzero(band) < 6:
+        return fail(f'window too short for the frequency resolution: {np.count_nonzero(band)} frequency bins '
+                    'inside the table, 6 needed')
+    excess = _excess(s_roll, noise[0], band, dw)
+    snr = excess / (noise[0] * np.count_nonzero(band) * dw)
+    out['signal_to_noise'] = snr
+    if not snr >= opt.min_snr:
+        return fail(f'too little signal above the noise: roll signal-to-noise {snr:.2g} in the table band, '
+                    f'{opt.min_snr:g} needed')
+    # Response energy just outside the table (beyond the kernel margin), significant against the noise.
+    fractions = []
+    for s, n in zip((s_roll, s_yaw) if use_yaw else (s_roll,), noise):
+        outside = ((w > hi + KERNEL_HALF_BINS * dw) & (w < opt.noise_band_factor * hi)) | \
+            ((w < lo - KERNEL_HALF_BINS * dw) & (w >= 0.5 * lo))
+        ex_out = _excess(s, n, outside, dw)
+        se = n * dw * math.sqrt(3.0 * np.count_nonzero(outside) * 2.0 / nu)
+        fractions.append(ex_out / max(_excess(s, n, band, dw), 1e-300) if ex_out > 3.0 * se else 0.0)
+    out['out_of_table_fraction'] = max(fractions)
+    if max(fractions) > opt.out_of_table_max:
+        return fail(f'energy at out-of-table frequencies: {100 * max(fractions):.0f} % of the in-table response '
+                    f'outside [{lo:g}, {hi:g}] rad/s')
+    fit = WhittleFit(vessel, w[band], dw, smoothing_kernel(nper), s_roll[band],
+                     s_yaw[band] if use_yaw else None, noise, nu, r)
+    peaks = (out['response_peak_omega_rad_per_s'], out.get('yaw_response_peak_omega_rad_per_s', math.nan))
+    res = run_fit(fit, peaks, opt.gamma)
+    out['fit_evaluations'] = res.evaluations
+    spectra = {'omega_rad_per_s': res.omega, 'roll_measured': res.measured[0], 'roll_model': res.expected[0],
+               'wave_model': res.wave, 'roll_rao2': res.rao2[0], 'yaw_rao2': res.rao2[1], 'noise': noise,
+               'yaw_measured': res.measured[1] if use_yaw else None,
+               'yaw_model': res.expected[1] if use_yaw else None, 'coherence': res.coherence}
+    if not res.converged:
+        return fail(f'fit not converged: {res.message}', spectra=spectra)
+    p = res.params
+    vals, sig = _sigmas(vessel, res, fit.model)
+    hs, tp, gamma, gm, wn, zeta = vals
+    frac_in = float(np.diff(jonswap_cumulative(np.array([lo, hi]), tp, gamma))[0])
+    scaled = dataclasses.replace(vessel, gm=gm)
+    try:
+        _, lin = equivalent_vessel(scaled, SpectralSea(hs, tp, gamma))
+        extra = p['zeta_added'] - lin.B44_eq / fit.model.b_ref
+    except (ValueError, ArithmeticError):
+        extra = math.nan
+    gm_c = gm_from_natural_frequency(vessel, wn)      # equals gm: C44 = rho g V GM = wn^2 (I44 + A44(wn))
+    status, msg = verdict(gm_c, sig[3], vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span)
+    out.update(hs_m=hs, hs_sigma_m=sig[0], tp_s=tp, tp_sigma_s=sig[1], gamma=gamma,
+               gamma_sigma=sig[2] if 'gamma' in res.free else math.nan, hs_in_table_m=hs * math.sqrt(frac_in),
+               roll_natural_omega_rad_per_s=wn, roll_natural_omega_sigma_rad_per_s=sig[4],
+               roll_damping_ratio=zeta, roll_damping_ratio_sigma=sig[5], roll_damping_extra_ratio=extra,
+               gm_m=gm_c, gm_sigma_m=sig[3], gm_change=gm_c / vessel.gm - 1.0, gm_change_sigma=sig[3] / vessel.gm,
+               stability=status, stability_message=msg, spectra=spectra)
+    wp = 2.0 * math.pi / tp
+    if sig[1] / tp > opt.resonance_tp_sigma and abs(wp - wn) < opt.resonance_band * wn:
+        return SeaStateEstimate(valid=False, reason=(
+            f'response dominated by the natural frequency: the wave peak ({wp:.3g} rad/s) is not separable from '
+            f'the roll resonance ({wn:.3g} rad/s), Tp +/- {100 * sig[1] / tp:.0f} %'), **out)
+    if not np.all(np.isfinite(sig[[0, 1, 3]])):
+        return SeaStateEstimate(valid=False, reason='fit not converged: no finite uncertainty', **out)
+    return SeaStateEstimate(valid=True, reason='', **out)

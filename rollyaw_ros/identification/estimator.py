@@ -1,0 +1,106 @@
+"""The node's entry point: :class:`SeaStateEstimator` (samples in at the IMU rate, an estimate on demand) and
+:func:`estimate_sea_state` (the same on arrays, offline).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import threading
+
+import numpy as np
+
+from ..core.errors import InputError
+from .analyze import Options, analyze
+from .spectrum import SampleBins
+
+
+class SeaStateEstimator:
+    """Sea state, roll natural frequency, damping and GM from the ship's own roll and yaw.
+
+    ``vessel``: a :class:`~rollyaw_ros.core.vessel.Vessel` (its file's GM is the stability reference);
+    ``window`` s analysed, ``min_window`` s needed before an estimate is attempted, ``gm_tolerance`` the
+    fractional GM change the verdict judges (:mod:`~rollyaw_ros.identification.stability`); the rest are the
+    :class:`~rollyaw_ros.identification.analyze.Options` (``gm_sigmas`` 2, ``segment`` 256 s Welch segments,
+    ``rate_hz`` 2 Hz bins, ``gamma`` None = fitted, ``use_yaw`` True, ...).
+
+    :meth:`add` is O(1) (a bin mean at ``rate_hz``, yaw unwrapped) and takes a lock for microseconds; it can be
+    called from the IMU callback while :meth:`estimate` runs in a worker thread: :meth:`estimate` copies the
+    window under the lock and computes outside it. Its cost (2 shared cores, 1200 s window at 2 Hz): 0.2-1 s
+    (Welch, about 10 to 20 likelihood starts, three L-BFGS-B fits of 4-5 parameters on 30-40 bins x 2
+    channels, a sandwich covariance and one stochastic linearization); memory: the window's bins (~2400 x 3
+    floats), independent of the IMU rate.
+    """
+
+    def __init__(self, vessel, window=1200.0, min_window=300.0, gm_tolerance=0.10, **options):
+        opt = Options(window=float(window), min_window=float(min_window), gm_tolerance=float(gm_tolerance),
+                      **options)
+        _check(opt)
+        self.vessel, self.options = vessel, opt
+        self._lock = threading.Lock()
+        self._bins = SampleBins(opt.rate_hz, opt.window + 2.0 / opt.rate_hz)
+
+    def add(self, t, roll, yaw):
+        """One IMU sample: time ``t`` s, ``roll`` rad, ``yaw`` rad (ENU heading, any wrap; NaN: missing).
+        False when refused (not finite time, or older than the newest bin).
+        """
+        with self._lock:
+            return self._bins.add(float(t), float(roll), float(yaw))
+
+    def reset(self):
+        """Forget every sample (e.g. after a jump in time)."""
+        with self._lock:
+            self._bins.clear()
+
+    def estimate(self, now=None):
+        """The :class:`SeaStateEstimate` of the window ending at ``now`` s (default: the newest sample)."""
+        with self._lock:
+            t, roll, yaw = self._bins.snapshot()
+            samples = self._bins.samples
+        if now is None:
+            now = float(t[-1]) if t.size else 0.0
+        return analyze(self.vessel, t, roll, yaw, float(now), self.options, samples=_in_window(samples, t, now,
+                                                                                              self.options))
+
+
+def _in_window(total, t, now, opt):
+    """IMU samples in the window: all added so far, capped at the window's share (bins hold no per-sample
+    times; exact while the window is not yet full).
+    """
+    if not t.size:
+        return 0
+    span = max(float(t[-1] - t[0]) + 1.0 / opt.rate_hz, 1e-9)
+    share = min(1.0, opt.window / span)
+    return int(round(total * share))
+
+
+def _check(opt):
+    for name in ('window', 'min_window', 'segment', 'rate_hz', 'gm_sigmas'):
+        v = getattr(opt, name)
+        if not (math.isfinite(v) and v > 0):
+            raise InputError(f'{name} must be a finite number > 0, got {v!r}')
+    if not (0 < opt.gm_tolerance < 1):
+        raise InputError(f'gm_tolerance must be in (0, 1), got {opt.gm_tolerance!r}')
+    if opt.min_window > opt.window:
+        raise InputError(f'min_window {opt.min_window:g} s must not exceed window {opt.window:g} s')
+    if opt.gamma is not None and not (1.0 <= opt.gamma <= 7.0):
+        raise InputError(f'gamma must be None (fitted) or in [1, 7], got {opt.gamma!r}')
+
+
+def estimate_sea_state(vessel, t, roll, yaw=None, now=None, **options):
+    """Offline: the estimate of the last ``window`` s of arrays ``t`` (s, increasing), ``roll`` (rad), ``yaw``
+    (rad, optional); keyword options as :class:`SeaStateEstimator`.
+    """
+    est = SeaStateEstimator(vessel, **options)
+    t = np.asarray(t, dtype=float)
+    roll = np.asarray(roll, dtype=float)
+    yaw = np.full(t.shape, np.nan) if yaw is None else np.asarray(yaw, dtype=float)
+    if not (t.shape == roll.shape == yaw.shape and t.ndim == 1):
+        raise InputError('t, roll and yaw must be 1-D arrays of one length')
+    for row in zip(t.tolist(), roll.tolist(), yaw.tolist()):
+        est.add(*row)
+    return est.estimate(now)
+
+
+def without_spectra(estimate):
+    """The estimate without its plot arrays (smaller to keep)."""
+    return dataclasses.replace(estimate, spectra=None)

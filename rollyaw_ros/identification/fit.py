@@ -1,0 +1,213 @@
+"""Maximum-likelihood fit of the model response spectra to Welch's estimates (Whittle), and its uncertainty.
+
+For each channel c (roll, yaw) and frequency bin k of the fit band, Welch's estimate is approximately
+E_ck chi^2_nu / nu with E_ck the model spectrum smoothed by the segment's spectral window
+(:func:`~rollyaw_ros.identification.spectrum.smoothing_kernel`) plus the channel's noise floor. The fit
+minimizes the composite (marginal) Whittle negative log-likelihood
+
+    l(x) = nu/2 sum_c sum_k [log E_ck(x) + S^_ck / E_ck(x)]
+
+over x = (log Hs, log Tp, gamma, log f, log zeta_a) (L-BFGS-B within bounds, several starts). Neither the
+bins (neighbouring Hann bins are 44 % correlated) nor the channels (roll and yaw are driven by the same waves:
+the periodograms correlate as the squared coherence of the model) are independent, so the covariance is
+Godambe's sandwich, not the inverse Hessian alone: with G_ck = d log E_ck / dx,
+
+    H = G^T G,  J = G^T R G,  cov(x) = (2 / nu) H^-1 J H^-1,
+
+R_(ck),(c'k') = r_|k-k'| (1 for c = c', else sqrt(coh_k coh_k')), r_j the Hann bin correlation and nu the
+overlap-corrected degrees of freedom (:func:`~rollyaw_ros.identification.spectrum.welch_statistics`). It is
+the Fisher information of the Whittle likelihood corrected for those correlations, with nothing tuned:
+evaluation coverage is measured and reported as it is (docs/seastate.md).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import toeplitz
+from scipy.optimize import minimize
+
+from .model import BOUNDS, PARAMS, ResponseModel
+from .spectrum import KERNEL_HALF_BINS, KERNEL_OVERSAMPLE
+
+FD_STEP = 1e-4
+FLOORS = ('floor_roll', 'floor_yaw')
+FLOOR_BOUNDS = (1e-7, 0.1)      # of the channel's largest measured bin
+LOG_PARAMS = ('hs', 'tp', 'gm_factor', 'zeta_added') + FLOORS
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """A fit's parameters (dict over PARAMS), covariance of x (free parameters only, ``free`` their names), the
+    band's spectra (omega, measured and model roll/yaw, the wave spectrum at the bins), and diagnostics.
+    """
+
+    params: dict
+    x: np.ndarray
+    free: tuple
+    cov_x: np.ndarray
+    converged: bool
+    message: str
+    nll: float
+    omega: np.ndarray
+    measured: tuple
+    expected: tuple
+    wave: np.ndarray
+    rao2: tuple
+    coherence: np.ndarray
+    evaluations: int
+
+
+def to_x(p, names):
+    return np.array([math.log(p[n]) if n in LOG_PARAMS else p[n] for n in names])
+
+
+def from_x(x, names, fixed):
+    p = dict(fixed)
+    for n, v in zip(names, x):
+        p[n] = math.exp(v) if n in LOG_PARAMS else float(v)
+    return p
+
+
+def x_bounds(names):
+    bounds = {**BOUNDS, **{f: FLOOR_BOUNDS for f in FLOORS}}
+    return [tuple(math.log(b) for b in bounds[n]) if n in LOG_PARAMS else bounds[n] for n in names]
+
+
+class WhittleFit:
+    """The likelihood of one window: measured bins ``omega`` (uniform, spacing ``d_omega``, all with their
+    kernel support inside the table), Welch estimates ``s_roll``, ``s_yaw`` (None: roll only), noise floors,
+    degrees of freedom ``nu`` and bin correlations ``r``.
+    """
+
+    def __init__(self, vessel, omega, d_omega, kernel, s_roll, s_yaw, noise, nu, r):
+        self.omega = np.asarray(omega, dtype=float)
+        self.nb = self.omega.size
+        offsets, self.weights = kernel
+        half = KERNEL_HALF_BINS * KERNEL_OVERSAMPLE
+        fine = self.omega[0] + d_omega * np.arange(-half, (self.nb - 1) * KERNEL_OVERSAMPLE + half + 1) \
+            / KERNEL_OVERSAMPLE
+        self.model = ResponseModel(vessel, fine)
+        self.index = KERNEL_OVERSAMPLE * np.arange(self.nb)[:, None] + np.arange(offsets.size)[None, :]
+        self.centre = KERNEL_OVERSAMPLE * np.arange(self.nb) + half
+        self.meas = [np.asarray(s_roll, dtype=float)] + ([] if s_yaw is None else [np.asarray(s_yaw, dtype=float)])
+        self.noise = list(noise[:len(self.meas)])
+        self.peak = [float(np.max(m)) for m in self.meas]
+        self.floors = FLOORS[:len(self.meas)]
+        self.nu, self.r = float(nu), np.asarray(r, dtype=float)
+        self.evaluations = 0
+
+    def smooth(self, s):
+        return s[self.index] @ self.weights
+
+    def expected(self, p, extra=False):
+        self.evaluations += 1
+        s, sr, sy = self.model.spectra(p)
+        out = [self.smooth(sr) + self.noise[0] + p['floor_roll'] * self.peak[0]]
+        if len(self.meas) > 1:
+            out.append(self.smooth(sy) + self.noise[1] + p['floor_yaw'] * self.peak[1])
+        if not extra:
+            return out
+        z4, z6 = self.model.rao(p['gm_factor'], p['zeta_added'])
+        cross = np.abs(self.smooth(z4 * np.conj(z6) * s)) ** 2
+        coh = cross / (out[0] * out[1]) if len(out) > 1 else np.zeros(self.nb)
+        c = self.centre
+        return out, s[c], (np.abs(z4[c]) ** 2, np.abs(z6[c]) ** 2), np.clip(coh, 0.0, 1.0)
+
+    def nll(self, p):
+        return float(sum(np.sum(np.log(e) + m / e) for e, m in zip(self.expected(p), self.meas)))
+
+    def scale_hs(self, p):
+        """``p`` with Hs set to the Whittle optimum of a pure scale factor of the wave part (noise kept)."""
+        q = dict(p, hs=1.0)
+        e = self.expected(dict(q, floor_roll=0.0, floor_yaw=0.0))
+        ratios = [np.sum(np.maximum(m - n, 0.0)) / max(np.sum(x - n), 1e-300)
+                  for m, x, n in zip(self.meas, e, self.noise)]
+        q['hs'] = min(max(math.sqrt(max(float(np.mean(ratios)), 1e-8)), BOUNDS['hs'][0] * 1.01), BOUNDS['hs'][1])
+        return q
+
+    def jacobian(self, x, names, fixed):
+        """The Jacobian d log E / dx (central differences), rows roll bins then yaw bins."""
+        cols = []
+        for i in range(x.size):
+            d = np.zeros_like(x)
+            d[i] = FD_STEP
+            up = np.concatenate(self.expected(from_x(x + d, names, fixed)))
+            dn = np.concatenate(self.expected(from_x(x - d, names, fixed)))
+            cols.append((np.log(up) - np.log(dn)) / (2.0 * FD_STEP))
+        return np.stack(cols, axis=1)
+
+    def correlation(self, coh):
+        """R of the module docstring: bins x channels."""
+        row = np.zeros(self.nb)
+        row[0] = 1.0
+        row[1:1 + self.r.size] = self.r[:max(0, self.nb - 1)]
+        t = toeplitz(row)
+        if len(self.meas) == 1:
+            return t
+        c = np.sqrt(np.outer(coh, coh)) * t
+        return np.block([[t, c], [c, t]])
+
+    def covariance(self, x, names, fixed, coh):
+        """(cov(x), ok): the sandwich of the module docstring; ok False when H is singular."""
+        g = self.jacobian(x, names, fixed)
+        h = g.T @ g
+        try:
+            hinv = np.linalg.inv(h)
+        except np.linalg.LinAlgError:
+            return np.full((x.size, x.size), np.nan), False
+        if not np.all(np.isfinite(hinv)) or np.linalg.cond(h) > 1e14:
+            return np.full((x.size, x.size), np.nan), False
+        j = g.T @ self.correlation(coh) @ g
+        cov = 2.0 / self.nu * hinv @ j @ hinv
+        return 0.5 * (cov + cov.T), bool(np.all(np.diag(cov) > 0))
+
+
+def starts(fit, wn_file, peaks, gamma):
+    """Starting points: wave peaks at the measured roll and yaw peaks and across the table, GM factor 1 and
+    the one that puts the roll natural frequency at the roll peak.
+    """
+    lo, hi = fit.omega[0], fit.omega[-1]
+    wps = sorted({float(w) for w in (*peaks, lo + 0.2 * (hi - lo), 0.5 * (lo + hi), lo + 0.8 * (hi - lo))
+                  if math.isfinite(w)})
+    fs = {1.0}
+    if math.isfinite(peaks[0]):
+        fs.add(min(max((peaks[0] / wn_file) ** 2, 0.4), 2.5))
+    out = []
+    for wp in wps:
+        for f in sorted(fs):
+            for z in (0.01, 0.05):
+                p = {'hs': 1.0, 'tp': 2.0 * math.pi / wp, 'gamma': gamma, 'gm_factor': f, 'zeta_added': z,
+                     'floor_roll': 1e-4, 'floor_yaw': 1e-4}
+                out.append(fit.scale_hs(p))
+    return out
+
+
+def run_fit(fit, peaks, gamma=None, n_best=2):
+    """Fit (free gamma unless ``gamma`` is given); a :class:`FitResult`."""
+    names = tuple(n for n in PARAMS if not (n == 'gamma' and gamma is not None)) + fit.floors
+    fixed = {'gamma': gamma if gamma is not None else 3.3, 'floor_roll': 0.0, 'floor_yaw': 0.0}
+    cands = sorted(starts(fit, fit.model.wn_file, peaks, fixed['gamma']), key=fit.nll)[:n_best]
+    best = None
+    bounds = x_bounds(names)
+    for p0 in cands:
+        x0 = np.clip(to_x(p0, names), [b[0] for b in bounds], [b[1] for b in bounds])
+        res = minimize(lambda x: fit.nll(from_x(x, names, fixed)), x0, method='L-BFGS-B', bounds=bounds,
+                       options={'maxiter': 300, 'ftol': 1e-10, 'gtol': 1e-6})
+        if best is None or res.fun < best.fun:
+            best = res
+    x = best.x
+    at_bound = [n for n, v, b in zip(names, x, bounds) if min(v - b[0], b[1] - v) < 1e-3]
+    fatal = [n for n in at_bound if n in ('hs', 'tp', 'gm_factor')]
+    converged = (best.success or float(np.max(np.abs(best.jac))) < 1e-2 * fit.nb) and not fatal
+    message = '' if converged else (f'{", ".join(fatal)} at its bound' if fatal else str(best.message)[:80])
+    free = tuple(n for n in names if n not in at_bound)
+    p = from_x(x, names, fixed)
+    expected, wave, rao2, coh = fit.expected(p, extra=True)
+    cov, ok = fit.covariance(to_x(p, free), free, {k: v for k, v in p.items() if k not in free}, coh)
+    if not ok and converged:
+        converged, message = False, 'the likelihood is flat in some direction (singular Fisher information)'
+    return FitResult(params=p, x=to_x(p, free), free=free, cov_x=cov, converged=converged, message=message,
+                     nll=float(best.fun), omega=fit.omega, measured=tuple(fit.meas), expected=tuple(expected),
+                     wave=wave, rao2=rao2, coherence=coh, evaluations=fit.evaluations)

@@ -1,0 +1,87 @@
+"""The estimate one window gives: :class:`SeaStateEstimate` (frozen; scalars with units in their names)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+NAN = math.nan
+
+# field -> column name with its unit suffix (test/test_unit_names.py); dimensionless names have none.
+COLUMNS = {
+    'time_s': 't_s', 'valid': 'valid', 'reason': 'reason', 'window_s': 'window_s', 'samples': 'samples',
+    'hs_m': 'hs_m', 'hs_sigma_m': 'hs_sigma_m', 'tp_s': 'tp_s', 'tp_sigma_s': 'tp_sigma_s',
+    'gamma': 'gamma', 'gamma_sigma': 'gamma_sigma', 'hs_in_table_m': 'hs_in_table_m',
+    'response_peak_omega_rad_per_s': 'response_peak_omega_rad_per_s',
+    'yaw_response_peak_omega_rad_per_s': 'yaw_response_peak_omega_rad_per_s',
+    'roll_natural_omega_rad_per_s': 'roll_natural_omega_rad_per_s',
+    'roll_natural_omega_sigma_rad_per_s': 'roll_natural_omega_sigma_rad_per_s',
+    'roll_damping_ratio': 'roll_damping_ratio', 'roll_damping_ratio_sigma': 'roll_damping_ratio_sigma',
+    'roll_damping_extra_ratio': 'roll_damping_extra_ratio',
+    'gm_m': 'gm_m', 'gm_sigma_m': 'gm_sigma_m', 'gm_file_m': 'gm_file_m', 'gm_change': 'gm_change',
+    'gm_change_sigma': 'gm_change_sigma', 'stability': 'stability', 'stability_message': 'stability_message',
+    'roll_std_rad': 'roll_std_rad', 'heel_rad': 'heel_rad', 'roll_noise_std_rad': 'roll_noise_std_rad',
+    'signal_to_noise': 'signal_to_noise', 'out_of_table_fraction': 'out_of_table_fraction',
+    'degrees_of_freedom': 'degrees_of_freedom', 'segment_s': 'segment_s', 'fit_evaluations': 'fit_evaluations',
+}
+
+
+@dataclass(frozen=True)
+class SeaStateEstimate:
+    """What a window of IMU roll (and yaw) tells about the sea and the ship's stability (SI).
+
+    ``valid`` (bool) and ``reason`` (why not, or '') are about the sea state (hs_m, tp_s, gamma); the GM
+    has its own verdict ``stability`` ('ok' | 'warn' | 'unknown') with the evidence in ``stability_message``
+    (:mod:`~rollyaw_ros.identification.stability`). Sigmas are one standard deviation (Godambe/Fisher of the
+    Whittle likelihood, :mod:`~rollyaw_ros.identification.fit`); NaN where not estimated. ``gm_change`` is the
+    fraction GM / GM_file - 1. ``hs_in_table_m`` is 4 sqrt(m0) of the fitted JONSWAP inside the vessel's table
+    (what the ship can see), ``hs_m`` the whole spectrum's. ``roll_damping_ratio`` is the total linear-equivalent
+    roll damping at the natural frequency as a fraction of critical, ``roll_damping_extra_ratio`` the part
+    beyond the vessel file's (its quadratic damping linearized stochastically at the estimated sea).
+    ``response_peak_omega_rad_per_s``: the plain peak of the measured roll spectrum inside the table (the
+    regular-wave mode). ``spectra``: arrays for plots (omega, measured and model spectra), not a column.
+    """
+
+    time_s: float = NAN
+    valid: bool = False
+    reason: str = ''
+    window_s: float = 0.0
+    samples: int = 0
+    hs_m: float = NAN
+    hs_sigma_m: float = NAN
+    tp_s: float = NAN
+    tp_sigma_s: float = NAN
+    gamma: float = NAN
+    gamma_sigma: float = NAN
+    hs_in_table_m: float = NAN
+    response_peak_omega_rad_per_s: float = NAN
+    yaw_response_peak_omega_rad_per_s: float = NAN
+    roll_natural_omega_rad_per_s: float = NAN
+    roll_natural_omega_sigma_rad_per_s: float = NAN
+    roll_damping_ratio: float = NAN
+    roll_damping_ratio_sigma: float = NAN
+    roll_damping_extra_ratio: float = NAN
+    gm_m: float = NAN
+    gm_sigma_m: float = NAN
+    gm_file_m: float = NAN
+    gm_change: float = NAN
+    gm_change_sigma: float = NAN
+    stability: str = 'unknown'
+    stability_message: str = ''
+    roll_std_rad: float = NAN
+    heel_rad: float = NAN
+    roll_noise_std_rad: float = NAN
+    signal_to_noise: float = NAN
+    out_of_table_fraction: float = NAN
+    degrees_of_freedom: float = NAN
+    segment_s: float = NAN
+    fit_evaluations: int = 0
+    spectra: dict = None
+
+    def columns(self):
+        """{name_with_unit: value} of every scalar field (the CLI's columns, the node's diagnostic keys)."""
+        return {COLUMNS[f.name]: getattr(self, f.name) for f in fields(self) if f.name in COLUMNS}
+
+
+def column_names():
+    """The names :meth:`SeaStateEstimate.columns` returns, in order."""
+    return [COLUMNS[f.name] for f in fields(SeaStateEstimate) if f.name in COLUMNS]

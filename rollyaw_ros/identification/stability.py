@@ -1,0 +1,36 @@
+"""The stability verdict: does the GM the ship's roll implies still match the vessel file.
+
+With d = GM_est / GM_file - 1 (the fractional change), s its standard deviation, tol the tolerance (default
+0.10) and k the confidence half-width in sigmas (default 2, about 95 % two-sided):
+
+* ``unknown``: no usable estimate, or k s > tol: the window cannot tell a change of the tolerance from none;
+* ``warn``: |d| > k s (the change is significant: no change is excluded at level k) AND |d| + k s >= tol
+  (a change of at least the tolerance lies inside, or below, the confidence interval): the data are
+  consistent with the GM having moved by the tolerance or more, and not with no change;
+* ``ok``: otherwise.
+
+A bare |d| > tol would fire only about half the time when the GM has moved by exactly the tolerance; this rule
+fires for a true change of +-tol whenever the interval covers the truth and s < tol / (2 k), and at 0 % only on
+a k-sigma excursion that also reaches within k s of the tolerance (false-alarm rate below the two-sided k-sigma
+tail, 4.6 % at k = 2, if the sigmas are right: the evaluation measures it, docs/seastate.md). Changes much
+smaller than the tolerance but significant (|d| + k s < tol) stay ``ok``.
+"""
+from __future__ import annotations
+
+import math
+
+
+def verdict(gm, gm_sigma, gm_file, tolerance=0.10, sigmas=2.0, window_s=math.nan, usable=True, why=''):
+    """(status, message): status 'ok' | 'warn' | 'unknown', message with the evidence."""
+    if not usable or not (math.isfinite(gm) and math.isfinite(gm_sigma) and gm_file > 0):
+        return 'unknown', f'GM not estimated ({why or "no usable fit"}); vessel file GM {gm_file:.3g} m'
+    d, s = gm / gm_file - 1.0, gm_sigma / gm_file
+    evidence = (f'GM {gm:.3g} +/- {gm_sigma:.2g} m (1 sigma) from {window_s:.0f} s of roll vs the vessel '
+                f'file {gm_file:.3g} m: change {100 * d:+.1f} % +/- {100 * s:.1f} %')
+    if sigmas * s > tolerance:
+        return 'unknown', (f'{evidence}; too uncertain to judge a {100 * tolerance:.0f} % tolerance '
+                           f'({sigmas:g} sigma = {100 * sigmas * s:.1f} %)')
+    if abs(d) > sigmas * s and abs(d) + sigmas * s >= tolerance:
+        return 'warn', (f'{evidence}; significant ({abs(d) / s:.1f} sigma) and a change of '
+                        f'{100 * tolerance:.0f} % or more is within its {sigmas:g}-sigma interval')
+    return 'ok', f'{evidence}; within the {100 * tolerance:.0f} % tolerance'
