@@ -20,7 +20,15 @@ from ..core.spectra import jonswap_cumulative
 from .fit import WhittleFit, from_x, run_fit
 from .model import gm_from_natural_frequency
 from .result import SeaStateEstimate
-from .spectrum import KERNEL_HALF_BINS, fill_gaps, segment_length, smoothing_kernel, welch_spectra, welch_statistics
+from .spectrum import (
+    KERNEL_HALF_BINS,
+    fill_gaps,
+    segment_length,
+    smoothing_kernel,
+    welch_cross,
+    welch_spectra,
+    welch_statistics,
+)
 from .stability import verdict
 
 
@@ -36,6 +44,7 @@ class Options:
     rate_hz: float = 2.0
     gamma: float = None                  # None: fitted in [1, 7]; a number: held fixed
     use_yaw: bool = True
+    cross: bool = False                  # True: bivariate likelihood with the roll-yaw cross spectrum
     max_gap_fraction: float = 0.2
     min_snr: float = 1.0
     out_of_table_max: float = 0.2
@@ -143,8 +152,9 @@ def analyze(vessel, t, roll, yaw, now, opt, samples=0):
     if max(fractions) > opt.out_of_table_max:
         return fail(f'energy at out-of-table frequencies: {100 * max(fractions):.0f} % of the in-table response '
                     f'outside [{lo:g}, {hi:g}] rad/s')
+    s_cross = welch_cross(roll, yaw, opt.rate_hz, nper)[band] if (use_yaw and opt.cross) else None
     fit = WhittleFit(vessel, w[band], dw, smoothing_kernel(nper), s_roll[band],
-                     s_yaw[band] if use_yaw else None, noise, nu, r)
+                     s_yaw[band] if use_yaw else None, noise, nu, r, s_cross)
     peaks = (out['response_peak_omega_rad_per_s'], out.get('yaw_response_peak_omega_rad_per_s', math.nan))
     res = run_fit(fit, peaks, opt.gamma)
     out['fit_evaluations'] = res.evaluations

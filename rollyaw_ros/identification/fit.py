@@ -28,7 +28,7 @@ import numpy as np
 from scipy.linalg import toeplitz
 from scipy.optimize import minimize
 
-from .model import BOUNDS, PARAMS, ResponseModel
+from .model import BOUNDS, PARAMS, ResponseModel, jonswap_any_gamma
 from .spectrum import KERNEL_HALF_BINS, KERNEL_OVERSAMPLE
 
 FD_STEP = 1e-4
@@ -77,11 +77,12 @@ def x_bounds(names):
 
 class WhittleFit:
     """The likelihood of one window: measured bins ``omega`` (uniform, spacing ``d_omega``, all with their
-    kernel support inside the table), Welch estimates ``s_roll``, ``s_yaw`` (None: roll only), noise floors,
-    degrees of freedom ``nu`` and bin correlations ``r``.
+    kernel support inside the table), Welch estimates ``s_roll``, ``s_yaw`` (None: roll only) and the cross
+    spectrum ``s_cross`` (None: the composite likelihood of the two marginals; given: the bivariate one), noise
+    floors, degrees of freedom ``nu`` and bin correlations ``r``.
     """
 
-    def __init__(self, vessel, omega, d_omega, kernel, s_roll, s_yaw, noise, nu, r):
+    def __init__(self, vessel, omega, d_omega, kernel, s_roll, s_yaw, noise, nu, r, s_cross=None):
         self.omega = np.asarray(omega, dtype=float)
         self.nb = self.omega.size
         offsets, self.weights = kernel
@@ -92,6 +93,7 @@ class WhittleFit:
         self.index = KERNEL_OVERSAMPLE * np.arange(self.nb)[:, None] + np.arange(offsets.size)[None, :]
         self.centre = KERNEL_OVERSAMPLE * np.arange(self.nb) + half
         self.meas = [np.asarray(s_roll, dtype=float)] + ([] if s_yaw is None else [np.asarray(s_yaw, dtype=float)])
+        self.cross = None if (s_cross is None or s_yaw is None) else np.asarray(s_cross, dtype=complex)
         self.noise = list(noise[:len(self.meas)])
         self.peak = [float(np.max(m)) for m in self.meas]
         self.floors = FLOORS[:len(self.meas)]
@@ -102,21 +104,45 @@ class WhittleFit:
         return s[self.index] @ self.weights
 
     def expected(self, p, extra=False):
+        """[E_roll, E_yaw] (and E_cross with the bivariate likelihood) at the bins; with ``extra`` also the
+        wave spectrum and |Z4c|^2, |Z6c|^2 at the bin centres and the model's squared coherence.
+        """
         self.evaluations += 1
-        s, sr, sy = self.model.spectra(p)
-        out = [self.smooth(sr) + self.noise[0] + p['floor_roll'] * self.peak[0]]
+        z4, z6 = self.model.rao(p['gm_factor'], p['zeta_added'])
+        s = jonswap_any_gamma(self.model.omega, p['hs'], p['tp'], p['gamma'])
+        out = [self.smooth((z4.real ** 2 + z4.imag ** 2) * s) + self.noise[0] + p['floor_roll'] * self.peak[0]]
         if len(self.meas) > 1:
-            out.append(self.smooth(sy) + self.noise[1] + p['floor_yaw'] * self.peak[1])
+            out.append(self.smooth((z6.real ** 2 + z6.imag ** 2) * s) + self.noise[1]
+                       + p['floor_yaw'] * self.peak[1])
+        if self.cross is not None or extra:
+            cross = self.smooth(z4 * np.conj(z6) * s)
+            if self.cross is not None:
+                out.append(cross)
         if not extra:
             return out
-        z4, z6 = self.model.rao(p['gm_factor'], p['zeta_added'])
-        cross = np.abs(self.smooth(z4 * np.conj(z6) * s)) ** 2
-        coh = cross / (out[0] * out[1]) if len(out) > 1 else np.zeros(self.nb)
+        coh = np.abs(cross) ** 2 / (out[0] * out[1]) if len(self.meas) > 1 else np.zeros(self.nb)
         c = self.centre
         return out, s[c], (np.abs(z4[c]) ** 2, np.abs(z6[c]) ** 2), np.clip(coh, 0.0, 1.0)
 
     def nll(self, p):
-        return float(sum(np.sum(np.log(e) + m / e) for e, m in zip(self.expected(p), self.meas)))
+        """The negative log-likelihood (without nu/2 and constants); 1e300 where the model is not finite."""
+        value = self._nll(p)
+        return value if math.isfinite(value) else 1e300
+
+    def _nll(self, p):
+        return float(np.sum(self.terms(p)))
+
+    def terms(self, p):
+        """The likelihood's term of each bin (roll and yaw together), shape (nb,)."""
+        e = self.expected(p)
+        if self.cross is None:
+            return sum(np.log(x) + m / x for x, m in zip(e, self.meas))
+        er, ey, ec = e
+        det = er * ey - (ec.real ** 2 + ec.imag ** 2)
+        if np.any(det <= 0):
+            return np.full(self.nb, math.inf)
+        tr = (ey * self.meas[0] + er * self.meas[1] - 2.0 * (ec * np.conj(self.cross)).real) / det
+        return np.log(det) + tr
 
     def scale_hs(self, p):
         """``p`` with Hs set to the Whittle optimum of a pure scale factor of the wave part (noise kept)."""
@@ -127,23 +153,44 @@ class WhittleFit:
         q['hs'] = min(max(math.sqrt(max(float(np.mean(ratios)), 1e-8)), BOUNDS['hs'][0] * 1.01), BOUNDS['hs'][1])
         return q
 
+    def _matrices(self, p):
+        """Model spectral matrices (nb, 2, 2) of the bivariate likelihood."""
+        er, ey, ec = self.expected(p)
+        m = np.empty((self.nb, 2, 2), dtype=complex)
+        m[:, 0, 0], m[:, 1, 1], m[:, 0, 1], m[:, 1, 0] = er, ey, ec, np.conj(ec)
+        return m
+
     def jacobian(self, x, names, fixed):
-        """The Jacobian d log E / dx (central differences), rows roll bins then yaw bins."""
+        """The Jacobian of the likelihood's per-bin terms (central differences): d log E / dx, rows roll bins then
+        yaw bins (composite); the whitened derivatives M^-1/2 dM M^-1/2 as (nb, 4) complex per column
+        (bivariate).
+        """
         cols = []
+        if self.cross is not None:
+            lam, vec = np.linalg.eigh(self._matrices(from_x(x, names, fixed)))
+            w = (vec * lam[:, None, :] ** -0.5) @ np.conj(np.swapaxes(vec, 1, 2))
         for i in range(x.size):
             d = np.zeros_like(x)
             d[i] = FD_STEP
+            if self.cross is not None:
+                dm = (self._matrices(from_x(x + d, names, fixed)) - self._matrices(from_x(x - d, names, fixed))) \
+                    / (2.0 * FD_STEP)
+                cols.append((w @ dm @ w).reshape(self.nb, 4))
+                continue
             up = np.concatenate(self.expected(from_x(x + d, names, fixed)))
             dn = np.concatenate(self.expected(from_x(x - d, names, fixed)))
             cols.append((np.log(up) - np.log(dn)) / (2.0 * FD_STEP))
-        return np.stack(cols, axis=1)
+        return cols if self.cross is not None else np.stack(cols, axis=1)
 
-    def correlation(self, coh):
-        """R of the module docstring: bins x channels."""
+    def bins_correlation(self):
         row = np.zeros(self.nb)
         row[0] = 1.0
         row[1:1 + self.r.size] = self.r[:max(0, self.nb - 1)]
-        t = toeplitz(row)
+        return toeplitz(row)
+
+    def correlation(self, coh):
+        """R of the module docstring: bins x channels (composite likelihood)."""
+        t = self.bins_correlation()
         if len(self.meas) == 1:
             return t
         c = np.sqrt(np.outer(coh, coh)) * t
@@ -152,15 +199,26 @@ class WhittleFit:
     def covariance(self, x, names, fixed, coh):
         """(cov(x), ok): the sandwich of the module docstring; ok False when H is singular."""
         g = self.jacobian(x, names, fixed)
-        h = g.T @ g
+        if self.cross is not None:
+            t = self.bins_correlation()
+            n = len(g)
+            h, j = np.empty((n, n)), np.empty((n, n))
+            for a in range(n):
+                for b in range(n):
+                    h[a, b] = np.sum((g[a] * np.conj(g[b])).real)
+                    j[a, b] = np.sum((g[a].T @ t @ np.conj(g[b])).real.diagonal())
+            scale = 2.0 / self.nu          # complex Wishart with nu / 2 degrees of freedom
+        else:
+            h = g.T @ g
+            j = g.T @ self.correlation(coh) @ g
+            scale = 2.0 / self.nu
         try:
             hinv = np.linalg.inv(h)
         except np.linalg.LinAlgError:
             return np.full((x.size, x.size), np.nan), False
         if not np.all(np.isfinite(hinv)) or np.linalg.cond(h) > 1e14:
             return np.full((x.size, x.size), np.nan), False
-        j = g.T @ self.correlation(coh) @ g
-        cov = 2.0 / self.nu * hinv @ j @ hinv
+        cov = scale * hinv @ j @ hinv
         return 0.5 * (cov + cov.T), bool(np.all(np.diag(cov) > 0))
 
 
@@ -184,30 +242,43 @@ def starts(fit, wn_file, peaks, gamma):
     return out
 
 
+def _minimize(fit, x0, names, fixed, bounds):
+    return minimize(lambda x: fit.nll(from_x(x, names, fixed)), x0, method='L-BFGS-B', bounds=bounds,
+                    options={'maxiter': 300, 'ftol': 1e-10, 'gtol': 1e-6})
+
+
 def run_fit(fit, peaks, gamma=None, n_best=2):
-    """Fit (free gamma unless ``gamma`` is given); a :class:`FitResult`."""
+    """Fit (free gamma unless ``gamma`` is given); a :class:`FitResult`. The starts and their fits use the
+    composite likelihood (robust far from the optimum); with a cross spectrum, the bivariate likelihood is
+    then maximized from the composite optimum.
+    """
     names = tuple(n for n in PARAMS if not (n == 'gamma' and gamma is not None)) + fit.floors
     fixed = {'gamma': gamma if gamma is not None else 3.3, 'floor_roll': 0.0, 'floor_yaw': 0.0}
+    cross, fit.cross = fit.cross, None
     cands = sorted(starts(fit, fit.model.wn_file, peaks, fixed['gamma']), key=fit.nll)[:n_best]
     best = None
     bounds = x_bounds(names)
     for p0 in cands:
         x0 = np.clip(to_x(p0, names), [b[0] for b in bounds], [b[1] for b in bounds])
-        res = minimize(lambda x: fit.nll(from_x(x, names, fixed)), x0, method='L-BFGS-B', bounds=bounds,
-                       options={'maxiter': 300, 'ftol': 1e-10, 'gtol': 1e-6})
+        res = _minimize(fit, x0, names, fixed, bounds)
         if best is None or res.fun < best.fun:
             best = res
+    fit.cross = cross
+    if cross is not None:
+        best = _minimize(fit, best.x, names, fixed, bounds)
     x = best.x
     at_bound = [n for n, v, b in zip(names, x, bounds) if min(v - b[0], b[1] - v) < 1e-3]
     fatal = [n for n in at_bound if n in ('hs', 'tp', 'gm_factor')]
-    converged = (best.success or float(np.max(np.abs(best.jac))) < 1e-2 * fit.nb) and not fatal
+    converged = (best.success or float(np.max(np.abs(best.jac))) < 1e-2 * fit.nb) and not fatal \
+        and best.fun < 1e299
     message = '' if converged else (f'{", ".join(fatal)} at its bound' if fatal else str(best.message)[:80])
     free = tuple(n for n in names if n not in at_bound)
     p = from_x(x, names, fixed)
     expected, wave, rao2, coh = fit.expected(p, extra=True)
-    cov, ok = fit.covariance(to_x(p, free), free, {k: v for k, v in p.items() if k not in free}, coh)
+    cov, ok = fit.covariance(to_x(p, free), free, {k: v for k, v in p.items() if k not in free}, coh) if free \
+        else (np.zeros((0, 0)), False)
     if not ok and converged:
         converged, message = False, 'the likelihood is flat in some direction (singular Fisher information)'
     return FitResult(params=p, x=to_x(p, free), free=free, cov_x=cov, converged=converged, message=message,
-                     nll=float(best.fun), omega=fit.omega, measured=tuple(fit.meas), expected=tuple(expected),
+                     nll=float(best.fun), omega=fit.omega, measured=tuple(fit.meas), expected=tuple(expected[:2]),
                      wave=wave, rao2=rao2, coherence=coh, evaluations=fit.evaluations)

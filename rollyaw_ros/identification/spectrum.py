@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.signal import welch
+from scipy.signal import csd, welch
 from scipy.signal.windows import hann
 
 KERNEL_HALF_BINS = 2      # the main lobe of the Hann window: 99.95 % of its energy
@@ -137,6 +137,18 @@ def welch_spectra(x, rate_hz, nperseg, boxcar=True):
     if boxcar:
         s = s / np.maximum(np.sinc(f / rate_hz) ** 2, 1e-6)
     return 2.0 * math.pi * f, s
+
+
+def welch_cross(x, y, rate_hz, nperseg, boxcar=True):
+    """Welch's cross-spectrum E[X conj(Y)] (rad^2 s/rad, complex; the convention in which a response Re(Z e^{iwt})
+    has X proportional to Z) of the detrended ``x``, ``y``, as :func:`welch_spectra`.
+    """
+    f, p = csd(x, y, fs=rate_hz, window='hann', nperseg=nperseg, noverlap=nperseg // 2, detrend='linear',
+               scaling='density')
+    s = np.conj(p) / (2.0 * math.pi)
+    if boxcar:
+        s = s / np.maximum(np.sinc(f / rate_hz) ** 2, 1e-6)
+    return s
 
 
 def welch_statistics(n_samples, nperseg):

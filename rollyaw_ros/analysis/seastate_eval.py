@@ -1,0 +1,183 @@
+"""Evaluation of the IMU sea-state and GM estimation (issue 13; docs/seastate.md) against the independent truth.
+
+The truth is :mod:`rollyaw_ros.analysis.truth` (its own time-domain integration of the coupled roll-yaw
+equations with JONSWAP components on the table band, quadratic roll damping ``quad_zeta``, linear ``lin_zeta``,
+``gm_factor``); it shares no code with :mod:`rollyaw_ros.identification` and this module only feeds one's
+output to the other. Beam seas (the truth's and the model's only heading). Per case: ``seeds`` independent
+realizations of ``duration`` s, IMU noise ``imu_sigma`` rad on roll and yaw at ``rate`` Hz.
+
+Reported per case, with baselines from the same realizations:
+
+* sea state: median |relative error| of Tp and Hs (Hs against the nominal JONSWAP Hs, of which the truth
+  simulates the in-table part only), the fraction of |error| <= 1 and 2 reported sigmas (68 % / 95 % if the
+  sigmas are right), the valid fraction; baselines Tp = 2 pi / (raw roll-spectrum peak) and Hs = 4 sigma_roll /
+  |Z4c(peak)| (the regular-wave reading of the response with the file's RAO);
+* GM: median |relative error|, the fraction within 5 %, warn / unknown rates, sigma coverage; baselines the
+  file's GM (persistence) and GM from the raw roll-spectrum peak taken as the natural frequency.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.rao import coupled_rao
+from ..identification import estimate_sea_state
+from ..identification.estimator import without_spectra
+from ..identification.model import gm_from_natural_frequency
+from .truth import Scenario, simulate
+
+TRUTHS = {'linear': {'quad_zeta': 0.0}, 'quadratic': {'quad_zeta': 0.10}}
+METHODS = {'composite': {'cross': False}, 'bivariate': {'cross': True}}
+
+
+@dataclass
+class EvalConfig:
+    seeds: int = 20
+    duration: float = 1200.0
+    rate: float = 2.0
+    imu_sigma: float = math.radians(0.1)
+    components: int = 200
+    gamma: float = 3.3
+    seed: int = 13
+    hs: tuple = (1.0, 2.5, 4.0)
+    tp: tuple = (7.0, 10.0, 14.0)
+    gm_factors: tuple = (0.8, 0.9, 1.0, 1.1)
+    gm_seas: tuple = ((1.5, 9.0), (3.0, 11.0))
+    truths: tuple = ('linear', 'quadratic')
+    sea_methods: tuple = ('composite',)
+    gm_methods: tuple = ('composite', 'bivariate')
+
+
+def _runs(vessel, cfg, truth, hs, tp, gm_factor, index, methods, progress=None):
+    sc = Scenario(f'{truth} Hs {hs:g} Tp {tp:g} GM x{gm_factor:g}', sea='jonswap', hs=hs, omega=2 * math.pi / tp,
+                  gamma=cfg.gamma, components=cfg.components, gm_factor=gm_factor, **TRUTHS[truth])
+    rng = np.random.default_rng([cfg.seed, index])
+    run = simulate(vessel, sc, cfg.duration, cfg.rate, cfg.seeds, rng, cfg.imu_sigma, cfg.imu_sigma)
+    out = {m: [] for m in methods}
+    for i in range(cfg.seeds):
+        for m in methods:
+            e = estimate_sea_state(vessel, run.t, run.roll_meas[:, i], run.yaw_meas[:, i], window=cfg.duration,
+                                   min_window=min(300.0, cfg.duration), **METHODS[m])
+            out[m].append((without_spectra(e), _baselines(vessel, e)))
+        if progress:
+            progress(sc.name, i + 1, cfg.seeds)
+    return out
+
+
+def _baselines(vessel, e):
+    """Tp, Hs and GM a naive reading of the raw roll spectrum gives."""
+    wpk = e.response_peak_omega_rad_per_s
+    if not (math.isfinite(wpk) and vessel.in_range(wpk)):
+        return {'tp': math.nan, 'hs': math.nan, 'gm': math.nan}
+    z4, _ = coupled_rao(vessel.coefficients(np.atleast_1d(wpk)))
+    return {'tp': 2 * math.pi / wpk, 'hs': 4.0 * e.roll_std_rad / float(abs(z4[0])),
+            'gm': gm_from_natural_frequency(vessel, wpk)}
+
+
+def _median_abs(x):
+    x = np.asarray(x, dtype=float)
+    x = x[np.isfinite(x)]
+    return float(np.median(np.abs(x))) if x.size else math.nan
+
+
+def _cover(err, sig, k):
+    err, sig = np.asarray(err, dtype=float), np.asarray(sig, dtype=float)
+    ok = np.isfinite(err) & np.isfinite(sig)
+    return float(np.mean(np.abs(err[ok]) <= k * sig[ok])) if ok.any() else math.nan
+
+
+def sea_row(truth, method, hs, tp, results):
+    valid = [e.valid for e, _ in results]
+    est = [(e, b) for e, b in results if e.valid]
+    tp_err = [(e.tp_s - tp) / tp for e, _ in est]
+    hs_err = [(e.hs_m - hs) / hs for e, _ in est]
+    return {'truth': truth, 'method': method, 'hs_m': hs, 'tp_s': tp, 'valid': float(np.mean(valid)),
+            'tp_err': _median_abs(tp_err), 'hs_err': _median_abs(hs_err),
+            'tp_cover1': _cover([e.tp_s - tp for e, _ in est], [e.tp_sigma_s for e, _ in est], 1),
+            'tp_cover2': _cover([e.tp_s - tp for e, _ in est], [e.tp_sigma_s for e, _ in est], 2),
+            'hs_cover1': _cover([e.hs_m - hs for e, _ in est], [e.hs_sigma_m for e, _ in est], 1),
+            'hs_cover2': _cover([e.hs_m - hs for e, _ in est], [e.hs_sigma_m for e, _ in est], 2),
+            'tp_err_peak': _median_abs([(b['tp'] - tp) / tp for _, b in results]),
+            'hs_err_peak': _median_abs([(b['hs'] - hs) / hs for _, b in results]),
+            'reasons': sorted({e.reason.split(':')[0] for e, _ in results if not e.valid})}
+
+
+def gm_row(truth, method, hs, tp, factor, gm_file, results):
+    gm_true = gm_file * factor
+    fitted = [e for e, _ in results if math.isfinite(e.gm_m)]
+    err = [(e.gm_m - gm_true) / gm_true for e in fitted]
+    status = [e.stability for e, _ in results]
+    return {'truth': truth, 'method': method, 'hs_m': hs, 'tp_s': tp, 'gm_change': factor - 1.0,
+            'gm_err': _median_abs(err), 'within_5pct': float(np.mean(np.abs(err) <= 0.05)) if err else math.nan,
+            'warn': float(np.mean([s == 'warn' for s in status])),
+            'unknown': float(np.mean([s == 'unknown' for s in status])),
+            'gm_cover1': _cover([e.gm_m - gm_true for e in fitted], [e.gm_sigma_m for e in fitted], 1),
+            'gm_cover2': _cover([e.gm_m - gm_true for e in fitted], [e.gm_sigma_m for e in fitted], 2),
+            'gm_err_file': abs(gm_file - gm_true) / gm_true,
+            'gm_err_peak': _median_abs([(b['gm'] - gm_true) / gm_true for _, b in results])}
+
+
+def evaluate(vessel, cfg=None, progress=None):
+    """{'sea': rows, 'gm': rows, 'config': ...} (see the module docstring)."""
+    cfg = cfg or EvalConfig()
+    sea, gm = [], []
+    index = {'linear': 0, 'quadratic': 100}.get(cfg.truths[0], 200) if len(cfg.truths) == 1 else 0
+    for truth in cfg.truths:
+        for hs in cfg.hs:
+            for tp in cfg.tp:
+                index += 1
+                res = _runs(vessel, cfg, truth, hs, tp, 1.0, index, cfg.sea_methods, progress)
+                sea += [sea_row(truth, m, hs, tp, res[m]) for m in cfg.sea_methods]
+        for hs, tp in cfg.gm_seas:
+            for f in cfg.gm_factors:
+                index += 1
+                res = _runs(vessel, cfg, truth, hs, tp, f, index, cfg.gm_methods, progress)
+                gm += [gm_row(truth, m, hs, tp, f, vessel.gm, res[m]) for m in cfg.gm_methods]
+    return {'sea': sea, 'gm': gm, 'config': dict(cfg.__dict__)}
+
+
+def summary(result):
+    """Pooled numbers per truth: the done-when's medians and coverages, warning and false-alarm rates."""
+    out = {}
+    keys = sorted({(r['truth'], r['method']) for r in result['sea'] + result['gm']})
+    for truth, method in keys:
+        rows = [r for r in result['sea'] if (r['truth'], r['method']) == (truth, method)]
+        g = [r for r in result['gm'] if (r['truth'], r['method']) == (truth, method)]
+        mean = lambda key, rs: float(np.nanmean([r[key] for r in rs])) if rs else math.nan  # noqa: E731
+        out[f'{truth} {method}'] = {
+            'tp_err_median_of_cases': float(np.nanmedian([r['tp_err'] for r in rows])) if rows else math.nan,
+            'hs_err_median_of_cases': float(np.nanmedian([r['hs_err'] for r in rows])) if rows else math.nan,
+            **{k: mean(k, rows) for k in ('valid', 'tp_cover1', 'tp_cover2', 'hs_cover1', 'hs_cover2')},
+            'false_alarm': mean('warn', [r for r in g if r['gm_change'] == 0.0]),
+            'warn_at_change': mean('warn', [r for r in g if r['gm_change'] != 0.0]),
+            'gm_within_5pct': mean('within_5pct', g), 'gm_cover1': mean('gm_cover1', g),
+            'gm_cover2': mean('gm_cover2', g)}
+    return out
+
+
+def _f(x, pct=True):
+    return '-' if x is None or (isinstance(x, float) and not math.isfinite(x)) else (
+        f'{100 * x:.1f} %' if pct else f'{x:g}')
+
+
+def markdown(result):
+    """The measured tables as Markdown (docs/seastate.md)."""
+    lines = ['| truth | method | Hs m | Tp s | valid | Tp err | Hs err | Tp in 1σ / 2σ | Hs in 1σ / 2σ | '
+             'Tp err, roll peak | Hs err, RAO at peak | not valid because |', '|' + '---|' * 12]
+    for r in result['sea']:
+        lines.append(f"| {r['truth']} | {r['method']} | {r['hs_m']:g} | {r['tp_s']:g} | {_f(r['valid'])} | "
+                     f"{_f(r['tp_err'])} | "
+                     f"{_f(r['hs_err'])} | {_f(r['tp_cover1'])} / {_f(r['tp_cover2'])} | {_f(r['hs_cover1'])} / "
+                     f"{_f(r['hs_cover2'])} | {_f(r['tp_err_peak'])} | {_f(r['hs_err_peak'])} | "
+                     f"{', '.join(r['reasons'])} |")
+    lines += ['', '| truth | method | Hs m | Tp s | GM change | GM err | within 5 % | warn | unknown | GM in 1σ / 2σ | '
+              'GM err, file | GM err, roll peak |', '|' + '---|' * 12]
+    for r in result['gm']:
+        lines.append(f"| {r['truth']} | {r['method']} | {r['hs_m']:g} | {r['tp_s']:g} | "
+                     f"{100 * r['gm_change']:+.0f} % | "
+                     f"{_f(r['gm_err'])} | {_f(r['within_5pct'])} | {_f(r['warn'])} | {_f(r['unknown'])} | "
+                     f"{_f(r['gm_cover1'])} / {_f(r['gm_cover2'])} | {_f(r['gm_err_file'])} | "
+                     f"{_f(r['gm_err_peak'])} |")
+    return '\n'.join(lines)

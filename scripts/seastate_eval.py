@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Evaluation of the IMU sea-state and GM estimation (issue 13): the measured tables of docs/seastate.md.
+
+    nice -n 10 .venv/bin/python scripts/seastate_eval.py --out seastate_eval.json
+
+runs 20 seeds of every case (linear and quadratic-damping truths; JONSWAP Hs 1, 2.5, 4 m x Tp 7, 9, 11, 14 s;
+GM -20 %, -10 %, 0, +10 % at two sea states; 20-min windows, beam seas) and prints the Markdown tables and the
+pooled summary. ``--seeds``, ``--duration`` make a smaller run.
+"""
+import argparse
+import json
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from rollyaw_ros.analysis.seastate_eval import EvalConfig, evaluate, markdown, summary  # noqa: E402
+from rollyaw_ros.io.vessel_file import load_vessel, resolve_vessel_path  # noqa: E402
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument('--seeds', type=int, default=20)
+    p.add_argument('--duration', type=float, default=1200.0, help='window = simulated time, s')
+    p.add_argument('--vessel', default='baghfalaki2012_150m_viscous.yaml')
+    p.add_argument('--truths', default='linear,quadratic')
+    p.add_argument('--out', help='JSON file for the full result')
+    a = p.parse_args()
+    vessel = load_vessel(resolve_vessel_path(a.vessel))
+    cfg = replace(EvalConfig(), seeds=a.seeds, duration=a.duration, truths=tuple(a.truths.split(',')))
+    start = time.process_time()
+    t0 = time.time()
+
+    def progress(name, i, n):
+        if i == n:
+            print(f'seastate_eval: {name}: {n} seeds ({time.time() - t0:.0f} s)', file=sys.stderr, flush=True)
+
+    result = evaluate(vessel, cfg, progress)
+    result['summary'] = summary(result)
+    result['cpu_s'] = time.process_time() - start
+    print(markdown(result))
+    print()
+    print(json.dumps(result['summary'], indent=1))
+    print(f'CPU {result["cpu_s"]:.0f} s, wall {time.time() - t0:.0f} s')
+    if a.out:
+        Path(a.out).write_text(json.dumps(result, indent=1, default=str))
+
+
+if __name__ == '__main__':
+    main()
