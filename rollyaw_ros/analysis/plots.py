@@ -181,3 +181,51 @@ def plot_scenarios(doc, path):
         ax.set_xlabel('horizon (s)')
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_seastate(estimate, vessel, path, true_sea=None):
+    """One window's estimate (issue 13): (a) the fitted JONSWAP and the wave spectrum the measured roll and yaw
+    spectra imply through |Z|^2 (where the RAO signal is above the noise floor), and the true spectrum when
+    given (``true_sea`` = (Hs m, Tp s)); (b) measured vs model roll and (c) yaw response spectra (log scale).
+    """
+    import numpy as np
+
+    from ..core.spectra import jonswap
+    sp = estimate.spectra
+    w = sp['omega_rad_per_s']
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    ax = axes[0]
+    ax.plot(w, sp['wave_model'], lw=2, label=f'fitted JONSWAP: Hs {estimate.hs_m:.2f} m, Tp {estimate.tp_s:.1f} s')
+    for key, rao, name in (('roll_measured', 'roll_rao2', 'from roll'), ('yaw_measured', 'yaw_rao2', 'from yaw')):
+        meas = sp.get(key)
+        if meas is None:
+            continue
+        noise = sp['noise'][0 if key.startswith('roll') else 1]
+        ok = sp[rao] * sp['wave_model'] > noise
+        inv = np.where(ok, (meas - noise) / np.maximum(sp[rao], 1e-300), np.nan)
+        ax.plot(w, inv, '.', label=f'measured / |Z|^2, {name}')
+    if true_sea is not None:
+        ax.plot(w, jonswap(w, true_sea[0], true_sea[1], 3.3), 'k--', label=f'input: Hs {true_sea[0]:g} m, '
+                f'Tp {true_sea[1]:g} s (gamma 3.3 assumed)')
+    ax.set_xlabel('wave frequency (rad/s)')
+    ax.set_ylabel('wave spectrum (m^2 s/rad)')
+    ax.set_title('(a) wave spectrum')
+    ax.legend(fontsize=7)
+    for ax, key, label in ((axes[1], 'roll', '(b) roll'), (axes[2], 'yaw', '(c) yaw')):
+        if sp.get(f'{key}_measured') is None:
+            ax.set_visible(False)
+            continue
+        ax.semilogy(w, sp[f'{key}_measured'], '.', label='measured (Welch)')
+        ax.semilogy(w, sp[f'{key}_model'], label='model (fit)')
+        ax.set_xlabel('frequency (rad/s)')
+        ax.set_ylabel(f'{key} spectrum (rad^2 s/rad)')
+        ax.set_title(label + (f': wn {estimate.roll_natural_omega_rad_per_s:.3f} rad/s, GM {estimate.gm_m:.2f} '
+                              f'+/- {estimate.gm_sigma_m:.2f} m' if key == 'roll' else ''))
+        ax.legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f'{vessel.name}: window {estimate.window_s:.0f} s ending {estimate.time_s:.0f} s; stability '
+                 f'{estimate.stability}' + ('' if estimate.valid else f'; not valid: {estimate.reason[:60]}'),
+                 fontsize=9)
+    fig.tight_layout()
+    return _save(fig, path)

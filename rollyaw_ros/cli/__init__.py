@@ -17,7 +17,7 @@ from ..core.errors import RollyawError, bounded
 from ..io.files import path_text
 
 # Modules that contribute sub-commands, in the order their commands appear in --help.
-COMMAND_MODULES = ('hydro', 'spectrum', 'groups', 'kf', 'replay', 'strip', 'bem', 'imports')
+COMMAND_MODULES = ('hydro', 'spectrum', 'groups', 'kf', 'replay', 'seastate', 'strip', 'bem', 'imports')
 
 
 def one_line(message, limit=600):

@@ -243,3 +243,18 @@ def replay(n_events, n_rows, span_s, update_rate, n_horizons):
     return Estimate(seconds, nbytes, f'{n_rows} IMU rows, {count_text(ticks)} timer ticks ({span_s:.6g} s at '
                     f'{update_rate:g} Hz)',
                     'replay a shorter recording (the span between the first and last time counts)')
+
+
+# seastate: one estimate (Welch, the fit, its sandwich) took 0.2-1.5 s on the 2 shared cores for a 1200 s window
+# at 2 Hz (bivariate likelihood the slower); 3 us per IMU sample added; 300 B per input event (as replay) and
+# 2 kB per output row.
+SEASTATE_ESTIMATE_S = 2.0
+SEASTATE_SAMPLE_S = 5e-6
+SEASTATE_ROW_BYTES = 2000.0
+
+
+def seastate(n_samples, n_estimates):
+    return Estimate(n_estimates * SEASTATE_ESTIMATE_S + n_samples * SEASTATE_SAMPLE_S,
+                    n_samples * REPLAY_EVENT_BYTES + n_estimates * SEASTATE_ROW_BYTES,
+                    f'{count_text(n_estimates)} estimates over {count_text(n_samples)} IMU samples',
+                    'raise --step or use a shorter recording')

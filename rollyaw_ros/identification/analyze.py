@@ -91,12 +91,15 @@ def _excess(s, noise, mask, d_omega):
     return float(np.sum(s[mask] - noise) * d_omega)
 
 
-def analyze(vessel, t, roll, yaw, now, opt, samples=0):
-    """The estimate of the window (now - opt.window, now] of binned samples (t s, roll rad, yaw rad)."""
+def analyze(vessel, t, roll, yaw, now, opt, count=None):
+    """The estimate of the window (now - opt.window, now] of binned samples (t s, roll rad, yaw rad; ``count``
+    IMU samples per bin).
+    """
     keep = (t > now - opt.window) & (t <= now)
     t, roll, yaw = t[keep], roll[keep], yaw[keep]
     span = t.size / opt.rate_hz
-    out = {'time_s': float(now), 'window_s': span, 'samples': int(samples), 'gm_file_m': vessel.gm}
+    samples = int(np.sum(count[keep])) if count is not None else t.size
+    out = {'time_s': float(now), 'window_s': span, 'samples': samples, 'gm_file_m': vessel.gm}
 
     def fail(reason, **more):
         why = reason.split(':')[0]

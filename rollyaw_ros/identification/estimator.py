@@ -54,23 +54,10 @@ class SeaStateEstimator:
     def estimate(self, now=None):
         """The :class:`SeaStateEstimate` of the window ending at ``now`` s (default: the newest sample)."""
         with self._lock:
-            t, roll, yaw = self._bins.snapshot()
-            samples = self._bins.samples
+            t, roll, yaw, count = self._bins.snapshot()
         if now is None:
             now = float(t[-1]) if t.size else 0.0
-        return analyze(self.vessel, t, roll, yaw, float(now), self.options, samples=_in_window(samples, t, now,
-                                                                                              self.options))
-
-
-def _in_window(total, t, now, opt):
-    """IMU samples in the window: all added so far, capped at the window's share (bins hold no per-sample
-    times; exact while the window is not yet full).
-    """
-    if not t.size:
-        return 0
-    span = max(float(t[-1] - t[0]) + 1.0 / opt.rate_hz, 1e-9)
-    share = min(1.0, opt.window / span)
-    return int(round(total * share))
+        return analyze(self.vessel, t, roll, yaw, float(now), self.options, count)
 
 
 def _check(opt):

@@ -37,7 +37,7 @@ class SampleBins:
         self.clear()
 
     def clear(self):
-        self.index, self.roll, self.yaw = [], [], []
+        self.index, self.roll, self.yaw, self.count = [], [], [], []
         self.cur = None                         # [bin, roll_sum, roll_n, yaw_sum, yaw_n]
         self.last_yaw = math.nan
         self.samples = 0
@@ -56,7 +56,7 @@ class SampleBins:
                 return False
         if cur is None or k > cur[0]:
             self._flush()
-            cur = self.cur = [k, 0.0, 0, 0.0, 0]
+            cur = self.cur = [k, 0.0, 0, 0.0, 0, 0]
         if math.isfinite(roll):
             cur[1] += roll
             cur[2] += 1
@@ -66,6 +66,7 @@ class SampleBins:
             self.last_yaw = yaw
             cur[3] += yaw
             cur[4] += 1
+        cur[5] += 1
         self.samples += 1
         return True
 
@@ -76,33 +77,35 @@ class SampleBins:
         self.index.append(cur[0])
         self.roll.append(cur[1] / cur[2] if cur[2] else math.nan)
         self.yaw.append(cur[3] / cur[4] if cur[4] else math.nan)
+        self.count.append(cur[5])
         self.cur = None
         drop = 0
         first = cur[0] - self.keep * self.rate
         while drop < len(self.index) and self.index[drop] < first:
             drop += 1
         if drop > 64 or (drop and drop * 8 > len(self.index)):     # amortized O(1)
-            del self.index[:drop], self.roll[:drop], self.yaw[:drop]
+            del self.index[:drop], self.roll[:drop], self.yaw[:drop], self.count[:drop]
 
-    def snapshot(self, t_end=None):
-        """(t, roll, yaw) arrays of the complete bins up to ``t_end`` (bin centres, s; NaN where empty)."""
-        idx, roll, yaw = list(self.index), list(self.roll), list(self.yaw)
+    def snapshot(self):
+        """(t, roll, yaw, samples) arrays of the bins (bin centres, s; NaN where empty; IMU samples per bin)."""
+        idx, roll, yaw, count = list(self.index), list(self.roll), list(self.yaw), list(self.count)
         cur = self.cur
         if cur is not None:
             idx.append(cur[0])
             roll.append(cur[1] / cur[2] if cur[2] else math.nan)
             yaw.append(cur[3] / cur[4] if cur[4] else math.nan)
+            count.append(cur[5])
         if not idx:
-            return np.zeros(0), np.zeros(0), np.zeros(0)
+            return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, dtype=int)
         idx = np.asarray(idx, dtype=np.int64)
         full = np.arange(idx[0], idx[-1] + 1)
         r = np.full(full.size, np.nan)
         y = np.full(full.size, np.nan)
+        n = np.zeros(full.size, dtype=int)
         r[idx - idx[0]] = roll
         y[idx - idx[0]] = yaw
-        t = (full + 0.5) / self.rate
-        keep = np.ones(t.size, dtype=bool) if t_end is None else t <= t_end
-        return t[keep], r[keep], y[keep]
+        n[idx - idx[0]] = count
+        return (full + 0.5) / self.rate, r, y, n
 
 
 def fill_gaps(x):

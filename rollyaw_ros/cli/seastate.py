@@ -1,0 +1,133 @@
+"""``rollyaw seastate`` and ``rollyaw plot seastate``: sea state, roll natural frequency and GM from the IMU of a
+recording (the inputs of ``rollyaw replay``: CSV or rosbag2), with the node's estimator
+(:class:`rollyaw_ros.identification.SeaStateEstimator`); docs/seastate.md.
+"""
+from __future__ import annotations
+
+import math
+import sys
+
+from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
+from . import budget
+from .common import CliError, add_format_option, add_plot_output, number, write_columns
+
+MAX_ESTIMATES = 100_000
+
+
+def _add_options(p):
+    p.add_argument('--input', required=True, metavar='FILE.csv|BAG',
+                   help='CSV (t_s, roll_rad, yaw_rad [, hs_m, tp_s, ...], as rollyaw replay) or a rosbag2 '
+                   '(directory / .mcap / .db3; topics .../imu, and .../wave/hs, .../wave/tp if recorded)')
+    p.add_argument('--window', type=number(60.0, 86400.0), default=1200.0, metavar='S',
+                   help='analysis window, s (default 1200)')
+    p.add_argument('--min-window', type=number(60.0, 86400.0), default=300.0, metavar='S',
+                   help='shortest window an estimate is attempted on, s (default 300)')
+    p.add_argument('--gm-tolerance', type=number(0.0, 1.0, low_open=True, high_open=True), default=0.10,
+                   metavar='FRACTION', help='GM change the stability verdict judges (default 0.10)')
+    p.add_argument('--gamma', type=number(1.0, 7.0), default=None,
+                   help='hold the JONSWAP peak enhancement fixed (default: fitted in [1, 7])')
+    p.add_argument('--cross', action='store_true',
+                   help='bivariate likelihood with the roll-yaw cross spectrum (sharper, more sensitive to '
+                   'model error; docs/seastate.md)')
+    p.add_argument('--vessel', default=NODE_VESSEL_FILE, metavar='FILE',
+                   help=f'vessel file (default: the node\'s, {NODE_VESSEL_FILE})')
+
+
+def register(commands, plots):
+    p = commands.add_parser('seastate', help='sea state (Hs, Tp), roll natural frequency, damping and GM '
+                            'estimated from the IMU roll and yaw of a recording, over time')
+    _add_options(p)
+    p.add_argument('--step', type=number(1.0, 86400.0), default=60.0, metavar='S',
+                   help='time between estimates, s (default 60)')
+    p.add_argument('--no-progress', action='store_true', help='no progress lines on stderr')
+    add_format_option(p)
+    p.set_defaults(func=cmd_seastate)
+    q = plots.add_parser('seastate', help='estimated vs true (when the input has it) wave spectrum and '
+                         'estimated vs measured roll (and yaw) response spectrum of one window')
+    _add_options(q)
+    q.add_argument('--at', type=number(), default=None, metavar='S',
+                   help='end of the window, s (default: the end of the recording)')
+    add_plot_output(q)
+    q.set_defaults(func=cmd_plot_seastate)
+
+
+def _samples(args):
+    """(imu samples [(t, roll, yaw)], last true sea (hs, tp) or None, span s) of the input."""
+    from ..analysis.replay import read_bag, read_csv
+    from ..cli.replay import _is_bag
+    from ..monitor.inputs import orientation_roll_yaw
+    limit = budget.replay_max_events()
+    events = read_bag(args.input, limit) if _is_bag(args.input) else read_csv(args.input, limit)
+    samples, sea = [], {}
+    for ev in sorted(events, key=lambda e: e.t):
+        if ev.kind == 'imu':
+            if ev.value[0] == 'raw':
+                try:
+                    roll, yaw = orientation_roll_yaw(*ev.value[1:])
+                except ValueError:
+                    continue
+            else:
+                roll, yaw = ev.value
+            samples.append((ev.t, roll, yaw))
+        elif ev.kind in ('hs', 'tp') and math.isfinite(ev.value) and ev.value > 0:
+            sea[ev.kind] = ev.value
+    if not samples:
+        raise CliError('the input has no IMU samples (roll_rad, yaw_rad or an .../imu topic)')
+    span = samples[-1][0] - samples[0][0]
+    true_sea = (sea['hs'], sea['tp']) if {'hs', 'tp'} <= set(sea) else None
+    return samples, true_sea, span
+
+
+def _estimator(args):
+    from ..identification import SeaStateEstimator
+    if args.min_window > args.window:
+        raise CliError(f'--min-window {args.min_window:g} s is longer than --window {args.window:g} s')
+    vessel = load_vessel(resolve_vessel_path(args.vessel))
+    return SeaStateEstimator(vessel, window=args.window, min_window=args.min_window,
+                             gm_tolerance=args.gm_tolerance, gamma=args.gamma, cross=args.cross)
+
+
+def cmd_seastate(args):
+    from ..identification import column_names
+    samples, _, span = _samples(args)
+    n_est = math.floor(span / args.step) + 1
+    if n_est > MAX_ESTIMATES:
+        raise CliError(f'--step {args.step:g} s over {span:.6g} s is {n_est} estimates (max {MAX_ESTIMATES})')
+    budget.check('seastate', budget.seastate(len(samples), n_est))
+    est = _estimator(args)
+    t0 = samples[0][0]
+    rows = []
+    next_t = t0 + args.step
+    for t, roll, yaw in samples:
+        while t > next_t:
+            rows.append(est.estimate(next_t))
+            _progress(args, len(rows), n_est)
+            next_t += args.step
+        est.add(t, roll, yaw)
+    rows.append(est.estimate(samples[-1][0]))
+    names = column_names()
+    cols = {n: [r.columns()[n] for r in rows] for n in names}
+    meta = {'vessel': est.vessel.name, 'window_s': args.window, 'step_s': args.step,
+            'gm_file_m': est.vessel.gm, 'likelihood': 'bivariate' if args.cross else 'composite'}
+    write_columns(cols, args.format, meta=meta)
+
+
+def _progress(args, done, total):
+    if not args.no_progress and total >= 20 and done % max(1, total // 10) == 0:
+        print(f'rollyaw seastate: {done} of about {total} estimates', file=sys.stderr, flush=True)
+
+
+def cmd_plot_seastate(args):
+    from ..analysis.plots import plot_seastate
+    samples, true_sea, _ = _samples(args)
+    budget.check('plot seastate', budget.seastate(len(samples), 1))
+    est = _estimator(args)
+    for row in samples:
+        est.add(*row)
+    at = samples[-1][0] if args.at is None else args.at
+    e = est.estimate(at)
+    if e.spectra is None:
+        raise CliError(f'no spectrum to plot at t = {at:g} s: {e.reason}')
+    path = plot_seastate(e, est.vessel, args.out, true_sea=true_sea)
+    print(f'rollyaw plot seastate: wrote {path}' + ('' if e.valid else f' (estimate not valid: {e.reason})'),
+          file=sys.stderr)
