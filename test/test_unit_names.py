@@ -76,6 +76,11 @@ EXPECTED = {
     'roll_significant_double_amplitude': D(rad=1), 'roll_rate_std': D(rad=1, s=-1),
     'roll_tz': D(s=1), 'yaw_tz': D(s=1), 'roll_crest_period': D(s=1), 'roll_upcrossing_rate': D(s=-1),
     'duration': D(s=1), 'angle': D(rad=1), 'B44_eq': D(kg=1, m=2, s=-1), 'roll_amplitude': D(rad=1),
+    # sea state and stability from the IMU (rollyaw seastate, identification.SeaStateEstimate.columns)
+    'hs_sigma': D(m=1), 'hs_in_table': D(m=1), 'tp_sigma': D(s=1), 'gm': D(m=1), 'gm_sigma': D(m=1),
+    'gm_file': D(m=1), 'window': D(s=1), 'segment': D(s=1), 'heel': D(rad=1), 'roll_noise_std': D(rad=1),
+    **{f'{q}_omega': D(rad=1, s=-1) for q in ('response_peak', 'yaw_response_peak', 'roll_natural')},
+    'roll_natural_omega_sigma': D(rad=1, s=-1),
 }
 
 
@@ -148,3 +153,16 @@ def test_bem_and_import_columns(tmp_path):
     names = columns_of('import', 'capytaine', nc, '--out', tmp_path / 'w.yaml')
     assert 'A44_kg_m2' in names
     check(names)
+
+
+def test_seastate_columns():
+    from rollyaw_ros.identification import column_names
+    names = column_names()
+    checked = [n for n in names if split_unit(n)[0] in EXPECTED]
+    assert len(checked) >= 16, checked
+    check(names)
+    unitless = {n for n in names if split_unit(n)[1] == {}}
+    assert unitless <= {'valid', 'reason', 'samples', 'gamma', 'gamma_sigma', 'roll_damping_ratio',
+                        'roll_damping_ratio_sigma', 'roll_damping_extra_ratio', 'gm_change', 'gm_change_sigma',
+                        'stability', 'stability_message', 'signal_to_noise', 'out_of_table_fraction',
+                        'degrees_of_freedom', 'fit_evaluations'}, unitless
