@@ -26,10 +26,14 @@ def main():
     p.add_argument('--duration', type=float, default=1200.0, help='window = simulated time, s')
     p.add_argument('--vessel', default='baghfalaki2012_150m_viscous.yaml')
     p.add_argument('--truths', default='linear,quadratic')
+    p.add_argument('--gm-only', action='store_true', help='only the GM cases (same seeds as in the full run)')
+    p.add_argument('--gm-methods', default='composite,bivariate',
+                   help='comma list of composite, bivariate, transfer, combined')
     p.add_argument('--out', help='JSON file for the full result')
     a = p.parse_args()
     vessel = load_vessel(resolve_vessel_path(a.vessel))
-    cfg = replace(EvalConfig(), seeds=a.seeds, duration=a.duration, truths=tuple(a.truths.split(',')))
+    cfg = replace(EvalConfig(), seeds=a.seeds, duration=a.duration, truths=tuple(a.truths.split(',')),
+                  gm_only=a.gm_only, gm_methods=tuple(a.gm_methods.split(',')))
     start = time.process_time()
     t0 = time.time()
 

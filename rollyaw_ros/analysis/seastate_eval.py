@@ -17,6 +17,7 @@ Reported per case, with baselines from the same realizations:
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -26,10 +27,13 @@ from ..core.rao import coupled_rao
 from ..identification import estimate_sea_state
 from ..identification.estimator import without_spectra
 from ..identification.model import gm_from_natural_frequency
+from ..identification.stability import verdict
 from .truth import Scenario, simulate
 
 TRUTHS = {'linear': {'quad_zeta': 0.0}, 'quadratic': {'quad_zeta': 0.10}}
 METHODS = {'composite': {'cross': False}, 'bivariate': {'cross': True}}
+# GM-only methods read from the composite run's ``gm_candidates`` (same window, same fit; verdict re-applied).
+DERIVED = {'transfer': 'transfer', 'combined': 'combined'}
 
 
 @dataclass
@@ -48,6 +52,7 @@ class EvalConfig:
     truths: tuple = ('linear', 'quadratic')
     sea_methods: tuple = ('composite',)
     gm_methods: tuple = ('composite', 'bivariate')
+    gm_only: bool = False       # skip the sea-state cases (the GM cases keep their seeds)
 
 
 def _runs(vessel, cfg, truth, hs, tp, gm_factor, index, methods, progress=None):
@@ -57,13 +62,26 @@ def _runs(vessel, cfg, truth, hs, tp, gm_factor, index, methods, progress=None):
     run = simulate(vessel, sc, cfg.duration, cfg.rate, cfg.seeds, rng, cfg.imu_sigma, cfg.imu_sigma)
     out = {m: [] for m in methods}
     for i in range(cfg.seeds):
+        done = {}
         for m in methods:
-            e = estimate_sea_state(vessel, run.t, run.roll_meas[:, i], run.yaw_meas[:, i], window=cfg.duration,
-                                   min_window=min(300.0, cfg.duration), **METHODS[m])
-            out[m].append((without_spectra(e), _baselines(vessel, e)))
+            base = 'composite' if m in DERIVED else m
+            if base not in done:
+                done[base] = without_spectra(estimate_sea_state(
+                    vessel, run.t, run.roll_meas[:, i], run.yaw_meas[:, i], window=cfg.duration,
+                    min_window=min(300.0, cfg.duration), **METHODS[base]))
+            e = _derived(vessel, done[base], DERIVED[m]) if m in DERIVED else done[base]
+            out[m].append((e, _baselines(vessel, e)))
         if progress:
             progress(sc.name, i + 1, cfg.seeds)
     return out
+
+
+def _derived(vessel, e, key):
+    """The estimate ``e`` with its GM and verdict replaced by its ``key`` candidate (default verdict options)."""
+    gm, sig = (e.gm_candidates or {}).get(key, (math.nan, math.nan))
+    status, msg = verdict(gm, sig, vessel.gm, window_s=e.window_s, why=f'no {key} GM')
+    return dataclasses.replace(e, gm_m=gm, gm_sigma_m=sig, gm_change=gm / vessel.gm - 1.0,
+                               gm_change_sigma=sig / vessel.gm, stability=status, stability_message=msg)
 
 
 def _baselines(vessel, e):
@@ -128,6 +146,8 @@ def evaluate(vessel, cfg=None, progress=None):
         for hs in cfg.hs:
             for tp in cfg.tp:
                 index += 1
+                if cfg.gm_only:
+                    continue
                 res = _runs(vessel, cfg, truth, hs, tp, 1.0, index, cfg.sea_methods, progress)
                 sea += [sea_row(truth, m, hs, tp, res[m]) for m in cfg.sea_methods]
         for hs, tp in cfg.gm_seas:

@@ -30,6 +30,7 @@ from .spectrum import (
     welch_statistics,
 )
 from .stability import verdict
+from .transfer import fit_transfer
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,7 @@ class Options:
     noise_band_factor: float = 1.5       # noise floor from omega > factor x the table's top
     resonance_tp_sigma: float = 0.2      # Tp relative sigma beyond which a wave peak near wn is 'not separable'
     resonance_band: float = 0.15         # |wp - wn| / wn within which a wave peak counts as 'at resonance'
+    gm_method: str = 'whittle'           # 'whittle' | 'transfer' | 'combined' (identification/transfer.py)
 
 
 def _peak(omega, s, mask):
@@ -85,6 +87,19 @@ def _sigmas(vessel, res, fit_model):
                      - _derived(vessel, fit_model, from_x(res.x - d, res.free, fixed))) / 2e-4
     var = np.einsum('ij,jk,ik->i', jac, res.cov_x, jac)
     return base, np.sqrt(np.where(var >= 0, var, np.nan))
+
+
+def _combined(a, b, sigmas=2.0):
+    """Inverse-variance mean of two (gm, sigma) if they agree within ``sigmas`` of their difference, else the
+    transfer one (b; the less model-dependent).
+    """
+    (ga, sa), (gb, sb) = a, b
+    if not (math.isfinite(sa) and sa > 0 and math.isfinite(ga)):
+        return b
+    if abs(ga - gb) > sigmas * math.hypot(sa, sb):
+        return b
+    wa, wb = 1.0 / sa ** 2, 1.0 / sb ** 2
+    return (wa * ga + wb * gb) / (wa + wb), 1.0 / math.sqrt(wa + wb)
 
 
 def _excess(s, noise, mask, d_omega):
@@ -155,7 +170,8 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
     if max(fractions) > opt.out_of_table_max:
         return fail(f'energy at out-of-table frequencies: {100 * max(fractions):.0f} % of the in-table response '
                     f'outside [{lo:g}, {hi:g}] rad/s')
-    s_cross = welch_cross(roll, yaw, opt.rate_hz, nper)[band] if (use_yaw and opt.cross) else None
+    cross_all = welch_cross(roll, yaw, opt.rate_hz, nper) if use_yaw else None
+    s_cross = cross_all[band] if (use_yaw and opt.cross) else None
     fit = WhittleFit(vessel, w[band], dw, smoothing_kernel(nper), s_roll[band],
                      s_yaw[band] if use_yaw else None, noise, nu, r, s_cross)
     peaks = (out['response_peak_omega_rad_per_s'], out.get('yaw_response_peak_omega_rad_per_s', math.nan))
@@ -178,13 +194,28 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
     except (ValueError, ArithmeticError):
         extra = math.nan
     gm_c = gm_from_natural_frequency(vessel, wn)      # equals gm: C44 = rho g V GM = wn^2 (I44 + A44(wn))
-    status, msg = verdict(gm_c, sig[3], vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span)
+    cands = {'whittle': (gm_c, float(sig[3]))}
+    if use_yaw:
+        tf = fit_transfer(vessel, w[table], s_roll[table], s_yaw[table], cross_all[table], noise[1], nu, r,
+                          fit.model.natural, fit.model.b_ref, gm_factor0=p['gm_factor'])
+        if tf.converged:
+            cands['transfer'] = (vessel.gm * tf.gm_factor, vessel.gm * tf.gm_factor_sigma)
+            cands['combined'] = _combined(cands['whittle'], cands['transfer'])
+    gm_sel, gm_sig = cands.get(opt.gm_method, (math.nan, math.nan))
+    why = '' if opt.gm_method in cands else f'{opt.gm_method} GM not estimated (no yaw, or no coherent resonance)'
+    status, msg = verdict(gm_sel, gm_sig, vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span, why=why)
+    if opt.gm_method != 'whittle' and math.isfinite(gm_sel):
+        tf_f = gm_sel / vessel.gm
+        wn_t = fit.model.natural(tf_f)
+        dwn = (fit.model.natural(tf_f * 1.001) - fit.model.natural(tf_f / 1.001)) / (tf_f * 0.002)
+        wn, sig[4] = wn_t, abs(dwn) * gm_sig / vessel.gm
     out.update(hs_m=hs, hs_sigma_m=sig[0], tp_s=tp, tp_sigma_s=sig[1], gamma=gamma,
                gamma_sigma=sig[2] if 'gamma' in res.free else math.nan, hs_in_table_m=hs * math.sqrt(frac_in),
                roll_natural_omega_rad_per_s=wn, roll_natural_omega_sigma_rad_per_s=sig[4],
                roll_damping_ratio=zeta, roll_damping_ratio_sigma=sig[5], roll_damping_extra_ratio=extra,
-               gm_m=gm_c, gm_sigma_m=sig[3], gm_change=gm_c / vessel.gm - 1.0, gm_change_sigma=sig[3] / vessel.gm,
-               stability=status, stability_message=msg, spectra=spectra)
+               gm_m=gm_sel, gm_sigma_m=gm_sig, gm_change=gm_sel / vessel.gm - 1.0,
+               gm_change_sigma=gm_sig / vessel.gm, stability=status, stability_message=msg, spectra=spectra,
+               gm_candidates=cands)
     wp = 2.0 * math.pi / tp
     if sig[1] / tp > opt.resonance_tp_sigma and abs(wp - wn) < opt.resonance_band * wn:
         return SeaStateEstimate(valid=False, reason=(

@@ -39,6 +39,8 @@ class SeaStateEstimate:
     beyond the vessel file's (its quadratic damping linearized stochastically at the estimated sea).
     ``response_peak_omega_rad_per_s``: the plain peak of the measured roll spectrum inside the table (the
     regular-wave mode). ``spectra``: arrays for plots (omega, measured and model spectra), not a column.
+    ``gm_candidates``: {method: (gm_m, gm_sigma_m)} of every GM estimate the window gave ('whittle', 'transfer',
+    'combined'; the one of the ``gm_method`` option is ``gm_m``), not a column.
     """
 
     time_s: float = NAN
@@ -76,6 +78,7 @@ class SeaStateEstimate:
     segment_s: float = NAN
     fit_evaluations: int = 0
     spectra: dict = None
+    gm_candidates: dict = None
 
     def columns(self):
         """{name_with_unit: value} of every scalar field (the CLI's columns, the node's diagnostic keys)."""

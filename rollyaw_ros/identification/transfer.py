@@ -1,0 +1,160 @@
+"""GM from the roll/yaw transfer function near the roll resonance: no wave spectrum needed.
+
+In a long-crested linear sea roll and yaw are both linear in the same wave elevation, so the H1 estimate
+R(w) = S_46(w) / (S_66(w) - N_6) (Welch cross spectrum of roll and yaw over the yaw auto spectrum less its
+white noise floor) estimates Z4c / Z6c = (h22 F4 - h12 F6) / (h11 F6 - h12 F4) whatever the sea spectrum
+(:func:`rollyaw_ros.core.rao.coupled_rao`'s notation; h11 = f C44 - w^2 m44 + i w (B44 + zeta_a B_ref) carries
+the GM factor f). Its phase swings through the roll resonance largely independently of the damping magnitude.
+
+The fit: (log f, zeta_a) by weighted least squares of the complex R over the bins of the resonance's
+half-power band w in wn (1 -+ zeta) (zeta the fitted total roll damping ratio; the half-width clipped to
+[``HALF_WIDTH_MIN``, ``HALF_WIDTH_MAX``]: enough bins at light damping, and no farther from wn than where
+the table's frequency dependence stays small; iterated from the starting wn), where constant and frequency-
+dependent coefficients of an equivalent-linear roll agree best. Each real and imaginary part of R has the
+classical H1 variance |R|^2 (1 - coh^2) / (coh^2 nu) (Bendat & Piersol; coh^2 the roll-yaw coherence, nu the
+Welch dof of :func:`~rollyaw_ros.identification.spectrum.welch_statistics`): a non-linear roll lowers the
+coherence and so widens the uncertainty. The covariance is the Gauss-Newton sandwich with the Hann bin
+correlations r_1, r_2 of the same function (the errors of neighbouring bins are correlated as the spectra are),
+scaled by the Birge ratio sqrt(chi^2 / dof) when above 1 (a lack of fit the weights do not explain: model
+error, e.g. a non-linear roll's equivalent-linear reading, widens the uncertainty instead of hiding).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..core.rao import coupled_rao
+
+HALF_WIDTH_MIN = 0.15       # band half-width floor (fraction of wn): a few bins at light damping
+HALF_WIDTH_MAX = 0.20       # and ceiling: beyond it the equivalent-linear constant-coefficient reading differs
+START_HALF_WIDTH = 0.30     # the first pass, around the starting wn
+MIN_BINS = 5
+COHERENCE_MIN = 0.05        # bins with less coherence carry no usable phase (weights would be ~0 anyway)
+
+
+@dataclass(frozen=True)
+class TransferFit:
+    """Result of :func:`fit_transfer` (``converged`` False with a ``message`` when it could not fit)."""
+
+    converged: bool
+    message: str = ''
+    gm_factor: float = math.nan
+    gm_factor_sigma: float = math.nan
+    zeta_added: float = math.nan
+    bins: int = 0
+    omega_lo: float = math.nan
+    omega_hi: float = math.nan
+    chi2_per_dof: float = math.nan
+
+
+def measured_transfer(s_roll, s_yaw, s_cross, noise_yaw):
+    """(R, coh^2): the H1 roll/yaw transfer estimate and the roll-yaw coherence, on the Welch bins."""
+    s66 = np.maximum(s_yaw - noise_yaw, 0.5 * s_yaw)
+    coh = np.clip(np.abs(s_cross) ** 2 / np.maximum(s_roll * s_yaw, 1e-300), 0.0, 1.0 - 1e-9)
+    return s_cross / np.maximum(s66, 1e-300), coh
+
+
+class TransferModel:
+    """Z4c / Z6c of the vessel's table coefficients on ``omega`` with C44 x f and B44 + zeta_a B_ref."""
+
+    def __init__(self, vessel, omega, b_ref):
+        self.vessel, self.b_ref = vessel, float(b_ref)
+        self.coef = vessel.coefficients(np.asarray(omega, dtype=float))
+
+    def __call__(self, gm_factor, zeta_added):
+        c = dataclasses.replace(self.coef, C44=self.vessel.C44 * gm_factor,
+                                B44=self.coef.B44 + zeta_added * self.b_ref)
+        z4, z6 = coupled_rao(c)
+        return z4 / z6
+
+
+def _correlation(n, r):
+    c = np.eye(n)
+    for lag, rho in enumerate(r, start=1):
+        c += rho * (np.eye(n, k=lag) + np.eye(n, k=-lag))
+    return c
+
+
+def _fit_band(vessel, omega, meas, coh, nu, r, b_ref, x0, natural):
+    model = TransferModel(vessel, omega, b_ref)
+    rel = np.sqrt((1.0 - coh) / (coh * nu))
+    zmin = -0.9 * natural.damping_ratio(math.exp(x0[0]), 0.0, b_ref)[0]
+    lower, upper = [math.log(0.25), zmin], [math.log(4.0), 1.5]
+    best, x = None, np.array(x0, dtype=float)
+    # Iteratively reweighted: the H1 variance scales with the model's |R| (the measured |R| in the weights
+    # would favour bins where it came out low, a bias).
+    for _ in range(2):
+        sig = np.abs(model(math.exp(x[0]), x[1])) * rel
+
+        def resid(y, sig=sig):
+            d = (meas - model(math.exp(y[0]), y[1])) / sig
+            return np.concatenate([d.real, d.imag])
+
+        best = None
+        for z0 in (x[1], 0.05, 0.2):         # a few damping starts: the phase slope fixes it, the level may not
+            z0 = float(np.clip(z0, zmin + 1e-3, 1.4))
+            sol = least_squares(resid, [x[0], z0], bounds=(lower, upper), x_scale=[0.05, 0.05], method='trf')
+            if best is None or sol.cost < best.cost:
+                best = sol
+        x = best.x
+    j = best.jac
+    n = omega.size
+    c = _correlation(n, r)
+    cc = np.block([[c, np.zeros((n, n))], [np.zeros((n, n)), c]])
+    try:
+        bread = np.linalg.inv(j.T @ j)
+    except np.linalg.LinAlgError:
+        return best, np.full((2, 2), np.nan)
+    cov = bread @ (j.T @ cc @ j) @ bread
+    return best, cov
+
+
+def fit_transfer(vessel, omega, s_roll, s_yaw, s_cross, noise_yaw, nu, r, natural, b_ref, gm_factor0=1.0,
+                 iterations=3):
+    """The :class:`TransferFit` of the measured Welch spectra (on bins ``omega`` inside the table), starting
+    from ``gm_factor0``; ``natural`` the vessel's :class:`~rollyaw_ros.identification.model.NaturalFrequency`.
+    """
+    meas, coh = measured_transfer(s_roll, s_yaw, s_cross, noise_yaw)
+    # Start: the widest band around the starting wn, a few GM starts on that same band (comparable costs).
+    best = None
+    for f in gm_factor0 * np.array([0.85, 1.0, 1.15]):
+        res = _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, np.array([math.log(f), 0.05]),
+                         half=START_HALF_WIDTH, centre=natural(gm_factor0))
+        if res is not None and (best is None or res[0].cost < best[0].cost):
+            best = res
+    if best is None:
+        return TransferFit(False, 'too few coherent bins at the roll resonance')
+    x = best[0].x
+    for _ in range(iterations):
+        res = _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x)
+        if res is None:
+            return TransferFit(False, 'too few coherent bins at the roll resonance')
+        sol, cov, chi2, band = res
+        if np.allclose(sol.x, x, atol=1e-4):
+            x = sol.x
+            break
+        x = sol.x
+    var = cov[0, 0] * max(1.0, chi2)
+    f = math.exp(x[0])
+    return TransferFit(bool(sol.success) and math.isfinite(var), sol.message if not sol.success else '', f,
+                       f * math.sqrt(var) if var >= 0 else math.nan, float(x[1]), int(np.count_nonzero(band)),
+                       float(omega[band][0]), float(omega[band][-1]), chi2)
+
+
+def _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x, half=None, centre=None):
+    """(solution, covariance, chi^2 per dof, band mask) of one fit in the half-power band of ``x`` (or of
+    ``half`` around ``centre``), or None.
+    """
+    zeta, wn = natural.damping_ratio(math.exp(x[0]), x[1], b_ref)
+    half = float(np.clip(zeta, HALF_WIDTH_MIN, HALF_WIDTH_MAX)) if half is None else half
+    wn = wn if centre is None else centre
+    band = (omega >= wn * (1 - half)) & (omega <= wn * (1 + half)) & (coh > COHERENCE_MIN) & np.isfinite(meas)
+    if np.count_nonzero(band) < MIN_BINS:
+        return None
+    sol, cov = _fit_band(vessel, omega[band], meas[band], coh[band], nu, r, b_ref, x, natural)
+    dof = max(2 * np.count_nonzero(band) - 2, 1)
+    return sol, cov, 2.0 * sol.cost / dof, band

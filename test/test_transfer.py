@@ -1,0 +1,104 @@
+"""GM from the roll/yaw transfer function (rollyaw_ros/identification/transfer.py; docs/seastate.md).
+
+Gaussian records generated from the model: roll and yaw the coupled RAO's response to one Gaussian JONSWAP sea,
+roll also to an independent disturbance through the roll RAO (what the yaw cannot explain: it lowers the
+coherence, as a non-linear roll does), plus white IMU noise. The fit must give back the GM factor whatever the
+sea spectrum, and its sigma must match the Monte-Carlo spread.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from rollyaw_ros.core.errors import InputError
+from rollyaw_ros.identification import estimate_sea_state
+from rollyaw_ros.identification.model import ResponseModel, jonswap_any_gamma
+from rollyaw_ros.identification.spectrum import (
+    segment_length,
+    welch_cross,
+    welch_spectra,
+    welch_statistics,
+)
+from rollyaw_ros.identification.transfer import fit_transfer
+from rollyaw_ros.io.vessel_file import load_vessel, resolve_vessel_path
+
+RATE = 2.0
+DURATION = 1200.0
+NOISE = 1e-3
+
+
+@pytest.fixture(scope='module')
+def vessel():
+    return load_vessel(resolve_vessel_path('baghfalaki2012_150m_viscous.yaml'))
+
+
+def record(vessel, rng, gm_factor, zeta_added, hs, tp, disturbance):
+    """(t, roll, yaw): the model's Gaussian response; ``disturbance`` the independent roll forcing's amplitude
+    relative to the sea's.
+    """
+    n = int(DURATION * RATE)
+    w = 2.0 * math.pi * np.fft.rfftfreq(n, 1.0 / RATE)
+    lo, hi = vessel.omega_range
+    inside = (w >= lo) & (w <= hi)
+    z4, z6 = ResponseModel(vessel, w[inside]).rao(gm_factor, zeta_added)
+    s = jonswap_any_gamma(w[inside], hs, tp, 3.3)
+    amp = np.sqrt(s * (w[1] - w[0]) / 4.0)
+
+    def gauss():
+        return amp * (rng.standard_normal(s.size) + 1j * rng.standard_normal(s.size))
+
+    a, b = gauss(), disturbance * gauss()
+    out = []
+    for spec_in in (z4 * (a + b), z6 * a):
+        spec = np.zeros(w.size, dtype=complex)
+        spec[inside] = spec_in
+        out.append(np.fft.irfft(spec, n) * n + NOISE * rng.standard_normal(n))
+    return np.arange(n) / RATE, out[0], out[1]
+
+
+def transfer_of(vessel, roll, yaw, start=1.0):
+    nper = segment_length(DURATION, 256.0, RATE)
+    w, s_roll = welch_spectra(roll, RATE, nper)
+    _, s_yaw = welch_spectra(yaw, RATE, nper)
+    s_cross = welch_cross(roll, yaw, RATE, nper)
+    _, nu, r = welch_statistics(roll.size, nper)
+    lo, hi = vessel.omega_range
+    table = (w >= lo) & (w <= hi)
+    noise_yaw = NOISE ** 2 / (math.pi * RATE)
+    model = ResponseModel(vessel, w[table])
+    return fit_transfer(vessel, w[table], s_roll[table], s_yaw[table], s_cross[table], noise_yaw, nu, r,
+                        model.natural, model.b_ref, gm_factor0=start)
+
+
+@pytest.mark.parametrize('gm_factor, zeta_added, hs, tp', [(0.9, 0.03, 2.0, 10.0), (1.1, 0.2, 3.0, 8.0)])
+def test_recovers_gm_whatever_the_sea_and_sigma_matches_the_spread(vessel, gm_factor, zeta_added, hs, tp):
+    rng = np.random.default_rng([13, int(100 * gm_factor)])
+    fits = [transfer_of(vessel, *record(vessel, rng, gm_factor, zeta_added, hs, tp, 0.6)[1:], start=1.0)
+            for _ in range(24)]
+    assert all(f.converged for f in fits), [f.message for f in fits]
+    est = np.array([f.gm_factor for f in fits])
+    sig = np.array([f.gm_factor_sigma for f in fits])
+    spread = float(np.std(est, ddof=1))
+    claimed = float(np.sqrt(np.mean(sig ** 2)))
+    assert abs(np.mean(est) - gm_factor) < max(3.0 * spread / math.sqrt(est.size), 0.003)
+    assert 0.6 < spread / claimed < 1.6, (spread, claimed)        # 24 samples: +-30 % on a std
+    assert all(f.bins >= 5 for f in fits)
+    wn = ResponseModel(vessel, [0.5]).natural(gm_factor)
+    assert all(f.omega_lo < wn < f.omega_hi for f in fits)      # the band is around the resonance
+
+
+def test_estimator_option_and_its_candidates(vessel):
+    rng = np.random.default_rng(7)
+    t, roll, yaw = record(vessel, rng, 0.8, 0.1, 2.0, 10.0, 0.3)
+    e = estimate_sea_state(vessel, t, roll, yaw, gm_method='transfer')
+    assert set(e.gm_candidates) == {'whittle', 'transfer', 'combined'}
+    assert (e.gm_m, e.gm_sigma_m) == e.gm_candidates['transfer']
+    assert e.gm_m == pytest.approx(0.8 * vessel.gm, rel=0.03)
+    assert e.stability == 'warn'
+    wn = e.roll_natural_omega_rad_per_s
+    assert wn ** 2 * float(vessel.coefficients(np.atleast_1d(wn)).m44[0]) == pytest.approx(
+        e.gm_m / vessel.gm * vessel.C44, rel=0.01)
+    roll_only = estimate_sea_state(vessel, t, roll, None, gm_method='transfer')
+    assert roll_only.stability == 'unknown' and 'transfer GM not estimated' in roll_only.stability_message
+    with pytest.raises(InputError, match='gm_method'):
+        estimate_sea_state(vessel, t, roll, yaw, gm_method='spectral')
