@@ -30,6 +30,10 @@ def _add_options(p):
     p.add_argument('--cross', action='store_true',
                    help='bivariate likelihood with the roll-yaw cross spectrum (sharper, more sensitive to '
                    'model error; docs/seastate.md)')
+    p.add_argument('--gm-method', choices=('whittle', 'transfer', 'combined'), default=None,
+                   help='where GM and the stability verdict come from: the Whittle fit, the roll/yaw transfer '
+                   'function near the roll resonance, or their consistent combination (default: the '
+                   "estimator's; docs/seastate.md)")
     p.add_argument('--vessel', default=NODE_VESSEL_FILE, metavar='FILE',
                    help=f'vessel file (default: the node\'s, {NODE_VESSEL_FILE})')
 
@@ -84,8 +88,9 @@ def _estimator(args):
     if args.min_window > args.window:
         raise CliError(f'--min-window {args.min_window:g} s is longer than --window {args.window:g} s')
     vessel = load_vessel(resolve_vessel_path(args.vessel))
+    more = {} if args.gm_method is None else {'gm_method': args.gm_method}
     return SeaStateEstimator(vessel, window=args.window, min_window=args.min_window,
-                             gm_tolerance=args.gm_tolerance, gamma=args.gamma, cross=args.cross)
+                             gm_tolerance=args.gm_tolerance, gamma=args.gamma, cross=args.cross, **more)
 
 
 def cmd_seastate(args):
@@ -109,7 +114,8 @@ def cmd_seastate(args):
     names = column_names()
     cols = {n: [r.columns()[n] for r in rows] for n in names}
     meta = {'vessel': est.vessel.name, 'window_s': args.window, 'step_s': args.step,
-            'gm_file_m': est.vessel.gm, 'likelihood': 'bivariate' if args.cross else 'composite'}
+            'gm_file_m': est.vessel.gm, 'likelihood': 'bivariate' if args.cross else 'composite',
+            'gm_method': est.options.gm_method}
     write_columns(cols, args.format, meta=meta)
 
 
