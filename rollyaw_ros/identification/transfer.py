@@ -85,6 +85,7 @@ def _fit_band(vessel, omega, meas, coh, nu, r, b_ref, x0, natural):
     zmin = -0.9 * natural.damping_ratio(math.exp(x0[0]), 0.0, b_ref)[0]
     lower, upper = [math.log(0.25), zmin], [math.log(4.0), 1.5]
     best, x = None, np.array(x0, dtype=float)
+    x[0] = float(np.clip(x[0], lower[0] + 1e-9, upper[0] - 1e-9))     # a start at the GM bound stays feasible
     # Iteratively reweighted: the H1 variance scales with the model's |R| (the measured |R| in the weights
     # would favour bins where it came out low, a bias).
     for _ in range(2):
