@@ -23,26 +23,35 @@ NASTY = (math.nan, math.inf, -math.inf, 0.0, -0.0, 5e-324, -5e-324, 1e-300, 1e30
          1.7976931348623157e308, 2.2250738585072014e-308)
 
 
-def _frequency(rng):
+def _scalar(rng, valid, edges, spread, p_valid=0.55):
+    """A Float64 input: uniform in ``valid`` (lo, hi) with probability ``p_valid``, else one of ``edges`` (the
+    bounds and just beyond), a :data:`NASTY` value, or a wide normal of standard deviation ``spread``.
+    """
     r = rng.random()
-    if r < 0.55:
-        return float(rng.uniform(0.3, 1.2))
+    if r < p_valid:
+        return float(rng.uniform(*valid))
     if r < 0.7:
-        return float(rng.choice([0.3, 1.2, 0.3 - 1e-10, 1.2 + 1e-10, 0.29, 1.21]))
+        return float(rng.choice(edges))
     if r < 0.85:
         return float(rng.choice(NASTY))
-    return float(rng.normal(0.0, 1e3))
+    return float(rng.normal(0.0, spread))
+
+
+def _frequency(rng):
+    return _scalar(rng, (0.3, 1.2), [0.3, 1.2, 0.3 - 1e-10, 1.2 + 1e-10, 0.29, 1.21], 1e3)
 
 
 def _amplitude(rng):
-    r = rng.random()
-    if r < 0.5:
-        return float(rng.uniform(0.0, 30.0))
-    if r < 0.7:
-        return float(rng.choice([5e-324, 1e-6, 9.9e-7, 30.0, 30.000001, 1e308, 0.5]))
-    if r < 0.85:
-        return float(rng.choice(NASTY))
-    return float(rng.normal(0.0, 1e4))
+    return _scalar(rng, (0.0, 30.0), [5e-324, 1e-6, 9.9e-7, 30.0, 30.000001, 1e308, 0.5], 1e4, p_valid=0.5)
+
+
+def _significant_height(rng):
+    return _scalar(rng, (0.0, 30.0), [5e-324, 1e-6, 9.9e-7, 30.0, 30.000001, 1e308, 4.0], 1e3)
+
+
+def _peak_period(rng):
+    # valid: peaks 0.31-1.19 rad/s, inside the table
+    return _scalar(rng, (5.3, 20.0), [1.0, 40.0, 0.99, 40.01, 2 * math.pi / 1.2, 2 * math.pi / 0.3, 4.0, 30.0], 1e3)
 
 
 def _imu(rng):
@@ -61,28 +70,6 @@ def _imu(rng):
         cov = [float(rng.choice([-1.0, -5.0, math.nan, math.inf, 1e308])) if rng.random() < 0.3 else 1e-4
                for _ in range(9)]
     return q, cov
-
-
-def _significant_height(rng):
-    r = rng.random()
-    if r < 0.55:
-        return float(rng.uniform(0.0, 30.0))
-    if r < 0.7:
-        return float(rng.choice([5e-324, 1e-6, 9.9e-7, 30.0, 30.000001, 1e308, 4.0]))
-    if r < 0.85:
-        return float(rng.choice(NASTY))
-    return float(rng.normal(0.0, 1e3))
-
-
-def _peak_period(rng):
-    r = rng.random()
-    if r < 0.55:
-        return float(rng.uniform(5.3, 20.0))           # peak 0.31-1.19 rad/s: inside the table
-    if r < 0.7:
-        return float(rng.choice([1.0, 40.0, 0.99, 40.01, 2 * math.pi / 1.2, 2 * math.pi / 0.3, 4.0, 30.0]))
-    if r < 0.85:
-        return float(rng.choice(NASTY))
-    return float(rng.normal(0.0, 1e3))
 
 
 LABELS = ['omega_rad_per_s', 'density_m2_s_per_rad']
