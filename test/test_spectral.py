@@ -141,3 +141,26 @@ def test_sea_switch_keeps_the_estimate(vessel):
     with pytest.raises(ValueError):
         f.set_sea(omega=5.0)
     assert f.bank.kind == 'spectral'
+
+
+@pytest.mark.parametrize('hs, tp', [(None, None), (2.0, 9.0)])
+def test_contradictory_measurements_keep_the_estimate_physical(vessel, hs, tp):
+    # Two IMUs on one topic (the ship's, and one reading random angles). Before: unbounded inflation grew P to
+    # 1e41 and the roll estimate to 5e9 deg; inflation now stops at each state's prior, and a roll estimate
+    # beyond +/-90 deg resets the filter (counted).
+    est = Estimator(vessel, 0.6, 0.5 if hs is None else hs / 2, 'C', None, FilterConfig(), 0.0, hs=hs, tp=tp)
+    rng = np.random.default_rng(4)
+    f, worst = est.filter, 0.0
+    for k in range(1, 6001):
+        t = 0.01 * k
+        roll = 0.05 * math.sin(0.6 * t) if k % 2 else float(rng.uniform(-1.5, 1.5))
+        yaw = float(rng.uniform(-math.pi, math.pi)) if k % 3 == 0 else 0.1
+        est.measure(t, roll, yaw)
+        worst = max(worst, abs(f.roll))
+        assert np.max(np.diag(f.P)) <= 4.0                 # rad^2 (the heading's prior is 1 rad^2)
+    assert worst <= 0.5 * math.pi and f.inflations > 0
+    # the lone ship IMU afterwards: the filter follows it again
+    for k in range(6001, 9001):
+        t = 0.01 * k
+        est.measure(t, 0.05 * math.sin(0.6 * t) + SIG * rng.standard_normal(), 0.1)
+    assert est.state()[0] == pytest.approx(0.05 * math.sin(0.6 * 90.0), abs=0.02)

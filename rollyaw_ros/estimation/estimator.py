@@ -16,6 +16,7 @@ DT_QUANTUM = 1e-3    # s: filter steps are whole milliseconds (the remainder car
 LOCKOUT = 10         # consecutive gated IMU updates that mean divergence (a consistent filter at gate
                      # probability 0.999 does this with probability 1e-30); the group filter's restart
 FILTER_KINDS = ('spectral', 'group')   # the node's parameter filter_model
+MAX_ESTIMATE_ROLL_RAD = 0.5 * math.pi  # a spectral roll estimate beyond +/-90 deg resets the filter (counted)
 
 
 class Estimator:
@@ -75,9 +76,20 @@ class Estimator:
             self.filter.predict(steps * DT_QUANTUM)
             self.t += steps * DT_QUANTUM
             if not (np.all(np.isfinite(self.filter.x)) and np.all(np.isfinite(self.filter.P))):
-                self.resets += 1
-                self.gated_in_a_row = 0
-                self.filter.reset()
+                self._reset()
+
+    def _reset(self):
+        self.resets += 1
+        self.gated_in_a_row = 0
+        self.filter.reset()
+
+    def _physical(self):
+        """Spectral filter: False when its roll estimate is beyond +/- :data:`MAX_ESTIMATE_ROLL_RAD`. Its state is
+        a sum of stationary damped components, each bounded by its prior, so a roll estimate no ship can have
+        means the filter has lost track (a stream of contradictory measurements, two IMUs on one topic, drove it
+        to 1e5 deg with a bounded covariance); it is then reset to its prior and the reset counted.
+        """
+        return abs(self.filter.roll) <= MAX_ESTIMATE_ROLL_RAD
 
     def measure(self, now, roll, yaw):
         """Predict to ``now`` and update with roll and raw heading (rad); True if accepted, False if gated.
@@ -87,17 +99,10 @@ class Estimator:
         """
         self.advance(now)
         if self.kind == 'spectral':
-            f = self.filter
-            if f.update(roll, yaw):
-                self.gated_in_a_row = 0
-                return True
-            self.gated_in_a_row = f.gated_in_a_row
-            if f.gated_in_a_row < f.config.reset_after:
-                return False
-            self.lockouts += 1
-            self.gated_in_a_row = 0
-            f.reset()
-            return f.update(roll, yaw, gate=False)
+            accepted = self._measure_spectral(roll, yaw)
+            if not self._physical():
+                self._reset()
+            return accepted
         gate = self.ungated_left == 0
         if not gate:
             self.ungated_left -= 1
@@ -112,6 +117,19 @@ class Estimator:
         self.filter.reset()
         self.ungated_left = LOCKOUT - 1
         return self.filter.update(roll, yaw, gate=False)
+
+    def _measure_spectral(self, roll, yaw):
+        f = self.filter
+        if f.update(roll, yaw):
+            self.gated_in_a_row = 0
+            return True
+        self.gated_in_a_row = f.gated_in_a_row
+        if f.gated_in_a_row < f.config.reset_after:
+            return False
+        self.lockouts += 1
+        self.gated_in_a_row = 0
+        f.reset()
+        return f.update(roll, yaw, gate=False)
 
     def set_sea(self, **kwargs):
         """Model switch keeping the state (the filter's set_sea; ``hs``/``tp`` only reach the spectral filter)."""

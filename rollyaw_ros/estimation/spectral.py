@@ -85,6 +85,7 @@ class SpectralFilter(Adaptation, Readout):
         self._t = 0.0
         self._pending_dt = 0.0
         self._accepted = self._rejected = self.inflations = 0
+        self._inflated_at = -math.inf           # self._accepted at the last inflation
         self.gated_in_a_row = 0
         self._install(build_bank(vessel, self._config, omega, amplitude, hs, tp, wn=self._wn, gamma=self._gamma))
         self.reset()
@@ -165,6 +166,35 @@ class SpectralFilter(Adaptation, Readout):
         self._next_remember = -math.inf
         self._then = None
         self._transitions.clear()
+
+    def _prior_diagonal(self):
+        """The variances of the prior (:meth:`reset`) at the current adapted component variances."""
+        c = self._config
+        d = np.empty(self._n)
+        d[BIAS], d[HEADING], d[TURN] = c.initial_heel_sigma ** 2, c.initial_heading_sigma ** 2, c.initial_turn_sigma ** 2
+        d[FIRST:] = self._sigma().diagonal(axis1=1, axis2=2).ravel()
+        return d
+
+    def _inflate(self):
+        """Inflate P by ``inflation_factor``, each state at most up to its prior variance (P <- D P D with D
+        diagonal: P stays positive semi-definite). Beyond its prior a state's variance means nothing, and
+        unbounded inflation under a stream of contradictory measurements (two IMUs on one topic, an IMU that
+        outputs random angles) grew P to 1e41 and the estimate to 1e9 deg. False when no state can grow
+        (every one at its prior): the update is then gated, and ``reset_after`` of them in a row reset.
+        """
+        prior, var = self._prior_diagonal(), np.diag(self._P)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            k = np.where(var > 0, np.minimum(self._config.inflation_factor, prior / var), 1.0)
+        k = np.maximum(k, 1.0)
+        if not np.any(k > 1.0 + 1e-12):
+            return False
+        d = np.sqrt(k)
+        p = self._P
+        p += p.T
+        p *= 0.5 * d[:, None] * d[None, :]
+        self.inflations += 1
+        self._inflated_at = self._accepted
+        return True
 
     def set_config(self, config):
         config = config.validated()
@@ -312,8 +342,8 @@ class SpectralFilter(Adaptation, Readout):
         if gate and nis > self._gate[len(rows)]:
             if self.gated_in_a_row + 1 < cfg.inflate_after:
                 return self._reject(nis)
-            self._P *= cfg.inflation_factor
-            self.inflations += 1
+            if not self._inflate():
+                return self._reject(nis)
             pht, s, sinv, nis = self._gain_terms(h, rows, nu)
             if nis > self._gate[len(rows)]:
                 return self._reject(nis)
@@ -323,8 +353,11 @@ class SpectralFilter(Adaptation, Readout):
         k = pht @ sinv
         self._x = self._x + k @ nu
         p = self._P
-        p -= k @ pht.T                    # P - K S K' (P H' = K S); re-symmetrized every 16th update
-        if self._accepted % 16 == 0:
+        p -= k @ pht.T                    # P - K S K' (P H' = K S); re-symmetrized every 16th update, and
+        # on each of the 16 after an inflation: an inflated, badly conditioned P accumulates asymmetry in this
+        # subtraction fast enough to lose positive definiteness within 16 updates (measured: the roll variance
+        # went from 3e-4 to 6.4 rad^2 in one update under a contradictory measurement stream)
+        if self._accepted % 16 == 0 or self._accepted - self._inflated_at < 16:
             p += p.T
             p *= 0.5
         self._accepted += 1
