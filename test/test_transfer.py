@@ -19,6 +19,7 @@ from rollyaw_ros.identification.spectrum import (
     welch_spectra,
     welch_statistics,
 )
+from rollyaw_ros.identification.stability import verdict
 from rollyaw_ros.identification.transfer import fit_transfer
 from rollyaw_ros.io.vessel_file import load_vessel, resolve_vessel_path
 
@@ -94,8 +95,10 @@ def test_estimator_option_and_its_candidates(vessel):
     rng = np.random.default_rng(7)
     t, roll, yaw = record(vessel, rng, 0.8, 0.1, 2.0, 10.0, 0.3)
     e = estimate_sea_state(vessel, t, roll, yaw, gm_method='transfer')
-    assert set(e.gm_candidates) == {'whittle', 'transfer', 'combined'}
+    assert set(e.gm_candidates) == {'whittle', 'transfer', 'combined', 'auto'}
     assert (e.gm_m, e.gm_sigma_m) == e.gm_candidates['transfer']
+    whittle_decides = verdict(*e.gm_candidates['whittle'], vessel.gm)[0] != 'unknown'
+    assert e.gm_candidates['auto'] == e.gm_candidates['whittle' if whittle_decides else 'transfer']
     assert e.gm_m == pytest.approx(0.8 * vessel.gm, rel=0.03)
     assert e.stability == 'warn'
     wn = e.roll_natural_omega_rad_per_s

@@ -33,7 +33,7 @@ from .truth import Scenario, simulate
 TRUTHS = {'linear': {'quad_zeta': 0.0}, 'quadratic': {'quad_zeta': 0.10}}
 METHODS = {'composite': {'cross': False}, 'bivariate': {'cross': True}}
 # GM-only methods read from the composite run's ``gm_candidates`` (same window, same fit; verdict re-applied).
-DERIVED = {'transfer': 'transfer', 'combined': 'combined'}
+DERIVED = {'transfer': 'transfer', 'combined': 'combined', 'auto': 'auto'}
 
 
 @dataclass

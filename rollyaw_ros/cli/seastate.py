@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import sys
 
+from ..identification.analyze import GM_METHODS
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
 from . import budget
 from .common import CliError, add_format_option, add_plot_output, number, write_columns
@@ -30,7 +31,7 @@ def _add_options(p):
     p.add_argument('--cross', action='store_true',
                    help='bivariate likelihood with the roll-yaw cross spectrum (sharper, more sensitive to '
                    'model error; docs/seastate.md)')
-    p.add_argument('--gm-method', choices=('whittle', 'transfer', 'combined'), default=None,
+    p.add_argument('--gm-method', choices=GM_METHODS, default=None,
                    help='where GM and the stability verdict come from: the Whittle fit, the roll/yaw transfer '
                    'function near the roll resonance, or their consistent combination (default: the '
                    "estimator's; docs/seastate.md)")

@@ -32,6 +32,8 @@ from .spectrum import (
 from .stability import verdict
 from .transfer import fit_transfer
 
+GM_METHODS = ('whittle', 'transfer', 'combined', 'auto')
+
 
 @dataclass(frozen=True)
 class Options:
@@ -52,7 +54,7 @@ class Options:
     noise_band_factor: float = 1.5       # noise floor from omega > factor x the table's top
     resonance_tp_sigma: float = 0.2      # Tp relative sigma beyond which a wave peak near wn is 'not separable'
     resonance_band: float = 0.15         # |wp - wn| / wn within which a wave peak counts as 'at resonance'
-    gm_method: str = 'whittle'           # 'whittle' | 'transfer' | 'combined' (identification/transfer.py)
+    gm_method: str = 'whittle'           # one of GM_METHODS (identification/transfer.py; docs/seastate.md)
 
 
 def _peak(omega, s, mask):
@@ -201,6 +203,8 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
         if tf.converged:
             cands['transfer'] = (vessel.gm * tf.gm_factor, vessel.gm * tf.gm_factor_sigma)
             cands['combined'] = _combined(cands['whittle'], cands['transfer'])
+            decided = verdict(*cands['whittle'], vessel.gm, opt.gm_tolerance, opt.gm_sigmas)[0] != 'unknown'
+            cands['auto'] = cands['whittle'] if decided else cands['transfer']
     gm_sel, gm_sig = cands.get(opt.gm_method, (math.nan, math.nan))
     why = '' if opt.gm_method in cands else f'{opt.gm_method} GM not estimated (no yaw, or no coherent resonance)'
     status, msg = verdict(gm_sel, gm_sig, vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span, why=why)

@@ -10,7 +10,7 @@ import threading
 import numpy as np
 
 from ..core.errors import InputError
-from .analyze import Options, analyze
+from .analyze import GM_METHODS, Options, analyze
 from .spectrum import SampleBins
 
 
@@ -69,8 +69,8 @@ def _check(opt):
         raise InputError(f'gm_tolerance must be in (0, 1), got {opt.gm_tolerance!r}')
     if opt.min_window > opt.window:
         raise InputError(f'min_window {opt.min_window:g} s must not exceed window {opt.window:g} s')
-    if opt.gm_method not in ('whittle', 'transfer', 'combined'):
-        raise InputError(f"gm_method must be 'whittle', 'transfer' or 'combined', got {opt.gm_method!r}")
+    if opt.gm_method not in GM_METHODS:
+        raise InputError(f"gm_method must be one of {', '.join(GM_METHODS)}, got {opt.gm_method!r}")
     if opt.gamma is not None and not (1.0 <= opt.gamma <= 7.0):
         raise InputError(f'gamma must be None (fitted) or in [1, 7], got {opt.gamma!r}')
 
