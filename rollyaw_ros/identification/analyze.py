@@ -54,7 +54,7 @@ class Options:
     noise_band_factor: float = 1.5       # noise floor from omega > factor x the table's top
     resonance_tp_sigma: float = 0.2      # Tp relative sigma beyond which a wave peak near wn is 'not separable'
     resonance_band: float = 0.15         # |wp - wn| / wn within which a wave peak counts as 'at resonance'
-    gm_method: str = 'whittle'           # one of GM_METHODS (identification/transfer.py; docs/seastate.md)
+    gm_method: str = 'auto'              # one of GM_METHODS (identification/transfer.py; docs/seastate.md)
 
 
 def _peak(omega, s, mask):
