@@ -169,6 +169,29 @@
     # [1.0e-04, 1.0], and >= exceedance_warning_probability.
     exceedance_error_probability: 0.1
 
+    # ------------------------------------------- sea state from the IMU (docs/node.md, "Sea state from the IMU")
+    # Where the sea state comes from. topics: the wave/* inputs above. imu: estimated from the IMU roll and
+    # yaw (docs/seastate.md; wave/* messages are checked but not used). auto: the wave/* topics while fresh
+    # (within their timeouts), else the IMU estimate. imu and auto need sea_mode auto or spectral. The IMU is
+    # analysed in every mode (rollyaw/sea_state_estimate and the stability status). One of: topics, imu, auto.
+    sea_state_source: topics
+
+    # IMU window the sea state and GM are estimated from; a change restarts the window. A held estimate
+    # (the latest ones invalid) is reported stale after this age. s, [60.0, 7200.0].
+    sea_window: 1200.0
+
+    # IMU data needed before an estimate can be valid. s, [60.0, 7200.0], and <= sea_window.
+    sea_min_window: 300.0
+
+    # How often the worker thread re-estimates from the window (0.2-1 s of one core each time).
+    # s, [0.0, 3600.0]; 0.0: never (the stability status stays unknown).
+    sea_estimate_period: 30.0
+
+    # Stability WARN when the GM the roll implies differs from the vessel file's by this fraction or more
+    # (the estimator's verdict: significant at 2 sigma and the tolerance inside the interval).
+    # Dimensionless, [0.01, 0.9]; 0.10 = 10 %.
+    gm_tolerance: 0.1
+
     # ---------------------------------------------------------------- inputs
     # An input silent for longer than its timeout is reported stale in the inputs diagnostic (WARN, for the
     # inputs the sea_mode uses); the node keeps propagating with the last good values. In sea_mode auto the

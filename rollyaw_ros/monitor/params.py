@@ -19,6 +19,7 @@ from ..estimation.kalman import FilterConfig
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
 from .frames import CONVENTIONS
 from .sea_inputs import SEA_MODES
+from .sea_source import SEA_STATE_SOURCES
 
 DEFAULT_VESSEL_MAX_BYTES = 256 * 1024     # a 1000-row table; parsing it takes ~1.6 s at most (docs/node.md)
 
@@ -134,6 +135,17 @@ SPECS = (
          'probability of roll_limit_angle within exceedance_duration reaches this', 1e-4, 1.0),
     Spec('exceedance_error_probability', 0.1, '-', 'Spectral sea: resonance ERROR when the exceedance '
          'probability reaches this; must be >= exceedance_warning_probability', 1e-4, 1.0),
+    Spec('sea_state_source', 'topics', '-', 'Where the sea state comes from: topics (the wave/* inputs), imu '
+         '(estimated from the IMU roll and yaw, issue 13) or auto (the wave/* topics while fresh, else the IMU '
+         'estimate); imu and auto need sea_mode auto or spectral', choices=SEA_STATE_SOURCES),
+    Spec('sea_window', 1200.0, 's', 'IMU window the sea state and GM are estimated from (a change restarts the '
+         'window); also the age after which a held estimate is reported stale', 60.0, 7200.0),
+    Spec('sea_min_window', 300.0, 's', 'IMU data needed before an estimate can be valid; must be <= '
+         'sea_window', 60.0, 7200.0),
+    Spec('sea_estimate_period', 30.0, 's', 'How often the worker thread re-estimates the sea state and GM from '
+         'the IMU window (0: never; the stability status then stays unknown)', 0.0, 3600.0),
+    Spec('gm_tolerance', 0.10, '-', 'Stability WARN when the GM estimated from the roll differs from the vessel '
+         "file's by more than this fraction (the estimator's 2-sigma verdict)", 0.01, 0.9),
     Spec('frequency_timeout', 5.0, 's', 'wave/frequency is reported stale after this silence', 0.1, 3600.0),
     Spec('amplitude_timeout', 5.0, 's', 'wave/amplitude is reported stale after this silence', 0.1, 3600.0),
     Spec('significant_height_timeout', 5.0, 's', 'wave/significant_height is reported stale after this '
@@ -223,6 +235,12 @@ def check(values, changed=None, load=True):
     if values['exceedance_error_probability'] < values['exceedance_warning_probability']:
         reasons.append(f'exceedance_error_probability {values["exceedance_error_probability"]:g} must be >= '
                        f'exceedance_warning_probability {values["exceedance_warning_probability"]:g}')
+    if values['sea_min_window'] > values['sea_window']:
+        reasons.append(f'sea_min_window {values["sea_min_window"]:g} s must be <= sea_window '
+                       f'{values["sea_window"]:g} s')
+    if values['sea_state_source'] != 'topics' and values['sea_mode'] == 'regular':
+        reasons.append(f'sea_state_source {values["sea_state_source"]} needs sea_mode auto or spectral (the IMU '
+                       'estimate is a spectral sea)')
     if forecast_rows(values['forecast_horizon'], values['forecast_step']) > MAX_FORECAST_ROWS:
         reasons.append(f'forecast_horizon / forecast_step gives more than {MAX_FORECAST_ROWS} rows')
     vessel = None

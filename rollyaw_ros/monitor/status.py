@@ -1,4 +1,4 @@
-"""The contents of the node's three diagnostic statuses (resonance, inputs, model), built without ROS.
+"""The contents of the node's four diagnostic statuses (resonance, inputs, model, stability), built without ROS.
 
 Each builder returns a :class:`Status` (level, message, key/values); the ROS shell only turns it into a
 ``diagnostic_msgs/DiagnosticStatus`` (name, hardware id) and publishes it. Values keep their Python types
@@ -12,6 +12,15 @@ from dataclasses import dataclass
 from ..core.errors import bounded
 from ..core.groups import TERMS
 from .levels import OK, STALE, WARN
+
+STATUS_KINDS = ('resonance', 'inputs', 'model', 'stability')
+
+
+def status_name(fully_qualified_name, kind):
+    """Diagnostic status name: the node's fully qualified name without the leading '/', ': ', the kind
+    ('rollyaw_node: resonance' at the root, 'ship1/rollyaw_node: stability' in namespace /ship1).
+    """
+    return f'{fully_qualified_name.lstrip("/")}: {kind}'
 
 
 @dataclass(frozen=True)
@@ -158,3 +167,50 @@ def model_status(vessel, case, cache, response, estimator, counters, use_imu, ex
             f'doubling every {math.log(2) / growth:.0f} s): its free oscillation grows, so forecasts lose '
             f'confidence exponentially; {bound}')
     return Status(WARN, text, values)
+
+
+def stability_status(estimate, gm_file, tolerance, window, period, use_imu):
+    """The stability status: does the GM the roll implies match the vessel file's (issue 13).
+
+    ``estimate`` the latest :class:`~rollyaw_ros.identification.SeaStateEstimate` (None before the first);
+    the verdict is the estimator's (:mod:`rollyaw_ros.identification.stability`): WARN for 'warn', OK for
+    'ok', STALE for 'unknown' (the window cannot tell: too short, too uncertain, no converged fit). STALE, not
+    OK (which would claim a check that was not made) and not WARN (a warning that means "cannot tell" for
+    hours would teach the crew to ignore this status); the message says why it cannot tell.
+    """
+    values = (('gm_file_m', gm_file), ('gm_tolerance', tolerance), ('sea_window_s', window),
+              ('sea_estimate_period_s', period))
+    if not use_imu:
+        return Status(STALE, 'GM not estimated: use_imu is false', values)
+    if period <= 0:
+        return Status(STALE, 'GM not estimated: sea_estimate_period is 0', values)
+    if estimate is None:
+        return Status(STALE, 'GM unknown: no estimate yet (the first comes sea_estimate_period s after the '
+                             'first IMU message)', values)
+    values = (('gm_m', estimate.gm_m), ('gm_sigma_m', estimate.gm_sigma_m), ('gm_change', estimate.gm_change),
+              ('gm_change_sigma', estimate.gm_change_sigma),
+              ('roll_natural_omega_rad_per_s', estimate.roll_natural_omega_rad_per_s),
+              ('roll_natural_omega_sigma_rad_per_s', estimate.roll_natural_omega_sigma_rad_per_s),
+              ('window_s', estimate.window_s), ('estimate_time_s', estimate.time_s), ('verdict', estimate.stability)
+              ) + values
+    if estimate.stability == 'warn':
+        return Status(WARN, bounded(f'GM differs from the vessel file: {estimate.stability_message}'), values)
+    if estimate.stability == 'ok':
+        return Status(OK, bounded(f'GM consistent with the vessel file: {estimate.stability_message}'), values)
+    return Status(STALE, bounded(f'GM unknown: {estimate.stability_message}'), values)
+
+
+def sea_estimate_values(source_line, estimate, worker_error=''):
+    """Model-status key/values of the IMU sea-state estimate: the source in use, Hs and Tp with sigma,
+    window, validity and reason.
+    """
+    out = (('sea_state_source', source_line),)
+    if estimate is not None:
+        out += (('sea_estimate_valid', estimate.valid), ('sea_estimate_reason', estimate.reason or 'valid'),
+                ('sea_estimate_hs_m', estimate.hs_m), ('sea_estimate_hs_sigma_m', estimate.hs_sigma_m),
+                ('sea_estimate_tp_s', estimate.tp_s), ('sea_estimate_tp_sigma_s', estimate.tp_sigma_s),
+                ('sea_estimate_gamma', estimate.gamma), ('sea_estimate_window_s', estimate.window_s),
+                ('sea_estimate_time_s', estimate.time_s))
+    if worker_error:
+        out += (('sea_estimate_error', worker_error),)
+    return out

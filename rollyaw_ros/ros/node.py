@@ -2,9 +2,11 @@
 
 In: ``wave/frequency`` (std_msgs/Float64, rad/s), ``wave/amplitude`` (Float64, m), ``wave/significant_height``
 (Float64, m), ``wave/peak_period`` (Float64, s), ``wave/spectrum`` (Float64MultiArray), ``imu``
-(sensor_msgs/Imu). Out: ``rollyaw/state`` (Imu), ``rollyaw/forecast``, ``rollyaw/rao`` and
-``rollyaw/sea_statistics`` (PointCloud2 tables with named columns, stamped), ``rollyaw/resonance`` (Bool,
-transient local, on change), ``/diagnostics``. The sea-state side is :class:`~rollyaw_ros.ros.sea.SeaSide`.
+(sensor_msgs/Imu). Out: ``rollyaw/state`` (Imu), ``rollyaw/forecast``, ``rollyaw/rao``,
+``rollyaw/sea_statistics`` and ``rollyaw/sea_state_estimate`` (PointCloud2 tables with named columns, stamped),
+``rollyaw/resonance`` (Bool, transient local, on change), ``/diagnostics``. The sea-state side is
+:class:`~rollyaw_ros.ros.sea.SeaSide`, the sea state and GM estimated from the IMU
+:class:`~rollyaw_ros.ros.sea_estimate.SeaEstimateSide`.
 
 This module only wires ROS to the core. Inputs are validated in one place
 (:mod:`rollyaw_ros.monitor.inputs`), before any arithmetic; outputs are built in one place
@@ -45,17 +47,18 @@ from ..monitor.resonance import resonance, spectral_resonance
 from ..monitor.response import ResponseCache
 from ..monitor.runner import FilterRunner
 from ..monitor.sea_model import SEA_STATISTICS_FIELDS
+from ..monitor.status import STATUS_KINDS, status_name  # noqa: F401 - status_name: the tests' import
 from . import convert as rc
 from . import params as ros_params
 from . import qos
 from .reconfigure import Reconfigure
 from .sea import SeaSide
+from .sea_estimate import SeaEstimateSide
 
 NODE_NAME = 'rollyaw_node'
 THROTTLE_S = 2.0
 INPUTS = {'frequency': 'wave/frequency', 'amplitude': 'wave/amplitude', 'significant_height': 'wave/significant_height',
           'peak_period': 'wave/peak_period', 'spectrum': 'wave/spectrum', 'imu': 'imu'}
-STATUS_KINDS = ('resonance', 'inputs', 'model')
 
 
 class ConfigError(RuntimeError):
@@ -77,14 +80,7 @@ def guarded(where):
     return wrap
 
 
-def status_name(fully_qualified_name, kind):
-    """Diagnostic status name: the node's fully qualified name without the leading '/', ': ', the kind
-    ('rollyaw_node: resonance' at the root, 'ship1/rollyaw_node: inputs' in namespace /ship1).
-    """
-    return f'{fully_qualified_name.lstrip("/")}: {kind}'
-
-
-class RollYawNode(SeaSide, Reconfigure, Node):
+class RollYawNode(SeaSide, SeaEstimateSide, Reconfigure, Node):
     """The rollyaw_node. Keyword arguments go to :class:`rclpy.node.Node` (context, parameter_overrides...)."""
 
     def __init__(self, node_name=NODE_NAME, **kwargs):
@@ -103,6 +99,7 @@ class RollYawNode(SeaSide, Reconfigure, Node):
         self._res_flag = None         # last published rollyaw/resonance value
         self._inputs = InputClock(INPUTS)
         self._init_sea()
+        self._init_sea_estimate()
         self._log_times = {}          # throttle key -> (last log time, suppressed since)
         self.status_names = {k: status_name(self.get_fully_qualified_name(), k) for k in STATUS_KINDS}
         try:
@@ -129,6 +126,7 @@ class RollYawNode(SeaSide, Reconfigure, Node):
         pubs = {'state': (Imu, 'rollyaw/state', qos.OUTPUT), 'forecast': (PointCloud2, 'rollyaw/forecast', qos.OUTPUT),
                 'rao': (PointCloud2, 'rollyaw/rao', qos.LATCHED), 'resonance': (Bool, 'rollyaw/resonance', qos.LATCHED),
                 'sea_statistics': (PointCloud2, 'rollyaw/sea_statistics', qos.LATCHED),
+                'sea_state_estimate': (PointCloud2, 'rollyaw/sea_state_estimate', qos.LATCHED),
                 'diag': (DiagnosticArray, '/diagnostics', qos.OUTPUT)}
         for key, (kind, topic, profile) in pubs.items():
             setattr(self, f'_pub_{key}', self.create_publisher(kind, topic, qos.copy(profile), event_callbacks=quiet(),
@@ -209,6 +207,7 @@ class RollYawNode(SeaSide, Reconfigure, Node):
         self._inputs.seen('imu', now)
         if not p['use_imu']:
             return
+        self._estimate_sample(now, *angles)
         lockouts, inflations, resets = self._run.lockouts, self._run.inflations, self._run.resets
         accepted = self._run.measure(now, *angles)
         if accepted is None:
@@ -305,7 +304,7 @@ class RollYawNode(SeaSide, Reconfigure, Node):
         self._pub_diag.publish(msg)
 
     def statuses(self, t):
-        """[(kind, monitor.status.Status)] of the three statuses at time ``t`` (s, the node's clock)."""
+        """[(kind, monitor.status.Status)] of the four statuses at time ``t`` (s, the node's clock)."""
         p, clock = self._p, self._inputs
         inputs = {name: st.InputState(self.topics[name], clock.age(name, t), p[f'{name}_timeout'], clock.count[name],
                                       required=required, used=used, absent=absent)
@@ -315,7 +314,8 @@ class RollYawNode(SeaSide, Reconfigure, Node):
             ('resonance', self._resonance_status(t)),
             ('inputs', st.inputs_status(inputs, self._counters, p['use_imu'], p['imu_required'])),
             ('model', st.model_status(self._vessel, p['case'], self._cache, self._response, est, self._counters,
-                                      p['use_imu'], extra=self._vessel_values())),
+                                      p['use_imu'], extra=self._vessel_values() + self._estimate_values(t))),
+            ('stability', self._stability_status()),
         ]
 
     def _resonance_status(self, t):
@@ -331,7 +331,11 @@ class RollYawNode(SeaSide, Reconfigure, Node):
     @guarded('summary timer')
     def _on_summary(self):
         if self._run.estimator is None or self._res is None:
-            self.get_logger().info(f'waiting for a valid {self.topics["frequency"]} and {self.topics["amplitude"]}')
+            if self._p['sea_state_source'] == 'topics':
+                self.get_logger().info(f'waiting for a valid {self.topics["frequency"]} and '
+                                       f'{self.topics["amplitude"]}')
+            else:
+                self.get_logger().info(f'waiting for a sea state: {self._source.describe(self._now())}')
             return
         resp, f, r, result = self._response, self._run.filter, self._res, self._result
         if result.spectral:
@@ -365,6 +369,7 @@ class RollYawNode(SeaSide, Reconfigure, Node):
     def destroy_node(self):
         self._loader.shutdown()
         self._sea_model.shutdown()
+        self._worker.shutdown()
         return super().destroy_node()
 
     @property

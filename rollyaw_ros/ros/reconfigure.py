@@ -137,7 +137,7 @@ class Reconfigure:
             self._configure_forecast()
         if 'frame_id' in changed:
             self._state_msg.header.frame_id = p['frame_id']
-            for table in (self._rao_table, self._forecast_table, self._statistics_table):
+            for table in (self._rao_table, self._forecast_table, self._statistics_table, self._estimate_table):
                 table.resize(table.rows, p['frame_id'])
         timers = changed & {'update_rate', 'diagnostic_period', 'summary_period'}
         if timers:

@@ -33,7 +33,9 @@ class SeaSide:
     def _offer(self, name, value):
         t = self._now()
         self._inputs.seen(name, t)
-        self._sea.offer(name, value, t)
+        self._source.seen(name, t)
+        if self._source.takes_topics():          # sea_state_source imu: checked and counted, not used
+            self._sea.offer(name, value, t)
         self._sea_update(t)
 
     def _frequency(self, msg):
@@ -77,6 +79,7 @@ class SeaSide:
         """Apply what the sea inputs say at ``t``: a regular wave at once (harmonic linearization, cached),
         a spectral sea once the worker has its statistics (:meth:`_poll_sea`).
         """
+        self._source.apply(t, self._sea)       # the IMU estimate, while sea_state_source selects it
         self._sea.poll(t)
         sea = self._sea.sea(t)
         if sea is None:
@@ -93,6 +96,7 @@ class SeaSide:
     def _poll_sea(self):
         """From the timers: a finished spectral result is applied; pair timeouts and freshness re-checked."""
         t = self._now()
+        self._poll_estimate(t)
         self._sea_update(t)
         result = self._sea_model.poll()
         if result is not None and result.sea == self._requested:
@@ -129,6 +133,7 @@ class SeaSide:
         if changed & SEA_PARAMETERS:
             self._sea.configure(p['sea_mode'], p['gamma'], p['sea_pair_timeout'],
                                 {n: p[f'{n}_timeout'] for n in SEA_TIMEOUTS})
+        self._estimate_parameters(changed)
         if changed & (STATISTICS_PARAMETERS | {'vessel', 'gamma', 'sea_mode'}):
             self._sea_model.shutdown()
             self._sea_model = new_sea_model(self._vessel, p)
@@ -147,10 +152,12 @@ class SeaSide:
 
     def _input_roles(self, t):
         """{input: (required, used, what its absence means)} under the sea mode at ``t``."""
-        mode = self._p['sea_mode']
-        regular = (mode == 'regular' or mode == 'auto' and self._sea.kind(t) != 'spectral', mode != 'spectral', '')
-        spectral = (mode == 'spectral', mode != 'regular', '')
-        spectrum = (False, mode != 'regular', '')
+        mode, topics = self._p['sea_mode'], self._p['sea_state_source'] == 'topics'
+        used = self._source.takes_topics()       # imu: the wave topics are not used; auto: optional
+        regular = (topics and (mode == 'regular' or mode == 'auto' and self._sea.kind(t) != 'spectral'),
+                   used and mode != 'spectral', '' if topics else 'the IMU sea-state estimate is used')
+        spectral = (topics and mode == 'spectral', used and mode != 'regular', regular[2])
+        spectrum = (False, used and mode != 'regular', regular[2])
         imu = (self._p['imu_required'], self._p['use_imu'], 'model-only estimate')
         return {'frequency': regular, 'amplitude': regular, 'significant_height': spectral, 'peak_period': spectral,
                 'spectrum': spectrum, 'imu': imu}

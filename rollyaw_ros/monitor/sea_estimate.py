@@ -1,0 +1,138 @@
+"""The node's IMU sea-state estimator (no ROS): samples in from the IMU callback, the heavy estimate in a
+worker thread, polled by the node's timers (the pattern of :mod:`.sea_model`), and the one-row
+rollyaw/sea_state_estimate table.
+
+:class:`EstimateWorker` wraps :class:`~rollyaw_ros.identification.SeaStateEstimator`: :meth:`~EstimateWorker.add`
+is O(1) and thread-safe (called from the IMU callback with the validated ENU roll and heading at the node's
+clock), :meth:`~EstimateWorker.submit` starts ``estimate(t)`` (0.2-1 s) in one worker thread every
+``sea_estimate_period`` s of the node's clock (:meth:`~EstimateWorker.due`), never while one still runs, and
+:meth:`~EstimateWorker.poll` returns the finished estimate once. ``rollyaw replay`` calls
+:meth:`~EstimateWorker.estimate_now` at the same ticks instead (the node applies the result a timer tick or a
+few later, when the worker is done).
+"""
+from __future__ import annotations
+
+import math
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
+
+import numpy as np
+
+from ..core.errors import bounded
+from ..identification import SeaStateEstimator, column_names
+from .levels import OK, STALE, WARN
+
+TEXT_COLUMNS = ('reason', 'stability', 'stability_message')
+STABILITY_LEVELS = {'ok': OK, 'warn': WARN, 'unknown': STALE}
+# The one-row rollyaw/sea_state_estimate table: SeaStateEstimate.columns() without its text (valid 1/0), plus
+# the stability status's level (0 ok, 1 warn, 3 unknown) and whether the node's filter runs on the estimate.
+ESTIMATE_FIELDS = tuple(n for n in column_names() if n not in TEXT_COLUMNS) + ('stability_level', 'in_use')
+
+
+def estimator_options(p):
+    """SeaStateEstimator keyword arguments of a node parameter set."""
+    return dict(window=p['sea_window'], min_window=p['sea_min_window'], gm_tolerance=p['gm_tolerance'])
+
+
+def estimate_row(estimate, in_use):
+    """The float64 row of :data:`ESTIMATE_FIELDS` of a SeaStateEstimate."""
+    cols = estimate.columns()
+    row = []
+    for name in ESTIMATE_FIELDS[:-2]:
+        v = cols[name]
+        row.append(float(v) if v is not None else math.nan)
+    row += [float(STABILITY_LEVELS[estimate.stability]), 1.0 if in_use else 0.0]
+    return np.array(row, dtype=float)
+
+
+class EstimateWorker:
+    """The estimator of one vessel and window, its schedule and its worker thread (module docstring)."""
+
+    def __init__(self, vessel, p):
+        self.vessel = vessel
+        self.estimator = SeaStateEstimator(vessel, **estimator_options(p))
+        self.period = float(p['sea_estimate_period'])
+        self.next_due = None          # node-clock s of the next estimate (set at the first due check)
+        self.samples = 0
+        self._pool = None
+        self._job = None              # (t, future)
+        self._lock = threading.Lock()
+        self.computed = 0
+        self.last_error = ''
+
+    def configure(self, p):
+        """New ``sea_min_window``, ``gm_tolerance``, ``sea_estimate_period`` (the window's samples are kept)."""
+        self.estimator.options = replace(self.estimator.options, min_window=float(p['sea_min_window']),
+                                         gm_tolerance=float(p['gm_tolerance']))
+        period = float(p['sea_estimate_period'])
+        if period != self.period:
+            self.period, self.next_due = period, None
+
+    def add(self, t, roll, yaw):
+        """One validated IMU sample: node-clock time ``t`` s, ENU roll and heading (rad)."""
+        if self.estimator.add(t, roll, yaw):
+            self.samples += 1
+
+    def due(self, t):
+        """True when an estimate is due at ``t`` (every ``period`` s from the first check with samples)."""
+        if self.period <= 0 or self.samples == 0:
+            return False
+        if self.next_due is None or t < self.next_due - self.period:    # first check, or the clock went back
+            self.next_due = t + self.period
+            return False
+        return t >= self.next_due
+
+    def _scheduled(self, t):
+        self.next_due = max(self.next_due + self.period, t) if self.next_due is not None else t + self.period
+
+    def submit(self, t):
+        """Start ``estimate(t)`` in the worker thread; False (nothing started) while one still runs."""
+        with self._lock:
+            if self._job is not None and not self._job[1].done():
+                return False
+            if self._pool is None:
+                self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='rollyaw_seastate')
+            self._job = (t, self._pool.submit(self.estimator.estimate, t))
+        self._scheduled(t)
+        return True
+
+    def busy(self):
+        job = self._job
+        return job is not None and not job[1].done()
+
+    def poll(self):
+        """The finished estimate, once (None while it runs or if none); a failure in :attr:`last_error`."""
+        job = self._job
+        if job is None or not job[1].done():
+            return None
+        self._job = None
+        try:
+            out = job[1].result()
+        except Exception as exc:  # noqa: BLE001 - the estimator's failure is reported, the node goes on
+            self.last_error = bounded(f'sea-state estimate at t {job[0]:.1f} s: {type(exc).__name__}: {exc}')
+            return None
+        self.computed += 1
+        self.last_error = ''
+        return out
+
+    def estimate_now(self, t):
+        """Offline (``rollyaw replay``): the estimate at ``t`` computed at once."""
+        self._scheduled(t)
+        self.computed += 1
+        return self.estimator.estimate(t)
+
+    def wait(self, timeout):
+        """Wait up to ``timeout`` s for a running estimate; True when none runs."""
+        job = self._job
+        if job is None:
+            return True
+        try:
+            job[1].exception(timeout=timeout)
+        except TimeoutError:
+            return False
+        return True
+
+    def shutdown(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
