@@ -8,7 +8,11 @@ both a valid frequency and amplitude are known; later sea-state changes take eff
 rules are the node's (:class:`~rollyaw_ros.monitor.sea_inputs.SeaInputs`: checks, the pair rule, ``sea_mode``,
 ``gamma``) and so is the model at the sea state (the equivalent vessel of
 :mod:`rollyaw_ros.monitor.sea_model`); a spectral sea's equivalent vessel is computed at once here, where the
-node computes it in a worker thread and applies it at a timer tick a few tens of ms later.
+node computes it in a worker thread and applies it at a timer tick a few tens of ms later. So is the sea state
+estimated from the IMU (``sea_state_source``, :mod:`rollyaw_ros.monitor.sea_source` and
+:mod:`rollyaw_ros.monitor.sea_estimate`): every accepted IMU sample goes to the estimator, an estimate is made
+every ``sea_estimate_period`` s at a tick and used at once (the node uses it when its worker is done, 0.2-1 s
+later).
 
 Inputs: a CSV (``t_s, roll_rad, yaw_rad`` and optional ``omega_rad_s``, ``amplitude_m``, ``hs_m``, ``tp_s``,
 ``roll_true_rad``, ``yaw_true_rad``; empty cell = no message at that time; sea-state values forward-filled)
@@ -31,8 +35,10 @@ from ..core.seastate import RegularWave
 from ..estimation.estimator import Estimator
 from ..monitor import params as P
 from ..monitor.inputs import check_amplitude, check_frequency, orientation_roll_yaw
+from ..monitor.sea_estimate import EstimateWorker
 from ..monitor.sea_inputs import check_peak_period, check_significant_height, from_params
 from ..monitor.sea_model import SeaModel, peak_in_table
+from ..monitor.sea_source import SeaSource
 
 SEA_COLUMNS = {'omega_rad_s': 'omega', 'amplitude_m': 'amplitude', 'hs_m': 'hs', 'tp_s': 'tp'}
 
@@ -169,6 +175,10 @@ class NodeReplay:
         self.p, self.vessel = values, vessel
         self.est = None
         self.inputs = from_params(values)
+        self.source = SeaSource(values['sea_state_source'], {n: values[f'{n}_timeout'] for n in SEA_INPUT.values()},
+                                values['sea_mode'], values['gamma'], values['sea_window'])
+        self.worker = EstimateWorker(vessel, values)
+        self.estimates = []              # every SeaStateEstimate made, in order
         self.model = SeaModel(vessel, values['exceedance_duration'], values['roll_limit_angle'])
         self.sea = None                  # the sea state the filter runs on
         self.pending = {}
@@ -178,6 +188,10 @@ class NodeReplay:
         self.accepted = self.gated = 0
 
     def _tick(self, t):
+        if self.worker.due(t):                                # the node: a worker thread, polled at ticks
+            est = self.worker.estimate_now(t)
+            self.estimates.append(est)
+            self.source.offer(est, self.vessel)
         self._apply_sea(t)
         if self.est is not None:
             if self.pending:
@@ -200,11 +214,14 @@ class NodeReplay:
         if bad:
             self.rejected[SEA_INPUT[kind]] += 1
             return
-        self.inputs.offer(SEA_INPUT[kind], value, t)
+        self.source.seen(SEA_INPUT[kind], t)
+        if self.source.takes_topics():
+            self.inputs.offer(SEA_INPUT[kind], value, t)
         self._apply_sea(t)
 
     def _apply_sea(self, t):
         """The node's SeaSide._sea_update: the sea in use, its equivalent vessel, the filter's sea."""
+        self.source.apply(t, self.inputs)
         self.inputs.poll(t)
         sea = self.inputs.sea(t)
         if sea is None or sea == self.sea:
@@ -234,12 +251,15 @@ class NodeReplay:
                 self._vessel_in_use = change['vessel']
             self.pending.update(change)
 
-    def run(self, events, horizons):
+    def run(self, events, horizons, every=0.0, after=-math.inf):
         """Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,
         then roll_true, yaw_true) at each usable IMU event once the filter runs; yaw is the full heading.
+        ``every`` > 0 (s): rows only at the first IMU event at or after each multiple of it, from ``after`` s
+        (an evaluation's forecast origins; every event is processed the same either way).
         """
         horizons = np.asarray(horizons, dtype=float)
         out = []
+        next_row = after
         for ev in sorted(events, key=lambda e: e.t):     # stable: a row's sea inputs stay before its IMU
             self._ticks_until(ev.t)
             if ev.kind != 'imu':
@@ -253,12 +273,19 @@ class NodeReplay:
                     continue
             else:
                 roll, yaw = ev.value
-            if self.est is None or not self.p['use_imu']:
+            if not self.p['use_imu']:
+                continue
+            self.worker.add(ev.t, roll, yaw)
+            if self.est is None:
                 continue
             if self.est.measure(ev.t, roll, yaw):
                 self.accepted += 1
             else:
                 self.gated += 1
+            if ev.t < next_row - 1e-9:
+                continue
+            if every > 0:
+                next_row = (math.floor(ev.t / every + 1e-9) + 1) * every
             r, y, _, _, cov, _ = self.est.state()
             row = [ev.t, r, math.sqrt(max(cov[0][0], 0.0)), y, math.sqrt(max(cov[1][1], 0.0))]
             if horizons.size:
