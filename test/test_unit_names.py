@@ -166,3 +166,9 @@ def test_seastate_columns():
                         'roll_damping_ratio_sigma', 'roll_damping_extra_ratio', 'gm_change', 'gm_change_sigma',
                         'stability', 'stability_message', 'signal_to_noise', 'out_of_table_fraction',
                         'degrees_of_freedom', 'fit_evaluations'}, unitless
+
+
+def test_node_sea_state_estimate_fields():
+    from rollyaw_ros.monitor.sea_estimate import ESTIMATE_FIELDS
+    check(ESTIMATE_FIELDS)
+    assert {'t_s', 'hs_m', 'hs_sigma_m', 'tp_s', 'tp_sigma_s', 'gm_m', 'gm_sigma_m', 'window_s'} <= set(ESTIMATE_FIELDS)
