@@ -18,6 +18,7 @@ from rollyaw_ros.core.rao import compute_rao
 from rollyaw_ros.core.simulation import SeaSimulator
 from rollyaw_ros.estimation.kalman import FilterConfig
 from rollyaw_ros.estimation.waveband import damped_rao
+from rollyaw_ros.monitor.status import STATUS_KINDS
 from rollyaw_ros.ros.convert import FORECAST_FIELDS, level_of, roll_pitch_yaw, table_columns
 
 
@@ -27,6 +28,9 @@ def test_before_any_sea_state_only_diagnostics_are_published(rig):
     inputs = rig.fresh_status('inputs')
     assert level_of(inputs) == 1 and 'wave/frequency never received' in inputs.message
     assert level_of(rig.fresh_status('model')) == 3
+    stability = rig.fresh_status('stability')                           # the fourth status: GM not judged yet
+    assert level_of(stability) == 3 and stability.message.startswith('GM unknown: no estimate yet')
+    assert [s.name for s in rig.probe.last('diagnostics').status] == [rig.name(k) for k in STATUS_KINDS]
     assert rig.until(lambda: rig.probe.count('resonance'))               # latched initial False
     assert rig.probe.last('resonance').data is False
     assert rig.probe.count('state') == 0 and rig.probe.count('forecast') == 0

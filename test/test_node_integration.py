@@ -16,6 +16,7 @@ from test_node_harness import ROOT_CONFIG, Rig, make_executor, rao_fields, spin_
 from rollyaw_ros.core.simulation import SeaSimulator
 from rollyaw_ros.monitor import params as P
 from rollyaw_ros.monitor.frames import quaternion_from_roll_yaw, roll_pitch_yaw
+from rollyaw_ros.monitor.status import STATUS_KINDS
 from rollyaw_ros.ros.convert import level_of
 
 # ------------------------------------------------------------------------------------------ 1. diagnostics
@@ -36,11 +37,11 @@ def test_two_namespaced_nodes_give_distinguishable_diagnostics(ros_context):
             found = p.statuses(f'{ship}/rollyaw_node: {kind}', since=start)
             return found[-1] if found else None
         assert spin_until(both, lambda: all(latest(ship, kind) for ship in ('ship1', 'ship2')
-                                            for kind in ('model', 'inputs', 'resonance'))
+                                            for kind in STATUS_KINDS)
                           and level_of(latest('ship1', 'resonance')) == 0)      # (older messages may be queued)
-        assert {latest('ship1', k).hardware_id for k in ('resonance', 'inputs', 'model')} == {'MV One'}
+        assert {latest('ship1', k).hardware_id for k in STATUS_KINDS} == {'MV One'}
         vessel_name = two.node._vessel.name                  # the default: the vessel's name
-        assert {latest('ship2', k).hardware_id for k in ('resonance', 'inputs', 'model')} == {vessel_name}
+        assert {latest('ship2', k).hardware_id for k in STATUS_KINDS} == {vessel_name}
         assert level_of(latest('ship1', 'resonance')) == 0 and level_of(latest('ship2', 'resonance')) == 3
         both.shutdown(timeout_sec=1.0)
     finally:
