@@ -152,3 +152,24 @@ def test_auto_falls_back_to_the_estimate_when_the_topics_go_stale_and_returns(si
     assert sim.node.estimator.filter.hs == 0.5
     st = sim.rig.probe.status(sim.rig.name('stability'))
     assert level_of(st) in (0, 3), st.message            # GM as in the file: no stability warning
+
+
+def test_the_new_parameters_change_at_runtime_with_their_rules(rig):
+    from rclpy.parameter import Parameter
+    node = rig.node
+    worker = node._worker
+    assert node.set_parameters([Parameter('sea_state_source', value='auto')])[0].successful
+    assert node._source.source == 'auto' and node._worker is worker          # the window is kept
+    assert node.set_parameters([Parameter('gm_tolerance', value=0.2)])[0].successful
+    assert node._worker is worker and worker.estimator.options.gm_tolerance == 0.2
+    assert node.set_parameters([Parameter('sea_min_window', value=200.0)])[0].successful
+    assert worker.estimator.options.min_window == 200.0
+    assert node.set_parameters([Parameter('sea_window', value=900.0)])[0].successful
+    assert node._worker is not worker and node._worker.estimator.options.window == 900.0   # a new window
+    assert node._source.hold == 900.0
+    bad = node.set_parameters([Parameter('sea_mode', value='regular')])[0]
+    assert not bad.successful and 'needs sea_mode auto or spectral' in bad.reason
+    bad = node.set_parameters([Parameter('sea_min_window', value=1000.0)])[0]
+    assert not bad.successful and 'must be <= sea_window' in bad.reason
+    assert node.set_parameters([Parameter('sea_estimate_period', value=0.0)])[0].successful
+    assert 'sea_estimate_period is 0' in rig.fresh_status('stability').message
