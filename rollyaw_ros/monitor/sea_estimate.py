@@ -13,14 +13,13 @@ few later, when the worker is done).
 from __future__ import annotations
 
 import math
-import threading
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 
 import numpy as np
 
 from ..core.errors import bounded
 from ..identification import SeaStateEstimator, column_names
+from .background import Background
 from .levels import OK, STALE, WARN
 
 TEXT_COLUMNS = ('reason', 'stability', 'stability_message')
@@ -55,9 +54,7 @@ class EstimateWorker:
         self.period = float(p['sea_estimate_period'])
         self.next_due = None          # node-clock s of the next estimate (set at the first due check)
         self.samples = 0
-        self._pool = None
-        self._job = None              # (t, future)
-        self._lock = threading.Lock()
+        self._worker = Background('rollyaw_seastate')
         self.computed = 0
         self.last_error = ''
 
@@ -88,29 +85,23 @@ class EstimateWorker:
 
     def submit(self, t):
         """Start ``estimate(t)`` in the worker thread; False (nothing started) while one still runs."""
-        with self._lock:
-            if self._job is not None and not self._job[1].done():
-                return False
-            if self._pool is None:
-                self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='rollyaw_seastate')
-            self._job = (t, self._pool.submit(self.estimator.estimate, t))
+        if self._worker.running():
+            return False
+        self._worker.submit(t, self.estimator.estimate, t)
         self._scheduled(t)
         return True
 
     def busy(self):
-        job = self._job
-        return job is not None and not job[1].done()
+        return self._worker.running()
 
     def poll(self):
         """The finished estimate, once (None while it runs or if none); a failure in :attr:`last_error`."""
-        job = self._job
-        if job is None or not job[1].done():
+        got = self._worker.take()
+        if got is None:
             return None
-        self._job = None
-        try:
-            out = job[1].result()
-        except Exception as exc:  # noqa: BLE001 - the estimator's failure is reported, the node goes on
-            self.last_error = bounded(f'sea-state estimate at t {job[0]:.1f} s: {type(exc).__name__}: {exc}')
+        t, out, exc = got
+        if exc is not None:
+            self.last_error = bounded(f'sea-state estimate at t {t:.1f} s: {type(exc).__name__}: {exc}')
             return None
         self.computed += 1
         self.last_error = ''
@@ -124,15 +115,7 @@ class EstimateWorker:
 
     def wait(self, timeout):
         """Wait up to ``timeout`` s for a running estimate; True when none runs."""
-        job = self._job
-        if job is None:
-            return True
-        try:
-            job[1].exception(timeout=timeout)
-        except TimeoutError:
-            return False
-        return True
+        return self._worker.wait(timeout)
 
     def shutdown(self):
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
+        self._worker.shutdown()

@@ -19,8 +19,6 @@ cancelled, one that runs finishes unused, so a sea state changing at the input r
 from __future__ import annotations
 
 import math
-import threading
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -30,6 +28,7 @@ from ..core.damping import equivalent_vessel
 from ..core.errors import bounded
 from ..core.seastate import RegularWave
 from ..core.statistics import response_statistics
+from .background import Background
 
 AMPLITUDE_DECIMALS = 6      # cache key: D rounded to 1e-6 m (and linearized there)
 OMEGA_DECIMALS = 9
@@ -94,9 +93,7 @@ class SeaModel:
     def __init__(self, vessel, duration, angle):
         self.vessel, self.duration, self.angle = vessel, float(duration), float(angle)
         self._regular = lru_cache(maxsize=256)(self._harmonic)
-        self._pool = None
-        self._lock = threading.Lock()
-        self._job = None            # (sea, future) of the latest submitted spectral sea
+        self._worker = Background('rollyaw_sea')
         self.computed = 0           # spectral results computed (for the model status)
         self.last_error = ''
 
@@ -111,29 +108,21 @@ class SeaModel:
 
     def submit(self, sea):
         """Start the spectral result of ``sea`` in the worker thread (replaces any earlier request)."""
-        with self._lock:
-            if self._pool is None:
-                self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='rollyaw_sea')
-            if self._job is not None:
-                self._job[1].cancel()            # not started yet: never computed (a running one finishes unused)
-            future = self._pool.submit(spectral_result, self.vessel, sea, self.duration, self.angle)
-            self._job = (sea, future)
+        self._worker.submit(sea, spectral_result, self.vessel, sea, self.duration, self.angle)
 
     def busy(self):
-        return self._job is not None
+        return self._worker.pending()
 
     def poll(self):
         """The finished :class:`SeaResult` of the latest submitted sea, once (None while it runs or if none);
         a failure is kept in :attr:`last_error` (bounded) and gives None.
         """
-        job = self._job
-        if job is None or not job[1].done():
+        got = self._worker.take()
+        if got is None:
             return None
-        self._job = None
-        try:
-            out = job[1].result()
-        except Exception as exc:  # noqa: BLE001 - the numerics' failure is reported, the node goes on
-            self.last_error = bounded(f'{job[0].describe()}: {type(exc).__name__}: {exc}')
+        sea, out, exc = got
+        if exc is not None:
+            self.last_error = bounded(f'{sea.describe()}: {type(exc).__name__}: {exc}')
             return None
         self.computed += 1
         self.last_error = ''
@@ -141,18 +130,10 @@ class SeaModel:
 
     def wait(self, timeout):
         """Wait up to ``timeout`` s for the running job (offline replay); True when it is done."""
-        job = self._job
-        if job is None:
-            return True
-        try:
-            job[1].exception(timeout=timeout)
-        except TimeoutError:
-            return False
-        return True
+        return self._worker.wait(timeout)
 
     def shutdown(self):
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
+        self._worker.shutdown()
 
 
 def statistics_row(result):

@@ -1,0 +1,62 @@
+"""One worker thread for the node's heavy computations, off the executor (no ROS): the latest submitted job
+is the one that matters, polled from the node's timers (:mod:`.sea_model`, :mod:`.sea_estimate`).
+"""
+from __future__ import annotations
+
+import threading
+from concurrent.futures import ThreadPoolExecutor
+
+
+class Background:
+    """A single worker thread (named ``name``) and the latest job submitted to it."""
+
+    def __init__(self, name):
+        self.name = name
+        self._pool = None
+        self._lock = threading.Lock()
+        self._job = None              # (key, future) of the latest submitted job
+
+    def submit(self, key, fn, *args):
+        """Run ``fn(*args)`` as the latest job, keyed ``key``; an earlier job that has not started is cancelled
+        (one that runs finishes unused).
+        """
+        with self._lock:
+            if self._pool is None:
+                self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=self.name)
+            if self._job is not None:
+                self._job[1].cancel()
+            self._job = (key, self._pool.submit(fn, *args))
+
+    def pending(self):
+        """A job was submitted and its result not taken yet."""
+        return self._job is not None
+
+    def running(self):
+        job = self._job
+        return job is not None and not job[1].done()
+
+    def take(self):
+        """(key, result, exception) of the latest job once it is done, once; None before."""
+        job = self._job
+        if job is None or not job[1].done():
+            return None
+        self._job = None
+        try:
+            return job[0], job[1].result(), None
+        except Exception as exc:  # noqa: BLE001 - handed to the caller, who reports it
+            return job[0], None, exc
+
+    def wait(self, timeout):
+        """Wait up to ``timeout`` s for the latest job; True when it is done (or there is none)."""
+        job = self._job
+        if job is None:
+            return True
+        try:
+            job[1].exception(timeout=timeout)
+        except TimeoutError:
+            return False
+        return True
+
+    def shutdown(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
