@@ -171,7 +171,8 @@ class SpectralFilter(Adaptation, Readout):
         """The variances of the prior (:meth:`reset`) at the current adapted component variances."""
         c = self._config
         d = np.empty(self._n)
-        d[BIAS], d[HEADING], d[TURN] = c.initial_heel_sigma ** 2, c.initial_heading_sigma ** 2, c.initial_turn_sigma ** 2
+        d[BIAS], d[HEADING], d[TURN] = (c.initial_heel_sigma ** 2, c.initial_heading_sigma ** 2,
+                                        c.initial_turn_sigma ** 2)
         d[FIRST:] = self._sigma().diagonal(axis1=1, axis2=2).ravel()
         return d
 
