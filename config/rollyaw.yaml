@@ -170,11 +170,13 @@
     exceedance_error_probability: 0.1
 
     # ------------------------------------------- sea state from the IMU (docs/node.md, "Sea state from the IMU")
-    # Where the sea state comes from. topics: the wave/* inputs above. imu: estimated from the IMU roll and
-    # yaw (docs/seastate.md; wave/* messages are checked but not used). auto: the wave/* topics while fresh
-    # (within their timeouts), else the IMU estimate. imu and auto need sea_mode auto or spectral. The IMU is
-    # analysed in every mode (rollyaw/sea_state_estimate and the stability status). One of: topics, imu, auto.
-    sea_state_source: topics
+    # Where the sea state comes from. auto (default): the wave/* topics while fresh (within their timeouts),
+    # else the IMU estimate (docs/seastate.md; usable after sea_min_window), so a ship without wave sensors
+    # gets a sea state and one whose sensor fails keeps one; with sea_mode regular auto uses the topics only
+    # (the estimate is a spectral sea). topics: the wave/* inputs only. imu: the IMU estimate only (wave/*
+    # messages are checked but not used; needs sea_mode auto or spectral). The IMU is analysed in every mode
+    # (rollyaw/sea_state_estimate and the stability status). One of: topics, imu, auto.
+    sea_state_source: auto
 
     # IMU window the sea state and GM are estimated from; a change restarts the window. A held estimate
     # (the latest ones invalid) is reported stale after this age. s, [60.0, 7200.0].

@@ -125,6 +125,7 @@ def make_executor(context, *nodes):
 # that changes only one of them would otherwise wait 2 s for its partner.
 PAPER_VESSEL = 'baghfalaki2012_150m.yaml'
 FAST = {'update_rate': 50.0, 'diagnostic_period': 0.1, 'summary_period': 0.0, 'vessel': PAPER_VESSEL,
+        'sea_state_source': 'topics',
         'sea_pair_timeout': 0.3}
 
 

@@ -192,7 +192,7 @@ def test_the_shipped_params_file_applies_under_any_namespace(ros_context, tmp_pa
             assert got['frequency_timeout'] == 7.0 and got['hardware_id'] == 'from the file'
             for name in P.BY_NAME:
                 if name not in ('diagnostic_period', 'summary_period', 'update_rate', 'vessel',
-                                'sea_pair_timeout'):                               # the rig's overrides win
+                                'sea_pair_timeout', 'sea_state_source'):           # the rig's overrides win
                     assert got[name] == pytest.approx(want[name]) if isinstance(want[name], float) \
                         else got[name] == want[name], name
         finally:

@@ -26,7 +26,8 @@ T0 = 1000.0          # s: the simulated clock's start (not 0: nothing may assume
 RATE = 2.0           # Hz of the IMU samples
 HS = 0.4             # m
 SIM = {'use_sim_time': True, 'sea_window': 600.0, 'sea_min_window': 300.0, 'sea_estimate_period': 30.0,
-       'update_rate': 10.0, 'diagnostic_period': 1.0, 'imu_timeout': 5.0}
+       'update_rate': 10.0, 'diagnostic_period': 1.0,
+       'imu_timeout': 3600.0}    # settle() ticks the clock past the last IMU sample as long as the worker needs
 
 
 def truth(gm_factor, duration):
@@ -167,8 +168,10 @@ def test_the_new_parameters_change_at_runtime_with_their_rules(rig):
     assert node.set_parameters([Parameter('sea_window', value=900.0)])[0].successful
     assert node._worker is not worker and node._worker.estimator.options.window == 900.0   # a new window
     assert node._source.hold == 900.0
+    assert node.set_parameters([Parameter('sea_state_source', value='imu')])[0].successful
     bad = node.set_parameters([Parameter('sea_mode', value='regular')])[0]
     assert not bad.successful and 'needs sea_mode auto or spectral' in bad.reason
+    assert node.set_parameters([Parameter('sea_state_source', value='auto')])[0].successful
     bad = node.set_parameters([Parameter('sea_min_window', value=1000.0)])[0]
     assert not bad.successful and 'must be <= sea_window' in bad.reason
     assert node.set_parameters([Parameter('sea_estimate_period', value=0.0)])[0].successful

@@ -88,6 +88,8 @@ def test_auto_uses_fresh_topics_falls_back_to_the_estimate_and_returns(vessel):
     assert src2.in_use(0.0) == 'topics' and src2.in_use(5.1) == 'imu'
     src2.configure(sea_mode='spectral')
     assert src2.in_use(0.0) == 'imu'                                       # spectral mode ignores the regular pair
+    src2.configure(sea_mode='regular')
+    assert src2.in_use(1e6) == 'topics'        # the estimate is a spectral sea: regular mode keeps the topics
 
 
 def test_topics_source_never_feeds_the_estimate(vessel):
@@ -136,11 +138,12 @@ def test_worker_schedule(vessel):
 
 def test_parameter_rules():
     d = P.defaults()
-    assert d['sea_state_source'] == 'topics' and d['sea_window'] == 1200.0 and d['sea_min_window'] == 300.0
+    assert d['sea_state_source'] == 'auto' and d['sea_window'] == 1200.0 and d['sea_min_window'] == 300.0
     assert d['sea_estimate_period'] == 30.0 and d['gm_tolerance'] == 0.1
     assert P.check(dict(d, sea_state_source='auto'), ['sea_state_source'], load=False)[0] == []
     assert 'needs sea_mode auto or spectral' in P.check(dict(d, sea_state_source='imu', sea_mode='regular'),
                                                          ['sea_mode'], load=False)[0][0]
+    assert P.check(dict(d, sea_state_source='auto', sea_mode='regular'), ['sea_mode'], load=False)[0] == []
     assert 'must be <= sea_window' in P.check(dict(d, sea_min_window=600.0, sea_window=400.0),
                                               ['sea_window'], load=False)[0][0]
     assert 'expected one of topics, imu, auto' in P.check(dict(d, sea_state_source='radar'),

@@ -135,9 +135,10 @@ SPECS = (
          'probability of roll_limit_angle within exceedance_duration reaches this', 1e-4, 1.0),
     Spec('exceedance_error_probability', 0.1, '-', 'Spectral sea: resonance ERROR when the exceedance '
          'probability reaches this; must be >= exceedance_warning_probability', 1e-4, 1.0),
-    Spec('sea_state_source', 'topics', '-', 'Where the sea state comes from: topics (the wave/* inputs), imu '
+    Spec('sea_state_source', 'auto', '-', 'Where the sea state comes from: topics (the wave/* inputs), imu '
          '(estimated from the IMU roll and yaw, issue 13) or auto (the wave/* topics while fresh, else the IMU '
-         'estimate); imu and auto need sea_mode auto or spectral', choices=SEA_STATE_SOURCES),
+         'estimate; with sea_mode regular the topics only); imu needs sea_mode auto or spectral',
+         choices=SEA_STATE_SOURCES),
     Spec('sea_window', 1200.0, 's', 'IMU window the sea state and GM are estimated from (a change restarts the '
          'window); also the age after which a held estimate is reported stale', 60.0, 7200.0),
     Spec('sea_min_window', 300.0, 's', 'IMU data needed before an estimate can be valid; must be <= '
@@ -238,9 +239,8 @@ def check(values, changed=None, load=True):
     if values['sea_min_window'] > values['sea_window']:
         reasons.append(f'sea_min_window {values["sea_min_window"]:g} s must be <= sea_window '
                        f'{values["sea_window"]:g} s')
-    if values['sea_state_source'] != 'topics' and values['sea_mode'] == 'regular':
-        reasons.append(f'sea_state_source {values["sea_state_source"]} needs sea_mode auto or spectral (the IMU '
-                       'estimate is a spectral sea)')
+    if values['sea_state_source'] == 'imu' and values['sea_mode'] == 'regular':
+        reasons.append('sea_state_source imu needs sea_mode auto or spectral (the IMU estimate is a spectral sea)')
     if forecast_rows(values['forecast_horizon'], values['forecast_step']) > MAX_FORECAST_ROWS:
         reasons.append(f'forecast_horizon / forecast_step gives more than {MAX_FORECAST_ROWS} rows')
     vessel = None

@@ -113,8 +113,8 @@ class SeaSource:
 
     def in_use(self, t):
         """'topics' or 'imu': which source the rule selects at ``t`` (the estimate may not exist yet)."""
-        if self.source == 'auto':
-            return 'topics' if self.topics_fresh(t) else IMU_SOURCE
+        if self.source == 'auto':       # (the estimate is a spectral sea: sea_mode regular keeps the topics)
+            return 'topics' if self.sea_mode == 'regular' or self.topics_fresh(t) else IMU_SOURCE
         return self.source
 
     def held_age(self, t):
