@@ -6,6 +6,8 @@ from __future__ import annotations
 import threading
 from concurrent.futures import ThreadPoolExecutor
 
+from ..core.errors import bounded
+
 
 class Background:
     """A single worker thread (named ``name``) and the latest job submitted to it."""
@@ -45,6 +47,22 @@ class Background:
             return job[0], job[1].result(), None
         except Exception as exc:  # noqa: BLE001 - handed to the caller, who reports it
             return job[0], None, exc
+
+    def collect(self, owner, describe):
+        """The latest job's result once it is done (None before, or on failure), for ``owner``'s ``poll``:
+        a success counts ``owner.computed`` and clears ``owner.last_error``; a failure sets
+        ``owner.last_error`` to a bounded line, ``describe(key)`` first.
+        """
+        got = self.take()
+        if got is None:
+            return None
+        key, out, exc = got
+        if exc is not None:
+            owner.last_error = bounded(f'{describe(key)}: {type(exc).__name__}: {exc}')
+            return None
+        owner.computed += 1
+        owner.last_error = ''
+        return out
 
     def wait(self, timeout):
         """Wait up to ``timeout`` s for the latest job; True when it is done (or there is none)."""

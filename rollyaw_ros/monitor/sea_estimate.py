@@ -17,7 +17,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..core.errors import bounded
 from ..identification import SeaStateEstimator, column_names
 from .background import Background
 from .levels import OK, STALE, WARN
@@ -96,16 +95,7 @@ class EstimateWorker:
 
     def poll(self):
         """The finished estimate, once (None while it runs or if none); a failure in :attr:`last_error`."""
-        got = self._worker.take()
-        if got is None:
-            return None
-        t, out, exc = got
-        if exc is not None:
-            self.last_error = bounded(f'sea-state estimate at t {t:.1f} s: {type(exc).__name__}: {exc}')
-            return None
-        self.computed += 1
-        self.last_error = ''
-        return out
+        return self._worker.collect(self, lambda t: f'sea-state estimate at t {t:.1f} s')
 
     def estimate_now(self, t):
         """Offline (``rollyaw replay``): the estimate at ``t`` computed at once."""

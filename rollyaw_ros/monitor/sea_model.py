@@ -25,7 +25,6 @@ from functools import lru_cache
 import numpy as np
 
 from ..core.damping import equivalent_vessel
-from ..core.errors import bounded
 from ..core.seastate import RegularWave
 from ..core.statistics import response_statistics
 from .background import Background
@@ -117,16 +116,7 @@ class SeaModel:
         """The finished :class:`SeaResult` of the latest submitted sea, once (None while it runs or if none);
         a failure is kept in :attr:`last_error` (bounded) and gives None.
         """
-        got = self._worker.take()
-        if got is None:
-            return None
-        sea, out, exc = got
-        if exc is not None:
-            self.last_error = bounded(f'{sea.describe()}: {type(exc).__name__}: {exc}')
-            return None
-        self.computed += 1
-        self.last_error = ''
-        return out
+        return self._worker.collect(self, lambda sea: sea.describe())
 
     def wait(self, timeout):
         """Wait up to ``timeout`` s for the running job (offline replay); True when it is done."""
