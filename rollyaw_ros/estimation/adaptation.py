@@ -7,7 +7,8 @@ A mixin on :class:`~rollyaw_ros.estimation.spectral.SpectralFilter`'s state:
   L s before (at most one kept per :data:`ADAPT_EVERY` s), d log a = (interval / nis_time)
   (min(e^2 / s, nis_clip) - 1), a in [1/adapt_max, adapt_max];
 * component variances V_k: exponential average (``adapt_time``) of the estimated power, the M step of EM;
-* component frequencies: a phase-locked loop on each roll phasor (``frequency_time``) inside its cell.
+* component frequencies: a phase-locked loop on each roll phasor (``frequency_time``) inside its cell;
+* covariance inflation on gate lock-out, each state at most up to its prior variance (:meth:`_inflate`).
 """
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ import math
 
 import numpy as np
 
-BIAS, HEADING, TURN = 0, 1, 2
+BIAS, HEADING, TURN, FIRST = 0, 1, 2, 3     # as in .spectral
 ADAPT_EVERY = 0.5     # s: at most one adaptation-horizon forecast kept per this interval
 
 
@@ -111,3 +112,33 @@ class Adaptation:
         power = 0.5 * (x[c] ** 2 + x[s] ** 2 + dp[c] + dp[s])
         v = self._v + lam * (power - self._v)
         self._v = np.minimum(np.maximum(v, cfg.variance_floor), cfg.max_roll_std ** 2)
+
+    def _prior_diagonal(self):
+        """The variances of the prior (:meth:`reset`) at the current adapted component variances."""
+        c = self._config
+        d = np.empty(self._n)
+        d[BIAS], d[HEADING], d[TURN] = (c.initial_heel_sigma ** 2, c.initial_heading_sigma ** 2,
+                                        c.initial_turn_sigma ** 2)
+        d[FIRST:] = self._sigma().diagonal(axis1=1, axis2=2).ravel()
+        return d
+
+    def _inflate(self):
+        """Inflate P by ``inflation_factor``, each state at most up to its prior variance (P <- D P D with D
+        diagonal: P stays positive semi-definite). Beyond its prior a state's variance means nothing, and
+        unbounded inflation under a stream of contradictory measurements (two IMUs on one topic, an IMU that
+        outputs random angles) grew P to 1e41 and the estimate to 1e9 deg. False when no state can grow
+        (every one at its prior): the update is then gated, and ``reset_after`` of them in a row reset.
+        """
+        prior, var = self._prior_diagonal(), np.diag(self._P)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            k = np.where(var > 0, np.minimum(self._config.inflation_factor, prior / var), 1.0)
+        k = np.maximum(k, 1.0)
+        if not np.any(k > 1.0 + 1e-12):
+            return False
+        d = np.sqrt(k)
+        p = self._P
+        p += p.T
+        p *= 0.5 * d[:, None] * d[None, :]
+        self.inflations += 1
+        self._inflated_at = self._accepted
+        return True

@@ -167,36 +167,6 @@ class SpectralFilter(Adaptation, Readout):
         self._then = None
         self._transitions.clear()
 
-    def _prior_diagonal(self):
-        """The variances of the prior (:meth:`reset`) at the current adapted component variances."""
-        c = self._config
-        d = np.empty(self._n)
-        d[BIAS], d[HEADING], d[TURN] = (c.initial_heel_sigma ** 2, c.initial_heading_sigma ** 2,
-                                        c.initial_turn_sigma ** 2)
-        d[FIRST:] = self._sigma().diagonal(axis1=1, axis2=2).ravel()
-        return d
-
-    def _inflate(self):
-        """Inflate P by ``inflation_factor``, each state at most up to its prior variance (P <- D P D with D
-        diagonal: P stays positive semi-definite). Beyond its prior a state's variance means nothing, and
-        unbounded inflation under a stream of contradictory measurements (two IMUs on one topic, an IMU that
-        outputs random angles) grew P to 1e41 and the estimate to 1e9 deg. False when no state can grow
-        (every one at its prior): the update is then gated, and ``reset_after`` of them in a row reset.
-        """
-        prior, var = self._prior_diagonal(), np.diag(self._P)
-        with np.errstate(divide='ignore', invalid='ignore'):
-            k = np.where(var > 0, np.minimum(self._config.inflation_factor, prior / var), 1.0)
-        k = np.maximum(k, 1.0)
-        if not np.any(k > 1.0 + 1e-12):
-            return False
-        d = np.sqrt(k)
-        p = self._P
-        p += p.T
-        p *= 0.5 * d[:, None] * d[None, :]
-        self.inflations += 1
-        self._inflated_at = self._accepted
-        return True
-
     def set_config(self, config):
         config = config.validated()
         old = self._config
