@@ -176,3 +176,18 @@ def test_the_new_parameters_change_at_runtime_with_their_rules(rig):
     assert not bad.successful and 'must be <= sea_window' in bad.reason
     assert node.set_parameters([Parameter('sea_estimate_period', value=0.0)])[0].successful
     assert 'sea_estimate_period is 0' in rig.fresh_status('stability').message
+
+
+@pytest.mark.parametrize('rig', [{'sea_state_source': 'auto', 'sea_mode': 'regular'}], indirect=True)
+def test_auto_with_a_regular_sea_mode_needs_the_wave_topics(rig):
+    # The IMU estimate is a spectral sea: with sea_mode regular, auto is the topics alone, so a wave input that
+    # never arrives is a WARN (before: reported as optional, "the IMU sea-state estimate is used").
+    st = rig.fresh_status('inputs', lambda s: level_of(s) == 1)
+    assert 'never received' in st.message and 'IMU sea-state estimate' not in st.message
+    assert rig.node._source.in_use(rig.node._now() + 1e6) == 'topics'
+
+
+@pytest.mark.parametrize('rig', [{'sea_state_source': 'auto'}], indirect=True)
+def test_auto_takes_the_wave_topics_as_optional(rig):
+    st = rig.fresh_status('inputs')
+    assert 'never received' not in st.message and 'IMU sea-state estimate' in st.message

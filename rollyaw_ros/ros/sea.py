@@ -152,7 +152,8 @@ class SeaSide:
 
     def _input_roles(self, t):
         """{input: (required, used, what its absence means)} under the sea mode at ``t``."""
-        mode, topics = self._p['sea_mode'], self._p['sea_state_source'] == 'topics'
+        mode, source = self._p['sea_mode'], self._p['sea_state_source']
+        topics = source == 'topics' or source == 'auto' and mode == 'regular'   # (auto: the estimate is spectral)
         used = self._source.takes_topics()       # imu: the wave topics are not used; auto: optional
         regular = (topics and (mode == 'regular' or mode == 'auto' and self._sea.kind(t) != 'spectral'),
                    used and mode != 'spectral', '' if topics else 'the IMU sea-state estimate is used')
