@@ -45,3 +45,23 @@ class OnlineAR:
             out[:, k] = y
             hist = np.concatenate([y[:, None], hist[:, :-1]], axis=1)
         return out
+
+
+def forecasts_at(measured, rate, origins, horizons, step=0.5):
+    """The AR baseline as kf-eval scores it: :class:`OnlineAR` on ``measured`` ((K+1, runs) samples at ``rate``
+    Hz) decimated to about ``step`` s, forecasts made at the sample indices ``origins`` (increasing) for
+    ``horizons`` (s): an array (len(origins), len(horizons), runs), NaN at origins off the decimated grid.
+    """
+    dec = max(1, int(round(step * rate)))
+    ar = OnlineAR(measured.shape[1], step=dec / rate)
+    hstep = np.round(np.asarray(horizons, dtype=float) * rate / dec).astype(int)
+    out = np.full((len(origins), hstep.size, measured.shape[1]), np.nan)
+    j = 0
+    for k in range(int(origins[-1]) + 1 if len(origins) else 0):
+        if k % dec == 0:
+            ar.add(measured[k])
+        if j < len(origins) and origins[j] == k:
+            if k % dec == 0:
+                out[j] = ar.forecast(int(hstep.max()))[:, hstep].T
+            j += 1
+    return out

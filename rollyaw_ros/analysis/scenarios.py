@@ -23,7 +23,7 @@ import numpy as np
 from ..core.angles import wrap_angle
 from ..estimation.estimator import Estimator
 from ..estimation.kalman import FilterConfig
-from .arpredict import OnlineAR
+from .arpredict import forecasts_at as ar_forecasts_at
 from .truth import Scenario, simulate
 
 QZ = 0.10     # quadratic roll damping of the non-linear truths: 0.10 of critical at 10 deg (the issue-11 vessel)
@@ -153,19 +153,7 @@ def evaluate_scenario(vessel, sc, config=None, runs=20, duration=600.0, rate=10.
     add('persistence', truth.roll[origins][:, None, :] - true_roll,
         wrap_angle(truth.yaw[origins][:, None, :] - true_yaw), {})
     # the AR baseline on the measured roll, decimated to 2 Hz
-    dec = max(1, int(round(0.5 * rate)))
-    ar = OnlineAR(runs, step=dec / rate)
-    hstep = np.round(h * rate / dec).astype(int)
-    fa = np.full_like(true_roll, np.nan)
-    j = 0
-    for k in range(0, steps + 1):
-        if k % dec == 0:
-            ar.add(truth.roll_meas[k])
-        if j < len(origins) and origins[j] == k:
-            if k % dec == 0:
-                fa[j] = ar.forecast(int(hstep.max()))[:, hstep].T
-            j += 1
-    add('ar', fa - true_roll, None, {})
+    add('ar', ar_forecasts_at(truth.roll_meas, rate, origins, h) - true_roll, None, {})
     return res
 
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..monitor import params as P
-from .arpredict import OnlineAR
+from .arpredict import forecasts_at as ar_forecasts_at
 from .replay import Event, NodeReplay, score
 from .truth import Scenario, simulate
 
@@ -78,16 +78,7 @@ def _baselines(truth, run, origins, rate):
     """{name: 5 s roll forecast RMS (rad)} of zero, persistence and AR at the origin indices."""
     h = int(round(HORIZON * rate))
     target = truth.roll[origins + h, run]
-    dec = max(1, int(round(0.5 * rate)))
-    ar = OnlineAR(1, step=dec / rate)
-    steps = int(round(HORIZON * rate / dec))
-    fc = np.full(origins.size, np.nan)
-    pos = {int(k): i for i, k in enumerate(origins)}
-    for k in range(int(origins.max()) + 1):
-        if k % dec == 0:
-            ar.add(truth.roll_meas[k, run:run + 1])
-            if k in pos:
-                fc[pos[k]] = ar.forecast(steps)[0, steps]
+    fc = ar_forecasts_at(truth.roll_meas[:, run:run + 1], rate, origins, [HORIZON])[:, 0, 0]
     rms = lambda e: float(np.sqrt(np.nanmean(np.square(e))))  # noqa: E731
     return {'zero': rms(target), 'persistence': rms(truth.roll[origins, run] - target), 'ar': rms(fc - target)}
 
