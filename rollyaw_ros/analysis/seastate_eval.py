@@ -29,9 +29,17 @@ from ..identification.estimator import without_spectra
 from ..identification.model import gm_from_natural_frequency
 from ..identification.stability import verdict
 from .truth import Scenario, simulate
+from .truth_periodic import simulate_periodic
 
-TRUTHS = {'linear': {'quad_zeta': 0.0}, 'quadratic': {'quad_zeta': 0.10}}
-METHODS = {'composite': {'cross': False}, 'bivariate': {'cross': True}}
+# 'quadratic' integrates in time with constant coefficients (analysis/truth.py); 'quadratic-fd' is the periodic
+# steady state with the table's frequency-dependent coefficients (analysis/truth_periodic.py). Seed offsets per
+# truth: a truth's seeds are the same whether it runs alone or with the others.
+TRUTHS = {'linear': {'quad_zeta': 0.0}, 'quadratic': {'quad_zeta': 0.10},
+          'quadratic-fd': {'quad_zeta': 0.10, 'solver': 'periodic'}}
+SEED_OFFSET = {'linear': 0, 'quadratic': 100, 'quadratic-fd': 200}
+# gm_method 'whittle': these rows are the Whittle fit's own GM (the default 'auto' is a DERIVED row below).
+METHODS = {'composite': {'cross': False, 'gm_method': 'whittle'},
+           'bivariate': {'cross': True, 'gm_method': 'whittle'}}
 # GM-only methods read from the composite run's ``gm_candidates`` (same window, same fit; verdict re-applied).
 DERIVED = {'transfer': 'transfer', 'combined': 'combined', 'auto': 'auto'}
 
@@ -56,10 +64,12 @@ class EvalConfig:
 
 
 def _runs(vessel, cfg, truth, hs, tp, gm_factor, index, methods, progress=None):
+    spec = dict(TRUTHS[truth])
+    solver = simulate_periodic if spec.pop('solver', None) == 'periodic' else simulate
     sc = Scenario(f'{truth} Hs {hs:g} Tp {tp:g} GM x{gm_factor:g}', sea='jonswap', hs=hs, omega=2 * math.pi / tp,
-                  gamma=cfg.gamma, components=cfg.components, gm_factor=gm_factor, **TRUTHS[truth])
+                  gamma=cfg.gamma, components=cfg.components, gm_factor=gm_factor, **spec)
     rng = np.random.default_rng([cfg.seed, index])
-    run = simulate(vessel, sc, cfg.duration, cfg.rate, cfg.seeds, rng, cfg.imu_sigma, cfg.imu_sigma)
+    run = solver(vessel, sc, cfg.duration, cfg.rate, cfg.seeds, rng, cfg.imu_sigma, cfg.imu_sigma)
     out = {m: [] for m in methods}
     for i in range(cfg.seeds):
         done = {}
@@ -141,8 +151,8 @@ def evaluate(vessel, cfg=None, progress=None):
     """{'sea': rows, 'gm': rows, 'config': ...} (see the module docstring)."""
     cfg = cfg or EvalConfig()
     sea, gm = [], []
-    index = {'linear': 0, 'quadratic': 100}.get(cfg.truths[0], 200) if len(cfg.truths) == 1 else 0
     for truth in cfg.truths:
+        index = SEED_OFFSET[truth]
         for hs in cfg.hs:
             for tp in cfg.tp:
                 index += 1
