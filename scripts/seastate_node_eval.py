@@ -30,9 +30,11 @@ def main():
     p.add_argument('--seas', help='Hs:Tp pairs (m:s), comma-separated; default: the table of docs/node.md')
     p.add_argument('--vessel', default=NODE_VESSEL_FILE)
     p.add_argument('--jobs', type=int, default=1, help='worker processes')
+    p.add_argument('--truth', choices=('time-domain', 'periodic'), default='time-domain',
+                   help='analysis/truth.py (default) or analysis/truth_periodic.py (frequency-dependent coefficients)')
     p.add_argument('--out', help='JSON file for every run')
     a = p.parse_args()
-    cfg = replace(NodeEvalConfig(), seeds=a.seeds, duration=a.duration, score_last=a.score_last)
+    cfg = replace(NodeEvalConfig(), seeds=a.seeds, duration=a.duration, score_last=a.score_last, truth=a.truth)
     if a.seas:
         cfg = replace(cfg, seas=tuple(tuple(float(x) for x in pair.split(':')) for pair in a.seas.split(',')))
     vessel = load_vessel(resolve_vessel_path(a.vessel))

@@ -15,6 +15,7 @@ import pytest
 from test_support import run_cli
 
 from rollyaw_ros.analysis.truth import Scenario, simulate
+from rollyaw_ros.analysis.truth_periodic import simulate_periodic
 from rollyaw_ros.identification import SeaStateEstimator, column_names, estimate_sea_state
 from rollyaw_ros.identification.model import ResponseModel, jonswap_any_gamma
 from rollyaw_ros.identification.spectrum import SampleBins, welch_statistics
@@ -113,6 +114,21 @@ def test_the_independent_truth_beam_seas(vessel, quad):
         assert 0 < e.hs_sigma_m < 0.5 and 0 < e.gm_sigma_m < 0.5       # sigmas neither absent nor absurd
     if quad == 0.0:
         assert all(abs(e.gm_change + 0.2) < 0.05 and e.stability == 'warn' for e in est)
+
+
+@pytest.mark.parametrize('factor', [0.8, 1.1])
+def test_gm_on_the_frequency_dependent_quadratic_truth(vessel, factor):
+    """analysis/truth_periodic.py (quadratic damping on the table's frequency-dependent coefficients, the physics
+    the model assumes): the default GM (auto) within 5 % and the verdict a warning, three seeds.
+    """
+    sc = Scenario('p', sea='jonswap', hs=3.0, omega=2 * math.pi / 11.0, quad_zeta=0.10, gm_factor=factor)
+    run = simulate_periodic(vessel, sc, 1200.0, RATE, 3, np.random.default_rng(21), 0.002, 0.002)
+    for i in range(3):
+        e = estimate_sea_state(vessel, run.t, run.roll_meas[:, i], run.yaw_meas[:, i])
+        assert e.valid, e.reason
+        assert e.gm_m == pytest.approx(factor * vessel.gm, rel=0.05)
+        assert e.stability == 'warn', e.stability_message
+        assert abs(e.gm_m - factor * vessel.gm) < 3.0 * e.gm_sigma_m < 0.1 * vessel.gm
 
 
 def test_it_says_when_it_cannot_tell(vessel):

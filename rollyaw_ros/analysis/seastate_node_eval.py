@@ -30,6 +30,7 @@ from ..monitor import params as P
 from .arpredict import forecasts_at as ar_forecasts_at
 from .replay import Event, NodeReplay, score
 from .truth import Scenario, simulate
+from .truth_periodic import simulate_periodic
 
 HORIZON = 5.0
 MODES = ('topics', 'auto')
@@ -46,6 +47,7 @@ class NodeEvalConfig:
     quad_zeta: float = 0.10
     components: int = 80
     seed: int = 13
+    truth: str = 'time-domain'      # or 'periodic': analysis/truth_periodic.py (frequency-dependent coefficients)
     params: dict = field(default_factory=dict)       # node parameter overrides for both runs
 
 
@@ -89,7 +91,8 @@ def run_case(vessel, cfg, index, hs, tp, seed):
                   quad_zeta=cfg.quad_zeta, components=cfg.components)
     values, _ = node_values('topics', cfg.params)
     rng = np.random.default_rng([cfg.seed, index, seed])
-    truth = simulate(vessel, sc, cfg.duration + HORIZON, cfg.rate, 1, rng, values['roll_sigma'], values['yaw_sigma'])
+    solver = simulate_periodic if cfg.truth == 'periodic' else simulate
+    truth = solver(vessel, sc, cfg.duration + HORIZON, cfg.rate, 1, rng, values['roll_sigma'], values['yaw_sigma'])
     start = cfg.duration - cfg.score_last
     out = {'hs_m': hs, 'tp_s': tp, 'seed': seed}
     origins = None
