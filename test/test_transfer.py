@@ -15,6 +15,7 @@ from rollyaw_ros.identification import estimate_sea_state
 from rollyaw_ros.identification.model import ResponseModel, jonswap_any_gamma
 from rollyaw_ros.identification.spectrum import (
     segment_length,
+    smoothing_kernel,
     welch_cross,
     welch_spectra,
     welch_statistics,
@@ -57,7 +58,8 @@ def record(vessel, rng, gm_factor, zeta_added, hs, tp, disturbance):
     return np.arange(n) / RATE, out[0], out[1]
 
 
-def transfer_of(vessel, roll, yaw, start=1.0):
+def transfer_of(vessel, roll, yaw, start=1.0, wave=None):
+    """The transfer fit of one record; ``wave`` (a spectrum function) for the window-smoothed model."""
     nper = segment_length(DURATION, 256.0, RATE)
     w, s_roll = welch_spectra(roll, RATE, nper)
     _, s_yaw = welch_spectra(yaw, RATE, nper)
@@ -67,8 +69,9 @@ def transfer_of(vessel, roll, yaw, start=1.0):
     table = (w >= lo) & (w <= hi)
     noise_yaw = NOISE ** 2 / (math.pi * RATE)
     model = ResponseModel(vessel, w[table])
+    smooth = {} if wave is None else {'kernel': smoothing_kernel(nper), 'd_omega': w[1] - w[0], 'wave': wave}
     return fit_transfer(vessel, w[table], s_roll[table], s_yaw[table], s_cross[table], noise_yaw, nu, r,
-                        model.natural, model.b_ref, gm_factor0=start)
+                        model.natural, model.b_ref, gm_factor0=start, **smooth)
 
 
 def test_recovers_gm_whatever_the_sea_and_sigma_matches_the_spread(vessel):
@@ -89,6 +92,21 @@ def test_recovers_gm_whatever_the_sea_and_sigma_matches_the_spread(vessel):
     assert all(f.bins >= 5 for f in fits)
     wn = ResponseModel(vessel, [0.5]).natural(gm_factor)
     assert all(f.omega_lo < wn < f.omega_hi for f in fits)      # the band is around the resonance
+
+
+def test_the_window_smoothed_model_removes_the_welch_bias(vessel):
+    # A light resonance (zeta_a 0.05) below a peaked sea: the H1 ratio of Welch spectra leans towards the
+    # wave peak; the point model Z4c / Z6c reads the GM low, the smoothed E[S46] / E[S66] does not.
+    gm_factor, hs, tp = 0.8, 1.5, 9.0
+    rng = np.random.default_rng([5, 80, 5])
+    point, smoothed = [], []
+    for _ in range(10):
+        _, roll, yaw = record(vessel, rng, gm_factor, 0.05, hs, tp, 0.3)
+        point.append(transfer_of(vessel, roll, yaw).gm_factor / gm_factor - 1.0)
+        smoothed.append(transfer_of(vessel, roll, yaw, wave=lambda w: jonswap_any_gamma(w, hs, tp, 3.3)).gm_factor
+                        / gm_factor - 1.0)
+    assert np.mean(point) < -0.015                  # the bias (-2.8 % +- 0.4 % in 12 other records)
+    assert abs(np.mean(smoothed)) < 0.01            # gone (-0.2 % +- 0.3 %)
 
 
 def test_estimator_option_and_its_candidates(vessel):

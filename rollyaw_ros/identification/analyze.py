@@ -18,7 +18,7 @@ from ..core.damping import equivalent_vessel
 from ..core.seastate import SpectralSea
 from ..core.spectra import jonswap_cumulative
 from .fit import WhittleFit, from_x, run_fit
-from .model import gm_from_natural_frequency
+from .model import gm_from_natural_frequency, jonswap_any_gamma
 from .result import SeaStateEstimate
 from .spectrum import (
     KERNEL_HALF_BINS,
@@ -199,7 +199,9 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
     cands = {'whittle': (gm_c, float(sig[3]))}
     if use_yaw:
         tf = fit_transfer(vessel, w[table], s_roll[table], s_yaw[table], cross_all[table], noise[1], nu, r,
-                          fit.model.natural, fit.model.b_ref, gm_factor0=p['gm_factor'])
+                          fit.model.natural, fit.model.b_ref, gm_factor0=p['gm_factor'],
+                          kernel=smoothing_kernel(nper), d_omega=dw,
+                          wave=lambda om: jonswap_any_gamma(om, hs, tp, gamma))
         if tf.converged:
             cands['transfer'] = (vessel.gm * tf.gm_factor, vessel.gm * tf.gm_factor_sigma)
             cands['combined'] = _combined(cands['whittle'], cands['transfer'])

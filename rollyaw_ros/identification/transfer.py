@@ -17,6 +17,10 @@ coherence and so widens the uncertainty. The covariance is the Gauss-Newton sand
 correlations r_1, r_2 of the same function (the errors of neighbouring bins are correlated as the spectra are),
 scaled by the Birge ratio sqrt(chi^2 / dof) when above 1 (a lack of fit the weights do not explain: model
 error, e.g. a non-linear roll's equivalent-linear reading, widens the uncertainty instead of hiding).
+
+Given the Welch window and a wave spectrum (the analysis passes the Whittle fit's JONSWAP) the model is the
+window-smoothed ratio E[S_46] / E[S_66] that the H1 estimate of Welch spectra expects (:class:`TransferModel`),
+not the point ratio: the sea's shape only weights the bins, the GM comes from the phase and shape of R.
 """
 from __future__ import annotations
 
@@ -59,17 +63,38 @@ def measured_transfer(s_roll, s_yaw, s_cross, noise_yaw):
 
 
 class TransferModel:
-    """Z4c / Z6c of the vessel's table coefficients on ``omega`` with C44 x f and B44 + zeta_a B_ref."""
+    """Z4c / Z6c of the vessel's table coefficients on ``omega`` with C44 x f and B44 + zeta_a B_ref.
 
-    def __init__(self, vessel, omega, b_ref):
+    With ``kernel`` = (offsets in bins, weights) of the Welch segment's spectral window, ``d_omega`` the bin
+    spacing and ``wave`` a wave spectrum (a function of omega, its scale irrelevant), the model is what the H1
+    estimate of Welch spectra expects: the ratio of the window-smoothed cross spectrum Z4c Z6c* S to the smoothed
+    yaw spectrum |Z6c|^2 S, E[S_46] / E[S_66]. The point ratio Z4c / Z6c differs from it where R varies over the
+    window's width while S_66 does (a sharp resonance, a peaked sea): each bin then leans towards the neighbours
+    with more yaw energy, i.e. the resonance is read shifted towards the wave peak (2.6 % in GM on the linear
+    truth at Hs 1.5 m, Tp 9 s, GM -20 %; docs/seastate.md).
+    """
+
+    def __init__(self, vessel, omega, b_ref, kernel=None, d_omega=None, wave=None):
         self.vessel, self.b_ref = vessel, float(b_ref)
-        self.coef = vessel.coefficients(np.asarray(omega, dtype=float))
+        omega = np.asarray(omega, dtype=float)
+        if wave is None:
+            self.coef, self.weights = vessel.coefficients(omega), None
+            return
+        offsets, self.weights = kernel
+        self.shape = (omega.size, offsets.size)
+        fine = (omega[:, None] + offsets[None, :] * d_omega).ravel()
+        self.coef = vessel.coefficients(np.maximum(fine, 1e-6), out_of_range='clamp')
+        self.wave = np.asarray(wave(np.maximum(fine, 1e-6)), dtype=float)
 
     def __call__(self, gm_factor, zeta_added):
         c = dataclasses.replace(self.coef, C44=self.vessel.C44 * gm_factor,
                                 B44=self.coef.B44 + zeta_added * self.b_ref)
         z4, z6 = coupled_rao(c)
-        return z4 / z6
+        if self.weights is None:
+            return z4 / z6
+        num = (z4 * np.conj(z6) * self.wave).reshape(self.shape) @ self.weights
+        den = ((z6.real ** 2 + z6.imag ** 2) * self.wave).reshape(self.shape) @ self.weights
+        return num / den
 
 
 def _correlation(n, r):
@@ -79,8 +104,8 @@ def _correlation(n, r):
     return c
 
 
-def _fit_band(vessel, omega, meas, coh, nu, r, b_ref, x0, natural):
-    model = TransferModel(vessel, omega, b_ref)
+def _fit_band(vessel, omega, meas, coh, nu, r, b_ref, x0, natural, smoothing):
+    model = TransferModel(vessel, omega, b_ref, *smoothing)
     rel = np.sqrt((1.0 - coh) / (coh * nu))
     zmin = -0.9 * natural.damping_ratio(math.exp(x0[0]), 0.0, b_ref)[0]
     lower, upper = [math.log(0.25), zmin], [math.log(4.0), 1.5]
@@ -115,23 +140,26 @@ def _fit_band(vessel, omega, meas, coh, nu, r, b_ref, x0, natural):
 
 
 def fit_transfer(vessel, omega, s_roll, s_yaw, s_cross, noise_yaw, nu, r, natural, b_ref, gm_factor0=1.0,
-                 iterations=3):
+                 iterations=3, kernel=None, d_omega=None, wave=None):
     """The :class:`TransferFit` of the measured Welch spectra (on bins ``omega`` inside the table), starting
     from ``gm_factor0``; ``natural`` the vessel's :class:`~rollyaw_ros.identification.model.NaturalFrequency`.
+    ``kernel``, ``d_omega``, ``wave``: the Welch window and a wave spectrum for the smoothed model of
+    :class:`TransferModel` (None: the point ratio).
     """
+    smoothing = (kernel, d_omega, wave)
     meas, coh = measured_transfer(s_roll, s_yaw, s_cross, noise_yaw)
     # Start: the widest band around the starting wn, a few GM starts on that same band (comparable costs).
     best = None
     for f in gm_factor0 * np.array([0.85, 1.0, 1.15]):
         res = _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, np.array([math.log(f), 0.05]),
-                         half=START_HALF_WIDTH, centre=natural(gm_factor0))
+                         smoothing, half=START_HALF_WIDTH, centre=natural(gm_factor0))
         if res is not None and (best is None or res[0].cost < best[0].cost):
             best = res
     if best is None:
         return TransferFit(False, 'too few coherent bins at the roll resonance')
     x = best[0].x
     for _ in range(iterations):
-        res = _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x)
+        res = _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x, smoothing)
         if res is None:
             return TransferFit(False, 'too few coherent bins at the roll resonance')
         sol, cov, chi2, band = res
@@ -146,7 +174,7 @@ def fit_transfer(vessel, omega, s_roll, s_yaw, s_cross, noise_yaw, nu, r, natura
                        float(omega[band][0]), float(omega[band][-1]), chi2)
 
 
-def _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x, half=None, centre=None):
+def _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x, smoothing, half=None, centre=None):
     """(solution, covariance, chi^2 per dof, band mask) of one fit in the half-power band of ``x`` (or of
     ``half`` around ``centre``), or None.
     """
@@ -156,6 +184,6 @@ def _band_once(vessel, omega, meas, coh, nu, r, natural, b_ref, x, half=None, ce
     band = (omega >= wn * (1 - half)) & (omega <= wn * (1 + half)) & (coh > COHERENCE_MIN) & np.isfinite(meas)
     if np.count_nonzero(band) < MIN_BINS:
         return None
-    sol, cov = _fit_band(vessel, omega[band], meas[band], coh[band], nu, r, b_ref, x, natural)
+    sol, cov = _fit_band(vessel, omega[band], meas[band], coh[band], nu, r, b_ref, x, natural, smoothing)
     dof = max(2 * np.count_nonzero(band) - 2, 1)
     return sol, cov, 2.0 * sol.cost / dof, band
