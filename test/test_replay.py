@@ -183,3 +183,49 @@ def test_replay_takes_the_spectral_inputs_with_the_node_rules():
     eq, info = equivalent_vessel(vessel, SpectralSea(4.0, 8.5, values['gamma']))
     assert info.B44_eq > 0 and np.array_equal(f._vessel.table['B44_visc'], eq.table['B44_visc'])
     assert rep.rejected['significant_height'] == 1 and rep.rejected['peak_period'] == 1
+
+
+def test_replay_reads_wave_spectrum_from_a_bag(vessel, tmp_path):
+    """A bag with wave/spectrum (the node's Float64MultiArray layout) and the IMU only: the filter runs on the
+    tabulated spectrum's Hs and Tp, as the node does; a malformed spectrum is counted and ignored.
+    """
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    from rollyaw_ros.core.spectra import jonswap
+    from rollyaw_ros.monitor.sea_inputs import DENSITY_LABEL, OMEGA_LABEL
+    from rollyaw_ros.ros.convert import quaternion_from_roll_yaw
+    store = get_typestore(Stores.ROS2_JAZZY)
+    T = store.types
+    Arr, Layout, Dim = T['std_msgs/msg/Float64MultiArray'], T['std_msgs/msg/MultiArrayLayout'], \
+        T['std_msgs/msg/MultiArrayDimension']
+    Imu, Header, Time = T['sensor_msgs/msg/Imu'], T['std_msgs/msg/Header'], T['builtin_interfaces/msg/Time']
+    Quat, Vec = T['geometry_msgs/msg/Quaternion'], T['geometry_msgs/msg/Vector3']
+    w = np.linspace(0.3, 1.5, 60)
+    s = jonswap(w, 3.0, 9.0)
+    good = Arr(layout=Layout(dim=[Dim(label=OMEGA_LABEL, size=60, stride=120), Dim(label=DENSITY_LABEL, size=60,
+                                                                                  stride=60)], data_offset=0),
+               data=np.concatenate([w, s]))
+    bad = Arr(layout=Layout(dim=[], data_offset=0), data=np.array([1.0, 2.0, 3.0]))
+    bag = tmp_path / 'bag'
+    with Writer(bag, version=8) as wr:
+        cs = wr.add_connection('/wave/spectrum', 'std_msgs/msg/Float64MultiArray', typestore=store)
+        ci = wr.add_connection('/imu', 'sensor_msgs/msg/Imu', typestore=store)
+        for k in range(40):
+            ns = k * 100_000_000
+            if k in (0, 5):
+                wr.write(cs, ns, store.serialize_cdr(good if k == 0 else bad, 'std_msgs/msg/Float64MultiArray'))
+            q = quaternion_from_roll_yaw(0.01 * math.sin(0.1 * k), 0.2)
+            msg = Imu(header=Header(stamp=Time(sec=ns // 10 ** 9, nanosec=ns % 10 ** 9), frame_id='imu'),
+                      orientation=Quat(x=q[0], y=q[1], z=q[2], w=q[3]), orientation_covariance=np.eye(3).ravel() * 1e-4,
+                      angular_velocity=Vec(x=0.0, y=0.0, z=0.0), angular_velocity_covariance=np.zeros(9),
+                      linear_acceleration=Vec(x=0.0, y=0.0, z=0.0), linear_acceleration_covariance=np.zeros(9))
+            wr.write(ci, ns, store.serialize_cdr(msg, 'sensor_msgs/msg/Imu'))
+    values, v = load_params(None)
+    rep = NodeReplay(values, v)
+    rows = rep.run(read_bag(bag), HORIZONS)
+    assert len(rows) > 30                                   # the filter ran (before: no sea, no rows)
+    sea = rep.sea
+    assert sea.hs == pytest.approx(float(4 * np.sqrt(np.trapezoid(s, w))))
+    assert (rep.est.filter.hs, rep.est.filter.tp) == (sea.hs, sea.tp)
+    assert rep.rejected['spectrum'] == 1

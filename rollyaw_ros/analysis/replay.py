@@ -17,7 +17,8 @@ later).
 Inputs: a CSV (``t_s, roll_rad, yaw_rad`` and optional ``omega_rad_s``, ``amplitude_m``, ``hs_m``, ``tp_s``,
 ``roll_true_rad``, ``yaw_true_rad``; empty cell = no message at that time; sea-state values forward-filled)
 or a rosbag2 (MCAP or sqlite3; topics ending in ``wave/frequency``, ``wave/amplitude``, ``imu``, and optional
-``wave/hs``, ``wave/tp``, read with ``rosbags``; time = the recorded receive time).
+``wave/significant_height`` (or ``wave/hs``), ``wave/peak_period`` (or ``wave/tp``), ``wave/spectrum``
+(Float64MultiArray, the node's layout and checks), read with ``rosbags``; time = the recorded receive time).
 """
 from __future__ import annotations
 
@@ -36,7 +37,7 @@ from ..estimation.estimator import Estimator
 from ..monitor import params as P
 from ..monitor.inputs import check_amplitude, check_frequency, orientation_roll_yaw
 from ..monitor.sea_estimate import EstimateWorker
-from ..monitor.sea_inputs import check_peak_period, check_significant_height, from_params
+from ..monitor.sea_inputs import check_peak_period, check_significant_height, from_params, parse_spectrum
 from ..monitor.sea_model import SeaModel, peak_in_table
 from ..monitor.sea_source import SeaSource
 
@@ -122,8 +123,9 @@ def read_csv(path, max_events=None):
 
 
 BAG_TOPICS = {'wave/frequency': 'omega', 'wave/amplitude': 'amplitude', 'wave/significant_height': 'hs',
-              'wave/peak_period': 'tp', 'wave/hs': 'hs', 'wave/tp': 'tp', 'imu': 'imu'}
-SEA_INPUT = {'omega': 'frequency', 'amplitude': 'amplitude', 'hs': 'significant_height', 'tp': 'peak_period'}
+              'wave/peak_period': 'tp', 'wave/hs': 'hs', 'wave/tp': 'tp', 'wave/spectrum': 'spectrum', 'imu': 'imu'}
+SEA_INPUT = {'omega': 'frequency', 'amplitude': 'amplitude', 'hs': 'significant_height', 'tp': 'peak_period',
+             'spectrum': 'spectrum'}
 
 
 def read_bag(path, max_events=None):
@@ -149,6 +151,10 @@ def read_bag(path, max_events=None):
                     q = msg.orientation
                     events.append(Event(t, 'imu', ('raw', q.x, q.y, q.z, q.w,
                                                    float(msg.orientation_covariance[0]))))
+                elif kind == 'spectrum':                 # Float64MultiArray: data and its layout, as the node
+                    dims = msg.layout.dim
+                    events.append(Event(t, kind, (np.asarray(msg.data, dtype=float), [d.label for d in dims],
+                                                  [int(d.size) for d in dims])))
                 else:
                     events.append(Event(t, kind, float(msg.data)))
     except Exception as exc:  # noqa: BLE001 - rosbags raises many types; one line names the file
@@ -184,7 +190,8 @@ class NodeReplay:
         self.pending = {}
         self.period = 1.0 / values['update_rate']
         self.next_tick = None
-        self.rejected = {'frequency': 0, 'amplitude': 0, 'significant_height': 0, 'peak_period': 0, 'imu_invalid': 0}
+        self.rejected = {'frequency': 0, 'amplitude': 0, 'significant_height': 0, 'peak_period': 0, 'spectrum': 0,
+                         'imu_invalid': 0}
         self.accepted = self.gated = 0
 
     def _tick(self, t):
@@ -209,7 +216,8 @@ class NodeReplay:
 
     def _sea_input(self, t, kind, value):
         checks = {'omega': lambda v: check_frequency(v, self.vessel), 'amplitude': check_amplitude,
-                  'hs': check_significant_height, 'tp': lambda v: check_peak_period(v, self.vessel)}
+                  'hs': check_significant_height, 'tp': lambda v: check_peak_period(v, self.vessel),
+                  'spectrum': lambda v: parse_spectrum(*v, self.vessel)}
         value, bad = checks[kind](value)                      # the node's rules (monitor.inputs, sea_inputs)
         if bad:
             self.rejected[SEA_INPUT[kind]] += 1
