@@ -32,6 +32,17 @@ export RCUTILS_COLORIZED_OUTPUT="${RCUTILS_COLORIZED_OUTPUT:-1}"
 prefix="$("$root/.venv/bin/python" -c 'from ament_index_python.packages import get_package_prefix as p; print(p("rollyaw_ros"))')"
 share="$prefix/share/rollyaw_ros/config"
 
+# A domain in the test suite's range (test/ros_domain.py: 1-101) is held with the suite's own lock, so a test
+# run on this machine never picks the demo's domain (and two demos never share one).
+domain="${ROS_DOMAIN_ID:-0}"
+if [ "$domain" -ge 1 ] 2>/dev/null && [ "$domain" -le 101 ]; then
+    exec 9>"${TMPDIR:-/tmp}/rollyaw_ros_test_domain_${domain}.lock"
+    if ! flock -n 9; then
+        echo "demo: ROS_DOMAIN_ID=$domain is in use by a test run or another demo; choose another" >&2
+        exit 1
+    fi
+fi
+
 pids=()
 stop() {
     trap - INT TERM
