@@ -229,3 +229,7 @@ def test_replay_reads_wave_spectrum_from_a_bag(vessel, tmp_path):
     assert sea.hs == pytest.approx(float(4 * np.sqrt(np.trapezoid(s, w))))
     assert (rep.est.filter.hs, rep.est.filter.tp) == (sea.hs, sea.tp)
     assert rep.rejected['spectrum'] == 1
+    # rollyaw plot seastate takes the recorded spectrum as the input's true sea (the node's checks)
+    from rollyaw_ros.cli.seastate import _samples
+    samples, true_sea, _ = _samples(SimpleNamespace(input=str(bag)), v)
+    assert len(samples) == 40 and np.array_equal(true_sea.density, s)

@@ -186,7 +186,8 @@ def plot_scenarios(doc, path):
 def plot_seastate(estimate, vessel, path, true_sea=None):
     """One window's estimate (issue 13): (a) the fitted JONSWAP and the wave spectrum the measured roll and yaw
     spectra imply through |Z|^2 (where the RAO signal is above the noise floor), and the true spectrum when
-    given (``true_sea`` = (Hs m, Tp s)); (b) measured vs model roll and (c) yaw response spectra (log scale).
+    given (``true_sea`` = (Hs m, Tp s), or a recorded spectrum with ``spectrum(omega)``); (b) measured vs model
+    roll and (c) yaw response spectra (log scale).
     """
     import numpy as np
 
@@ -204,7 +205,9 @@ def plot_seastate(estimate, vessel, path, true_sea=None):
         ok = sp[rao] * sp['wave_model'] > noise
         inv = np.where(ok, (meas - noise) / np.maximum(sp[rao], 1e-300), np.nan)
         ax.plot(w, inv, '.', label=f'measured / |Z|^2, {name}')
-    if true_sea is not None:
+    if hasattr(true_sea, 'spectrum'):                     # a recorded wave/spectrum (TabulatedSpectrum)
+        ax.plot(w, true_sea.spectrum(w), 'k--', label=f'input: {true_sea.describe()}')
+    elif true_sea is not None:
         ax.plot(w, jonswap(w, true_sea[0], true_sea[1], 3.3), 'k--', label=f'input: Hs {true_sea[0]:g} m, '
                 f'Tp {true_sea[1]:g} s (gamma 3.3 assumed)')
     ax.set_xlabel('wave frequency (rad/s)')

@@ -57,14 +57,17 @@ def register(commands, plots):
     q.set_defaults(func=cmd_plot_seastate)
 
 
-def _samples(args):
-    """(imu samples [(t, roll, yaw)], last true sea (hs, tp) or None, span s) of the input."""
+def _samples(args, vessel=None):
+    """(imu samples [(t, roll, yaw)], the true sea or None, span s) of the input: the last valid recorded
+    ``wave/spectrum`` (checked as the node does, against ``vessel``) if any, else the last (hs, tp).
+    """
     from ..analysis.replay import read_bag, read_csv
     from ..cli.replay import _is_bag
     from ..monitor.inputs import orientation_roll_yaw
+    from ..monitor.sea_inputs import parse_spectrum
     limit = budget.replay_max_events()
     events = read_bag(args.input, limit) if _is_bag(args.input) else read_csv(args.input, limit)
-    samples, sea = [], {}
+    samples, sea, spectrum = [], {}, None
     for ev in sorted(events, key=lambda e: e.t):
         if ev.kind == 'imu':
             if ev.value[0] == 'raw':
@@ -77,10 +80,12 @@ def _samples(args):
             samples.append((ev.t, roll, yaw))
         elif ev.kind in ('hs', 'tp') and math.isfinite(ev.value) and ev.value > 0:
             sea[ev.kind] = ev.value
+        elif ev.kind == 'spectrum' and vessel is not None:
+            spectrum = parse_spectrum(*ev.value, vessel)[0] or spectrum
     if not samples:
         raise CliError('the input has no IMU samples (roll_rad, yaw_rad or an .../imu topic)')
     span = samples[-1][0] - samples[0][0]
-    true_sea = (sea['hs'], sea['tp']) if {'hs', 'tp'} <= set(sea) else None
+    true_sea = spectrum or ((sea['hs'], sea['tp']) if {'hs', 'tp'} <= set(sea) else None)
     return samples, true_sea, span
 
 
@@ -127,9 +132,9 @@ def _progress(args, done, total):
 
 def cmd_plot_seastate(args):
     from ..analysis.plots import plot_seastate
-    samples, true_sea, _ = _samples(args)
-    budget.check('plot seastate', budget.seastate(len(samples), 1))
     est = _estimator(args)
+    samples, true_sea, _ = _samples(args, est.vessel)
+    budget.check('plot seastate', budget.seastate(len(samples), 1))
     for row in samples:
         est.add(*row)
     at = samples[-1][0] if args.at is None else args.at
