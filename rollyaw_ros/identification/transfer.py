@@ -84,7 +84,10 @@ class TransferModel:
         self.shape = (omega.size, offsets.size)
         fine = (omega[:, None] + offsets[None, :] * d_omega).ravel()
         self.coef = vessel.coefficients(np.maximum(fine, 1e-6), out_of_range='clamp')
-        self.wave = np.asarray(wave(np.maximum(fine, 1e-6)), dtype=float)
+        s = np.asarray(wave(np.maximum(fine, 1e-6)), dtype=float)
+        s = np.where(np.isfinite(s) & (s > 0), s, 0.0)
+        # A floor keeps the ratio defined where the sea has (numerically) no energy: there the bins weigh alike.
+        self.wave = s + 1e-9 * (float(s.max()) if s.max() > 0 else 1.0)
 
     def __call__(self, gm_factor, zeta_added):
         c = dataclasses.replace(self.coef, C44=self.vessel.C44 * gm_factor,
