@@ -155,7 +155,7 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
         return fail(f'window too short for the frequency resolution: {np.count_nonzero(band)} frequency bins '
                     'inside the table, 6 needed')
     excess = _excess(s_roll, noise[0], band, dw)
-    snr = excess / (noise[0] * np.count_nonzero(band) * dw)
+    snr = excess / max(noise[0] * np.count_nonzero(band) * dw, 1e-300)      # a constant roll: 0, not 0/0
     out['signal_to_noise'] = snr
     if not snr >= opt.min_snr:
         return fail(f'too little signal above the noise: roll signal-to-noise {snr:.2g} in the table band, '
