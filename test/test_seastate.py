@@ -131,6 +131,21 @@ def test_gm_on_the_frequency_dependent_quadratic_truth(vessel, factor):
         assert abs(e.gm_m - factor * vessel.gm) < 3.0 * e.gm_sigma_m < 0.1 * vessel.gm
 
 
+def test_auto_judges_the_gm_from_roll_alone_when_there_is_no_yaw(vessel):
+    """A roll-only IMU (or a heading with too many gaps): the default gm_method auto has no transfer GM and
+    takes the Whittle fit's, verdict included (it said 'unknown' whatever the roll showed before).
+    """
+    t, roll, yaw = model_record(vessel, np.random.default_rng(31), p=dict(TRUE, gm_factor=0.8))
+    e = estimate_sea_state(vessel, t, roll, None)
+    assert set(e.gm_candidates) == {'whittle', 'auto'} and e.gm_candidates['auto'] == e.gm_candidates['whittle']
+    assert e.gm_m == pytest.approx(0.8 * vessel.gm, rel=0.05)
+    assert e.stability == 'warn' and 'of roll (Whittle fit) vs' in e.stability_message
+    both = estimate_sea_state(vessel, t, roll, yaw)
+    source = 'roll (Whittle fit)' if both.gm_candidates['auto'] is both.gm_candidates['whittle'] else \
+        'roll and yaw (transfer function)'
+    assert f'of {source} vs' in both.stability_message
+
+
 def test_it_says_when_it_cannot_tell(vessel):
     rng = np.random.default_rng(5)
     t, roll, yaw = model_record(vessel, rng)

@@ -1,8 +1,9 @@
 """Property test (hypothesis) of the IMU sea-state and GM estimator (identification/): any window of roll and
 heading samples a faulty or hostile IMU could give (the vessel's own response to a sea, a band of noise or a
-tone at any frequency, white noise of any level, spikes, gaps, a constant, a heading that spins or jumps) yields an estimate, never an exception: either valid with
-finite values and positive sigmas, or not valid with a reason; the GM verdict is one of ok / warn / unknown
-and a definite one comes with a finite GM and sigma (what the node's worker thread relies on).
+tone at any frequency, white noise of any level, spikes, gaps, a constant, a heading that spins or jumps)
+yields an estimate, never an exception: either valid with finite values and positive sigmas, or not valid with
+a reason; the GM verdict is one of ok / warn / unknown and a definite one comes with a finite GM and sigma
+(what the node's worker thread relies on).
 """
 import math
 

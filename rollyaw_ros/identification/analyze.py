@@ -33,6 +33,10 @@ from .stability import verdict
 from .transfer import fit_transfer
 
 GM_METHODS = ('whittle', 'transfer', 'combined', 'auto')
+# What the stability message says the GM was read from ('auto' resolves to the method it took).
+GM_SOURCES = {'whittle': 'roll (Whittle fit)', 'transfer': 'roll and yaw (transfer function)',
+              'combined': 'roll and yaw (Whittle fit and transfer function)',
+              'auto': 'roll and yaw (transfer function)'}
 
 
 @dataclass(frozen=True)
@@ -205,11 +209,15 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
         if tf.converged:
             cands['transfer'] = (vessel.gm * tf.gm_factor, vessel.gm * tf.gm_factor_sigma)
             cands['combined'] = _combined(cands['whittle'], cands['transfer'])
-            decided = verdict(*cands['whittle'], vessel.gm, opt.gm_tolerance, opt.gm_sigmas)[0] != 'unknown'
-            cands['auto'] = cands['whittle'] if decided else cands['transfer']
+    # auto: the Whittle fit's GM where its verdict can decide, else the transfer GM; the Whittle fit's (and its
+    # verdict) when there is no transfer GM (no yaw, or no coherent resonance).
+    decided = verdict(*cands['whittle'], vessel.gm, opt.gm_tolerance, opt.gm_sigmas)[0] != 'unknown'
+    cands['auto'] = cands['whittle'] if decided or 'transfer' not in cands else cands['transfer']
     gm_sel, gm_sig = cands.get(opt.gm_method, (math.nan, math.nan))
     why = '' if opt.gm_method in cands else f'{opt.gm_method} GM not estimated (no yaw, or no coherent resonance)'
-    status, msg = verdict(gm_sel, gm_sig, vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span, why=why)
+    chosen = 'whittle' if opt.gm_method == 'auto' and cands.get('auto') is cands['whittle'] else opt.gm_method
+    status, msg = verdict(gm_sel, gm_sig, vessel.gm, opt.gm_tolerance, opt.gm_sigmas, span, why=why,
+                          source=GM_SOURCES[chosen])
     if opt.gm_method != 'whittle' and math.isfinite(gm_sel):
         tf_f = gm_sel / vessel.gm
         wn_t = fit.model.natural(tf_f)

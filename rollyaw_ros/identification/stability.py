@@ -20,12 +20,15 @@ from __future__ import annotations
 import math
 
 
-def verdict(gm, gm_sigma, gm_file, tolerance=0.10, sigmas=2.0, window_s=math.nan, usable=True, why=''):
-    """(status, message): status 'ok' | 'warn' | 'unknown', message with the evidence."""
+def verdict(gm, gm_sigma, gm_file, tolerance=0.10, sigmas=2.0, window_s=math.nan, usable=True, why='',
+            source='roll'):
+    """(status, message): status 'ok' | 'warn' | 'unknown', message with the evidence (``source``: what the GM
+    was read from, e.g. 'roll (Whittle fit)' or 'roll and yaw (transfer function)').
+    """
     if not usable or not (math.isfinite(gm) and math.isfinite(gm_sigma) and gm_file > 0):
         return 'unknown', f'GM not estimated ({why or "no usable fit"}); vessel file GM {gm_file:.3g} m'
     d, s = gm / gm_file - 1.0, gm_sigma / gm_file
-    evidence = (f'GM {gm:.3g} +/- {gm_sigma:.2g} m (1 sigma) from {window_s:.0f} s of roll vs the vessel '
+    evidence = (f'GM {gm:.3g} +/- {gm_sigma:.2g} m (1 sigma) from {window_s:.0f} s of {source} vs the vessel '
                 f'file {gm_file:.3g} m: change {100 * d:+.1f} % +/- {100 * s:.1f} %')
     if sigmas * s > tolerance:
         return 'unknown', (f'{evidence}; too uncertain to judge a {100 * tolerance:.0f} % tolerance '
