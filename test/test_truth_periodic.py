@@ -74,3 +74,6 @@ def test_the_periodic_truth_refuses_what_it_cannot_simulate(vessel):
                Scenario('r', sea='jonswap', start='rest'), Scenario('w', sea='regular', omega=0.7123)):
         with pytest.raises(ValueError):
             simulate_periodic(vessel, sc, 600.0, 2.0, 1, rng, 0.0, 0.0)
+    with pytest.raises(ArithmeticError, match='not converged'):
+        simulate_periodic(vessel, Scenario('q', sea='jonswap', quad_zeta=0.1), 600.0, 2.0, 1, rng, 0.0, 0.0,
+                          max_iter=2)

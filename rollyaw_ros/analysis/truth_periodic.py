@@ -46,7 +46,8 @@ def simulate_periodic(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sig
                       max_iter=300):
     """``runs`` periodic realizations of the stationary scenario ``sc`` (:class:`.truth.Scenario`) sampled at
     ``rate`` Hz over one period ``duration`` s (``steps + 1`` samples, the last equal to the first).
-    ``info`` has the iterations and the final relative change.
+    ``info`` has the iterations and the final relative change (ArithmeticError if above ``tol`` after
+    ``max_iter`` passes: a truth that has not converged is never returned).
     """
     if sc.heel or sc.turn or sc.step_time is not None or sc.start != 'steady':
         raise ValueError('the periodic truth simulates stationary seas only (no heel, turn, step, start from rest)')
@@ -95,6 +96,8 @@ def simulate_periodic(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sig
         new[:, 0] = 0.0
         change = float(np.linalg.norm(new - x) / np.linalg.norm(new))
         x = new
+    if change > tol and ship.b44q > 0:
+        raise ArithmeticError(f'periodic truth not converged: relative change {change:.2g} after {it} passes')
     out = np.fft.irfft(x, n=n, axis=1)[:, ::oversample]          # (runs, steps, 2)
     out = np.concatenate([out, out[:, :1]], axis=1).transpose(1, 0, 2)
     psi0 = rng.uniform(-math.pi, math.pi, runs)
