@@ -18,7 +18,7 @@ from rollyaw_ros.io.vessel_file import load_vessel, resolve_vessel_path
 VESSEL = load_vessel(resolve_vessel_path('baghfalaki2012_150m_viscous.yaml'))
 RATE, SPAN = 2.0, 600.0
 T = np.arange(int(SPAN * RATE)) / RATE
-REASONS = []        # what the examples ended as (shown with -s; the test asserts that several paths ran)
+REASONS = []        # what the examples ended as (the test asserts that several paths ran)
 
 window = st.fixed_dictionaries({
     'base': st.sampled_from(['ship', 'ship', 'sea', 'tone']),
@@ -35,7 +35,7 @@ window = st.fixed_dictionaries({
 
 @settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(window)
-def test_any_imu_window_gives_an_estimate_or_a_reason(w):
+def _any_window(w):
     rng = np.random.default_rng(w['seed'])
     ship_yaw = None
     if w['base'] == 'ship':                 # the vessel's coupled response to a JONSWAP sea peaked at omega
@@ -85,13 +85,12 @@ def test_any_imu_window_gives_an_estimate_or_a_reason(w):
         assert not (math.isfinite(gm) and gm <= 0)
 
 
-def test_the_property_examples_reached_the_fit():
-    """The examples above exercised the fits, not only the early refusals (pytest runs this after them)."""
-    if not REASONS:                          # run alone: nothing to check
-        return
-    print(sorted({r: REASONS.count(r) for r in REASONS}.items()))
-    assert len(set(REASONS)) >= 3
+def test_any_imu_window_gives_an_estimate_or_a_reason():
+    """The property over the examples, which must also have exercised the fits, not only the early refusals."""
+    REASONS.clear()
+    _any_window()
     early = {'too many gaps', 'too little signal above the noise', 'window too short',
              'sampling too slow for a noise floor'}
-    assert sum(r not in early for r in REASONS) >= 5          # the Whittle and transfer fits ran
-    assert REASONS.count('valid') >= 3
+    assert len(set(REASONS)) >= 3, REASONS
+    assert sum(r not in early for r in REASONS) >= 5, REASONS         # the Whittle and transfer fits ran
+    assert REASONS.count('valid') >= 3, REASONS
