@@ -45,7 +45,8 @@ def classify(returncode, output, sent, resent=False):
     ``ok``: exit code 0, no traceback. ``window``: the signal landed before the package's first line and the
     process did exactly what docs/node.md says the interpreter alone does then: with no phase marker at all,
     SIGTERM killed it (exit -15, no output) and SIGINT killed it (-2, no output) or Python's KeyboardInterrupt
-    ended it (-2, or 1 when it hit the site import or the script set-up, after its traceback); or the
+    ended it (-2, or 1 when it hit the site import or the script set-up, after its traceback; or 1 with a
+    "Fatal Python error: init_..." of the interpreter's own initialization, e.g. init_sys_streams); or the
     signal was lost before the package ran (:func:`lost_before_package`; Python printed and dropped its
     KeyboardInterrupt, or the process inherited SIGINT ignored) and the second one, sent once the package ran
     (``resent``), ended it with 0 and no traceback. ``crash``: killed by any other signal, or by the one
@@ -96,6 +97,8 @@ def _default_end(returncode, output, sent):
         if returncode == -signal.SIGINT and not output.strip():
             return True                       # before Python installed its SIGINT handler
         lines = [ln for ln in output.splitlines() if ln.strip()]
+        if returncode == 1 and lines and lines[0].startswith('Fatal Python error: init_'):
+            return True                       # in the interpreter's own initialization (Py_Initialize's init_*)
         return (returncode in (-signal.SIGINT, 1) and bool(lines) and lines[-1].startswith('KeyboardInterrupt')
                 and 'Exception ignored' not in output)
     return False

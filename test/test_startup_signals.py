@@ -112,3 +112,25 @@ def test_node_whose_output_reader_went_away_still_stops_with_0(colcon_install):
             proc.wait()
             raise
     assert code == 0
+
+
+def test_the_window_classification_of_the_interpreters_own_endings():
+    """classify(): what the interpreter alone does with a signal before the package's first line is 'window';
+    the same text after a phase marker, or an exit the interpreter does not produce, is not (docs/node.md).
+    """
+    from startup_support import MARKER, classify
+    streams = ("Fatal Python error: init_sys_streams: can't initialize sys standard streams\n"
+               'Python runtime state: core initialized\nTraceback (most recent call last):\n'
+               '  File "<frozen io>", line 111, in <module>\nTypeError: expected a message argument\n')
+    site = ('Fatal Python error: init_import_site: Failed to import the site module\nTraceback (most recent call '
+            'last):\n  File "<frozen site>", line 1, in <module>\nKeyboardInterrupt\n')
+    wrapper = 'Traceback (most recent call last):\n  File "/x/rollyaw_node", line 3, in <module>\nKeyboardInterrupt\n'
+    sigint, sigterm = signal.SIGINT, signal.SIGTERM
+    assert classify(1, streams, sigint) == 'window'
+    assert classify(1, site, sigint) == 'window'
+    assert classify(-2, wrapper, sigint) == 'window'
+    assert classify(-2, '', sigint) == 'window' and classify(-15, '', sigterm) == 'window'
+    assert classify(1, streams, sigterm) == 'traceback'                 # SIGTERM is never Python's to handle
+    assert classify(1, f'{MARKER}imports t=1.0\n' + streams, sigint) == 'traceback'   # package code ran
+    assert classify(2, streams, sigint) == 'traceback'
+    assert classify(0, f'{MARKER}imports t=1.0\n', sigint) == 'ok'
