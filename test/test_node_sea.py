@@ -123,7 +123,9 @@ def test_spectral_sea_statistics_and_the_exceedance_rule(rig, viscous):
     assert rig.until(lambda: statistics(p.last('sea_statistics'))['hs_m'] == 1.0, timeout=10.0)
     mild = statistics(p.last('sea_statistics'))
     assert mild['roll_exceedance_probability'] < prob
-    assert rig.node.estimator.filter.hs == 1.0 and rig.node.estimator.filter.tp == 12.0
+    # the filter takes the new sea at the node's next timer tick after the statistics are published
+    assert rig.until(lambda: rig.node.estimator.filter.hs == 1.0 and rig.node.estimator.filter.tp == 12.0,
+                     timeout=5.0)
 
 
 @pytest.mark.parametrize('rig', [dict(VISCOUS, sea_mode='spectral')], indirect=True)

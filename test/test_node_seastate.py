@@ -109,7 +109,11 @@ def test_imu_source_runs_the_filter_on_the_estimate_and_warns_of_a_changed_gm(si
     assert sim.node.estimator is None                    # before the first valid estimate: no sea state, no filter
     assert level_of(sim.rig.probe.status(sim.rig.name('model'))) == 3
     sim.feed(run, 280.0, 420.0)
-    sim.settle(lambda: sim.node.estimator is not None and any(e['valid'] == 1.0 for e in sim.estimates()))
+    def running_on_the_estimate():
+        used = [e for e in sim.estimates() if e['in_use'] == 1.0 and e['valid'] == 1.0]
+        return sim.node.estimator is not None and used and sim.node.estimator.filter.hs == pytest.approx(
+            used[-1]['hs_m'])
+    sim.settle(running_on_the_estimate)          # the filter takes a new sea at the next tick
     got = sim.estimates()
     assert list(table_columns(sim.rig.probe.last('estimate'))) == list(ESTIMATE_FIELDS)
     first = got[0]
@@ -144,13 +148,13 @@ def test_auto_falls_back_to_the_estimate_when_the_topics_go_stale_and_returns(si
     sim.feed(run, 360.0, 400.0)                          # the topics stop: stale after 5 s
     held = sim.node._source.held
     assert sim.node._source.in_use(sim.t) == 'imu'
-    sim.settle(lambda: sim.rig.probe.count('sea_statistics') and stats()['hs_m'] == sim.node._source.held[0])
+    # The statistics are published when the worker's result is used; the filter takes the sea at the next tick.
+    sim.settle(lambda: sim.rig.probe.count('sea_statistics') and stats()['hs_m'] == sim.node._source.held[0]
+               and sim.node.estimator.filter.hs == sim.node._source.held[0])
     assert stats()['hs_m'] != HS and held is not None
-    assert sim.node.estimator.filter.hs == sim.node._source.held[0]
     sim.feed(run, 400.0, 410.0, hs=0.5, tp=11.0)         # back
-    sim.settle(lambda: stats()['hs_m'] == 0.5 and stats()['tp_s'] == 11.0)
+    sim.settle(lambda: stats()['hs_m'] == 0.5 and stats()['tp_s'] == 11.0 and sim.node.estimator.filter.hs == 0.5)
     assert sim.node._source.in_use(sim.t) == 'topics' and sim.node._result.sea == SpectralSea(0.5, 11.0, 3.3)
-    assert sim.node.estimator.filter.hs == 0.5
     st = sim.rig.probe.status(sim.rig.name('stability'))
     assert level_of(st) in (0, 3), st.message            # GM as in the file: no stability warning
 
