@@ -64,14 +64,22 @@ def check_amplitude(value, topic='wave/amplitude'):
     """``(D, None)`` if ``value`` (m) is a usable wave amplitude (D = 0 below :data:`CALM_AMPLITUDE_M`), else
     (None, (class, reason)).
     """
+    return check_wave_height(value, topic, 'amplitude', MAX_AMPLITUDE_M, CALM_AMPLITUDE_M)
+
+
+def check_wave_height(value, topic, name, maximum, calm):
+    """``(h, None)`` for a usable wave height or amplitude ``value`` (m) in [0, ``maximum``], 0 below ``calm``;
+    else (None, (``name``_nonfinite | _negative | _too_large, reason)). Shared by wave/amplitude and
+    wave/significant_height.
+    """
     if not _is_float(value) or not math.isfinite(value):
-        return None, ('amplitude_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
+        return None, (f'{name}_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
     if value < 0.0:
-        return None, ('amplitude_negative', bounded(f'{topic} {value:g} m is negative'))
-    if value > MAX_AMPLITUDE_M:
-        return None, ('amplitude_too_large', bounded(f'{topic} {value:g} m is above the physical maximum '
-                                                     f'{MAX_AMPLITUDE_M:g} m'))
-    return (0.0 if value < CALM_AMPLITUDE_M else float(value)), None
+        return None, (f'{name}_negative', bounded(f'{topic} {value:g} m is negative'))
+    if value > maximum:
+        return None, (f'{name}_too_large', bounded(f'{topic} {value:g} m is above the physical maximum '
+                                                   f'{maximum:g} m'))
+    return (0.0 if value < calm else float(value)), None
 
 
 def check_imu(quaternion, orientation_covariance, convention='enu', topic='imu'):

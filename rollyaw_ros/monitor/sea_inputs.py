@@ -27,7 +27,7 @@ import numpy as np
 
 from ..core.errors import bounded, excerpt
 from ..core.seastate import RegularWave, SpectralSea, TabulatedSpectrum
-from .inputs import SEA_REJECT_CLASSES, _is_float  # noqa: F401 - SEA_REJECT_CLASSES re-exported
+from .inputs import SEA_REJECT_CLASSES, _is_float, check_wave_height  # noqa: F401 - SEA_REJECT_CLASSES re-exported
 
 MAX_SIGNIFICANT_HEIGHT_M = 30.0   # above the largest significant wave heights ever measured (~19-20 m)
 CALM_SIGNIFICANT_HEIGHT_M = 1e-6  # m: below this the sea is calm (Hs = 0)
@@ -40,14 +40,7 @@ SEA_MODES = ('auto', 'regular', 'spectral')
 
 def check_significant_height(value, topic='wave/significant_height'):
     """``(Hs, None)`` for a usable significant wave height (m; 0 below :data:`CALM_SIGNIFICANT_HEIGHT_M`)."""
-    if not _is_float(value) or not math.isfinite(value):
-        return None, ('significant_height_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
-    if value < 0.0:
-        return None, ('significant_height_negative', bounded(f'{topic} {value:g} m is negative'))
-    if value > MAX_SIGNIFICANT_HEIGHT_M:
-        return None, ('significant_height_too_large', bounded(f'{topic} {value:g} m is above the physical '
-                                                              f'maximum {MAX_SIGNIFICANT_HEIGHT_M:g} m'))
-    return (0.0 if value < CALM_SIGNIFICANT_HEIGHT_M else float(value)), None
+    return check_wave_height(value, topic, 'significant_height', MAX_SIGNIFICANT_HEIGHT_M, CALM_SIGNIFICANT_HEIGHT_M)
 
 
 def check_peak_period(value, vessel, topic='wave/peak_period'):
