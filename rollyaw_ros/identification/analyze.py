@@ -178,7 +178,8 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
                     f'outside [{lo:g}, {hi:g}] rad/s')
     cross_all = welch_cross(roll, yaw, opt.rate_hz, nper) if use_yaw else None
     s_cross = cross_all[band] if (use_yaw and opt.cross) else None
-    fit = WhittleFit(vessel, w[band], dw, smoothing_kernel(nper), s_roll[band],
+    kernel = smoothing_kernel(nper)
+    fit = WhittleFit(vessel, w[band], dw, kernel, s_roll[band],
                      s_yaw[band] if use_yaw else None, noise, nu, r, s_cross)
     peaks = (out['response_peak_omega_rad_per_s'], out.get('yaw_response_peak_omega_rad_per_s', math.nan))
     res = run_fit(fit, peaks, opt.gamma)
@@ -204,7 +205,7 @@ def analyze(vessel, t, roll, yaw, now, opt, count=None):
     if use_yaw:
         tf = fit_transfer(vessel, w[table], s_roll[table], s_yaw[table], cross_all[table], noise[1], nu, r,
                           fit.model.natural, fit.model.b_ref, gm_factor0=p['gm_factor'],
-                          kernel=smoothing_kernel(nper), d_omega=dw,
+                          kernel=kernel, d_omega=dw,
                           wave=lambda om: jonswap_any_gamma(om, hs, tp, gamma))
         if tf.converged:
             cands['transfer'] = (vessel.gm * tf.gm_factor, vessel.gm * tf.gm_factor_sigma)
