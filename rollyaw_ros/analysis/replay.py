@@ -193,6 +193,9 @@ class NodeReplay:
         self.rejected = {'frequency': 0, 'amplitude': 0, 'significant_height': 0, 'peak_period': 0, 'spectrum': 0,
                          'imu_invalid': 0}
         self.accepted = self.gated = 0
+        self._checks = {'omega': lambda v: check_frequency(v, vessel), 'amplitude': check_amplitude,
+                        'hs': check_significant_height, 'tp': lambda v: check_peak_period(v, vessel),
+                        'spectrum': lambda v: parse_spectrum(*v, vessel)}
 
     def _tick(self, t):
         if self.worker.due(t):                                # the node: a worker thread, polled at ticks
@@ -215,10 +218,7 @@ class NodeReplay:
             self.next_tick += self.period
 
     def _sea_input(self, t, kind, value):
-        checks = {'omega': lambda v: check_frequency(v, self.vessel), 'amplitude': check_amplitude,
-                  'hs': check_significant_height, 'tp': lambda v: check_peak_period(v, self.vessel),
-                  'spectrum': lambda v: parse_spectrum(*v, self.vessel)}
-        value, bad = checks[kind](value)                      # the node's rules (monitor.inputs, sea_inputs)
+        value, bad = self._checks[kind](value)                # the node's rules (monitor.inputs, sea_inputs)
         if bad:
             self.rejected[SEA_INPUT[kind]] += 1
             return
