@@ -38,7 +38,7 @@ from ..monitor import params as P
 from ..monitor.inputs import check_amplitude, check_frequency, orientation_roll_yaw
 from ..monitor.sea_estimate import EstimateWorker
 from ..monitor.sea_inputs import check_peak_period, check_significant_height, from_params, parse_spectrum
-from ..monitor.sea_model import SeaModel, peak_in_table
+from ..monitor.sea_model import SeaModel, filter_sea, peak_in_table
 from ..monitor.sea_source import SeaSource
 
 SEA_COLUMNS = {'omega_rad_s': 'omega', 'amplitude_m': 'amplitude', 'hs_m': 'hs', 'tp_s': 'tp'}
@@ -236,14 +236,9 @@ class NodeReplay:
             return
         self.sea = sea
         if isinstance(sea, RegularWave):
-            result = self.model.regular(sea)
-            change = dict(omega=sea.omega, amplitude=sea.amplitude, vessel=result.vessel, hs=math.nan, tp=math.nan)
-        else:
-            eq, _ = equivalent_vessel(self.vessel, sea)
-            change = dict(omega=peak_in_table(sea, self.vessel), amplitude=0.5 * sea.hs, vessel=eq, hs=sea.hs,
-                          tp=sea.tp)
-            if getattr(sea, 'gamma', None) is not None:
-                change['gamma'] = sea.gamma
+            change = filter_sea(sea, self.model.regular(sea).vessel, sea.omega)
+        else:                       # the node's spectral_result without its statistics (not used here)
+            change = filter_sea(sea, equivalent_vessel(self.vessel, sea)[0], peak_in_table(sea, self.vessel))
         if self.est is None:
             case, threshold = P.case_and_threshold(self.p)
             spectral = not isinstance(sea, RegularWave)

@@ -67,6 +67,20 @@ def peak_in_table(sea, vessel):
     return min(max(float(sea.omega_peak), lo), hi)
 
 
+def filter_sea(sea, vessel, omega):
+    """The filter's sea-state change (``FilterRunner.set_sea`` / ``Estimator.set_sea`` keywords) at ``sea``
+    with the model ``vessel``: a regular wave its own frequency and amplitude (hs, tp NaN); a spectral sea the
+    RAO frequency ``omega``, amplitude Hs / 2, Hs, Tp and its gamma when it has one. The node and
+    ``rollyaw replay`` both use it.
+    """
+    if isinstance(sea, RegularWave):
+        return dict(omega=sea.omega, amplitude=sea.amplitude, vessel=vessel, hs=math.nan, tp=math.nan)
+    change = dict(omega=omega, amplitude=0.5 * sea.hs, vessel=vessel, hs=sea.hs, tp=sea.tp)
+    if getattr(sea, 'gamma', None) is not None:
+        change['gamma'] = sea.gamma
+    return change
+
+
 def spectral_result(vessel, sea, duration, angle):
     """:class:`SeaResult` of a spectral sea (the heavy part: stochastic linearization and statistics)."""
     eq, info = equivalent_vessel(vessel, sea)

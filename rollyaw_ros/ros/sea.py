@@ -4,12 +4,10 @@
 """
 from __future__ import annotations
 
-import math
-
 from ..core.seastate import RegularWave, SpectralSea
 from ..monitor.inputs import check_amplitude, check_frequency
 from ..monitor.sea_inputs import SEA_TIMEOUTS, check_peak_period, check_significant_height, from_params, parse_spectrum
-from ..monitor.sea_model import SeaModel, statistics_row
+from ..monitor.sea_model import SeaModel, filter_sea, statistics_row
 
 SEA_PARAMETERS = {'sea_mode', 'gamma', 'sea_pair_timeout', *(f'{n}_timeout' for n in SEA_TIMEOUTS)}
 STATISTICS_PARAMETERS = {'exceedance_duration', 'roll_limit_angle'}
@@ -114,12 +112,8 @@ class SeaSide:
             self._pub_rao.publish(self._rao_table.serialize(now.seconds_nanoseconds(), response.rao_row))
             self._rao_sent = True
         sea = result.sea
-        if isinstance(sea, RegularWave):
-            started = self._run.set_sea(t, omega=sea.omega, amplitude=sea.amplitude, vessel=result.vessel,
-                                        hs=math.nan, tp=math.nan)
-        else:
-            started = self._run.set_sea(t, omega=result.omega, amplitude=0.5 * sea.hs, vessel=result.vessel,
-                                        hs=sea.hs, tp=sea.tp, gamma=getattr(sea, 'gamma', None))
+        started = self._run.set_sea(t, **filter_sea(sea, result.vessel, result.omega))
+        if result.spectral:
             self._pub_sea_statistics.publish(self._statistics_table.serialize(now.seconds_nanoseconds(),
                                                                               statistics_row(result)[None]))
         if started or new:
