@@ -305,6 +305,8 @@ def test_a_raw_subscriber_reads_the_rao_rows_at_the_documented_offset(rig):
     rig.probe.node.create_subscription(PointCloud2, 'rollyaw/rao', got.append, LATCHED, raw=True)
     rig.sea(0.61, 0.5)
     offset = Table(RAO_FIELDS, 1, 'base_link').data_offset
-    assert rig.until(lambda: got and struct.unpack_from('<d', got[-1], offset)[0] == 0.61)
+    # Two subscriptions, two deliveries: wait for both (the deserialized one may arrive later).
+    assert rig.until(lambda: got and struct.unpack_from('<d', got[-1], offset)[0] == 0.61 and rig.probe.count('rao')
+                     and rao_fields(rig.probe.last('rao'))['omega_rad_per_s'] == 0.61)
     row = struct.unpack_from('<10d', got[-1], offset)
     assert rao_fields(rig.probe.last('rao')) == dict(zip(RAO_FIELDS, row))

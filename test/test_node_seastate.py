@@ -135,7 +135,8 @@ def test_imu_source_runs_the_filter_on_the_estimate_and_warns_of_a_changed_gm(si
     assert model['sea_estimate_valid'] == 'true' and float(model['sea_estimate_hs_sigma_m']) > 0
     inputs = sim.rig.probe.status(sim.rig.name('inputs'))
     assert level_of(inputs) == 0 and 'wave/significant_height not used' in inputs.message
-    assert sim.rig.probe.count('state') > 0                # the filter publishes
+    # The filter publishes from the tick that gave it the sea; the message arrives over DDS some time later.
+    sim.settle(lambda: sim.rig.probe.count('state') > 0)
 
 
 @pytest.mark.parametrize('sim', [{'sea_state_source': 'auto'}], indirect=True)
