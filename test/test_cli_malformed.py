@@ -83,8 +83,8 @@ def files(tmp_path_factory):
     }
     for name, text in texts.items():
         (tmp / name).write_text(text)
-    stiff = vessel_to_dict(default_vessel())          # loads, but its roll natural frequency is ~1e10 rad/s
-    stiff['particulars']['mass'] = 1.919e27
+    stiff = vessel_to_dict(default_vessel())          # loads (within every bound), but its wn is ~7e5 rad/s
+    stiff['particulars'].update(mass=1e16, gm=1e4)
     (tmp / 'stiff.yaml').write_text(yaml.safe_dump(stiff))
     (tmp / 'binary.yaml').write_bytes(bytes(range(256)) * 16)
     (tmp / 'latin1.yaml').write_bytes('format: rollyaw_vessel/1\nname: Sm\xf8rebr\xf8d\n'.encode('latin-1'))

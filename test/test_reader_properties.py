@@ -10,6 +10,7 @@ import argparse
 import copy
 import json
 import string
+import warnings
 
 import numpy as np
 import pytest
@@ -23,6 +24,7 @@ from rollyaw_ros.cli import strip as cli_strip
 from rollyaw_ros.cli.common import number, parse_grid
 from rollyaw_ros.cli.groups import _case, _ic, _threshold
 from rollyaw_ros.core.errors import MAX_EXCERPT, MAX_MESSAGE, InputError, RollyawError
+from rollyaw_ros.core.rao import compute_rao
 from rollyaw_ros.core.vessel import Vessel, VesselError
 from rollyaw_ros.io.files import FILE_EXCERPT
 from rollyaw_ros.io.hull_file import load_hull
@@ -176,10 +178,15 @@ def test_vessel_coefficient_csv_loads_or_refuses_cleanly(tmp_path, data):
     text = '\n'.join(lines) + '\n'
     (tmp_path / 'baghfalaki2012_table1.csv').write_text(text)
     (tmp_path / 'v.yaml').write_text(src)
-    try:
-        load_vessel(tmp_path / 'v.yaml')
-    except VesselError as exc:
-        assert_clean(str(exc), [text])
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')          # no overflow on the way (a 1e300 cell was a RuntimeWarning)
+        try:
+            vessel = load_vessel(tmp_path / 'v.yaml')
+        except VesselError as exc:
+            assert_clean(str(exc), [text])
+            return
+        rao = compute_rao(vessel.table_coefficients())
+    assert np.all(np.isfinite(rao.Z4c)) and np.all(np.isfinite(rao.Z6c))     # a loaded vessel: finite RAOs
 
 
 BOX = {'format': 'rollyaw_hull/1', 'name': 'box', 'rho': 1025.0, 'g': 9.81,

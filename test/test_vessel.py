@@ -1,5 +1,6 @@
 """Vessel file loading, validation, unit conversion and interpolation policy."""
 import shutil
+import warnings
 
 import numpy as np
 import pytest
@@ -136,6 +137,66 @@ def test_loader_names_the_row(variant, csv_edit, message):
     with pytest.raises(VesselError, match=message) as info:
         load_vessel(path)
     assert 'baghfalaki2012_table1.csv' in str(info.value)
+
+
+# Finite but absurd numbers (a units slip, a fuzzed file): before, each of these loaded and gave NaN RAOs
+# (or raised a RuntimeWarning from the positive-definiteness check) instead of a named refusal.
+ABSURD_DOCS = [
+    (lambda d: d['particulars'].update(mass=1e300), r"'particulars.mass'.*at most 1e\+16 kg"),
+    (lambda d: d['particulars'].update(gm=1e300), r"'particulars.gm'.*at most 10000 m"),
+    (lambda d: d['particulars'].update(g=1e300), r"'particulars.g'.*at most 100 m/s\^2"),
+    (lambda d: d['particulars'].update(length=1e300), r"'particulars.length'.*at most 10000 m"),
+    (lambda d: d['inertia'].update(i44=1e300), r"'inertia.i44'.*at most 1e\+24 kg m\^2"),
+    (lambda d: d['inertia'].update(i46=-1e300), r"'inertia.i46'.*at most 1e\+24 kg m\^2"),
+    (lambda d: (d['inertia'].pop('i66'), d['inertia'].update(r66=1e200)), r"'inertia.r66'.*at most 10000 m"),
+    (lambda d: d['excitation']['normalized'].update(f4=[1e300] * 12), r"'excitation.normalized.f4' row 1: gives an"),
+    (lambda d: d.update(viscous_roll_damping={'quadratic': 1e300}), r"'viscous_roll_damping'.*B44q = 1e\+303"),
+    (lambda d: d.update(viscous_roll_damping={'linear': 1e300}), r"'viscous_roll_damping'.*the linear parts"),
+]
+ABSURD_TABLES = [
+    (lambda ls: [ln.replace('0.60,839804', '0.60,1e300') for ln in ls], r"'A44' row 5: must be at most 1e\+24"),
+    (lambda ls: [ln.replace(',2295000', ',1e150') for ln in ls], r"'B66' row 1: must be at most 1e\+26"),
+    (lambda ls: [ln.replace('1.20,', '1e300,') for ln in ls], r"'omega' row 12: must be at most 100 rad/s"),
+]
+
+
+@pytest.mark.parametrize('edit,message', ABSURD_DOCS)
+def test_numbers_far_beyond_any_vessel_are_refused_by_name(variant, edit, message):
+    path = variant(edit)
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')          # no overflow RuntimeWarning on the way to the refusal
+        with pytest.raises(VesselError, match=message):
+            load_vessel(path)
+
+
+@pytest.mark.parametrize('csv_edit,message', ABSURD_TABLES)
+def test_table_values_far_beyond_any_vessel_are_refused_by_name(variant, csv_edit, message):
+    path = variant(lambda d: None, csv_edit=csv_edit)
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        with pytest.raises(VesselError, match=message):
+            load_vessel(path)
+
+
+def test_the_finite_backstop_names_what_overflowed(vessel):
+    # Past every per-field bound (not reachable from a file with the bounds above; a hand-built Vessel can):
+    # what is not finite in the equations of motion is named, never returned as NaN RAOs.
+    import dataclasses
+
+    from rollyaw_ros.io.vessel_file import _check_finite
+    _check_finite(vessel, 'v.yaml')                                    # the default passes
+    with pytest.raises(VesselError, match=r"'particulars': C44 = mass g GM is not finite"):
+        _check_finite(dataclasses.replace(vessel, gm=float('inf')), 'v.yaml')
+    # Undamped, uncoupled by mass (I46 = A46 at row 4) and exactly at resonance there (mass = g = 1 so that
+    # C44 = GM = w^2 m44 in floating point): the determinant is 0 and the RAO not finite.
+    zero = np.zeros_like(vessel.omega)
+    undamped = dataclasses.replace(vessel, table=dict(vessel.table, B44=zero, B46=zero, B66=zero), mass=1.0, g=1.0,
+                                   I46=float(vessel.table['A46'][4]))
+    coef = undamped.table_coefficients()
+    w = float(coef.omega[4])
+    resonant = dataclasses.replace(undamped, gm=float((w * w) * coef.m44[4]))
+    with pytest.raises(VesselError, match=r"'coefficients': the coupled RAO Z4c, Z6c is not finite"):
+        _check_finite(resonant, 'v.yaml')
 
 
 def test_loader_rejects_bad_yaml(variant):

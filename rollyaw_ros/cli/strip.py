@@ -8,7 +8,8 @@ import math
 import numpy as np
 
 from ..core.errors import excerpt
-from ..io.hull_file import MAX_G_M_PER_S2, MAX_I46_KG_M2, MAX_LENGTH_M, MAX_RHO_KG_PER_M3, load_hull
+from ..io.files import MAX_G_M_PER_S2, MAX_LENGTH_M, MAX_RHO_KG_PER_M3
+from ..io.hull_file import MAX_I46_KG_M2, load_hull
 from ..io.vessel_file import load_vessel, write_vessel
 from ..strip.integrate import build_vessel, integrate, panel_summary
 from ..strip.viscous import fraction_of_critical, ikeda

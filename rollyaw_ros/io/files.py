@@ -18,6 +18,13 @@ MAX_FILE_BYTES = 4 * 1024 * 1024     # default size limit of a vessel, hull or s
 MAX_DATA_BYTES = 256 * 1024 * 1024   # a recording to replay, a mesh or NetCDF dataset another library parses
 FILE_EXCERPT = 24                    # characters of a value from a file quoted in an error (repr, quotes included)
 MAX_PATH_TEXT = 160                  # a longer (or unprintable) path is shown as an excerpt
+# Magnitude bounds far beyond any ship (a 10 km hull) that keep the hydrostatics, the equations of motion and
+# the panel method finite; the hull and vessel files share them (SI units).
+MAX_LENGTH_M = 1e4                   # |x|, |y|, |z|, length, beam, draught, KG, zg, GM, radii of gyration, m
+MAX_RHO_KG_PER_M3 = 1e4              # rho, kg/m^3
+MAX_G_M_PER_S2 = 100.0               # g, m/s^2
+MAX_MASS_KG = 1e16                   # displacement: (10 km)^3 of water ten times denser than the sea, kg
+MAX_INERTIA_KG_M2 = 1e24             # |I44|, |I66|, |I46| of a vessel file: MAX_MASS_KG * MAX_LENGTH_M^2, kg m^2
 _NAME = re.compile(r'[A-Za-z_][A-Za-z0-9_]{0,19}')       # shown as is: shorter than FILE_EXCERPT
 
 

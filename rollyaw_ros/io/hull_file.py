@@ -26,7 +26,17 @@ import numpy as np
 
 from ..core.errors import bounded
 from ..strip.hull import Hull, HullError, Section, lewis_section, thin_section, validate_offsets
-from .files import MAX_FILE_BYTES, keys_text, kind_of, path_text, quote, read_text_limited
+from .files import (
+    MAX_FILE_BYTES,
+    MAX_G_M_PER_S2,
+    MAX_LENGTH_M,
+    MAX_RHO_KG_PER_M3,
+    keys_text,
+    kind_of,
+    path_text,
+    quote,
+    read_text_limited,
+)
 from .safe_yaml import load_yaml
 
 FORMAT = 'rollyaw_hull/1'
@@ -36,11 +46,7 @@ SECTION_KEYS = {'x', 'offsets', 'lewis', 'thin', 'empty'}
 LEWIS_KEYS = {'beam', 'draught', 'area_coefficient'}
 MASS_KEYS = {'kg', 'r44', 'r66', 'i46'}
 MAX_TEXT_CHARS = 20_000     # characters of the name or provenance
-# Magnitude bounds far beyond any ship (a 10 km hull) that keep the hydrostatics and the panel method finite.
-MAX_LENGTH_M = 1e4          # |x|, |y|, |z|, beam, draught, KG, radii of gyration, m
-MAX_I46_KG_M2 = 1e16        # |I46|, kg m^2
-MAX_RHO_KG_PER_M3 = 1e4     # rho, kg/m^3
-MAX_G_M_PER_S2 = 100.0      # g, m/s^2
+MAX_I46_KG_M2 = 1e16        # |I46| of a hull file, kg m^2 (the other magnitude bounds: files.MAX_*)
 
 
 def _fault(message):

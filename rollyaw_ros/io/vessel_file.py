@@ -15,6 +15,7 @@ import numpy as np
 import yaml
 
 from ..core.errors import bounded
+from ..core.rao import compute_rao
 from ..core.vessel import (
     EXCITATION_COLUMNS,
     OPTIONAL_COLUMNS,
@@ -23,7 +24,19 @@ from ..core.vessel import (
     VesselError,
     damping_warnings,
 )
-from .files import MAX_FILE_BYTES, keys_text, kind_of, path_text, quote, read_text_limited
+from .files import (
+    MAX_FILE_BYTES,
+    MAX_G_M_PER_S2,
+    MAX_INERTIA_KG_M2,
+    MAX_LENGTH_M,
+    MAX_MASS_KG,
+    MAX_RHO_KG_PER_M3,
+    keys_text,
+    kind_of,
+    path_text,
+    quote,
+    read_text_limited,
+)
 from .safe_yaml import MAX_NUMBER_CHARS, load_yaml
 
 FORMAT = 'rollyaw_vessel/1'
@@ -39,6 +52,14 @@ TOP_KEYS = {'format', 'name', 'provenance', 'units', 'particulars', 'inertia', '
             'viscous_roll_damping'}
 PARTICULAR_KEYS = {'length', 'beam', 'draught', 'mass', 'zg', 'kg', 'gm', 'rho', 'g'}
 INERTIA_KEYS = {'i44', 'i66', 'i46', 'r44', 'r66'}
+# (bound in SI, unit) of every particular: far beyond any ship, so the equations of motion stay finite.
+PARTICULAR_LIMITS = {**{k: (MAX_LENGTH_M, 'm') for k in ('length', 'beam', 'draught', 'zg', 'kg', 'gm')},
+                     'mass': (MAX_MASS_KG, 'kg'), 'rho': (MAX_RHO_KG_PER_M3, 'kg/m^3'), 'g': (MAX_G_M_PER_S2, 'm/s^2')}
+MAX_OMEGA_RAD_S = 100.0        # table frequencies, rad/s: deep-water wavelength 2 pi g / omega^2 = 6 mm
+# (bound in SI, unit) per kind of table column: added inertia as the inertia; damping up to 100 rad/s times
+# that; exciting moment up to a 10 km hull's restoring (MAX_MASS_KG g MAX_LENGTH_M) times a wave slope 1e4 rad/m.
+TABLE_LIMITS = {'inertia': (MAX_INERTIA_KG_M2, 'kg m^2'), 'damping': (100 * MAX_INERTIA_KG_M2, 'kg m^2/s'),
+                'moment': (1e4 * MAX_MASS_KG * MAX_G_M_PER_S2 * MAX_LENGTH_M, 'N m per m')}
 
 
 MAX_NAME_CHARS = 200           # characters of a vessel's name
@@ -181,6 +202,9 @@ def _parse_table(source, spec, base_dir, units, max_bytes=MAX_FILE_BYTES):
     for i in range(len(omega)):
         if omega[i] <= 0:
             raise _fault(where, 'omega', f'must be > 0 rad/s, got {omega[i]:g}', row=i + 1)
+        if omega[i] > MAX_OMEGA_RAD_S:
+            raise _fault(where, 'omega', f'must be at most {MAX_OMEGA_RAD_S:g} rad/s (a 6 mm wave), got '
+                         f'{omega[i]:g}', row=i + 1)
         if i and omega[i] <= omega[i - 1]:
             kind = 'duplicate' if omega[i] == omega[i - 1] else 'decreasing'
             raise _fault(where, 'omega', f'{kind} frequency {omega[i]:g} after {omega[i - 1]:g}: '
@@ -198,6 +222,13 @@ def _parse_table(source, spec, base_dir, units, max_bytes=MAX_FILE_BYTES):
     for c, values in data.items():
         kind = allowed[c]
         si[c] = values * factors[kind] if kind in factors else values
+        if kind in TABLE_LIMITS:
+            limit, unit = TABLE_LIMITS[kind]
+            over = np.abs(si[c]) > limit
+            if np.any(over):
+                i = int(np.argmax(over))
+                raise _fault(where, c, f'must be at most {limit:g} {unit} in magnitude (SI), got {si[c][i]:g}: '
+                             'far beyond any vessel (check the units)', row=i + 1)
     return si, where
 
 
@@ -224,7 +255,14 @@ def _parse_excitation(source, spec, table, units, m44, m66):
                          f'must be a list with one value per table row ({n})')
         arr = np.array([_number(source, f'excitation.normalized.{key}', v, row=i + 1)
                         for i, v in enumerate(values)])
-        out.append(arr * m)
+        with np.errstate(over='ignore'):            # inf: refused just below
+            moment = arr * m
+        limit, unit = TABLE_LIMITS['moment']
+        if not np.all(np.abs(moment) <= limit):
+            i = int(np.argmin(np.abs(moment) <= limit))
+            raise _fault(source, f'excitation.normalized.{key}', f'gives an exciting moment of {moment[i]:g} {unit}; '
+                         f'at most {limit:g} {unit} (SI): far beyond any vessel (check the units)', row=i + 1)
+        out.append(moment)
     phase = np.radians(_number(source, 'excitation.normalized.phase_deg', norm['phase_deg']))
     return out[0] * np.exp(1j * phase), out[1] * np.exp(1j * phase)
 
@@ -289,6 +327,12 @@ def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BY
     zg = num['zg'] if 'zg' in num else num['kg'] - num['draught']
     mass = num['mass'] * fac['mass']
     rho = num['rho'] * fac['density']
+    si = dict(num, mass=mass, rho=rho)
+    for k in part:
+        limit, unit = PARTICULAR_LIMITS[k]
+        if abs(si[k]) > limit:
+            raise _fault(source, f'particulars.{k}', f'must be at most {limit:g} {unit} in magnitude (SI), '
+                         f'got {si[k]:g}: far beyond any vessel (check the units)')
 
     inert = _mapping(source, 'inertia', doc['inertia'], INERTIA_KEYS)
     inertia = {}
@@ -298,19 +342,29 @@ def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BY
             raise _fault(source, 'inertia', f"give exactly one of 'i{axis}' (moment of inertia) or "
                          f"'r{axis}' (radius of gyration, m)")
         if has_i:
-            inertia[axis] = _number(source, f'inertia.i{axis}', inert[f'i{axis}'], positive=True) * fac['inertia']
+            key = f'i{axis}'
+            inertia[axis] = _number(source, f'inertia.{key}', inert[key], positive=True) * fac['inertia']
         else:
-            inertia[axis] = mass * _number(source, f'inertia.r{axis}', inert[f'r{axis}'], positive=True) ** 2
+            key = f'r{axis}'
+            radius = _number(source, f'inertia.{key}', inert[key], positive=True)
+            if radius > MAX_LENGTH_M:
+                raise _fault(source, f'inertia.{key}', f'must be at most {MAX_LENGTH_M:g} m, got {radius:g}: far '
+                             'beyond any vessel')
+            inertia[axis] = mass * radius ** 2
+        _check_inertia(source, f'inertia.{key}', inertia[axis])
     if 'i46' not in inert:
         raise _fault(source, 'inertia', "missing 'i46' (roll-yaw product of inertia; write 0 if none)")
     i46 = _number(source, 'inertia.i46', inert['i46']) * fac['inertia']
+    _check_inertia(source, 'inertia.i46', i46)
 
     table, where = _parse_table(source, doc['coefficients'], base_dir, units, max_bytes)
     table.setdefault('B44_visc', np.zeros_like(table['omega']))
     m44, m66 = inertia['44'] + table['A44'], inertia['66'] + table['A66']
     m46 = -i46 + table['A46']
+    with np.errstate(over='ignore', invalid='ignore'):      # an overflow is inf (or NaN): refused here or below
+        det = m44 * m66 - m46 ** 2
     for i in range(len(m44)):
-        if m44[i] <= 0 or m66[i] <= 0 or m44[i] * m66[i] - m46[i] ** 2 <= 0:
+        if not (m44[i] > 0 and m66[i] > 0 and det[i] > 0):
             raise _fault(where, 'A44/A46/A66', 'the virtual-mass matrix M + A is not positive definite '
                          f'at omega {table["omega"][i]:g} rad/s', row=i + 1)
     f4, f6 = _parse_excitation(source, doc.get('excitation'), table, units, m44, m66)
@@ -327,7 +381,35 @@ def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BY
     if 'viscous_roll_damping' in doc:
         from .viscous_block import with_viscous
         vessel = with_viscous(vessel, doc['viscous_roll_damping'], source, where, base_dir, fac)
+    _check_finite(vessel, source)
     return vessel
+
+
+def _check_inertia(source, fieldname, value):
+    if abs(value) > MAX_INERTIA_KG_M2:
+        raise _fault(source, fieldname, f'gives an inertia of {value:g} kg m^2; at most {MAX_INERTIA_KG_M2:g} '
+                     'kg m^2 in magnitude (SI): far beyond any vessel (check the units)')
+
+
+def _check_finite(vessel, source):
+    """Refuse a vessel whose equations of motion are not finite at a table row (where the interpolants are exact).
+
+    The per-field bounds keep every number far from overflow; this is the backstop for what they cannot see (an
+    undamped resonance exactly at a row makes the determinant 0). Before the bounds, a mass of 1e300 t loaded
+    and gave NaN RAOs everywhere downstream: a silently wrong number.
+    """
+    with np.errstate(all='ignore'):
+        coef = vessel.table_coefficients()
+        rao = compute_rao(coef)
+        derived = (('C44 = mass g GM', 'particulars', vessel.C44),
+                   ('m44 = I44 + A44', 'inertia.i44', coef.m44), ('m66 = I66 + A66', 'inertia.i66', coef.m66),
+                   ('the exciting moments F4, F6', 'excitation', (coef.F4, coef.F6)),
+                   ('the coupled RAO Z4c, Z6c', 'coefficients', (rao.Z4c, rao.Z6c)),
+                   ('the uncoupled RAO Z4, Z6', 'coefficients', (rao.Z4, rao.Z6)))
+        for what, fieldname, value in derived:
+            if not np.all(np.isfinite(value)):
+                raise _fault(source, fieldname, f'{what} is not finite in double precision: a number in the file '
+                             'is many orders of magnitude beyond any vessel (check its units)')
 
 
 def vessel_to_dict(vessel):

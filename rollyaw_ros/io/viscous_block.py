@@ -13,10 +13,12 @@ from pathlib import Path
 import numpy as np
 
 from ..core.vessel import ViscousRollDamping, damping_warnings
-from .vessel_file import _fault, _mapping, _number
+from .vessel_file import TABLE_LIMITS, _fault, _mapping, _number
 
 VISCOUS_KEYS = {'source', 'quadratic', 'quadratic_from_fraction_of_critical', 'linear',
                 'linear_fraction_of_critical', 'ikeda_hull'}
+# |B44q| bound, N m s^2: 100 times the damping bound, i.e. that damping at a roll rate of 0.01 rad/s.
+MAX_QUADRATIC = 100 * TABLE_LIMITS['damping'][0]
 
 
 def with_viscous(vessel, spec, source, where, base_dir, fac):
@@ -67,6 +69,13 @@ def with_viscous(vessel, spec, source, where, base_dir, fac):
         linear += fric
         parts.append(('ikeda_eddy', q, 'N m s^2', f'Ikeda eddy making from {spec["ikeda_hull"]}'))
         parts.append(('ikeda_friction', fric, 'kg m^2/s', 'Kato friction (Ikeda), per table row'))
+    if not b44q <= MAX_QUADRATIC:           # also NaN
+        raise _fault(source, name, f'the quadratic parts add up to B44q = {b44q:g} N m s^2; at most '
+                     f'{MAX_QUADRATIC:g} N m s^2 (SI): far beyond any vessel (check the units)')
+    limit = TABLE_LIMITS['damping'][0]
+    if not np.all(linear <= limit):
+        raise _fault(source, name, f'the linear parts add up to {np.max(linear):g} kg m^2/s; at most {limit:g} '
+                     'kg m^2/s (SI): far beyond any vessel (check the units)')
     table = dict(vessel.table)
     table['B44_visc'] = vessel.table['B44_visc'] + linear
     viscous = ViscousRollDamping(B44q=b44q, linear=linear, components=tuple(parts),
