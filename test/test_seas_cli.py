@@ -88,6 +88,9 @@ def test_bad_spectrum_file_names_file_and_row(tmp_path):
     bad.write_text('w,S\n0.5,1\n')
     status, _, err = run_cli('spectrum', '--spectrum', bad)
     assert status == 2 and 'omega_rad_per_s' in err
+    bad.write_text('omega_rad_per_s,S_m2_s_per_rad\n0.3,1e300\n0.8,1e300\n')      # the units slip of a file
+    status, _, err = run_cli('spectrum', '--spectrum', bad)                           # (before: Hs 3e150 m)
+    assert status == 2 and 'Hs = 4 sqrt(m0) is above the physical maximum 30 m' in err
 
 
 def test_plot_spectrum(tmp_path):

@@ -10,6 +10,7 @@ import pytest
 
 from rollyaw_ros.analysis.seas_mc import linear_records, nonlinear_records, record_statistics
 from rollyaw_ros.core.damping import equivalent_vessel
+from rollyaw_ros.core.errors import InputError
 from rollyaw_ros.core.rao import coupled_rao
 from rollyaw_ros.core.seastate import RegularWave, SpectralSea, TabulatedSpectrum
 from rollyaw_ros.core.spectra import jonswap_cumulative
@@ -100,6 +101,20 @@ def test_grid_refinement_converges(damped):
     a = response_statistics(damped, sea, points=1001)
     b = response_statistics(damped, sea, points=16001)
     assert a.roll_m0 == pytest.approx(b.roll_m0, rel=2e-4) and a.roll_m2 == pytest.approx(b.roll_m2, rel=2e-4)
+
+
+def test_a_tabulated_spike_narrower_than_the_grid_is_resolved_or_refused(vessel):
+    # Before: the grid's refinement compared the grid with itself, so a peak between two grid points was
+    # missed and reported as a calm sea (roll 0) with its energy counted neither inside nor outside the table.
+    narrow = TabulatedSpectrum([0.6, 0.6005, 0.601], [0.0, 40.0, 0.0])         # 1 mrad/s wide: refined for
+    st = response_statistics(vessel, narrow, points=101)
+    assert st.wave_m0_in_table == pytest.approx(narrow.m0, rel=1e-2) and st.roll_m0 > 0
+    w = vessel.omega[3]
+    spike = TabulatedSpectrum([w - 1e-9, w, w + 1e-9, 1.0, 1.1], [0.0, 1e9, 0.0, 0.0, 1e-3])   # 2 nrad/s wide
+    with pytest.raises(InputError, match=r'narrower than the finest frequency grid .*inside the table is 1 m\^2'):
+        response_statistics(vessel, spike)
+    calm = TabulatedSpectrum([0.5, 0.6], [1e-320, 0.0])                      # subnormal: calm, not a spike
+    assert response_statistics(vessel, calm).roll_m0 == 0.0
 
 
 def test_bad_inputs(vessel):

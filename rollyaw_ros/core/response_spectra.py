@@ -123,8 +123,8 @@ def wave_energy_split(sea, grid):
     total = float(sea.m0)
     lo, hi = float(grid.omega[0]), float(grid.omega[-1])
     if hasattr(sea, 'density'):            # tabulated: exact integrals of the interpolant outside
-        below = _tab_integral(sea, 0.0, lo)
-        above = _tab_integral(sea, hi, math.inf)
+        below = tabulated_integral(sea, 0.0, lo)
+        above = tabulated_integral(sea, hi, math.inf)
     else:
         wl = np.linspace(1e-6, lo, 4001)
         below = float(np.trapezoid(sea.spectrum(wl), wl))
@@ -134,7 +134,8 @@ def wave_energy_split(sea, grid):
     return inside, total, below / total, above / total
 
 
-def _tab_integral(sea, a, b):
+def tabulated_integral(sea, a, b):
+    """The exact integral of a :class:`TabulatedSpectrum`'s linear interpolant over [a, b] (rad/s), m^2."""
     w, s = sea.omega, sea.density
     pts = np.concatenate([[max(a, w[0])], w[(w > a) & (w < b)], [min(b, w[-1])]])
     if pts[-1] <= pts[0]:

@@ -13,6 +13,8 @@ import numpy as np
 from .errors import InputError
 from .spectra import check_sea, jonswap, jonswap_normalization
 
+MAX_SIGNIFICANT_HEIGHT_M = 30.0   # above the largest significant wave heights ever measured (~19-20 m)
+
 
 @dataclass(frozen=True)
 class RegularWave:
@@ -105,7 +107,12 @@ class TabulatedSpectrum:
         s.flags.writeable = False
         object.__setattr__(self, 'omega', w)
         object.__setattr__(self, 'density', s)
-        object.__setattr__(self, '_m0', float(np.trapezoid(s, w)))
+        # the trapezoid rule on densities scaled by their maximum: no overflow for any finite input but a sum
+        # beyond the float range, which is inf (callers refuse Hs above MAX_SIGNIFICANT_HEIGHT_M)
+        peak = float(s.max())
+        with np.errstate(over='ignore'):
+            m0 = peak * float(np.trapezoid(s / peak, w)) if peak > 0 else 0.0
+        object.__setattr__(self, '_m0', m0)
 
     @property
     def m0(self):

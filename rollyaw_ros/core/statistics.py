@@ -29,10 +29,23 @@ import numpy as np
 
 from .damping import equivalent_vessels
 from .errors import InputError
-from .response_spectra import DEFAULT_POINTS, MAX_POINTS, REFINE_RTOL, RollYawResponse, SpectralGrid, wave_energy_split
+from .response_spectra import (
+    DEFAULT_POINTS,
+    MAX_POINTS,
+    REFINE_RTOL,
+    RollYawResponse,
+    SpectralGrid,
+    tabulated_integral,
+    wave_energy_split,
+)
 from .seastate import SpectralSea, TabulatedSpectrum, is_spectral
 
 DEFAULT_DURATION = 3600.0     # s
+# A tabulated sea's m0 inside the table, on the grid, must match the exact integral of its interpolant to this
+# (relative, or 1e-6 of its whole m0, at least CALM_M0): a spike narrower than the grid is refined for, or
+# refused, never missed.
+WAVE_RTOL = 1e-2
+CALM_M0 = 1e-13               # m^2 (Hs 1.3e-6 m): an absolute floor of that tolerance, a calm sea
 
 
 @dataclass(frozen=True)
@@ -189,6 +202,9 @@ def response_statistics(vessel, sea, duration=DEFAULT_DURATION, angle=None, poin
         raise InputError(f'angle must be a finite number > 0 rad, got {angle!r}')
     points = int(points) | 1
     grid = SpectralGrid.over(vessel, points)
+    lo, hi = vessel.omega_range
+    exact = np.array([tabulated_integral(s, lo, hi) if isinstance(s, TabulatedSpectrum) else np.nan for s in seas])
+    tolerance = np.maximum(WAVE_RTOL * np.maximum(exact, 1e-6 * np.array([s.m0 for s in seas])), CALM_M0)
     while True:
         pairs = equivalent_vessels(vessel, seas, grid)
         b44_eq = np.array([info.B44_eq for _, info in pairs])
@@ -201,9 +217,16 @@ def response_statistics(vessel, sea, duration=DEFAULT_DURATION, angle=None, poin
         change = max(float(np.max(np.abs(coarse.moment(c_roll, n) / np.where(grid.moment(s_roll, n) > 0,
                                                                             grid.moment(s_roll, n), 1.0) - 1.0)))
                      for n in (0, 2))
-        if change <= REFINE_RTOL or grid.points * 2 - 1 > MAX_POINTS:
+        unresolved = np.abs(grid.moment(wave, 0) - exact) > tolerance      # NaN (not tabulated): False
+        if (change <= REFINE_RTOL and not unresolved.any()) or grid.points * 2 - 1 > MAX_POINTS:
             break
         grid = grid.finer()
+    if unresolved.any():
+        k = int(np.argmax(unresolved))
+        step = float(grid.omega[1] - grid.omega[0])
+        raise InputError(f'{seas[k].name}: narrower than the finest frequency grid ({step:.3g} rad/s): its m0 '
+                         f'inside the table is {exact[k]:.4g} m^2, the grid sees {float(grid.moment(wave, 0)[k]):.4g}'
+                         ' m^2; tabulate it at that resolution or coarser')
     r0, r2, r4 = _moments(grid, s_roll)
     y0, y2, y4 = _moments(grid, s_yaw)
     split = [wave_energy_split(s, grid) for s in seas]

@@ -1,7 +1,7 @@
 """Tabulated wave spectra as CSV: columns ``omega_rad_per_s`` and ``S_m2_s_per_rad`` (one-sided).
 
 ``#`` lines are comments; other columns are not allowed. Faults name the file, column and row, never echo
-the file's content beyond a number.
+the file's content beyond a number. Hs = 4 sqrt(m0) must be at most 30 m, the bound of the node's wave topics.
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from ..core.seastate import TabulatedSpectrum
+from ..core.seastate import MAX_SIGNIFICANT_HEIGHT_M, TabulatedSpectrum
 from .files import path_text, read_text_limited
 
 COLUMNS = ('omega_rad_per_s', 'S_m2_s_per_rad')
@@ -54,9 +54,13 @@ def load_spectrum(path):
                 raise SpectrumError(f'{shown}: column {COLUMNS[j]!r} row {i}: must be finite')
             values[i - 1, j] = v
     try:
-        return TabulatedSpectrum(values[:, 0], values[:, 1], name=str(path))
+        sea = TabulatedSpectrum(values[:, 0], values[:, 1], name=str(path))
     except ValueError as exc:
         raise SpectrumError(str(exc)) from None
+    if not sea.m0 <= (MAX_SIGNIFICANT_HEIGHT_M / 4.0) ** 2:        # the bound of the node's wave topics
+        raise SpectrumError(f'{shown}: Hs = 4 sqrt(m0) is above the physical maximum {MAX_SIGNIFICANT_HEIGHT_M:g} '
+                            f'm (m0 {sea.m0:.3g} m^2; check the units: m^2 s/rad)')
+    return sea
 
 
 def write_spectrum(path, omega, density, header=''):

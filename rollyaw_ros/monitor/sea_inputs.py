@@ -26,10 +26,9 @@ import math
 import numpy as np
 
 from ..core.errors import bounded, excerpt
-from ..core.seastate import RegularWave, SpectralSea, TabulatedSpectrum
+from ..core.seastate import MAX_SIGNIFICANT_HEIGHT_M, RegularWave, SpectralSea, TabulatedSpectrum
 from .inputs import SEA_REJECT_CLASSES, _is_float, check_wave_height  # noqa: F401 - SEA_REJECT_CLASSES re-exported
 
-MAX_SIGNIFICANT_HEIGHT_M = 30.0   # above the largest significant wave heights ever measured (~19-20 m)
 CALM_SIGNIFICANT_HEIGHT_M = 1e-6  # m: below this the sea is calm (Hs = 0)
 MIN_PEAK_PERIOD_S = 1.0           # s: shorter peaks are ripples, not a sea a ship rolls in
 MAX_PEAK_PERIOD_S = 40.0          # s: longer than any swell peak period observed (~25-30 s)
@@ -94,15 +93,11 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
                                               f'after {w[i - 1]:g} rad/s)')
     if np.any(s < 0.0):
         return bad('spectrum_negative', f'density {float(s.min()):g} m^2 s/rad is negative')
-    # m0 by the trapezoid rule on densities scaled by their maximum: no overflow for any finite input
-    peak = float(s.max())
-    with np.errstate(over='ignore'):            # a sum beyond the float range is inf: refused below
-        m0 = peak * float(np.trapezoid(s / peak, w)) if peak > 0 else 0.0
-    if not m0 <= (MAX_SIGNIFICANT_HEIGHT_M / 4.0) ** 2:
-        return bad('spectrum_too_large', f'Hs = 4 sqrt(m0) is above the physical maximum '
-                                         f'{MAX_SIGNIFICANT_HEIGHT_M:g} m (m0 {m0:.3g} m^2)')
-    lo, hi = vessel.omega_range
     sea = TabulatedSpectrum(w, s, name=topic)
+    if not sea.m0 <= (MAX_SIGNIFICANT_HEIGHT_M / 4.0) ** 2:          # m0 is inf beyond the float range
+        return bad('spectrum_too_large', f'Hs = 4 sqrt(m0) is above the physical maximum '
+                                         f'{MAX_SIGNIFICANT_HEIGHT_M:g} m (m0 {sea.m0:.3g} m^2)')
+    lo, hi = vessel.omega_range
     inside = np.linspace(max(lo, w[0]), min(hi, w[-1]), 201) if w[0] < hi and w[-1] > lo else None
     if inside is None or not float(np.trapezoid(sea.spectrum(inside), inside)) > 0.0:
         return bad('spectrum_outside_table', f'no energy inside the table of {vessel.name} [{lo:g}, {hi:g}] '
