@@ -143,6 +143,24 @@ def test_a_tabulated_spectrum_is_used_and_its_statistics_equal_the_core(rig, vis
     assert got['wave_above_table_fraction'] > 0                   # 1.2-1.5 rad/s is outside the table: reported
 
 
+@pytest.mark.parametrize('rig', [dict(VISCOUS, sea_mode='spectral')], indirect=True)
+def test_a_spectrum_the_statistics_cannot_resolve_is_a_warning_not_a_silent_calm(rig, viscous):
+    # A peak 2 nrad/s wide plus a little energy at 1.0-1.1 rad/s: a valid message, but narrower than the finest
+    # statistics grid. Before: read as a calm sea (roll 0) and applied without a word.
+    pubs = spectral_publishers(rig)
+    w = float(viscous.omega[3])
+    pubs['spectrum'].publish(spectrum_message([w - 1e-9, w, w + 1e-9, 1.0, 1.1], [0.0, 1e9, 0.0, 0.0, 1e-3]))
+    st = rig.fresh_status('model', lambda s: 'sea_statistics_error' in values(s), timeout=20.0)
+    assert level_of(st) in (1, 3) and st.message.startswith('sea state not applied (')
+    assert 'narrower than the finest frequency grid' in values(st)['sea_statistics_error']
+    assert rig.probe.count('sea_statistics') == 0 and rig.node._result is None       # nothing was applied
+    good = np.linspace(0.3, 1.2, 46)
+    pubs['spectrum'].publish(spectrum_message(good, SpectralSea(2.0, 9.0).spectrum(good)))
+    assert rig.until(lambda: rig.probe.count('sea_statistics'), timeout=20.0)
+    st = rig.fresh_status('model', lambda s: level_of(s) != 3)
+    assert 'sea_statistics_error' not in values(st) and not st.message.startswith('sea state not applied')
+
+
 BAD_SPECTRAL = [
     ('hs', math.nan, 'significant_height_nonfinite', 'not finite'),
     ('hs', -1.0, 'significant_height_negative', 'negative'),

@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from ..core.errors import bounded, excerpt
+from ..core.response_spectra import tabulated_integral
 from ..core.seastate import MAX_SIGNIFICANT_HEIGHT_M, RegularWave, SpectralSea, TabulatedSpectrum
 from .inputs import SEA_REJECT_CLASSES, _is_float, check_wave_height  # noqa: F401 - SEA_REJECT_CLASSES re-exported
 
@@ -98,8 +99,7 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
         return bad('spectrum_too_large', f'Hs = 4 sqrt(m0) is above the physical maximum '
                                          f'{MAX_SIGNIFICANT_HEIGHT_M:g} m (m0 {sea.m0:.3g} m^2)')
     lo, hi = vessel.omega_range
-    inside = np.linspace(max(lo, w[0]), min(hi, w[-1]), 201) if w[0] < hi and w[-1] > lo else None
-    if inside is None or not float(np.trapezoid(sea.spectrum(inside), inside)) > 0.0:
+    if not tabulated_integral(sea, lo, hi) > 0.0:            # exact: a narrow peak is not missed
         return bad('spectrum_outside_table', f'no energy inside the table of {vessel.name} [{lo:g}, {hi:g}] '
                                              'rad/s')
     return sea, None

@@ -34,6 +34,16 @@ class Status:
     values: tuple
 
 
+def with_sea_error(status, error):
+    """``status`` (the model status) with the sea model's last failure, if any: at least WARN, saying the
+    sea state was not applied, and the error as ``sea_statistics_error``. The next success clears it.
+    """
+    if not error:
+        return status
+    return Status(max(status.level, WARN), bounded(f'sea state not applied ({error}); {status.message}'),
+                  status.values + (('sea_statistics_error', error),))     # STALE (3) stays STALE
+
+
 def resonance_status(res, response, amplitude, band, warning_angle, limit_angle, wave_stale):
     """The resonance status of the current sea (``res`` a :class:`~.resonance.Resonance` or None before the
     first valid sea state; ``response`` the :class:`~.response.Response` at its frequency).

@@ -313,8 +313,9 @@ class RollYawNode(SeaSide, SeaEstimateSide, Reconfigure, Node):
         return [
             ('resonance', self._resonance_status(t)),
             ('inputs', st.inputs_status(inputs, self._counters, p['use_imu'], p['imu_required'])),
-            ('model', st.model_status(self._vessel, p['case'], self._cache, self._response, est, self._counters,
-                                      p['use_imu'], extra=self._vessel_values() + self._estimate_values(t))),
+            ('model', st.with_sea_error(st.model_status(
+                self._vessel, p['case'], self._cache, self._response, est, self._counters, p['use_imu'],
+                extra=self._vessel_values() + self._estimate_values(t)), self._sea_model.last_error)),
             ('stability', self._stability_status()),
         ]
 

@@ -25,6 +25,7 @@ class SeaSide:
         self._sea_model = new_sea_model(self._vessel, self._p)
         self._result = None           # monitor.sea_model.SeaResult in use
         self._requested = None        # the spectral sea submitted to the worker last
+        self._sea_error_logged = ''   # the worker's last failure, once logged
         self._rao_sent = False        # rollyaw/rao published while handling the current message
 
     # ------------------------------------------------------------------------------------------ callbacks
@@ -84,6 +85,7 @@ class SeaSide:
             return
         if isinstance(sea, RegularWave):
             self._requested = None
+            self._sea_model.last_error = ''      # a failed spectral sea is no longer the one in question
             if force or self._result is None or self._result.sea != sea:
                 self._use_result(t, self._sea_model.regular(sea))
         elif force or sea != self._requested:
@@ -99,6 +101,10 @@ class SeaSide:
         result = self._sea_model.poll()
         if result is not None and result.sea == self._requested:
             self._use_result(t, result)
+        error = self._sea_model.last_error
+        if error and error != self._sea_error_logged:    # once per failure; the model status keeps it
+            self.get_logger().warning(f'sea state not applied: {error}')
+        self._sea_error_logged = error
 
     def _use_result(self, t, result):
         # Logged at the start, on a change between regular and spectral, and per spectral sea (a sweeping
