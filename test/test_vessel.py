@@ -160,20 +160,12 @@ ABSURD_TABLES = [
 ]
 
 
-@pytest.mark.parametrize('edit,message', ABSURD_DOCS)
-def test_numbers_far_beyond_any_vessel_are_refused_by_name(variant, edit, message):
-    path = variant(edit)
+@pytest.mark.parametrize('edit,csv_edit,message', [(e, None, m) for e, m in ABSURD_DOCS]
+                         + [(lambda d: None, c, m) for c, m in ABSURD_TABLES])
+def test_numbers_far_beyond_any_vessel_are_refused_by_name(variant, edit, csv_edit, message):
+    path = variant(edit, csv_edit=csv_edit)
     with warnings.catch_warnings():
         warnings.simplefilter('error')          # no overflow RuntimeWarning on the way to the refusal
-        with pytest.raises(VesselError, match=message):
-            load_vessel(path)
-
-
-@pytest.mark.parametrize('csv_edit,message', ABSURD_TABLES)
-def test_table_values_far_beyond_any_vessel_are_refused_by_name(variant, csv_edit, message):
-    path = variant(lambda d: None, csv_edit=csv_edit)
-    with warnings.catch_warnings():
-        warnings.simplefilter('error')
         with pytest.raises(VesselError, match=message):
             load_vessel(path)
 
