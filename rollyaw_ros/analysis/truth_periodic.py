@@ -83,6 +83,7 @@ def simulate_periodic(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sig
     x[:, 0] = 0.0
     iw = 1j * omega[None, :]
     change, it = math.inf, 0
+    hk = np.broadcast_to(h, (runs,) + h.shape).copy()           # per run: only its roll-roll term changes
     while change > tol and it < max_iter and ship.b44q > 0:
         it += 1
         v4 = np.fft.irfft(iw * x[..., 0], n=n, axis=1)
@@ -90,8 +91,7 @@ def simulate_periodic(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sig
         rest = ship.b44q * np.abs(v4) * v4 - beq[:, None] * v4
         rhs = force.copy()
         rhs[..., 0] -= np.fft.rfft(rest, axis=1)
-        hk = np.broadcast_to(h, (runs,) + h.shape).copy()
-        hk[:, 1:, 0, 0] += 1j * omega[None, 1:] * beq[:, None]
+        hk[:, 1:, 0, 0] = h[None, 1:, 0, 0] + 1j * omega[None, 1:] * beq[:, None]
         new = _solve2(hk, rhs)
         new[:, 0] = 0.0
         change = float(np.linalg.norm(new - x) / np.linalg.norm(new))

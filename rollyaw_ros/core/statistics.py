@@ -217,7 +217,8 @@ def response_statistics(vessel, sea, duration=DEFAULT_DURATION, angle=None, poin
         change = max(float(np.max(np.abs(coarse.moment(c_roll, n) / np.where(grid.moment(s_roll, n) > 0,
                                                                             grid.moment(s_roll, n), 1.0) - 1.0)))
                      for n in (0, 2))
-        unresolved = np.abs(grid.moment(wave, 0) - exact) > tolerance      # NaN (not tabulated): False
+        seen = grid.moment(wave, 0)
+        unresolved = np.abs(seen - exact) > tolerance                      # NaN (not tabulated): False
         if (change <= REFINE_RTOL and not unresolved.any()) or grid.points * 2 - 1 > MAX_POINTS:
             break
         grid = grid.finer()
@@ -225,8 +226,8 @@ def response_statistics(vessel, sea, duration=DEFAULT_DURATION, angle=None, poin
         k = int(np.argmax(unresolved))
         step = float(grid.omega[1] - grid.omega[0])
         raise InputError(f'{seas[k].name}: narrower than the finest frequency grid ({step:.3g} rad/s): its m0 '
-                         f'inside the table is {exact[k]:.4g} m^2, the grid sees {float(grid.moment(wave, 0)[k]):.4g}'
-                         ' m^2; tabulate it at that resolution or coarser')
+                         f'inside the table is {exact[k]:.4g} m^2, the grid sees {float(seen[k]):.4g} m^2; '
+                         'tabulate it at that resolution or coarser')
     r0, r2, r4 = _moments(grid, s_roll)
     y0, y2, y4 = _moments(grid, s_yaw)
     split = [wave_energy_split(s, grid) for s in seas]
