@@ -223,12 +223,7 @@ def _parse_table(source, spec, base_dir, units, max_bytes=MAX_FILE_BYTES):
         kind = allowed[c]
         si[c] = values * factors[kind] if kind in factors else values
         if kind in TABLE_LIMITS:
-            limit, unit = TABLE_LIMITS[kind]
-            over = np.abs(si[c]) > limit
-            if np.any(over):
-                i = int(np.argmax(over))
-                raise _fault(where, c, f'must be at most {limit:g} {unit} in magnitude (SI), got {si[c][i]:g}: '
-                             'far beyond any vessel (check the units)', row=i + 1)
+            _check_limit(where, c, si[c], *TABLE_LIMITS[kind])
     return si, where
 
 
@@ -329,10 +324,7 @@ def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BY
     rho = num['rho'] * fac['density']
     si = dict(num, mass=mass, rho=rho)
     for k in part:
-        limit, unit = PARTICULAR_LIMITS[k]
-        if abs(si[k]) > limit:
-            raise _fault(source, f'particulars.{k}', f'must be at most {limit:g} {unit} in magnitude (SI), '
-                         f'got {si[k]:g}: far beyond any vessel (check the units)')
+        _check_limit(source, f'particulars.{k}', si[k], *PARTICULAR_LIMITS[k])
 
     inert = _mapping(source, 'inertia', doc['inertia'], INERTIA_KEYS)
     inertia = {}
@@ -347,9 +339,7 @@ def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BY
         else:
             key = f'r{axis}'
             radius = _number(source, f'inertia.{key}', inert[key], positive=True)
-            if radius > MAX_LENGTH_M:
-                raise _fault(source, f'inertia.{key}', f'must be at most {MAX_LENGTH_M:g} m, got {radius:g}: far '
-                             'beyond any vessel')
+            _check_limit(source, f'inertia.{key}', radius, MAX_LENGTH_M, 'm')
             inertia[axis] = mass * radius ** 2
         _check_inertia(source, f'inertia.{key}', inertia[axis])
     if 'i46' not in inert:
@@ -383,6 +373,16 @@ def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BY
         vessel = with_viscous(vessel, doc['viscous_roll_damping'], source, where, base_dir, fac)
     _check_finite(vessel, source)
     return vessel
+
+
+def _check_limit(source, fieldname, value, limit, unit):
+    """Refuse a number (or the first of an array of table rows) above ``limit`` in magnitude (SI, ``unit``)."""
+    over = np.abs(np.atleast_1d(value)) > limit
+    if np.any(over):
+        i = int(np.argmax(over))
+        raise _fault(source, fieldname, f'must be at most {limit:g} {unit} in magnitude (SI), got '
+                     f'{np.atleast_1d(value)[i]:g}: far beyond any vessel (check the units)',
+                     row=i + 1 if np.ndim(value) else None)
 
 
 def _check_inertia(source, fieldname, value):
