@@ -272,6 +272,25 @@
     guidance_speed_step: 1.0
     guidance_angle_step: 0.2618
 
+    # ---------------------------------------------------------------- decision support (issue 25)
+    # Parametric roll (docs/parametric_roll.md): every IMU sample's roll and pitch feed an online detector
+    # (roll^2 phase-locked to pitch at the 2:1 frequency ratio, with a growing roll) and a CUSUM on its
+    # indicator; the alarm (rollyaw/parametric_roll, latched; the parametric_roll status ERROR) when the CUSUM
+    # reaches this threshold, WARN from half of it. The threshold is the false-alarm design: 0.40 gives a mean
+    # time between false alarms of 100 h on the calibration seas (scripts/parametric_calibrate.py). A change
+    # restarts the detector (10 roll periods of warm-up). Dimensionless, [0.05, 100.0].
+    parametric_roll_threshold: 0.40
+
+    # Quiet windows (docs/parametric_roll.md, Quiet windows): from the filter's joint forecast of roll, the
+    # probability that |roll| stays below quiescence_roll_limit (rad, [0.001, 1.0]; 0.0436 rad = 2.5 deg, the
+    # STANAG 4154 figure) for quiescence_window s ([0.5, 300.0], at most quiescence_horizon), for every window
+    # start up to quiescence_horizon s ahead ([1.0, 600.0]), and the expected wait for the first quiet one;
+    # computed and published on rollyaw/quiescence every quiescence_period s ([0.0, 3600.0]; 0: never).
+    quiescence_roll_limit: 0.0436
+    quiescence_window: 10.0
+    quiescence_horizon: 60.0
+    quiescence_period: 1.0
+
     # Fuse the imu topic's roll and heading into the filter whenever it arrives. false: propagate the model
     # only (the IMU is still checked and counted, and its staleness is not a warning).
     use_imu: true

@@ -13,8 +13,9 @@ import yaml
 from test_node_harness import FAST, Probe, make_executor, spin_until
 from test_support import run_cli
 
+from rollyaw_ros.app.frames import quaternion_from_roll_yaw
 from rollyaw_ros.app.parameters import load_params
-from rollyaw_ros.app.replay import Replay, columns, score
+from rollyaw_ros.app.replay import WATCH_COLUMNS, Replay, columns, score, watch_values
 from rollyaw_ros.core.damping import equivalent_vessel
 from rollyaw_ros.core.seastate import SpectralSea
 from rollyaw_ros.io.recording import Event, read_bag, read_csv
@@ -22,6 +23,11 @@ from rollyaw_ros.truth.rk4_truth import Scenario, simulate
 
 HORIZONS = (1.0, 5.0)
 CONFIG = str(Path(__file__).resolve().parent.parent / 'config' / 'rollyaw.yaml')
+
+
+def pitch_of(t):
+    """The pitch (rad) of the replay CSVs here: a 1.5 deg, 7 s oscillation (the detector's input)."""
+    return math.radians(1.5) * math.sin(2 * math.pi * float(t) / 7.0)
 
 
 def write_sim_csv(path, vessel, seconds=4.0, seed=3, sea='regular'):
@@ -37,11 +43,11 @@ def write_sim_csv(path, vessel, seconds=4.0, seed=3, sea='regular'):
     tr = simulate(vessel, sc, seconds, 10.0, 1, np.random.default_rng(seed), math.radians(0.5), math.radians(0.5))
     with open(path, 'w', newline='') as f:
         w = csv.writer(f)
-        w.writerow(['t_s', 'roll_rad', 'yaw_rad', *names, 'roll_true_rad', 'yaw_true_rad'])
+        w.writerow(['t_s', 'roll_rad', 'yaw_rad', 'pitch_rad', *names, 'roll_true_rad', 'yaw_true_rad'])
         for k in range(1, tr.t.size):
             sea_cells = first if k == 1 else ['', '']
             w.writerow([repr(float(tr.t[k])), repr(float(tr.roll_meas[k, 0])), repr(float(tr.yaw_meas[k, 0])),
-                        *sea_cells, repr(float(tr.roll[k, 0])), repr(float(tr.yaw[k, 0]))])
+                        repr(pitch_of(tr.t[k])), *sea_cells, repr(float(tr.roll[k, 0])), repr(float(tr.yaw[k, 0]))])
     return tr
 
 
@@ -115,7 +121,8 @@ def test_replay_equals_the_node_fed_over_dds(ros_context, vessel, tmp_path, vess
                     assert spin_until(executor, lambda: node.core.input_clock.count['peak_period'] > seen)
                     assert spin_until(executor, lambda: not node.core.working(), timeout=10)
                 seen = node.core.input_clock.count['imu']
-                probe.publish_imu(float(row['roll_rad']), float(row['yaw_rad']))
+                roll, yaw = float(row['roll_rad']), float(row['yaw_rad'])
+                probe.publish_imu(roll, yaw, raw=quaternion_from_roll_yaw(roll, yaw, float(row['pitch_rad'])))
                 assert spin_until(executor, lambda: node.core.input_clock.count['imu'] > seen)
                 est = node.core.estimator
                 if est is None:                              # before the first sea state: no row (as offline)
@@ -123,14 +130,15 @@ def test_replay_equals_the_node_fed_over_dds(ros_context, vessel, tmp_path, vess
                 r, y, _, _, cov, _ = est.state()
                 fr, frv, fy, fyv = est.forecast_at(np.array(HORIZONS))
                 online.append([t, r, math.sqrt(cov[0][0]), y, math.sqrt(cov[1][1]),
-                               *np.ravel(np.stack([fr, np.sqrt(frv), fy, np.sqrt(fyv)], axis=1))])
+                               *np.ravel(np.stack([fr, np.sqrt(frv), fy, np.sqrt(fyv)], axis=1)),
+                               *watch_values(node.core)])
         assert node.core.estimator.kind == 'spectral' and node.core.result.spectral == (sea == 'spectral')
     finally:
         executor.shutdown(timeout_sec=1.0)
         node.destroy_node()
         probe.destroy()
     a, b = np.array(offline)[:, :-2], np.array(online)
-    assert a.shape == b.shape and a.shape[1] == 5 + 4 * len(HORIZONS)
+    assert a.shape == b.shape and a.shape[1] == 5 + 4 * len(HORIZONS) + len(WATCH_COLUMNS)
     assert a.shape[0] >= (40 if sea == 'regular' else 38)
     np.testing.assert_array_equal(a[:, 0], b[:, 0])
     # the same core on the same messages at the same ticks: equal to round-off
@@ -149,7 +157,8 @@ def test_replay_cli_writes_the_columns_and_scores(vessel, tmp_path):
     assert rows[0] == columns([1.0, 5.0]) == ['t_s', 'roll_rad', 'roll_std_rad', 'yaw_rad', 'yaw_std_rad',
                                               'roll_fc_1_rad', 'roll_fc_1_std_rad', 'yaw_fc_1_rad',
                                               'yaw_fc_1_std_rad', 'roll_fc_5_rad', 'roll_fc_5_std_rad',
-                                              'yaw_fc_5_rad', 'yaw_fc_5_std_rad']
+                                              'yaw_fc_5_rad', 'yaw_fc_5_std_rad', 'parametric_roll_indicator',
+                                              'parametric_roll', 'quiescent_probability', 'quiescent_wait_s']
     assert len(rows) == 301
     assert 'accepted 300' in err or 'accepted 29' in err
     assert 'inflations' in err and 'lockout_resets 0' in err
@@ -195,7 +204,7 @@ def test_replay_reads_rosbag2(vessel, tmp_path, storage):
                 if row['omega_rad_per_s']:
                     w.write(cf, ns, store.serialize_cdr(Float64(data=0.9), 'std_msgs/msg/Float64'))
                     w.write(ca, ns, store.serialize_cdr(Float64(data=0.5), 'std_msgs/msg/Float64'))
-                q = quaternion_from_roll_yaw(float(row['roll_rad']), float(row['yaw_rad']))
+                q = quaternion_from_roll_yaw(float(row['roll_rad']), float(row['yaw_rad']), float(row['pitch_rad']))
                 cov = np.zeros(9)
                 cov[0] = 1e-4
                 msg = Imu(header=Header(stamp=Time(sec=ns // 10 ** 9, nanosec=ns % 10 ** 9), frame_id='imu'),
@@ -207,7 +216,7 @@ def test_replay_reads_rosbag2(vessel, tmp_path, storage):
     values, v = load_params(None)
     from_bag = np.array(Replay(values, v).run(read_bag(bag).events, HORIZONS))[:, :-2]
     from_csv = np.array(Replay(values, v).run(read_csv(csv_path).events, HORIZONS))[:, :-2]
-    assert from_bag.shape == from_csv.shape == (30, 13)
+    assert from_bag.shape == from_csv.shape == (30, 13 + len(WATCH_COLUMNS))
     np.testing.assert_allclose(from_bag, from_csv, rtol=1e-9, atol=1e-12)
     assert score([list(r) + [math.nan, math.nan] for r in from_bag], HORIZONS) is None
 

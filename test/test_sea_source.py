@@ -100,7 +100,7 @@ def test_topics_source_never_feeds_the_estimate(vessel):
 
 
 def test_stability_status_levels_and_evidence():
-    assert STATUS_KINDS == ('resonance', 'inputs', 'model', 'stability', 'guidance')
+    assert STATUS_KINDS == ('resonance', 'inputs', 'model', 'stability', 'guidance', 'parametric_roll', 'quiescence')
     assert status_name('/ship1/rollyaw_node', 'stability') == 'ship1/rollyaw_node: stability'
     warn = stability_status(estimate(600.0, stability='warn'), 4.0, 0.1, 1200.0, 30.0, True)
     assert warn.level == WARN and warn.message.startswith('GM differs from the vessel file: GM 3.2 +/- 0.1 m')

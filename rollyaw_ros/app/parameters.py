@@ -173,6 +173,17 @@ SPECS = (
          0.1, 10.0),
     Spec('guidance_angle_step', 0.2618, 'rad', 'Guidance: the encounter-angle step of the polar table (0.2618 rad '
          '= 15 deg)', 0.0175, 1.5708),
+    Spec('parametric_roll_threshold', 0.40, '-', 'Parametric roll (issue 25; docs/parametric_roll.md): the alarm '
+         'threshold of the CUSUM on the roll/pitch 2:1 phase-lock indicator, the false-alarm design (0.40: a mean time '
+         'between false alarms of 100 h on the calibration seas); WARN from half of it', 0.05, 100.0),
+    Spec('quiescence_roll_limit', 0.0436, 'rad', 'Quiet windows: the roll limit, |roll| below it for '
+         'quiescence_window s is a quiet window (0.0436 rad = 2.5 deg, the STANAG 4154 figure)', 0.001, 1.0),
+    Spec('quiescence_window', 10.0, 's', 'Quiet windows: the length of the window that must stay below '
+         'quiescence_roll_limit; must be <= quiescence_horizon', 0.5, 300.0),
+    Spec('quiescence_horizon', 60.0, 's', 'Quiet windows: how far ahead windows are looked for (the wait to the '
+         'first quiet one; the online forecast skill up to this horizon)', 1.0, 600.0),
+    Spec('quiescence_period', 1.0, 's', 'Quiet windows: how often the probabilities are computed from the '
+         "filter's joint forecast and rollyaw/quiescence published (0: never)", 0.0, 3600.0),
     Spec('self_calibration', True, '-', 'Adjust the model (RAO, natural frequencies, resonance rule, filter) to '
          'the GM and roll damping the IMU estimate shows when the evidence is clear (the rule: '
          'docs/node.md, Self-calibration); the stability status still compares with the vessel file'),
@@ -296,6 +307,9 @@ def check(values, changed=None, load=True):
     if values['sea_min_window'] > values['sea_window']:
         reasons.append(f'sea_min_window {values["sea_min_window"]:g} s must be <= sea_window '
                        f'{values["sea_window"]:g} s')
+    if values['quiescence_window'] > values['quiescence_horizon']:
+        reasons.append(f'quiescence_window {values["quiescence_window"]:g} s must be <= quiescence_horizon '
+                       f'{values["quiescence_horizon"]:g} s')
     if values['sea_state_source'] == 'imu' and values['sea_mode'] == 'regular':
         reasons.append('sea_state_source imu needs sea_mode auto or spectral (the IMU estimate is a spectral sea)')
     if forecast_rows(values['forecast_horizon'], values['forecast_step']) > MAX_FORECAST_ROWS:

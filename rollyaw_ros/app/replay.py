@@ -17,6 +17,9 @@ from ..core.angles import wrap_angle
 from .rollyaw_core import RollYawCore
 
 # The replay summary's rejection counts, per input: the core's reject classes by their prefix.
+# The decision support (issue 25) after the forecasts: the parametric-roll CUSUM over its threshold (the alarm
+# at 1) and the alarm, P(|roll| < quiescence_roll_limit for quiescence_window s from now), the expected wait.
+WATCH_COLUMNS = ('parametric_roll_indicator', 'parametric_roll', 'quiescent_probability', 'quiescent_wait_s')
 REJECTED = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum', 'imu_invalid')
 
 
@@ -51,7 +54,8 @@ class Replay:
 
     def run(self, events, horizons, every=0.0, after=-math.inf):
         """Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,
-        then roll_true, yaw_true) at each usable IMU event once the filter runs; yaw is the full heading.
+        then the decision support of :data:`WATCH_COLUMNS`, then roll_true, yaw_true) at each usable IMU event
+        once the filter runs; yaw is the full heading.
         ``every`` > 0 (s): rows only at the first IMU event at or after each multiple of it, from ``after`` s
         (an evaluation's forecast origins; every event is processed the same either way).
         """
@@ -85,6 +89,7 @@ class Replay:
                 fr, frv, fy, fyv = core.forecast_at(ev.t, horizons)
                 for i in range(horizons.size):
                     row += [fr[i], math.sqrt(max(frv[i], 0.0)), fy[i], math.sqrt(max(fyv[i], 0.0))]
+            row += watch_values(core)
             row += list(ev.truth) if ev.truth else [math.nan, math.nan]
             out.append(row)
         return out
@@ -107,12 +112,20 @@ class Replay:
         self.core.shutdown()
 
 
+def watch_values(core):
+    """The :data:`WATCH_COLUMNS` of the core now: the parametric-roll indicator (NaN without a pitch) and
+    alarm (0/1), the quiet-window probability and expected wait (s) of the last evaluation (NaN before one).
+    """
+    return [core.parametric.indicator(), float(core.parametric.alarm), core.quiet.probability, core.quiet.wait_s]
+
+
 def columns(horizons):
+    """The CSV columns of :meth:`Replay.run`'s rows without the truth (their units in their names)."""
     names = ['t_s', 'roll_rad', 'roll_std_rad', 'yaw_rad', 'yaw_std_rad']
     for h in horizons:
         tag = f'{h:g}'.replace('.', 'p')
         names += [f'roll_fc_{tag}_rad', f'roll_fc_{tag}_std_rad', f'yaw_fc_{tag}_rad', f'yaw_fc_{tag}_std_rad']
-    return names
+    return names + list(WATCH_COLUMNS)
 
 
 def score(rows, horizons):

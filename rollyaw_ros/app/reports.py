@@ -13,8 +13,8 @@ from .sea_model import REST
 
 
 def statuses(core, t):
-    """[(kind, .status.Status)] of the four statuses at ``t`` s; the rejections since the last call are
-    reported once (the inputs status's "since the last report").
+    """[(kind, .status.Status)] of the statuses (:data:`.status.STATUS_KINDS`) at ``t`` s; the rejections since
+    the last call are reported once (the inputs status's "since the last report").
     """
     p, clock = core.values, core.input_clock
     roles = core.sea.input_roles(t) | underway_roles()
@@ -43,6 +43,8 @@ def statuses(core, t):
         ('stability', st.stability_status(source.latest, core.vessel.gm, p['gm_tolerance'], p['sea_window'],
                                           p['sea_estimate_period'], p['use_imu'])),
         ('guidance', guidance_status(core)),
+        ('parametric_roll', core.parametric.status(t)),
+        ('quiescence', core.quiet.status(t)),
     ]
     core.counters.clear_recent()
     return out

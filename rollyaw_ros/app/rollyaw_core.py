@@ -10,6 +10,9 @@ parameters and timers into calls of it and its outputs back into messages) and `
 * :meth:`~RollYawCore.tick`: the update timer -- finished heavy work is taken, pending sea-state and model
   changes applied, the filter predicted; returns the state and the forecast rows;
 * :meth:`~RollYawCore.statuses` and :meth:`~RollYawCore.summary`: the diagnostics and the log line;
+* the decision support of issue 25: every IMU sample with a pitch feeds the parametric-roll detector
+  (:mod:`.parametric_watch`), and the filter's joint forecast gives quiet-window probabilities at the ticks
+  (:mod:`.quiet_flow`);
 * :meth:`~RollYawCore.validate` and :meth:`~RollYawCore.apply`: parameter changes (a vessel file parsed off the
   caller's thread, :mod:`.vessel_loader`);
 * :meth:`~RollYawCore.drain`: the outputs since the last call, in order (:class:`Output`).
@@ -45,6 +48,8 @@ from .inputs import (
 from .levels import ERROR, LEVEL_NAMES, WARN
 from .log_throttle import LogThrottle
 from .measured_sea import ResponseTracker
+from .parametric_watch import ParametricWatch
+from .quiet_flow import QuietFlow
 from .resonance import encounter_resonance, measured_resonance, resonance, spectral_resonance, underway_wave
 from .response import ResponseCache
 from .runner import FilterRunner
@@ -66,9 +71,10 @@ RESONANCE_PARAMETERS = MODEL_PARAMETERS | {'resonance_band', 'roll_warning_angle
 @dataclass(frozen=True)
 class Output:
     """Something to publish or do: ``topic`` 'rao' (a row of :data:`rollyaw_ros.ros.convert.RAO_FIELDS`),
-    'sea_statistics' and 'sea_state_estimate' (table rows), 'resonance' (bool), 'log' ((level, text), level
-    'debug' ... 'error'), 'set_parameter' ((name, value): the core asks for a parameter to be set back);
-    ``t`` a stamp of its own in s (the estimate's window end), else None: stamped when published.
+    'sea_statistics', 'sea_state_estimate' and 'quiescence' (table rows), 'resonance' and 'parametric_roll'
+    (bool: the latched alarms), 'log' ((level, text), level 'debug' ... 'error'), 'set_parameter' ((name,
+    value): the core asks for a parameter to be set back); ``t`` a stamp of its own in s (the estimate's window
+    end, the quiet windows' forecast origin), else None: stamped when published.
     """
 
     topic: str
@@ -107,6 +113,9 @@ class RollYawCore:
                                    kind=values['filter_model'])
         self.sea = SeaFlow(vessel, self.values, self._worker)
         self.guidance = GuidanceFlow(self.values, self._worker)
+        self.parametric = ParametricWatch(values['parametric_roll_threshold'])
+        self.quiet = QuietFlow(self.values)
+        self.last_roll = None         # (t s, roll rad) of the latest decoded IMU sample
         self.response = None          # .response.Response at the current wave frequency
         self.resonance = None         # .resonance.Resonance of the current sea state
         self._flag = None             # the last rollyaw/resonance value
@@ -126,6 +135,7 @@ class RollYawCore:
         self.calibration_note = 'no IMU estimate yet'     # why the latest estimate did or did not calibrate
         self._configure_forecast()
         self._set_flag(False)
+        self._emit('parametric_roll', False)
         lo, hi = vessel.omega_range
         self._log('info', f'{vessel.name}: table {lo:g}-{hi:g} rad/s, case {values["case"]} (threshold '
                           f'{self.cache.threshold:g}), table groups {st.table_groups_text(self.cache.groups)}; '
@@ -232,8 +242,12 @@ class RollYawCore:
     def on_imu_angles(self, t, roll, yaw, pitch=math.nan):
         """A decoded IMU sample at ``t`` s: ENU roll, heading and pitch (rad; NaN: not measured)."""
         self.input_clock.seen('imu', t)
+        if math.isfinite(roll):
+            self.last_roll = (t, roll)
         if math.isfinite(pitch):
             self.pitch = pitch
+            if self.parametric.add(t, roll, pitch):
+                self._parametric_changed(t)
         if not self.values['use_imu']:
             return None
         self.sea.add_imu(t, roll, yaw)
@@ -268,8 +282,13 @@ class RollYawCore:
         self._poll(t)
         run = self.runner
         if run.estimator is None:
+            self.quiet.clear()
             return None
         run.tick(t)
+        if self.quiet.due(t):
+            rows = self.quiet.update(t, run.estimator.forecast_covariance, self.last_roll)
+            if rows is not None:
+                self._emit('quiescence', rows, t=t)
         if not outputs:
             return None
         state = run.state(t)
@@ -450,6 +469,13 @@ class RollYawCore:
                       key=('resonance', new.level))
         self._set_flag(new.level in (WARN, ERROR))
 
+    def _parametric_changed(self, t):
+        alarm = self.parametric.alarm
+        self._emit('parametric_roll', alarm)
+        s = self.parametric.state(t)
+        self._log('error' if alarm else 'info', ('parametric roll alarm: ' if alarm else
+                                                 'parametric roll alarm cleared: ') + s.reason)
+
     def _set_flag(self, flag):
         if flag != self._flag:
             self._flag = flag
@@ -550,6 +576,14 @@ class RollYawCore:
             self._new_motion_tracker()
         if changed & RESONANCE_PARAMETERS:
             self._update_resonance()
+        if 'parametric_roll_threshold' in changed:
+            alarm = self.parametric.alarm
+            self.parametric = ParametricWatch(p['parametric_roll_threshold'])
+            self._log('info', 'parametric_roll_threshold changed: the detector restarts (warm-up)')
+            if alarm:
+                self._emit('parametric_roll', False)
+        if changed & {'quiescence_roll_limit', 'quiescence_window', 'quiescence_horizon', 'quiescence_period'}:
+            self.quiet.configure()
         return changed
 
     def _out_of_table(self, vessel):

@@ -13,7 +13,7 @@ from ..core.errors import bounded
 from ..core.groups import TERMS
 from .levels import OK, STALE, WARN
 
-STATUS_KINDS = ('resonance', 'inputs', 'model', 'stability', 'guidance')
+STATUS_KINDS = ('resonance', 'inputs', 'model', 'stability', 'guidance', 'parametric_roll', 'quiescence')
 
 
 def status_name(fully_qualified_name, kind):

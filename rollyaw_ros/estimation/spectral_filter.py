@@ -439,9 +439,12 @@ class SpectralFilter(Adaptation, Readout):
         g = self.forecast_rows(t)[0][:, 0]            # (H, n) roll rows of Phi(h)
         beta = self._alpha * self._bank.beta
         early = np.minimum.outer(t, t)
-        lag = np.abs(np.subtract.outer(t, t))
-        shared = ((1.0 - np.exp(-2.0 * early[..., None] * beta)) * np.exp(-lag[..., None] * beta)
-                  * np.cos(lag[..., None] * self._w)) @ self._v
+        # the exponentials and cosines on the distinct lags only (H of them on an even grid, not H^2)
+        lags, at = np.unique(np.abs(np.subtract.outer(t, t)), return_inverse=True)
+        rot = (np.exp(-lags[:, None] * beta) * np.cos(lags[:, None] * self._w) * self._v)[at.reshape(early.shape)]
+        i = np.arange(t.size)
+        first = np.where(t[:, None] <= t[None, :], i[:, None], i[None, :])      # the earlier horizon of each pair
+        shared = (rot * (1.0 - np.exp(-2.0 * t[:, None] * beta)[first])).sum(axis=-1)
         cov = g @ self._P @ g.T + shared + self._config.heel_psd * early
         return g @ self._x, 0.5 * (cov + cov.T)
 

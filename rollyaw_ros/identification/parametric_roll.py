@@ -178,6 +178,17 @@ class ParametricRollDetector:
         self.excursions = None         # a list to collect CUSUM excursion maxima into (track_excursions())
         self._reset()
 
+    @property
+    def alarm(self):
+        """True while the alarm holds (scalar mode: a bool; batch mode: a (batch,) bool array)."""
+        return bool(self._alarm[0]) if self.batch is None else self._alarm.copy()
+
+    @property
+    def indicator(self):
+        """The CUSUM statistic over the threshold (the alarm at 1; a float, or (batch,) in batch mode)."""
+        out = self._cusum / self.options.threshold
+        return float(out[0]) if self.batch is None else out
+
     def track_excursions(self):
         """Collect the maxima of the CUSUM's excursions from now on (``excursions``; the calibration's data)."""
         self.excursions = []

@@ -76,7 +76,7 @@ class RollYawNode(Node):
         self.core = RollYawCore(values, vessel, worker='thread', topics=self.topics)
         frame = values['frame_id']
         self._state_msg = rc.new_state_message(frame)
-        rows = {'forecast': len(self.core.forecast_buf), 'guidance': 0}
+        rows = {'forecast': len(self.core.forecast_buf), 'guidance': 0, 'quiescence': 0}
         self._tables = {key: rc.Table(fields, rows.get(key, 1), frame) for key, fields in TABLES.items()}
         self.status_names = {k: status_name(self.get_fully_qualified_name(), k) for k in STATUS_KINDS}
         self._my_timers = {}
@@ -118,14 +118,14 @@ class RollYawNode(Node):
         for out in outputs:
             if out.topic == 'log':
                 self._log(*out.value)
-            elif out.topic == 'resonance':
-                self.pubs['resonance'].publish(Bool(data=out.value))
+            elif out.topic in ('resonance', 'parametric_roll'):          # the latched alarms
+                self.pubs[out.topic].publish(Bool(data=out.value))
             elif out.topic == 'set_parameter':
                 self.set_parameters([Parameter(out.value[0], value=out.value[1])])
-            else:                        # a table (one row, or the guidance table's cells)
+            else:                        # a table (one row, the guidance table's cells, the window starts)
                 when = rc.stamp_of(out.t) if out.t is not None else stamp
                 table = self._tables[out.topic]
-                if out.topic == 'guidance' and table.rows != len(out.value):
+                if out.topic in ('guidance', 'quiescence') and table.rows != len(out.value):
                     table.resize(len(out.value))
                 self.pubs[out.topic].publish(table.message(when, out.value))
 

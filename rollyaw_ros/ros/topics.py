@@ -10,6 +10,7 @@ from sensor_msgs.msg import Imu, PointCloud2
 from std_msgs.msg import Bool, Float64, Float64MultiArray
 
 from ..app.guidance_flow import GUIDANCE_FIELDS
+from ..app.quiet_flow import QUIESCENCE_FIELDS
 from ..app.rollyaw_core import FORECAST_FIELDS
 from ..app.sea_estimate_worker import ESTIMATE_FIELDS
 from ..app.sea_model import SEA_STATISTICS_FIELDS
@@ -26,6 +27,8 @@ OUTPUTS = {'state': (Imu, 'rollyaw/state', qos.OUTPUT),
            'sea_state_estimate': (PointCloud2, 'rollyaw/sea_state_estimate', qos.LATCHED),
            'calibration': (PointCloud2, 'rollyaw/calibration', qos.LATCHED),
            'guidance': (PointCloud2, 'rollyaw/guidance', qos.LATCHED),
+           'parametric_roll': (Bool, 'rollyaw/parametric_roll', qos.LATCHED),
+           'quiescence': (PointCloud2, 'rollyaw/quiescence', qos.OUTPUT),
            'diagnostics': (DiagnosticArray, '/diagnostics', qos.OUTPUT)}
 # The sea-state inputs: one value each, handed to the core as they are (reliable, depth 10).
 WAVE_INPUTS = {'frequency': Float64, 'amplitude': Float64, 'significant_height': Float64, 'peak_period': Float64,
@@ -33,6 +36,7 @@ WAVE_INPUTS = {'frequency': Float64, 'amplitude': Float64, 'significant_height':
 # The ship's own sensors (best effort: a subscription that matches any publisher).
 SENSOR_INPUTS = {'imu': Imu, 'velocity': TwistStamped, 'odom': Odometry}
 # The table topics' columns (the forecast's row count follows forecast_horizon / forecast_step, the guidance
-# table's its grid; the others have one row).
+# table's its grid, the quiescence table's the window starts on quiescence_horizon; the others have one row).
 TABLES = {'rao': RAO_FIELDS, 'sea_statistics': SEA_STATISTICS_FIELDS, 'sea_state_estimate': ESTIMATE_FIELDS,
-          'calibration': CALIBRATION_FIELDS, 'guidance': GUIDANCE_FIELDS, 'forecast': FORECAST_FIELDS}
+          'calibration': CALIBRATION_FIELDS, 'guidance': GUIDANCE_FIELDS, 'forecast': FORECAST_FIELDS,
+          'quiescence': QUIESCENCE_FIELDS}
