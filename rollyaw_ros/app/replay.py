@@ -26,12 +26,13 @@ REJECTED = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spec
 class Replay:
     """The core over events (module docstring); :attr:`estimates` every IMU sea-state estimate taken, in order."""
 
-    def __init__(self, values, vessel, log=None):
+    def __init__(self, values, vessel, log=None, on_tick=None):
         self.core = RollYawCore(values, vessel, worker='inline')
         self.period = 1.0 / values['update_rate']
         self.next_tick = None
         self.estimates = []
         self.log = log                 # callable(level, text) for the core's log lines, or None
+        self.on_tick = on_tick         # callable(t, core) after each tick (an evaluation's probe), or None
 
     def _tick(self, t):
         self.core.tick(t, outputs=False)
@@ -39,6 +40,8 @@ class Replay:
         if latest is not None and (not self.estimates or self.estimates[-1] is not latest):
             self.estimates.append(latest)
         self._drain()
+        if self.on_tick is not None:
+            self.on_tick(t, self.core)
 
     def _drain(self):
         for out in self.core.drain():

@@ -1,0 +1,216 @@
+"""Is the quiet-window probability calibrated? (issue 25 item 3; docs/parametric_roll.md, *Quiet windows*).
+
+Realizations of an independent truth (:mod:`rollyaw_ros.truth.rk4_truth`: quadratic roll damping, a JONSWAP
+beam sea; it shares no code with the filter) of the node's default vessel in several sea states, the IMU at
+``rate`` Hz with the node's noise, replayed through the node's application core
+(:class:`~rollyaw_ros.app.replay.Replay`, the default parameters, the sea state told on the topics, no
+guidance table, ticks at ``update_rate``). At
+forecast origins every ``spacing`` s after ``burn_in`` (the quiet-window evaluation at that tick), the
+predicted ``quiescent_probability`` -- P(|roll| < ``quiescence_roll_limit`` over the next ``quiescence_window``
+s) from the filter's joint forecast -- is compared with what the truth did: was |true roll| below the limit at
+every truth sample of the window?
+
+Reported for the filter and two baselines on the same origins:
+
+* ``persistence of quiet``: quiet predicted (p = 1) when the measured IMU roll was below the limit over the
+  last window, else p = 0;
+* ``climatology``: the fraction of quiet windows in the measured IMU roll of the same record before the origin
+  (windows ending every second; 0.5 before the first).
+
+For each: a reliability table (the observed fraction of quiet windows among origins whose predicted probability
+lies in a bin, against the bin's mean probability; bins 0-0.2, 0.2-0.8, 0.8-1 and tenths), the Brier score, and
+at p >= ``decision`` the hit rate (quiet windows predicted quiet, over all quiet windows) and the false-quiet
+rate (origins predicted quiet whose window was not, over all predicted quiet).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..app import parameters as P
+from ..app.replay import Replay
+from ..io.recording import Event
+from ..truth.rk4_truth import Scenario, simulate
+
+COARSE_BINS = (0.0, 0.2, 0.8, 1.0)
+FINE_BINS = tuple(np.round(np.linspace(0.0, 1.0, 11), 6))
+PREDICTORS = ('filter', 'persistence of quiet', 'climatology')
+
+
+@dataclass
+class QuiescenceEvalConfig:
+    # (Hs m, Tp s, roll limit deg): the default vessel rolls 1.2 deg (std) in 5 cm of sea at 8 s and 6 deg in
+    # 1 m at 16 s; a crew sets its own limit, so the cases pair seas with limits that leave windows quiet
+    # sometimes (roll std / limit from about 0.3 to 1)
+    seas: tuple = ((0.05, 8.0, 2.5), (0.1, 8.0, 2.5), (0.3, 14.0, 2.5), (0.3, 14.0, 5.0), (0.6, 14.0, 5.0),
+                   (1.0, 16.0, 8.0), (1.0, 16.0, 12.0), (2.0, 16.0, 15.0), (1.0, 6.0, 5.0), (2.0, 6.0, 10.0))
+    runs: int = 3                     # realizations per sea
+    duration: float = 600.0           # s
+    burn_in: float = 120.0            # s
+    spacing: float = 10.0             # s between forecast origins
+    rate: float = 10.0                # IMU Hz
+    update_rate: float = 2.0          # Hz of the core's ticks (the quiet windows are evaluated at ticks)
+    quad_zeta: float = 0.10
+    decision: float = 0.9             # p at or above which a window is called quiet
+    seed: int = 25
+    overrides: tuple = ()             # ((parameter, value), ...) on top of the node's defaults
+
+
+def _events(t, roll_meas, yaw_meas, told):
+    out = [Event(float(t[0]), 'significant_height', told[0]), Event(float(t[0]), 'peak_period', told[1])]
+    out += [Event(float(t[k]), 'imu', (float(roll_meas[k]), float(yaw_meas[k])), None) for k in range(t.size)]
+    return out
+
+
+def _quiet_after(t, x, origins, window, limit):
+    """For each origin: |x| < limit at every sample of [origin, origin + window] (NaN past the record)."""
+    bad = np.concatenate([[0], np.cumsum(np.abs(x) >= limit)])
+    lo = np.searchsorted(t, origins - 1e-9, side='left')
+    hi = np.searchsorted(t, origins + window + 1e-9, side='right')
+    out = ((bad[hi] - bad[lo]) == 0).astype(float)
+    out[origins + window > t[-1] + 1e-9] = math.nan
+    return out
+
+
+def _climatology(t, meas, origins, window, limit):
+    """The fraction of quiet windows (ending every second) in ``meas`` before each origin (0.5 before any)."""
+    ends = np.arange(t[0] + window, t[-1] + 1e-9, 1.0)
+    quiet = _quiet_after(t, meas, ends - window, window, limit)
+    csum = np.concatenate([[0.0], np.cumsum(np.nan_to_num(quiet))])
+    n = np.searchsorted(ends, origins + 1e-9, side='right')
+    return np.where(n > 0, csum[n] / np.maximum(n, 1), 0.5)
+
+
+def evaluate_sea(vessel, hs, tp, limit_deg, cfg, progress=None):
+    """{'p': {predictor: (M,)}, 'quiet': (M,), 'roll_std_deg'} over the origins of every realization of one sea
+    (Hs m, Tp s) with the roll limit ``limit_deg``.
+    """
+    values = dict(P.defaults(), sea_state_source='topics', update_rate=cfg.update_rate, guidance_period=0.0,
+                  quiescence_roll_limit=math.radians(limit_deg), **dict(cfg.overrides))   # no polar table: 7 s each
+    limit, window = values['quiescence_roll_limit'], values['quiescence_window']
+    sc = Scenario(f'Hs {hs:g} Tp {tp:g}', sea='jonswap', hs=hs, omega=2.0 * math.pi / tp, quad_zeta=cfg.quad_zeta)
+    rng = np.random.default_rng([cfg.seed, int(round(100 * hs)), int(round(100 * tp))])
+    truth = simulate(vessel, sc, cfg.duration + window, cfg.rate, cfg.runs, rng, values['roll_sigma'],
+                     values['yaw_sigma'])
+    t = np.asarray(truth.t, dtype=float)
+    p = {k: [] for k in PREDICTORS}
+    quiet = []
+    for r in range(cfg.runs):
+        taken = {}
+
+        def probe(tick, core, taken=taken):
+            q = core.quiet
+            if q.latest is not None and q.latest_t == tick and tick >= t[0] + cfg.burn_in - 1e-9:
+                slot = int(math.floor((tick - t[0] - cfg.burn_in) / cfg.spacing + 1e-9))
+                taken.setdefault(slot, (tick, q.probability))
+
+        rep = Replay(values, vessel, on_tick=probe)
+        rep.run(_events(t, truth.roll_meas[:, r], truth.yaw_meas[:, r], (hs, tp)), [])
+        rep.close()
+        if not taken:
+            continue
+        origins = np.array([v[0] for _, v in sorted(taken.items())])
+        outcome = _quiet_after(t, truth.roll[:, r], origins, window, limit)
+        keep = np.isfinite(outcome)
+        meas = truth.roll_meas[:, r]
+        past = _quiet_after(t, meas, origins - window, window, limit)
+        p['filter'].append(np.array([v[1] for _, v in sorted(taken.items())])[keep])
+        p['persistence of quiet'].append(np.nan_to_num(past[keep]))
+        p['climatology'].append(_climatology(t, meas, origins, window, limit)[keep])
+        quiet.append(outcome[keep])
+        if progress is not None:
+            progress(f'Hs {hs:g} m Tp {tp:g} s limit {limit_deg:g} deg run {r}')
+    cat = (lambda v: np.concatenate(v) if v else np.zeros(0))
+    return {'p': {k: cat(v) for k, v in p.items()}, 'quiet': cat(quiet),
+            'roll_std_deg': math.degrees(float(np.std(truth.roll[t >= t[0] + cfg.burn_in])))}
+
+
+def reliability(p, quiet, edges):
+    """Rows per bin [lo, hi) (the last closed): count, mean predicted probability, observed quiet fraction and
+    its binomial standard error.
+    """
+    rows = []
+    for i in range(len(edges) - 1):
+        lo, hi = edges[i], edges[i + 1]
+        sel = (p >= lo) & ((p < hi) if i < len(edges) - 2 else (p <= hi))
+        n = int(sel.sum())
+        obs = float(quiet[sel].mean()) if n else math.nan
+        rows.append(dict(bin=f'{lo:g}-{hi:g}', cases=n, mean_probability=float(p[sel].mean()) if n else math.nan,
+                         observed_fraction=obs,
+                         observed_se=math.sqrt(obs * (1 - obs) / n) if n else math.nan))
+    return rows
+
+
+def scores(p, quiet, decision):
+    """Brier score, hit rate and false-quiet rate at p >= ``decision``."""
+    called = p >= decision
+    n_quiet = quiet.sum()
+    return dict(cases=int(p.size), quiet_fraction=float(quiet.mean()) if p.size else math.nan,
+                brier=float(np.mean((p - quiet) ** 2)) if p.size else math.nan,
+                called_quiet=int(called.sum()),
+                hit_rate=float((called & (quiet == 1)).sum() / n_quiet) if n_quiet else math.nan,
+                false_quiet_rate=float((called & (quiet == 0)).sum() / called.sum()) if called.any() else math.nan)
+
+
+def evaluate(vessel, cfg, progress=None):
+    """Every sea of ``cfg``: {'seas': [per-sea summary], 'predictors': {name: {'scores', 'coarse', 'fine'}}}."""
+    seas, ps, qs = [], {k: [] for k in PREDICTORS}, []
+    for hs, tp, limit in cfg.seas:
+        got = evaluate_sea(vessel, hs, tp, limit, cfg, progress)
+        seas.append(dict(hs_m=hs, tp_s=tp, roll_limit_deg=limit, cases=int(got['quiet'].size), roll_std_deg=got['roll_std_deg'],
+                         quiet_fraction=float(got['quiet'].mean()) if got['quiet'].size else math.nan,
+                         mean_probability=float(got['p']['filter'].mean()) if got['quiet'].size else math.nan))
+        for k in PREDICTORS:
+            ps[k].append(got['p'][k])
+        qs.append(got['quiet'])
+    quiet = np.concatenate(qs)
+    out = {}
+    for k in PREDICTORS:
+        p = np.concatenate(ps[k])
+        out[k] = dict(scores=scores(p, quiet, cfg.decision), coarse=reliability(p, quiet, COARSE_BINS),
+                      fine=reliability(p, quiet, FINE_BINS))
+    return {'seas': seas, 'predictors': out, 'probabilities': {k: np.concatenate(ps[k]).tolist() for k in PREDICTORS},
+            'quiet': quiet.tolist()}
+
+
+def markdown(result, decision=0.9):
+    """The tables of docs/parametric_roll.md, *Quiet windows*."""
+    lines = ['| predictor | cases | Brier | bin 0-0.2: mean p / observed (n) | 0.2-0.8 | 0.8-1 | '
+             f'hit rate at p ≥ {decision:g} | false-quiet rate |', '|---|---|---|---|---|---|---|---|']
+    for k, r in result['predictors'].items():
+        s = r['scores']
+        bins = ' | '.join(f"{b['mean_probability']:.3f} / {b['observed_fraction']:.3f} ({b['cases']})"
+                          if b['cases'] else '— (0)' for b in r['coarse'])
+        lines.append(f"| {k} | {s['cases']} | {s['brier']:.3f} | {bins} | {100 * s['hit_rate']:.1f} % | "
+                     f"{100 * s['false_quiet_rate']:.1f} % |")
+    lines += ['', '| Hs (m) | Tp (s) | roll std (deg) | limit (deg) | cases | observed quiet | mean predicted p |',
+              '|---|---|---|---|---|---|---|']
+    for s in result['seas']:
+        lines.append(f"| {s['hs_m']:g} | {s['tp_s']:g} | {s['roll_std_deg']:.2f} | {s['roll_limit_deg']:g} | "
+                     f"{s['cases']} | "
+                     f"{s['quiet_fraction']:.3f} | {s['mean_probability']:.3f} |")
+    return '\n'.join(lines)
+
+
+def reliability_plot(result, path):
+    """The reliability diagram (tenths) of every predictor, with the diagonal, to ``path`` (PNG)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 5.0))
+    ax.plot([0, 1], [0, 1], color='0.6', lw=1, label='perfect')
+    ax.fill_between([0, 1], [-0.1, 0.9], [0.1, 1.1], color='0.9', label='±0.1')
+    for k, r in result['predictors'].items():
+        rows = [b for b in r['fine'] if b['cases']]
+        ax.plot([b['mean_probability'] for b in rows], [b['observed_fraction'] for b in rows], 'o-', label=k)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.set_xlabel('predicted quiescent probability')
+    ax.set_ylabel('observed fraction of quiet windows')
+    ax.set_title('Quiet windows: reliability')
+    ax.legend(loc='upper left', fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
