@@ -83,6 +83,10 @@ def _climatology(t, meas, origins, window, limit):
     return np.where(n > 0, csum[n] / np.maximum(n, 1), 0.5)
 
 
+def _cat(arrays):
+    return np.concatenate(arrays) if arrays else np.zeros(0)
+
+
 def evaluate_sea(vessel, hs, tp, limit_deg, cfg, progress=None):
     """{'p': {predictor: (M,)}, 'quiet': (M,), 'roll_std_deg'} over the origins of every realization of one sea
     (Hs m, Tp s) with the roll limit ``limit_deg``.
@@ -122,8 +126,7 @@ def evaluate_sea(vessel, hs, tp, limit_deg, cfg, progress=None):
         quiet.append(outcome[keep])
         if progress is not None:
             progress(f'Hs {hs:g} m Tp {tp:g} s limit {limit_deg:g} deg run {r}')
-    cat = (lambda v: np.concatenate(v) if v else np.zeros(0))
-    return {'p': {k: cat(v) for k, v in p.items()}, 'quiet': cat(quiet),
+    return {'p': {k: _cat(v) for k, v in p.items()}, 'quiet': _cat(quiet),
             'roll_std_deg': math.degrees(float(np.std(truth.roll[t >= t[0] + cfg.burn_in])))}
 
 
@@ -159,7 +162,8 @@ def evaluate(vessel, cfg, progress=None):
     seas, ps, qs = [], {k: [] for k in PREDICTORS}, []
     for hs, tp, limit in cfg.seas:
         got = evaluate_sea(vessel, hs, tp, limit, cfg, progress)
-        seas.append(dict(hs_m=hs, tp_s=tp, roll_limit_deg=limit, cases=int(got['quiet'].size), roll_std_deg=got['roll_std_deg'],
+        seas.append(dict(hs_m=hs, tp_s=tp, roll_limit_deg=limit, cases=int(got['quiet'].size),
+                         roll_std_deg=got['roll_std_deg'],
                          quiet_fraction=float(got['quiet'].mean()) if got['quiet'].size else math.nan,
                          mean_probability=float(got['p']['filter'].mean()) if got['quiet'].size else math.nan))
         for k in PREDICTORS:
