@@ -27,7 +27,8 @@ RATE = 2.0           # Hz of the IMU samples
 HS = 0.4             # m
 SIM = {'use_sim_time': True, 'sea_window': 600.0, 'sea_min_window': 300.0, 'sea_estimate_period': 30.0,
        'update_rate': 10.0, 'diagnostic_period': 1.0,
-       'imu_timeout': 3600.0}    # settle() ticks the clock past the last IMU sample as long as the worker needs
+       'imu_timeout': 3600.0,    # settle() ticks the clock past the last IMU sample as long as the worker needs
+       'guidance_period': 0.0}   # no polar table of the estimated sea (7 s of CPU in a worker thread; not tested here)
 
 
 def truth(gm_factor, duration):

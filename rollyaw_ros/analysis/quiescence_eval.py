@@ -3,8 +3,8 @@
 Realizations of an independent truth (:mod:`rollyaw_ros.truth.rk4_truth`: quadratic roll damping, a JONSWAP
 beam sea; it shares no code with the filter) of the node's default vessel in several sea states, the IMU at
 ``rate`` Hz with the node's noise, replayed through the node's application core
-(:class:`~rollyaw_ros.app.replay.Replay`, the default parameters, the sea state told on the topics, no
-guidance table, ticks at ``update_rate``). At
+(:class:`~rollyaw_ros.app.replay.Replay`, the default parameters, the sea state told on the topics, ticks
+at ``update_rate``). At
 forecast origins every ``spacing`` s after ``burn_in`` (the quiet-window evaluation at that tick), the
 predicted ``quiescent_probability`` -- P(|roll| < ``quiescence_roll_limit`` over the next ``quiescence_window``
 s) from the filter's joint forecast -- is compared with what the truth did: was |true roll| below the limit at
@@ -91,8 +91,8 @@ def evaluate_sea(vessel, hs, tp, limit_deg, cfg, progress=None):
     """{'p': {predictor: (M,)}, 'quiet': (M,), 'roll_std_deg'} over the origins of every realization of one sea
     (Hs m, Tp s) with the roll limit ``limit_deg``.
     """
-    values = dict(P.defaults(), sea_state_source='topics', update_rate=cfg.update_rate, guidance_period=0.0,
-                  quiescence_roll_limit=math.radians(limit_deg), **dict(cfg.overrides))   # no polar table: 7 s each
+    values = dict(P.defaults(), sea_state_source='topics', update_rate=cfg.update_rate,
+                  quiescence_roll_limit=math.radians(limit_deg), **dict(cfg.overrides))
     limit, window = values['quiescence_roll_limit'], values['quiescence_window']
     sc = Scenario(f'Hs {hs:g} Tp {tp:g}', sea='jonswap', hs=hs, omega=2.0 * math.pi / tp, quad_zeta=cfg.quad_zeta)
     rng = np.random.default_rng([cfg.seed, int(round(100 * hs)), int(round(100 * tp))])

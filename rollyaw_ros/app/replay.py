@@ -5,7 +5,9 @@
 :func:`~rollyaw_ros.app.parameters.load_params`): ticks at t_first + k / ``update_rate`` (the node's update
 timer), every recorded input at its time, heavy work inline (:class:`~rollyaw_ros.app.workers.InlineWorker`:
 a spectral sea's model or an estimate submitted at a tick or an input is taken at the next tick, as the node
-takes a worker thread that has finished). Rows at the IMU events once the filter runs.
+takes a worker thread that has finished). Rows at the IMU events once the filter runs. The Circ.1228 guidance
+table is computed only with ``guidance=True`` (nothing the replay writes reads it, and inline it costs about 7 s
+per spectral sea: ``guidance_period`` is set to 0 otherwise); every other decision is the node's.
 """
 from __future__ import annotations
 
@@ -24,9 +26,13 @@ REJECTED = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spec
 
 
 class Replay:
-    """The core over events (module docstring); :attr:`estimates` every IMU sea-state estimate taken, in order."""
+    """The core over events (module docstring); :attr:`estimates` every IMU sea-state estimate taken, in order.
+    ``on_tick(t, core)`` is called after each tick (an evaluation's probe); ``guidance`` computes the polar table.
+    """
 
-    def __init__(self, values, vessel, log=None, on_tick=None):
+    def __init__(self, values, vessel, log=None, on_tick=None, guidance=False):
+        if not guidance:               # the polar table (7 s of inline work per sea) feeds no replay output
+            values = dict(values, guidance_period=0.0)
         self.core = RollYawCore(values, vessel, worker='inline')
         self.period = 1.0 / values['update_rate']
         self.next_tick = None
