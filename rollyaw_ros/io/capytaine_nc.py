@@ -10,12 +10,17 @@ with units), so ``rollyaw import capytaine`` needs no other input for such a fil
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core.errors import InputError
 from .files import MAX_DATA_BYTES, check_regular_file, path_text
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 PARTICULAR_ATTRS = {'length': 'rollyaw_length_m', 'beam': 'rollyaw_beam_m', 'draught': 'rollyaw_draught_m',
                     'mass': 'rollyaw_mass_kg', 'zg': 'rollyaw_zg_m', 'gm': 'rollyaw_gm_m',
@@ -26,8 +31,24 @@ class CapytaineFileError(InputError):
     """A NetCDF file that is not a readable Capytaine dataset."""
 
 
-def read_capytaine_dataset(path):
-    """The dataset of a Capytaine NetCDF file with complex values merged, loaded into memory."""
+def read_capytaine_dataset(path: str | os.PathLike) -> xr.Dataset:
+    """The dataset of a Capytaine NetCDF file with complex values merged, loaded into memory.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The NetCDF file (at most :data:`~rollyaw_ros.io.files.MAX_DATA_BYTES`).
+
+    Returns
+    -------
+    xarray.Dataset
+        The dataset, complex variables merged and dof names as str, in Capytaine's conventions.
+
+    Raises
+    ------
+    CapytaineFileError
+        When the file is missing, not a regular file, too large, not readable NetCDF, or has no added_mass.
+    """
     import xarray as xr
     path = Path(path)
     if not path.exists():
@@ -53,8 +74,29 @@ def read_capytaine_dataset(path):
     return ds
 
 
-def write_capytaine_dataset(ds, path, particulars=None, x_ref=None, name=None):
-    """Save ``ds`` (a Capytaine dataset) with Capytaine's own NetCDF writer, plus rollyaw_* attributes."""
+def write_capytaine_dataset(ds: xr.Dataset, path: str | os.PathLike, particulars: object | None = None,
+                            x_ref: float | None = None, name: str | None = None) -> Path:
+    """Save a Capytaine dataset with Capytaine's own NetCDF writer, plus rollyaw_* attributes.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The Capytaine dataset.
+    path : str or os.PathLike
+        The file to write.
+    particulars : object, optional
+        Anything with the fields of :data:`PARTICULAR_ATTRS` (length, beam, draught, zg, gm m; mass kg; I44,
+        I66, I46 kg m^2), stored as ``rollyaw_*`` attributes.
+    x_ref : float, optional
+        x of the yaw axis, m (``rollyaw_x_ref_m``).
+    name : str, optional
+        The vessel's name (``rollyaw_name``).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     import capytaine as cpt
     ds = ds.copy()
     attrs = dict(ds.attrs)
@@ -72,8 +114,19 @@ def write_capytaine_dataset(ds, path, particulars=None, x_ref=None, name=None):
     return Path(path)
 
 
-def particulars_from_attrs(ds):
-    """{'length': ..., ...} from rollyaw_* attributes (all of them), or None if the file has none."""
+def particulars_from_attrs(ds: xr.Dataset) -> dict[str, float] | None:
+    """The particulars stored as rollyaw_* attributes (all of them), or None if the file has none.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dataset read by :func:`read_capytaine_dataset`.
+
+    Returns
+    -------
+    dict of str to float or None
+        {'length': ..., ...} in SI (the keys of :data:`PARTICULAR_ATTRS`).
+    """
     if not all(key in ds.attrs for key in PARTICULAR_ATTRS.values()):
         return None
     return {field: float(ds.attrs[key]) for field, key in PARTICULAR_ATTRS.items()}

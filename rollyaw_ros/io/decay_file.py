@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from .files import MAX_FILE_BYTES, path_text, read_text_limited
@@ -31,7 +33,19 @@ class DecayFileError(InputError):
 
 @dataclass(frozen=True)
 class DecayRecord:
-    """A roll-decay record: times (s), roll (rad; NaN = missing), where it came from."""
+    """A roll-decay record: times, roll and where it came from.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Times, s, strictly increasing.
+    roll : numpy.ndarray
+        Roll, rad (NaN = missing).
+    source : str
+        The file it was read from.
+    roll_column : str
+        The column the roll came from ('roll_rad' or 'roll_deg').
+    """
 
     t: np.ndarray
     roll: np.ndarray
@@ -55,8 +69,27 @@ def _value(text, shown, column, line, allow_missing):
     return value
 
 
-def load_decay_csv(path, max_bytes=MAX_DECAY_BYTES):
-    """A :class:`DecayRecord` from a CSV file (see the module docstring); refuses with :class:`DecayFileError`."""
+def load_decay_csv(path: str | os.PathLike, max_bytes: int = MAX_DECAY_BYTES) -> DecayRecord:
+    """A :class:`DecayRecord` from a CSV file (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
+    max_bytes : int
+        Largest file read, bytes.
+
+    Returns
+    -------
+    DecayRecord
+        Times (s) and roll (rad).
+
+    Raises
+    ------
+    DecayFileError
+        Naming file, column and line: a missing header or column, a value that is not a finite number, too many
+        or too few rows, times not increasing, |roll| above 90 deg, or a file that is not CSV.
+    """
     shown = path_text(path)
     text = read_text_limited(path, DecayFileError, 'roll-decay CSV', max_bytes)
     lines = [(i, ln) for i, ln in enumerate(text.splitlines(), start=1)
@@ -101,8 +134,26 @@ def load_decay_csv(path, max_bytes=MAX_DECAY_BYTES):
     return DecayRecord(t, roll, str(path), rolls[0])
 
 
-def write_decay_csv(path, t, roll_rad, header=''):
-    """Write a record that :func:`load_decay_csv` reads back (``t_s, roll_rad``; NaN as an empty cell)."""
+def write_decay_csv(path: str | os.PathLike, t: ArrayLike, roll_rad: ArrayLike,
+                    header: str = '') -> str | os.PathLike:
+    """Write a record that :func:`load_decay_csv` reads back (``t_s, roll_rad``; NaN as an empty cell).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    t : array_like
+        Times, s.
+    roll_rad : array_like
+        Roll, rad.
+    header : str
+        Comment lines written first (``#``).
+
+    Returns
+    -------
+    str or os.PathLike
+        ``path``.
+    """
     out = [f'# {line}' for line in header.splitlines()] if header else []
     out.append('t_s,roll_rad')
     out += [f'{a!r},{"" if not math.isfinite(b) else repr(b)}' for a, b in zip(map(float, t), map(float, roll_rad))]

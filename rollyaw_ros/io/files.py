@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import re
 import stat
+from collections.abc import Iterable
 
 from ..core.errors import excerpt
 
@@ -28,8 +29,19 @@ MAX_INERTIA_KG_M2 = 1e24             # |I44|, |I66|, |I46| of a vessel file: MAX
 _NAME = re.compile(r'[A-Za-z_][A-Za-z0-9_]{0,19}')       # shown as is: shorter than FILE_EXCERPT
 
 
-def path_text(path):
-    """``path`` for an error message: as given when short and printable, else an escaped excerpt."""
+def path_text(path: str | os.PathLike) -> str:
+    """``path`` for an error message: as given when short and printable, else an escaped excerpt.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The path.
+
+    Returns
+    -------
+    str
+        The path, or at most 80 characters of its escaped repr.
+    """
     text = os.fspath(path) if isinstance(path, os.PathLike) else str(path)
     if len(text) <= MAX_PATH_TEXT and text.isprintable():
         return text
@@ -40,8 +52,19 @@ def _many(n, noun):
     return f'{n} {noun}' + ('' if n == 1 else 's')
 
 
-def kind_of(value):
-    """What ``value`` is, without its content: 'a string of 12 characters', 'a list of 3 items', ..."""
+def kind_of(value: object) -> str:
+    """What ``value`` is, without its content: 'a string of 12 characters', 'a list of 3 items', ...
+
+    Parameters
+    ----------
+    value : object
+        A value read from a file.
+
+    Returns
+    -------
+    str
+        Its kind and size.
+    """
     if value is None:
         return 'nothing (null)'
     if isinstance(value, bool):
@@ -59,9 +82,19 @@ def kind_of(value):
     return f'a {type(value).__name__}'
 
 
-def quote(value):
-    """A value read from a file, for an error message: a scalar as a short escaped excerpt (at most
-    :data:`FILE_EXCERPT` characters of its repr), anything else by its kind and size only.
+def quote(value: object) -> str:
+    """A value read from a file, for an error message.
+
+    Parameters
+    ----------
+    value : object
+        The value.
+
+    Returns
+    -------
+    str
+        A scalar as a short escaped excerpt (at most :data:`FILE_EXCERPT` characters of its repr), anything else
+        by its kind and size only.
     """
     if value is None:
         return kind_of(value)
@@ -74,15 +107,39 @@ def quote(value):
     return kind_of(value)
 
 
-def key_text(key):
-    """A mapping key from a file: a short plain name as it is (``colour``), anything else quoted."""
+def key_text(key: object) -> str:
+    """A mapping key from a file: a short plain name as it is (``colour``), anything else quoted.
+
+    Parameters
+    ----------
+    key : object
+        The key.
+
+    Returns
+    -------
+    str
+        The name, or :func:`quote` of the key.
+    """
     if isinstance(key, str) and _NAME.fullmatch(key):
         return key
     return quote(key)
 
 
-def keys_text(keys, shown=3):
-    """Up to ``shown`` keys (:func:`key_text`) and how many more."""
+def keys_text(keys: Iterable[object], shown: int = 3) -> str:
+    """Up to ``shown`` keys (:func:`key_text`) and how many more.
+
+    Parameters
+    ----------
+    keys : iterable
+        The keys.
+    shown : int
+        Most keys named.
+
+    Returns
+    -------
+    str
+        'a, b, c and 4 more'.
+    """
     keys = list(keys)
     text = ', '.join(key_text(k) for k in keys[:shown])
     return text + (f' and {len(keys) - shown} more' if len(keys) > shown else '')
@@ -110,19 +167,59 @@ def _open_regular(path, error_type, what, max_bytes):
     return fd
 
 
-def check_regular_file(path, error_type, what, max_bytes):
-    """Refuse ``path`` (``error_type``, a message without content) unless it is a regular file of at most
-    ``max_bytes``: for files another library reads (a mesh, a NetCDF dataset).
+def check_regular_file(path: str | os.PathLike, error_type: type[Exception], what: str, max_bytes: int) -> None:
+    """Refuse ``path`` unless it is a regular file of at most ``max_bytes``: for files another library reads.
+
+    A mesh or a NetCDF dataset, checked before the library opens it.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    error_type : type
+        The exception raised on a fault.
+    what : str
+        What the file is, in the message ('mesh file').
+    max_bytes : int
+        Largest size accepted, bytes.
+
+    Raises
+    ------
+    Exception
+        ``error_type``, with a message without content: the file cannot be opened, is not a regular file or is
+        too large.
     """
     os.close(_open_regular(path, error_type, what, max_bytes))
 
 
-def read_text_limited(path, error_type, what, max_bytes=MAX_FILE_BYTES):
-    """The text of ``path`` (UTF-8), refusing a file larger than ``max_bytes`` before reading it. Faults
-    raise ``error_type`` with a message that names the file and the rule, never its content.
+def read_text_limited(path: str | os.PathLike, error_type: type[Exception], what: str,
+                      max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of ``path``, refusing a file larger than ``max_bytes`` before reading it.
 
     The file is opened without blocking (a FIFO or device named as a file cannot stall the caller) and
     checked on the open descriptor, so it cannot be swapped for something else between check and read.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    error_type : type
+        The exception raised on a fault.
+    what : str
+        What the file is, in the message ('vessel file').
+    max_bytes : int
+        Largest size accepted, bytes.
+
+    Returns
+    -------
+    str
+        The file's text.
+
+    Raises
+    ------
+    Exception
+        ``error_type``, with a message that names the file and the rule, never its content: the file cannot be
+        opened or read, is not a regular file, is too large (or grew while read), or is not UTF-8.
     """
     shown = path_text(path)
     fd = _open_regular(path, error_type, what, max_bytes)

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -182,9 +183,27 @@ def _read_csv(path, text=None):
     return list(head), np.array(data).reshape(-1, len(head))
 
 
-def sections_from_csv(path, text=None):
-    """Sections from a CSV file (offsets or Lewis columns, see the module docstring); ``text`` its content if
-    already read.
+def sections_from_csv(path: str | os.PathLike, text: str | None = None) -> list[Section]:
+    """The sections of a hull CSV file (offsets or Lewis columns, see the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
+    text : str, optional
+        Its content, if already read.
+
+    Returns
+    -------
+    list of Section
+        The stations in file order (lengths in m).
+
+    Raises
+    ------
+    HullError
+        Naming the file, station and point: a bad header, cell, station or contour.
+    AssertionError
+        Never: only if the CSV reader accepted a header this function does not know (a bug).
     """
     head, data = _read_csv(path, text)
     source = path_text(path)
@@ -245,7 +264,27 @@ def _text(source, key, value):
     return str(value)
 
 
-def hull_from_dict(doc, source='<hull>'):
+def hull_from_dict(doc: object, source: str = '<hull>') -> Hull:
+    """A :class:`~rollyaw_ros.core.hull.Hull` from a parsed ``rollyaw_hull/1`` document.
+
+    Parameters
+    ----------
+    doc : object
+        The parsed YAML (a mapping, checked).
+    source : str
+        The file's name in messages.
+
+    Returns
+    -------
+    Hull
+        The hull, SI (m, kg/m^3, m/s^2, kg m^2).
+
+    Raises
+    ------
+    HullError
+        For a missing or wrong ``format``, unknown keys, units other than SI, bad sections, mass properties or
+        constants, or a declared fore-aft symmetry the sections do not have.
+    """
     _check_format(source, doc)
     _check_keys(source, doc, TOP_KEYS)
     if doc.get('units', 'SI') != 'SI':
@@ -274,9 +313,26 @@ def hull_from_dict(doc, source='<hull>'):
     return hull
 
 
-def load_hull(path, max_bytes=MAX_FILE_BYTES):
-    """A :class:`Hull` from a YAML (``rollyaw_hull/1``) or CSV file (at most ``max_bytes``). Raises
-    :class:`HullError`.
+def load_hull(path: str | os.PathLike, max_bytes: int = MAX_FILE_BYTES) -> Hull:
+    """A :class:`~rollyaw_ros.core.hull.Hull` from a YAML (``rollyaw_hull/1``) or CSV file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The hull file (``.csv`` for CSV, anything else YAML).
+    max_bytes : int
+        Largest file read, bytes.
+
+    Returns
+    -------
+    Hull
+        The hull, SI.
+
+    Raises
+    ------
+    HullError
+        For a missing, unreadable or oversized file, or any fault of its content (naming the file, station and
+        point, never the content).
     """
     path = Path(path)
     source = path_text(path)

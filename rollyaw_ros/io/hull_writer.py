@@ -8,6 +8,7 @@ area_coefficient}`` (the reader rebuilds it with the same function), a bilge or 
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import yaml
@@ -15,8 +16,26 @@ import yaml
 from .hull_file import FORMAT
 
 
-def hull_document(form, rho=None, g=None, mass_properties=None):
-    """The ``rollyaw_hull/1`` mapping of ``form``; ``mass_properties``: {kg, r44, r66, i46} (m, kg m^2) or None."""
+def hull_document(form: object, rho: float | None = None, g: float | None = None,
+                  mass_properties: dict[str, float] | None = None) -> dict[str, object]:
+    """The ``rollyaw_hull/1`` mapping of a generated hull form.
+
+    Parameters
+    ----------
+    form : HullForm
+        A :class:`~rollyaw_ros.strip.hullform.HullForm` (typed ``object`` here: io is below strip).
+    rho : float, optional
+        Water density, kg/m^3.
+    g : float, optional
+        Acceleration of gravity, m/s^2.
+    mass_properties : dict, optional
+        {kg, r44, r66, i46}: KG and radii of gyration in m, I46 in kg m^2.
+
+    Returns
+    -------
+    dict
+        The document, every float with all its digits.
+    """
     sections = []
     for st, sec in zip(form.stations, form.hull.sections):
         if st.kind == 'thin':
@@ -39,8 +58,25 @@ def hull_document(form, rho=None, g=None, mass_properties=None):
     return doc
 
 
-def write_hull(form, path, header='', **kwargs):
-    """Write :func:`hull_document` to ``path``; returns the path."""
+def write_hull(form: object, path: str | os.PathLike, header: str = '', **kwargs: object) -> Path:
+    """Write :func:`hull_document` to ``path``.
+
+    Parameters
+    ----------
+    form : HullForm
+        The generated hull form.
+    path : str or os.PathLike
+        The file to write.
+    header : str
+        Comment lines written first (``#``).
+    **kwargs : object
+        ``rho``, ``g``, ``mass_properties`` of :func:`hull_document`.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     doc = hull_document(form, **kwargs)
     lines = [f'# {line}'.rstrip() for line in header.splitlines()] if header else []
     lines.append('# rollyaw_ros hull file (format rollyaw_hull/1); lengths in m, rho in kg/m^3, I46 in kg m^2.')

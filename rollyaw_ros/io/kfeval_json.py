@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
 from ..core.errors import InputError, bounded
 from .files import MAX_FILE_BYTES, kind_of, path_text, read_text_limited
@@ -34,9 +35,27 @@ def _name(value):
     return isinstance(value, str) and 0 < len(value) <= MAX_NAME_CHARS and value.isprintable()
 
 
-def read_kfeval_json(path, max_bytes=MAX_FILE_BYTES):
-    """The document at ``path`` with only what the plots use: ``forecast`` rows (and ``scenarios``), and
-    ``meta.vessel`` when it is short printable text. Raises :class:`KfEvalFileError`.
+def read_kfeval_json(path: str | os.PathLike, max_bytes: int = MAX_FILE_BYTES) -> dict[str, object]:
+    """A saved kf-eval document, with only what the plots use.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The JSON file.
+    max_bytes : int
+        Largest file read, bytes.
+
+    Returns
+    -------
+    dict
+        ``forecast`` rows (horizons in s, RMS errors in rad, frequencies in rad/s), ``scenarios`` for a
+        scenario evaluation, and ``meta.vessel`` when it is short printable text.
+
+    Raises
+    ------
+    KfEvalFileError
+        For an unreadable or oversized file, JSON that is invalid or nested too deep, a document of another
+        kind, a row the plot cannot draw, or more panels or models than a figure takes.
     """
     shown = path_text(path)
     text = read_text_limited(path, KfEvalFileError, 'kf-eval JSON file', max_bytes)

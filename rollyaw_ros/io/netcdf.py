@@ -8,9 +8,16 @@ direction, equation of motion), so the file can be read without this package.
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from ..core.vessel import Coefficients, Vessel
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 FORMAT = 'rollyaw_coefficients/1'
 CONVENTIONS = {
@@ -25,8 +32,21 @@ CONVENTIONS = {
 }
 
 
-def coefficients_dataset(vessel, coef):
-    """An ``xarray.Dataset`` of ``coef`` (:class:`~rollyaw_ros.core.vessel.Coefficients` of ``vessel``)."""
+def coefficients_dataset(vessel: Vessel, coef: Coefficients) -> xr.Dataset:
+    """The coefficients of a vessel as an ``xarray.Dataset`` with units and conventions (module docstring).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (particulars, inertia, restoring).
+    coef : Coefficients
+        Its :class:`~rollyaw_ros.core.vessel.Coefficients` at the frequencies to write.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions ``omega`` (rad/s), ``mode``, ``radiating_mode``; every variable with UDUNITS ``units``.
+    """
     import xarray as xr
     w = np.asarray(coef.omega, float)
     n = len(w)
@@ -71,8 +91,23 @@ def coefficients_dataset(vessel, coef):
     return ds
 
 
-def write_coefficients_netcdf(vessel, coef, path):
-    """Write :func:`coefficients_dataset` to ``path`` (NetCDF-4 via h5netcdf); returns the path."""
+def write_coefficients_netcdf(vessel: Vessel, coef: Coefficients, path: str | os.PathLike) -> Path:
+    """Write :func:`coefficients_dataset` to ``path`` (NetCDF-4 via h5netcdf).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    coef : Coefficients
+        Its coefficients.
+    path : str or os.PathLike
+        The file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     ds = coefficients_dataset(vessel, coef)
     ds.to_netcdf(Path(path), engine='h5netcdf')
     return Path(path)

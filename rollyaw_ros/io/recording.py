@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -34,10 +35,21 @@ BAG_TOPICS = {'wave/frequency': 'frequency', 'wave/amplitude': 'amplitude', 'wav
 
 @dataclass
 class Event:
-    """One recorded input: ``kind`` a wave input name ('frequency', 'amplitude', 'significant_height',
-    'peak_period', 'spectrum', 'wave_direction'), 'velocity' or 'odom' (the speed, m/s), or 'imu' (``value``
-    (roll, yaw, pitch) in rad, pitch NaN when not recorded, or ('raw', orientation x, y, z, w, 9-element
-    orientation_covariance) from a bag); ``truth`` (roll_true, yaw_true) of a CSV row that has them.
+    """One recorded input at one time.
+
+    Attributes
+    ----------
+    t : float
+        Time, s (a CSV's ``t_s``, a bag's receive time).
+    kind : str
+        A wave input name ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum',
+        'wave_direction'), 'velocity' or 'odom' (the speed), or 'imu'.
+    value : object
+        The input in SI (rad/s, m, s, rad, m/s; a spectrum as (data, labels, sizes)); for 'imu' (roll, yaw,
+        pitch) in rad, pitch NaN when not recorded, or ('raw', orientation x, y, z, w, 9-element
+        orientation_covariance) from a bag.
+    truth : tuple
+        (roll_true, yaw_true) in rad of a CSV row that has them, else None.
     """
 
     t: float
@@ -48,7 +60,15 @@ class Event:
 
 @dataclass
 class Recording:
-    """The events of a file, in file order, and notes for the user (e.g. an old column name)."""
+    """The events of a file, in file order, and notes for the user (e.g. an old column name).
+
+    Attributes
+    ----------
+    events : list of Event
+        The events.
+    notes : list of str
+        Notes for the user.
+    """
 
     events: list
     notes: list = field(default_factory=list)
@@ -59,9 +79,28 @@ def _number(text):
     return None if text == '' else float(text)
 
 
-def read_csv(path, max_events=None):
-    """The :class:`Recording` of a CSV (module docstring), in row order (a row's sea-state inputs before its IMU
-    sample); at most ``max_events`` (None: no limit), the file at most ``files.MAX_DATA_BYTES``.
+def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recording:
+    """The :class:`Recording` of a replay CSV (module docstring), in row order.
+
+    A row's sea-state inputs come before its IMU sample.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file, at most :data:`~rollyaw_ros.io.files.MAX_DATA_BYTES`.
+    max_events : int, optional
+        Most events read (None: no limit).
+
+    Returns
+    -------
+    Recording
+        The events, SI.
+
+    Raises
+    ------
+    InputError
+        For an unreadable or oversized file, a missing column, a cell that is not a number, a time that is not
+        finite, more than ``max_events`` events, or a file that is not CSV.
     """
     shown = path_text(path)
     events, notes = [], []
@@ -106,9 +145,25 @@ def read_csv(path, max_events=None):
     return Recording(events, notes)
 
 
-def read_bag(path, max_events=None):
-    """The :class:`Recording` of a rosbag2 directory or file (MCAP or sqlite3), by receive time; at most
-    ``max_events`` (None: no limit), counted from the bag's index before any message is read.
+def read_bag(path: str | os.PathLike, max_events: int | None = None) -> Recording:
+    """The :class:`Recording` of a rosbag2 directory or file (MCAP or sqlite3), by receive time.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The bag.
+    max_events : int, optional
+        Most messages (None: no limit), counted from the bag's index before any message is read.
+
+    Returns
+    -------
+    Recording
+        The events of the topics :func:`bag_kind` knows, SI.
+
+    Raises
+    ------
+    InputError
+        For more than ``max_events`` messages, or a bag rosbags cannot read (one line naming the file).
     """
     from rosbags.highlevel import AnyReader
     events = []
@@ -145,8 +200,19 @@ def read_bag(path, max_events=None):
     return Recording(events)
 
 
-def bag_kind(topic):
-    """The input a bag topic carries (by its last name components, any namespace), or None."""
+def bag_kind(topic: str) -> str | None:
+    """The input a bag topic carries (by its last name components, any namespace), or None.
+
+    Parameters
+    ----------
+    topic : str
+        The topic name.
+
+    Returns
+    -------
+    str or None
+        The event kind of :data:`BAG_TOPICS`.
+    """
     name = topic.lstrip('/')
     for suffix, kind in BAG_TOPICS.items():
         if name == suffix or name.endswith('/' + suffix):
@@ -154,12 +220,41 @@ def bag_kind(topic):
     return None
 
 
-def is_bag(path):
-    """A rosbag2 (a directory, .mcap or .db3) rather than a CSV."""
+def is_bag(path: str | os.PathLike) -> bool:
+    """A rosbag2 (a directory, .mcap or .db3) rather than a CSV.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The recording.
+
+    Returns
+    -------
+    bool
+        Whether it is read as a bag.
+    """
     p = Path(path)
     return p.is_dir() or p.suffix in ('.mcap', '.db3')
 
 
-def read_recording(path, max_events=None):
-    """:func:`read_bag` or :func:`read_csv` by the path's kind."""
+def read_recording(path: str | os.PathLike, max_events: int | None = None) -> Recording:
+    """:func:`read_bag` or :func:`read_csv` by the path's kind (:func:`is_bag`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The recording.
+    max_events : int, optional
+        Most events (None: no limit).
+
+    Returns
+    -------
+    Recording
+        The events, SI.
+
+    Raises
+    ------
+    InputError
+        As the reader raises.
+    """
     return read_bag(path, max_events) if is_bag(path) else read_csv(path, max_events)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import yaml
 from yaml.composer import Composer
 from yaml.constructor import ConstructorError, SafeConstructor
-from yaml.error import MarkedYAMLError
+from yaml.error import Mark, MarkedYAMLError
 from yaml.events import AliasEvent, ScalarEvent
 from yaml.nodes import ScalarNode
 from yaml.parser import Parser
@@ -36,6 +36,7 @@ try:
     from yaml.cyaml import CParser
 except ImportError:                     # PyYAML without libyaml
     CParser = None
+
 
 from ..core.errors import bounded
 from .files import quote
@@ -49,9 +50,17 @@ _MERGE = 'tag:yaml.org,2002:merge'
 
 
 class YamlLimitError(MarkedYAMLError):
-    """A document that breaks one of the limits above (a YAMLError, with the mark where it happened)."""
+    """A document that breaks one of the limits above (a YAMLError, with the mark where it happened).
 
-    def __init__(self, problem, mark):
+    Parameters
+    ----------
+    problem : str
+        What broke the limit.
+    mark : yaml.Mark
+        Where in the document.
+    """
+
+    def __init__(self, problem: str, mark: Mark) -> None:
         super().__init__(problem=problem, problem_mark=mark)
 
 
@@ -152,9 +161,15 @@ _Constructor.add_constructor(None, _Constructor.construct_undefined)
 
 
 class PyLoader(_CountingComposer, Reader, Scanner, Parser, _Constructor, Resolver):
-    """The pure-Python parser with this module's composer and constructor (used without libyaml)."""
+    """The pure-Python parser with this module's composer and constructor (used without libyaml).
 
-    def __init__(self, text):
+    Parameters
+    ----------
+    text : str
+        The document.
+    """
+
+    def __init__(self, text: str) -> None:
         Reader.__init__(self, text)
         Scanner.__init__(self)
         Parser.__init__(self)
@@ -165,12 +180,18 @@ class PyLoader(_CountingComposer, Reader, Scanner, Parser, _Constructor, Resolve
 
 if CParser is not None:
     class CLoader(_CountingComposer, CParser, _Constructor, Resolver):
-        """libyaml's event parser (C, about 5 times faster) with this module's composer and constructor; the
-        composer comes first in the MRO so that CParser's own node composition, which cannot be limited, is
+        """libyaml's event parser (C, about 5 times faster) with this module's composer and constructor.
+
+        The composer comes first in the MRO so that CParser's own node composition, which cannot be limited, is
         never used.
+
+        Parameters
+        ----------
+        text : str
+            The document.
         """
 
-        def __init__(self, text):
+        def __init__(self, text: str) -> None:
             CParser.__init__(self, text)
             _CountingComposer.__init__(self)
             _Constructor.__init__(self)
@@ -195,10 +216,30 @@ def _describe(exc):
     return f'{where}: {bounded(str(problem), 160)}'
 
 
-def load_yaml(text, source, error_type, loader=LOADERS[0]):
+def load_yaml(text: str, source: str, error_type: type[Exception], loader: type = LOADERS[0]) -> object:
     """The data of the single YAML document ``text`` (None if empty), built within this module's limits.
-    Any fault raises ``error_type('SOURCE: not valid YAML at line L, column C: ...')`` (``refused YAML``
-    for a broken limit). ``loader``: one of :data:`LOADERS` (libyaml's when PyYAML has it).
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    source : str
+        The file's name in messages.
+    error_type : type
+        The exception raised on a fault.
+    loader : type
+        One of :data:`LOADERS` (libyaml's when PyYAML has it).
+
+    Returns
+    -------
+    object
+        Plain data: mappings, lists, str, int, float, bool, dates, None.
+
+    Raises
+    ------
+    Exception
+        ``error_type('SOURCE: not valid YAML at line L, column C: ...')`` (``refused YAML`` for a broken limit),
+        never with the file's content.
     """
     parser = None
     try:

@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from ..core.seastate import MAX_SIGNIFICANT_HEIGHT_M, TabulatedSpectrum
@@ -22,8 +24,26 @@ class SpectrumError(InputError):
     """A spectrum file is invalid; the message names file, column and row."""
 
 
-def load_spectrum(path):
-    """A :class:`~rollyaw_ros.core.seastate.TabulatedSpectrum` from a CSV file (see the module docstring)."""
+def load_spectrum(path: str | os.PathLike) -> TabulatedSpectrum:
+    """A :class:`~rollyaw_ros.core.seastate.TabulatedSpectrum` from a CSV file (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file (columns ``omega_rad_per_s``, ``S_m2_s_per_rad``).
+
+    Returns
+    -------
+    TabulatedSpectrum
+        Frequencies in rad/s, densities in m^2 s/rad.
+
+    Raises
+    ------
+    SpectrumError
+        Naming file, column and row: an unreadable file, a bad header, a value that is not a finite number, a
+        spectrum :class:`~rollyaw_ros.core.seastate.TabulatedSpectrum` refuses, or Hs above
+        :data:`~rollyaw_ros.core.seastate.MAX_SIGNIFICANT_HEIGHT_M`.
+    """
     path = Path(path)
     shown = path_text(path)
     text = read_text_limited(path, SpectrumError, 'spectrum file')
@@ -63,8 +83,25 @@ def load_spectrum(path):
     return sea
 
 
-def write_spectrum(path, omega, density, header=''):
-    """Write a spectrum CSV that :func:`load_spectrum` reads back."""
+def write_spectrum(path: str | os.PathLike, omega: ArrayLike, density: ArrayLike, header: str = '') -> Path:
+    """Write a spectrum CSV that :func:`load_spectrum` reads back.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+    omega : array_like
+        Frequencies, rad/s.
+    density : array_like
+        One-sided densities, m^2 s/rad.
+    header : str
+        Comment lines written first (``#``).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     lines = [f'# {line}' for line in header.splitlines()] if header else []
     lines.append(','.join(COLUMNS))
     lines += [f'{w!r},{s!r}' for w, s in zip(map(float, omega), map(float, density))]

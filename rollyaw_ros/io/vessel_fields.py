@@ -6,6 +6,7 @@ keys; the magnitude bounds of the table columns are in SI, far beyond any ship.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 from ..core.errors import bounded
 from ..core.vessel import VesselError
@@ -21,9 +22,26 @@ TABLE_LIMITS = {'inertia': (MAX_INERTIA_KG_M2, 'kg m^2'), 'damping': (100 * MAX_
                 'coupling_damping': (1000 * MAX_MASS_KG * MAX_LENGTH_M, 'kg m/s')}
 
 
-def field_fault(source, fieldname, message, row=None):
-    """A VesselError naming the file, the key path (``fieldname``, built from known keys) and the rule;
-    anything from the file in ``message`` must already be a :func:`~.files.quote`.
+def field_fault(source: str, fieldname: str, message: str, row: int | None = None) -> VesselError:
+    """A VesselError naming the file, the key path and the rule.
+
+    Anything from the file in ``message`` must already be a :func:`~.files.quote`.
+
+    Parameters
+    ----------
+    source : str
+        The file's name.
+    fieldname : str
+        The key path, built from known keys.
+    message : str
+        The rule broken.
+    row : int, optional
+        The table row.
+
+    Returns
+    -------
+    VesselError
+        The error (bounded), for the caller to raise.
     """
     where = f'{source}: field {fieldname!r}'
     if row is not None:
@@ -31,8 +49,33 @@ def field_fault(source, fieldname, message, row=None):
     return VesselError(bounded(f'{where}: {message}'))
 
 
-def check_number(source, fieldname, value, *, positive=False, nonnegative=False, row=None):
-    """A finite float from a YAML number or numeric string (at most MAX_NUMBER_CHARS), else a field fault."""
+def check_number(source: str, fieldname: str, value: object, *, positive: bool = False, nonnegative: bool = False,
+                 row: int | None = None) -> float:
+    """A finite float from a YAML number or numeric string (at most MAX_NUMBER_CHARS), else a field fault.
+
+    Parameters
+    ----------
+    source : str
+        The file's name.
+    fieldname : str
+        The key path.
+    value : object
+        The value read.
+    positive, nonnegative : bool
+        Require > 0, >= 0.
+    row : int, optional
+        The table row.
+
+    Returns
+    -------
+    float
+        The number, in the file's units.
+
+    Raises
+    ------
+    VesselError
+        When it is not a number, not finite, or breaks the sign rule.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         try:
             if not isinstance(value, str) or len(value) > MAX_NUMBER_CHARS:
@@ -53,8 +96,33 @@ def check_number(source, fieldname, value, *, positive=False, nonnegative=False,
     return value
 
 
-def check_mapping(source, fieldname, value, allowed, required=()):
-    """``value`` if it is a mapping with only ``allowed`` keys and every ``required`` one, else a field fault."""
+def check_mapping(source: str, fieldname: str, value: object, allowed: Iterable[str],
+                  required: Iterable[str] = ()) -> dict:
+    """``value`` if it is a mapping with only ``allowed`` keys and every ``required`` one, else a field fault.
+
+    Parameters
+    ----------
+    source : str
+        The file's name.
+    fieldname : str
+        The key path.
+    value : object
+        The value read.
+    allowed : iterable of str
+        The keys allowed.
+    required : iterable of str
+        The keys required.
+
+    Returns
+    -------
+    dict
+        ``value``.
+
+    Raises
+    ------
+    VesselError
+        For something other than a mapping, an unknown key or a missing one.
+    """
     if not isinstance(value, dict):
         raise field_fault(source, fieldname, f'expected a mapping, got {kind_of(value)}')
     unknown = sorted(set(value) - set(allowed), key=str)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import csv
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -74,9 +75,16 @@ MAX_NAME_CHARS = 200           # characters of a vessel's name
 MAX_PROVENANCE_CHARS = 20_000  # characters of its provenance
 
 
-def package_roots():
-    """The package's data roots, in look-up order: the installed share/rollyaw_ros (ament index, then this
-    interpreter's prefix), then the source tree (a checkout or an editable install).
+def package_roots() -> list[Path]:
+    """The package's data roots, in look-up order.
+
+    The installed share/rollyaw_ros (ament index, then this interpreter's prefix), then the source tree (a
+    checkout or an editable install).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The roots (not all need exist).
     """
     roots = []
     try:
@@ -89,15 +97,31 @@ def package_roots():
     return roots
 
 
-def vessel_search_paths():
+def vessel_search_paths() -> list[Path]:
     """Directories searched for vessel files given by bare name: installed share/, then the source tree."""
     return [root / 'config' / 'vessels' for root in package_roots()]
 
 
-def resolve_vessel_path(name):
-    """A path as given if it exists, else a bare file name looked up in :func:`vessel_search_paths`. Something
-    that exists but is no file (a directory, a FIFO, a dangling or looping link) is returned too, for
+def resolve_vessel_path(name: str | os.PathLike) -> Path:
+    """A path as given if it exists, else a bare file name looked up in :func:`vessel_search_paths`.
+
+    Something that exists but is no file (a directory, a FIFO, a dangling or looping link) is returned too, for
     :func:`load_vessel` to refuse with the reason.
+
+    Parameters
+    ----------
+    name : str or os.PathLike
+        A path or a bare file name (``~`` expanded).
+
+    Returns
+    -------
+    pathlib.Path
+        The path found.
+
+    Raises
+    ------
+    VesselError
+        When nothing is found, naming the directories searched.
     """
     path = Path(os.path.expanduser(str(name)))
     if path.is_file() or path.exists() or path.is_symlink():
@@ -110,14 +134,20 @@ def resolve_vessel_path(name):
                               f'{", ".join(path_text(p) for p in vessel_search_paths())})'))
 
 
-def default_vessel():
+def default_vessel() -> Vessel:
     """The paper's 150 m vessel (SPEC section 8), the embedded default of the command line."""
     return load_vessel(resolve_vessel_path(DEFAULT_VESSEL_FILE))
 
 
-def node_vessel():
-    """The node's and the demo's default: the paper's vessel plus its documented viscous roll damping
-    (docs/seas.md), whose roll at resonance is tens of degrees instead of the linear table's thousands.
+def node_vessel() -> Vessel:
+    """The node's and the demo's default: the paper's vessel plus its documented viscous roll damping.
+
+    See docs/seas.md: its roll at resonance is tens of degrees instead of the linear table's thousands.
+
+    Returns
+    -------
+    Vessel
+        The vessel with its quadratic roll damping (``viscous``).
     """
     return load_vessel(resolve_vessel_path(NODE_VESSEL_FILE))
 
@@ -335,10 +365,29 @@ def _parse_headings(source, spec, base_dir, units, omega, f4, f6, max_bytes=MAX_
     return HeadingTable(beta=np.radians(headings), F4=tables[0], F6=tables[1], source=where)
 
 
-def load_vessel(path, max_bytes=MAX_FILE_BYTES, allow=None):
-    """Load, validate and convert to SI a vessel file (at most ``max_bytes``). Raises :class:`VesselError`
-    naming the fault. ``allow(path)``, when given, is asked before each file is opened (the vessel file, its
-    coefficient CSV) and returns the reason to refuse it, or None (the node's ``vessel_dirs``).
+def load_vessel(path: str | os.PathLike, max_bytes: int = MAX_FILE_BYTES,
+                allow: Callable[[Path], str | None] | None = None) -> Vessel:
+    """Load, validate and convert to SI a vessel file (``rollyaw_vessel/1``, docs/vessel_format.md).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The vessel file.
+    max_bytes : int
+        Largest file read (the vessel file and its coefficient CSV), bytes.
+    allow : callable, optional
+        ``allow(path)`` is asked before each file is opened (the vessel file, its coefficient CSV) and returns
+        the reason to refuse it, or None (the node's ``vessel_dirs``).
+
+    Returns
+    -------
+    Vessel
+        The vessel, SI.
+
+    Raises
+    ------
+    VesselError
+        Naming the fault (file, field, row), never the file's content.
     """
     path = Path(path)
     source = path_text(path)
@@ -374,8 +423,34 @@ def _text(source, fieldname, value, limit):
     return value
 
 
-def vessel_from_dict(doc, source='<vessel>', base_dir='.', max_bytes=MAX_FILE_BYTES, allow=None):
-    """Build a :class:`Vessel` from the parsed YAML mapping of a vessel file (see :func:`load_vessel`)."""
+def vessel_from_dict(doc: object, source: str = '<vessel>', base_dir: str | os.PathLike = '.',
+                     max_bytes: int = MAX_FILE_BYTES, allow: Callable[[Path], str | None] | None = None) -> Vessel:
+    """Build a :class:`~rollyaw_ros.core.vessel.Vessel` from the parsed YAML mapping of a vessel file.
+
+    Parameters
+    ----------
+    doc : object
+        The parsed document (a mapping, checked).
+    source : str
+        The file's name in messages.
+    base_dir : str or os.PathLike
+        The directory a coefficient CSV or hull file is relative to.
+    max_bytes : int
+        Largest file read, bytes.
+    allow : callable, optional
+        As for :func:`load_vessel`.
+
+    Returns
+    -------
+    Vessel
+        The vessel, converted to SI.
+
+    Raises
+    ------
+    VesselError
+        Naming the fault: a missing or wrong format, an unknown unit system or key, a bad particular, inertia,
+        table, excitation or viscous block, or a term not finite in double precision.
+    """
     _check_format(source, doc)
     doc = _mapping(source, '<top level>', doc, TOP_KEYS,
                    required=('format', 'units', 'particulars', 'inertia', 'coefficients'))
@@ -492,8 +567,19 @@ def _check_finite(vessel, source):
                      'is many orders of magnitude beyond any vessel (check its units)')
 
 
-def vessel_to_dict(vessel):
-    """The vessel as a ``rollyaw_vessel/1`` mapping in SI units, table inline with F4/F6 columns."""
+def vessel_to_dict(vessel: Vessel) -> dict[str, object]:
+    """The vessel as a ``rollyaw_vessel/1`` mapping in SI units, table inline with F4/F6 columns.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+
+    Returns
+    -------
+    dict
+        The document; every float in its shortest repr, so it reads back exactly.
+    """
     cols = ['omega', 'A44', 'A46', 'A66', 'B44', 'B46', 'B66', 'B44_visc', *EXCITATION_COLUMNS]
     values = [vessel.omega, *(vessel.table[c] for c in cols[1:8]), np.abs(vessel.F4),
               np.degrees(np.angle(vessel.F4)), np.abs(vessel.F6), np.degrees(np.angle(vessel.F6))]
@@ -527,8 +613,23 @@ def _viscous_note(viscous):
     return text.strip()
 
 
-def write_vessel(vessel, path, header=''):
-    """Write ``vessel`` as a vessel file that :func:`load_vessel` reads back to the same numbers."""
+def write_vessel(vessel: Vessel, path: str | os.PathLike, header: str = '') -> Path:
+    """Write ``vessel`` as a vessel file that :func:`load_vessel` reads back to the same numbers.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    path : str or os.PathLike
+        The file to write.
+    header : str
+        Comment lines written first (``#``).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     doc = vessel_to_dict(vessel)
     lines = [f'# {line}'.rstrip() for line in header.splitlines()] if header else []
     lines.append('# rollyaw_ros vessel file; units SI: kg, kg*m^2, kg*m^2/s, N*m per m of wave amplitude, '

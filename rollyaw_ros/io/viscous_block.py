@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
 from ..core.hull import HullError
-from ..core.vessel import ViscousRollDamping, damping_warnings
+from ..core.vessel import Vessel, ViscousRollDamping, damping_warnings
 from ..core.viscous_estimates import ViscousBlock, block_damping
 from .files import path_text, quote
 from .hull_file import load_hull
@@ -30,9 +31,29 @@ MAX_QUADRATIC = 100 * TABLE_LIMITS['damping'][0]
 NAME = 'viscous_roll_damping'
 
 
-def parse_viscous(spec, source, base_dir, fac):
-    """The :class:`ViscousBlock` of a ``viscous_roll_damping`` mapping (file units ``fac``; hull file names
-    relative to ``base_dir``), every value checked; raises :class:`~rollyaw_ros.core.vessel.VesselError`.
+def parse_viscous(spec: object, source: str, base_dir: str | os.PathLike, fac: dict[str, float]) -> ViscousBlock:
+    """The :class:`~rollyaw_ros.core.viscous_estimates.ViscousBlock` of a ``viscous_roll_damping`` mapping.
+
+    Parameters
+    ----------
+    spec : object
+        The block as read (a mapping, checked).
+    source : str
+        The vessel file's name in messages.
+    base_dir : str or os.PathLike
+        The directory hull file names are relative to.
+    fac : dict of str to float
+        Factors from the file's units to SI per kind of quantity (``inertia``, ``damping``, ...).
+
+    Returns
+    -------
+    ViscousBlock
+        What the block declares, SI (N m s^2, kg m^2/s, rad), every value checked.
+
+    Raises
+    ------
+    VesselError
+        For an unknown or missing key, a bad number or fraction, or an Ikeda hull file that does not load.
     """
     spec = check_mapping(source, NAME, spec, VISCOUS_KEYS)
     if not set(spec) - {'source'}:
@@ -70,10 +91,37 @@ def parse_viscous(spec, source, base_dir, fac):
     return ViscousBlock(**given)
 
 
-def with_viscous(vessel, spec, source, where, base_dir, fac):
-    """The vessel with its ``viscous_roll_damping`` block: quadratic parts in ``viscous.B44q``, linear parts
-    added to the ``B44_visc`` column (see docs/vessel_format.md); ``where`` names the coefficient table in
-    the damping-matrix warnings.
+def with_viscous(vessel: Vessel, spec: object, source: str, where: str, base_dir: str | os.PathLike,
+                 fac: dict[str, float]) -> Vessel:
+    """The vessel with its ``viscous_roll_damping`` block applied.
+
+    Quadratic parts go into ``viscous.B44q``, linear parts are added to the ``B44_visc`` column (see
+    docs/vessel_format.md).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel without the block.
+    spec : object
+        The block as read.
+    source : str
+        The vessel file's name in messages.
+    where : str
+        Names the coefficient table in the damping-matrix warnings.
+    base_dir : str or os.PathLike
+        The directory hull file names are relative to.
+    fac : dict of str to float
+        Factors from the file's units to SI.
+
+    Returns
+    -------
+    Vessel
+        With ``viscous`` (B44q in N m s^2), the new ``B44_visc`` column (kg m^2/s) and its warnings.
+
+    Raises
+    ------
+    VesselError
+        For a bad block, an Ikeda estimate that fails, or parts beyond the magnitude bounds.
     """
     block = parse_viscous(spec, source, base_dir, fac)
     try:

@@ -22,6 +22,7 @@ yaw axis x_ref = 0 of the import); other headings (the port side, incomplete one
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -77,12 +78,45 @@ def _omega(per, frequency):
     return 2.0 * math.pi / per if frequency == 'period' else per
 
 
-def read_wamit(one, excitation, hst=None, *, ulen=1.0, rho=1025.0, g=9.80665, frequency='period',
-               beta_deg=90.0):
+def read_wamit(one: str | os.PathLike, excitation: str | os.PathLike, hst: str | os.PathLike | None = None, *,
+               ulen: float = 1.0, rho: float = 1025.0, g: float = 9.80665, frequency: str = 'period',
+               beta_deg: float = 90.0) -> tuple[HydroCoefficients, float | None]:
     """Read a WAMIT ``.1`` file and a ``.3`` (or ``.2``) file (and optionally ``.hst``), dimensional SI.
 
-    Returns (HydroCoefficients, C44 in N m/rad or None). The excitation is the total of the file (WAMIT's
-    .3 and .2 do not split Froude-Krylov and scattering): it goes into ``diffraction``, ``froude_krylov`` is 0.
+    The excitation is the total of the file (WAMIT's .3 and .2 do not split Froude-Krylov and scattering): it
+    goes into ``diffraction``, ``froude_krylov`` is 0.
+
+    Parameters
+    ----------
+    one : str or os.PathLike
+        The ``.1`` file (added mass and damping).
+    excitation : str or os.PathLike
+        The ``.3`` or ``.2`` file.
+    hst : str or os.PathLike, optional
+        The ``.hst`` file (restoring).
+    ulen : float
+        WAMIT's length scale ULEN, m.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Acceleration of gravity, m/s^2.
+    frequency : str
+        What PER is: 'period' (s, WAMIT's IPEROUT = 1) or 'omega' (rad/s).
+    beta_deg : float
+        The heading of the beam-sea excitation, deg (WAMIT's BETA).
+
+    Returns
+    -------
+    coefficients : HydroCoefficients
+        Modes 2, 4, 6, SI, with the complete headings in [0, 180] deg.
+    c44 : float or None
+        Roll restoring from the ``.hst`` file, N m/rad (None without one).
+
+    Raises
+    ------
+    InputError
+        For an unknown ``frequency``; WamitError (an InputError) for an unreadable file, a malformed row, a
+        missing heading, frequency, mode or C(4,4).
     """
     if frequency not in ('period', 'omega'):
         raise InputError("frequency must be 'period' or 'omega'")
