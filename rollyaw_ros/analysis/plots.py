@@ -49,7 +49,7 @@ def plot_rao(rao, path, title=''):
 def plot_simulation(runs, path, title=''):
     """The paper's Figs. 5-7 layout: roll X4 (top) and yaw X6 (bottom) against time, one curve per run.
 
-    ``runs`` is a list of (label, :class:`~rollyaw_ros.timedomain.Trajectory`), e.g. I.C.1 and I.C.2.
+    ``runs`` is a list of (label, :class:`~rollyaw_ros.core.timedomain.Trajectory`), e.g. I.C.1 and I.C.2.
     """
     fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     for label, traj in runs:

@@ -1,7 +1,8 @@
 """A complete vessel from the main particulars (issue 23, item 3; ``rollyaw vessel``,
-docs/vessel_from_particulars.md): the hull of :mod:`.hullform`, its mass properties, the coefficient table by
-strip theory (the code of ``rollyaw strip``) or the panel method (the code of ``rollyaw bem``), Ikeda's roll
-damping (:mod:`.roll_damping`) as the vessel file's viscous block, and the facts a summary reports.
+docs/vessel_from_particulars.md): the hull of :mod:`~rollyaw_ros.strip.hullform`, its mass properties, the
+coefficient table by strip theory (the code of ``rollyaw strip``) or the panel method (the code of ``rollyaw bem``),
+Ikeda's roll damping (:mod:`~rollyaw_ros.strip.roll_damping`) as the vessel file's viscous block, and the facts a
+summary reports.
 
 Mass properties: mass = rho V of the generated hull; GM given, or KG given and GM = KB + BM - KG from the
 hull's own hydrostatics; the roll radius of gyration ``roll_radius`` (m) default ``DEFAULT_ROLL_RADIUS`` x B,
@@ -95,7 +96,7 @@ def mass_properties(form, hs, gm=None, kg=None, roll_radius=None, yaw_radius=Non
 
 
 def keel_section(form, zg):
-    """The :class:`~.bilge_keel.KeelSection` of the midship section, roll axis at G (z = ``zg``)."""
+    """The :class:`~rollyaw_ros.strip.bilge_keel.KeelSection` of the midship section, roll axis at G (z = ``zg``)."""
     p = form.particulars
     return KeelSection(half_breadth=0.5 * p.beam, draught=p.draught, radius=form.bilge_radius, sigma=form.cm,
                        og=-zg)
@@ -111,14 +112,15 @@ def vessel_from_particulars(particulars, *, gm=None, kg=None, roll_radius=None, 
                             method='frank', panels='auto', viscous=True, bem=False, panel_size=None,
                             fit_amplitudes_deg=FIT_AMPLITUDES_DEG, progress=None, form=None, source='',
                             bem_progress=True):
-    """A :class:`ParticularsRun` from :class:`~.hullform.MainParticulars` (see the module docstring).
+    """A :class:`ParticularsRun` from :class:`~rollyaw_ros.strip.hullform.MainParticulars` (module docstring).
 
     ``omega``: table frequencies (rad/s) or None for :func:`default_frequencies`; ``method``/``panels``: the
     strip theory's 2-D method and Frank panels (``rollyaw strip``); ``bem``: the panel method instead (panel
     size ``panel_size`` m or the package default; ``bem_progress``: its progress bar on stderr); ``viscous``:
-    add Ikeda's damping (``bilge_keels``: a :class:`~.bilge_keel.BilgeKeels` or None); ``progress(stage)`` is
-    told what runs (and, if it has ``pause``/``resume``, paused while the panel method draws its own bar);
-    ``form``: an already generated :class:`~.hullform.HullForm` of these particulars.
+    add Ikeda's damping (``bilge_keels``: a :class:`~rollyaw_ros.strip.bilge_keel.BilgeKeels` or None);
+    ``progress(stage)`` is told what runs (and, if it has ``pause``/``resume``, paused while the panel method
+    draws its own bar);
+    ``form``: an already generated :class:`~rollyaw_ros.strip.hullform.HullForm` of these particulars.
     """
     say = progress or (lambda stage: None)
     say('hull form')

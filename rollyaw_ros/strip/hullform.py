@@ -1,7 +1,7 @@
 """A hull from its main particulars (issue 23, item 3; docs/vessel_from_particulars.md).
 
 Given L, B, T and the block coefficient C_B (optionally the midship coefficient C_M, the waterplane coefficient
-C_WP and the LCB), :func:`generate_hull` builds a :class:`~.hull.Hull` of stations whose strip-theory
+C_WP and the LCB), :func:`generate_hull` builds a :class:`~rollyaw_ros.core.hull.Hull` of stations whose strip-theory
 hydrostatics (the trapezoidal rule over the stations, exactly what :mod:`.integrate` integrates) reproduce L, B,
 T, C_B, C_M and the LCB to solver precision:
 
@@ -96,7 +96,7 @@ def bilge_contour(half_breadth, draught, radius, arc_points=BILGE_ARC_POINTS):
 
 
 def bilge_section(x, beam, draught, radius, label=''):
-    """A :class:`~.hull.Section`: flat bottom, vertical sides, circular bilge of ``radius`` (m)."""
+    """A :class:`~rollyaw_ros.core.hull.Section`: flat bottom, vertical sides, circular bilge of ``radius`` (m)."""
     y, z = validate_offsets(*bilge_contour(0.5 * beam, draught, radius), label)
     return Section(x=float(x), y=y, z=z, label=label)
 
@@ -270,7 +270,7 @@ class Station:
 
 @dataclass(frozen=True)
 class HullForm:
-    """A generated hull: the :class:`~.hull.Hull`, its stations, the curves and the facts to report."""
+    """A generated hull: the :class:`~rollyaw_ros.core.hull.Hull`, its stations, the curves and the facts to report."""
 
     particulars: MainParticulars
     cm: float

@@ -8,7 +8,7 @@ With xi = x - x_ref the longitudinal distance from the yaw axis and the sectiona
 
 (per metre of wave amplitude; the paper's F4A = alpha rho int (f4 + h4) dxi with f = fk/rho, h = dif/rho).
 The integrals use the trapezoidal rule over the stations. C44 = rho g V GM with V, KB, BM from the
-hull (:meth:`.hull.Hull.hydrostatics`).
+hull (:meth:`~rollyaw_ros.core.hull.Hull.hydrostatics`).
 
 Oblique seas (``headings``, docs/underway.md): each station's loads of the oblique wave (:mod:`.sectional`) carry
 the phase of the wave at that station, e^{-i K xi cos(beta)} (phase reference: the yaw axis x_ref on the
@@ -125,9 +125,11 @@ def _thin(section, omega, rho, g, n_panels, lid, headings=None):
 
 def section_coefficients(section, omega, rho, g, method='frank', n_panels='auto', lid=True, n_terms=24,
                          headings=None):
-    """2-D coefficients of one :class:`.hull.Section`. ``method='lewis'`` uses the section's Lewis form,
-    or for offsets the Lewis form with the same beam, draught and area. ``n_panels``: Frank panels per
-    half section, or ``'auto'`` (see the module docstring). A thin section is always solved by Frank.
+    """2-D coefficients of one :class:`~rollyaw_ros.core.hull.Section`.
+
+    ``method='lewis'`` uses the section's Lewis form, or for offsets the Lewis form with the same beam, draught
+    and area. ``n_panels``: Frank panels per half section, or ``'auto'``
+    (see the module docstring). A thin section is always solved by Frank.
     ``headings`` (rad): also the loads of oblique waves (:mod:`.sectional`).
     """
     omega = np.atleast_1d(np.asarray(omega, float))
@@ -314,7 +316,7 @@ def panel_summary(result):
 
 
 def build_vessel(hull, result, rho, g, kg, r44, r66, i46, b44_visc=None, source='', provenance=''):
-    """A :class:`~rollyaw_ros.vessel.Vessel` (SI) from the strip result and the mass properties:
+    """A :class:`~rollyaw_ros.core.vessel.Vessel` (SI) from the strip result and the mass properties:
     KG (m above the keel), radii of gyration r44, r66 (m) about the roll and yaw axes, product of
     inertia I46 (kg m^2). ``b44_visc``: viscous roll damping on the frequency grid (kg m^2/s) or None.
     """

@@ -6,9 +6,10 @@ Components (Ikeda's method as summarized by Himeno 1981 and ITTC 7.5-02-07-04.5;
 
 - wave making: the radiation damping B44 of the coefficient table (strip theory or the panel method), not
   repeated here;
-- friction (Kato 1958) and eddy making (Ikeda 1978) of the naked hull: :func:`.viscous.ikeda` on the hull's
-  sections; friction does not depend on the amplitude (a linear term, per table row), eddy making is exactly
-  (8/3pi) w phi_a B44q with B44q = (rho/2) int d^4 C_R (a quadratic term);
+- friction (Kato 1958) and eddy making (Ikeda 1978) of the naked hull:
+  :func:`~rollyaw_ros.core.viscous_estimates.ikeda` on the hull's sections; friction does not depend on the
+  amplitude (a linear term, per table row), eddy making is exactly (8/3pi) w phi_a B44q with
+  B44q = (rho/2) int d^4 C_R (a quadratic term);
 - lift: zero at zero speed;
 - bilge keels (:mod:`.bilge_keel`): per unit frequency the normal-force part is c0 + c1 phi_a, the
   hull-pressure part grows faster than phi_a (the girth S0 of its negative pressure grows with phi_a); their sum
@@ -109,8 +110,9 @@ class RollDamping:
 
 
 def roll_damping(hull, omega, rho, zg, keels=None, section=None, fit_amplitudes_deg=FIT_AMPLITUDES_DEG):
-    """:class:`RollDamping` of ``hull`` (a :class:`~.hull.Hull`) at ``omega`` (rad/s) about the axis at height
-    ``zg`` (m, z of G). ``keels``: :class:`~.bilge_keel.BilgeKeels` on ``section``
+    """:class:`RollDamping` of ``hull`` (a :class:`~rollyaw_ros.core.hull.Hull`) at ``omega`` (rad/s).
+
+    About the axis at height ``zg`` (m, z of G). ``keels``: :class:`~.bilge_keel.BilgeKeels` on ``section``
     (:class:`~.bilge_keel.KeelSection`), or None.
     """
     omega = np.asarray(omega, float)

@@ -1,6 +1,6 @@
 """A second truth for stationary seas: the exact periodic response with frequency-dependent coefficients.
 
-:mod:`.truth` integrates in time with the coefficients *constant* at its roll natural frequency (its linear
+:mod:`.rk4_truth` integrates in time with the coefficients *constant* at its roll natural frequency (its linear
 response is made exact by an equivalent force, but its quadratic roll damping then acts on a constant-coefficient
 ship: away from the natural frequency the equivalent-linear roll differs from the frequency-dependent one). A
 real hull's radiation forces are frequency-dependent (Cummins' equation: a convolution with the retardation
@@ -10,7 +10,7 @@ coefficients at that frequency, exactly. This module solves the periodic steady 
     sum_k H(w_k) X_k e^{i w_k t} + B44q |X4'(t)| X4'(t) e4 = sum_k F(w_k) a_k e^{i w_k t}
 
 with H(w) = -w^2 (M + A(w)) + i w B(w) + C (the table's coefficients at every harmonic, clamped beyond the table
-where the response is small; the same mismatch factors and linear viscous damping ``lin_zeta`` as :mod:`.truth`)
+where the response is small; the same mismatch factors and linear viscous damping ``lin_zeta`` as :mod:`.rk4_truth`)
 by a fixed-point iteration over the whole record in the frequency domain: the quadratic term is split into a
 linear part B_s X4' that joins the 2x2 solve and the remainder B44q |X4'| X4' - B_s X4', evaluated on a fine
 time grid (``oversample`` x the IMU rate: its odd harmonics resolved) and moved to the right-hand side. With
@@ -21,7 +21,7 @@ B_s. The iteration stops when the relative change is below ``tol``.
 
 Wave components sit on the record's harmonics inside the table band (amplitude sqrt(2 S(w) dw), dw = 2 pi / T,
 random phases): the sea is periodic with the record, no repetition inside it; a regular wave must be one of the
-harmonics. Stationary seas only: no start from rest, heel, turn or frequency step (:mod:`.truth` has those).
+harmonics. Stationary seas only: no start from rest, heel, turn or frequency step (:mod:`.rk4_truth` has those).
 Shares no code with the estimators.
 """
 from __future__ import annotations
@@ -44,7 +44,7 @@ def _solve2(h, f):
 
 def simulate_periodic(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sigma, oversample=8, tol=1e-9,
                       max_iter=300):
-    """``runs`` periodic realizations of the stationary scenario ``sc`` (:class:`.truth.Scenario`) sampled at
+    """``runs`` periodic realizations of the stationary scenario ``sc`` (:class:`.rk4_truth.Scenario`) sampled at
     ``rate`` Hz over one period ``duration`` s (``steps + 1`` samples, the last equal to the first).
     ``info`` has the iterations and the final relative change (ArithmeticError if above ``tol`` after
     ``max_iter`` passes: a truth that has not converged is never returned).
