@@ -14,18 +14,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.damping import HARMONIC_FACTOR, quadratic_coefficient, roll_natural_frequency, solve_fixed_points
 from ..core.errors import InputError
+from ..core.hull import Hull, Hydrostatics
 from ..core.natfreq import peak_response_frequency, resonance_frequency
 from ..core.response_spectra import RollYawResponse
-from ..strip.bilge_keel import KeelSection
-from ..strip.hullform import generate_hull
-from ..strip.integrate import build_vessel, integrate, panel_summary
-from ..strip.roll_damping import FIT_AMPLITUDES_DEG, roll_damping
+from ..core.vessel import Vessel
+from ..strip.bilge_keel import BilgeKeels, KeelSection
+from ..strip.hullform import HullForm, MainParticulars, generate_hull
+from ..strip.integrate import StripResult, build_vessel, integrate, panel_summary
+from ..strip.roll_damping import FIT_AMPLITUDES_DEG, RollDamping, roll_damping
 
 DEFAULT_ROLL_RADIUS = 0.35      # x B: a conventional dry roll radius of gyration (usual range 0.30-0.40 B)
 DEFAULT_YAW_RADIUS = 0.25       # x L: the conventional yaw (and pitch) radius of gyration
@@ -37,18 +41,51 @@ class ParticularsError(InputError):
     """Particulars that give no vessel (an unstable KG, a roll resonance outside the table, ...)."""
 
 
-def imo_roll_period(length, beam, draught, gm):
-    """The IMO 2008 IS Code (MSC.267(85), Part A 2.3.4) roll period T = 2 C B / sqrt(GM) (s; B, GM in m),
+def imo_roll_period(length: float, beam: float, draught: float, gm: float) -> float:
+    """The IMO 2008 IS Code (MSC.267(85), Part A 2.3.4) roll period T = 2 C B / sqrt(GM).
+
     C = 0.373 + 0.023 B/d - 0.043 L_WL/100 (L_WL taken as L).
+
+    Parameters
+    ----------
+    length, beam, draught : float
+        L, B and d, m.
+    gm : float
+        Metacentric height, m.
+
+    Returns
+    -------
+    float
+        Roll period, s.
     """
     c = 0.373 + 0.023 * beam / draught - 0.043 * length / 100.0
     return 2.0 * c * beam / math.sqrt(gm)
 
 
-def default_frequencies(length, gm, roll_radius, g=DEFAULT_G, points=DEFAULT_POINTS):
-    """A uniform table (rad/s) that holds the roll resonance and the waves that matter for the hull:
+def default_frequencies(length: float, gm: float, roll_radius: float, g: float = DEFAULT_G,
+                        points: int = DEFAULT_POINTS) -> np.ndarray:
+    """A uniform frequency table that holds the roll resonance and the waves that matter for the hull.
+
     [min(0.35 w0, sqrt(g/L)), max(2 w0, 5 sqrt(g/L))] with w0 = sqrt(g GM) / r44 the natural frequency without
     added inertia (the resonance is below it: A44 > 0); sqrt(g/L) to 5 sqrt(g/L) are waves of 2 pi L to L/4.
+
+    Parameters
+    ----------
+    length : float
+        Ship length L, m.
+    gm : float
+        Metacentric height, m.
+    roll_radius : float
+        Roll radius of gyration r44, m.
+    g : float
+        Gravity, m/s^2.
+    points : int
+        Number of frequencies.
+
+    Returns
+    -------
+    numpy.ndarray
+        The frequencies, rad/s, ascending.
     """
     w0 = math.sqrt(g * gm) / roll_radius
     wl = math.sqrt(g / length)
@@ -58,10 +95,40 @@ def default_frequencies(length, gm, roll_radius, g=DEFAULT_G, points=DEFAULT_POI
 
 @dataclass(frozen=True)
 class ParticularsRun:
-    """Everything ``rollyaw vessel`` computed (SI)."""
+    """Everything ``rollyaw vessel`` computed (SI).
 
-    form: object                # hullform.HullForm
-    hydrostatics: object        # hull.Hydrostatics
+    Attributes
+    ----------
+    form : HullForm
+        The generated hull form.
+    hydrostatics : Hydrostatics
+        Its hydrostatics.
+    rho, g : float
+        Water density (kg/m^3) and gravity (m/s^2).
+    kg, gm, r44, r66 : float
+        KG, GM and the radii of gyration, m.
+    i46 : float
+        Roll-yaw product of inertia, kg m^2.
+    omega : numpy.ndarray
+        Table frequencies, rad/s.
+    vessel : Vessel
+        The vessel written: coefficients + the viscous block (if any).
+    potential : Vessel
+        The same without viscous damping.
+    damping : RollDamping or None
+        Ikeda's component damping.
+    method : str
+        What computed the coefficients, for the provenance.
+    strip : StripResult or None
+        The strip-theory result, or None with the panel method.
+    bem : dict or None
+        {'panels', 'lid_panels', 'panel_size_m', 'seconds'} with the panel method.
+    warnings : tuple of str
+        What the hull form and the solvers warned about.
+    """
+
+    form: HullForm
+    hydrostatics: Hydrostatics
     rho: float
     g: float
     kg: float
@@ -70,17 +137,41 @@ class ParticularsRun:
     r66: float
     i46: float
     omega: np.ndarray
-    vessel: object              # the vessel written: coefficients + the viscous block (if any)
-    potential: object           # the same without viscous damping
-    damping: object             # roll_damping.RollDamping or None
+    vessel: Vessel              # the vessel written: coefficients + the viscous block (if any)
+    potential: Vessel           # the same without viscous damping
+    damping: RollDamping | None
     method: str                 # what computed the coefficients, for the provenance
-    strip: object = None        # integrate.StripResult (strip theory) or None
-    bem: dict = None            # {'panels', 'lid_panels', 'panel_size_m', 'seconds'} with the panel method
-    warnings: tuple = ()
+    strip: StripResult | None = None
+    bem: dict | None = None     # {'panels', 'lid_panels', 'panel_size_m', 'seconds'} with the panel method
+    warnings: tuple[str, ...] = ()
 
 
-def mass_properties(form, hs, gm=None, kg=None, roll_radius=None, yaw_radius=None):
-    """(KG, GM, r44, r66) in m from GM or KG and the radii (defaults when None)."""
+def mass_properties(form: HullForm, hs: Hydrostatics, gm: float | None = None, kg: float | None = None,
+                    roll_radius: float | None = None, yaw_radius: float | None = None
+                    ) -> tuple[float, float, float, float]:
+    """(KG, GM, r44, r66) from GM or KG and the radii (defaults when None).
+
+    Parameters
+    ----------
+    form : HullForm
+        The generated hull form.
+    hs : Hydrostatics
+        Its hydrostatics.
+    gm, kg : float or None
+        Exactly one of the metacentric height and the height of G above the keel, m.
+    roll_radius, yaw_radius : float or None
+        Radii of gyration, m (None: 0.35 B and 0.25 L).
+
+    Returns
+    -------
+    tuple of float
+        KG, GM, r44, r66, m.
+
+    Raises
+    ------
+    ParticularsError
+        When both or neither of GM and KG are given, or GM is not > 0 (an unstable hull).
+    """
     if (gm is None) == (kg is None):
         raise ParticularsError('give exactly one of GM and KG (m)')
     if gm is not None:
@@ -95,32 +186,101 @@ def mass_properties(form, hs, gm=None, kg=None, roll_radius=None, yaw_radius=Non
     return float(kg), float(gm), r44, r66
 
 
-def keel_section(form, zg):
-    """The :class:`~rollyaw_ros.strip.bilge_keel.KeelSection` of the midship section, roll axis at G (z = ``zg``)."""
+def keel_section(form: HullForm, zg: float) -> KeelSection:
+    """The :class:`~rollyaw_ros.strip.bilge_keel.KeelSection` of the midship section, roll axis at G.
+
+    Parameters
+    ----------
+    form : HullForm
+        The generated hull form.
+    zg : float
+        z of G (the roll axis), m, waterline 0, up positive.
+
+    Returns
+    -------
+    KeelSection
+        The midship section for the bilge-keel damping.
+    """
     p = form.particulars
     return KeelSection(half_breadth=0.5 * p.beam, draught=p.draught, radius=form.bilge_radius, sigma=form.cm,
                        og=-zg)
 
 
-def distinct_sections(hull):
-    """How many stations strip theory solves (identical sections, a parallel middle body, are solved once)."""
+def distinct_sections(hull: Hull) -> int:
+    """How many stations strip theory solves (identical sections, a parallel middle body, are solved once).
+
+    Parameters
+    ----------
+    hull : Hull
+        The hull.
+
+    Returns
+    -------
+    int
+        The number of distinct non-empty sections.
+    """
     return len({(s.y.tobytes(), s.z.tobytes(), s.lewis, s.thin) for s in hull.sections if not s.empty})
 
 
-def vessel_from_particulars(particulars, *, gm=None, kg=None, roll_radius=None, yaw_radius=None, i46=0.0,
-                            bilge_keels=None, omega=None, points=DEFAULT_POINTS, rho=DEFAULT_RHO, g=DEFAULT_G,
-                            method='frank', panels='auto', viscous=True, bem=False, panel_size=None,
-                            fit_amplitudes_deg=FIT_AMPLITUDES_DEG, progress=None, form=None, source='',
-                            bem_progress=True):
+def vessel_from_particulars(particulars: MainParticulars, *, gm: float | None = None, kg: float | None = None,
+                            roll_radius: float | None = None, yaw_radius: float | None = None, i46: float = 0.0,
+                            bilge_keels: BilgeKeels | None = None, omega: ArrayLike | None = None,
+                            points: int = DEFAULT_POINTS, rho: float = DEFAULT_RHO, g: float = DEFAULT_G,
+                            method: str = 'frank', panels: int | str = 'auto', viscous: bool = True,
+                            bem: bool = False, panel_size: float | None = None,
+                            fit_amplitudes_deg: Sequence[float] = FIT_AMPLITUDES_DEG,
+                            progress: Callable[[str], object] | None = None, form: HullForm | None = None,
+                            source: str = '', bem_progress: bool = True) -> ParticularsRun:
     """A :class:`ParticularsRun` from :class:`~rollyaw_ros.strip.hullform.MainParticulars` (module docstring).
 
-    ``omega``: table frequencies (rad/s) or None for :func:`default_frequencies`; ``method``/``panels``: the
-    strip theory's 2-D method and Frank panels (``rollyaw strip``); ``bem``: the panel method instead (panel
-    size ``panel_size`` m or the package default; ``bem_progress``: its progress bar on stderr); ``viscous``:
-    add Ikeda's damping (``bilge_keels``: a :class:`~rollyaw_ros.strip.bilge_keel.BilgeKeels` or None);
-    ``progress(stage)`` is told what runs (and, if it has ``pause``/``resume``, paused while the panel method
-    draws its own bar);
-    ``form``: an already generated :class:`~rollyaw_ros.strip.hullform.HullForm` of these particulars.
+    Parameters
+    ----------
+    particulars : MainParticulars
+        The main particulars.
+    gm, kg : float or None
+        Exactly one of GM and KG, m (:func:`mass_properties`).
+    roll_radius, yaw_radius : float or None
+        Radii of gyration r44, r66, m (None: the defaults).
+    i46 : float
+        Roll-yaw product of inertia, kg m^2.
+    bilge_keels : BilgeKeels or None
+        With ``viscous``: the bilge keels of Ikeda's damping.
+    omega : array_like or None
+        Table frequencies, rad/s (None: :func:`default_frequencies` with ``points``).
+    points : int
+        Number of default frequencies.
+    rho, g : float
+        Water density (kg/m^3) and gravity (m/s^2).
+    method, panels : str, int or str
+        The strip theory's 2-D method and Frank panels (``rollyaw strip``).
+    viscous : bool
+        Add Ikeda's damping.
+    bem : bool
+        The panel method instead of strip theory.
+    panel_size : float or None
+        Its panel size, m (None: the package default).
+    fit_amplitudes_deg : sequence of float
+        Roll amplitudes of the linear + quadratic damping fit, deg.
+    progress : callable or None
+        ``progress(stage)`` is told what runs (and, if it has ``pause``/``resume``, paused while the panel method
+        draws its own bar).
+    form : HullForm or None
+        An already generated :class:`~rollyaw_ros.strip.hullform.HullForm` of these particulars.
+    source : str
+        The vessel's source, for messages.
+    bem_progress : bool
+        The panel method's progress bar on stderr.
+
+    Returns
+    -------
+    ParticularsRun
+        Everything computed, SI.
+
+    Raises
+    ------
+    ParticularsError
+        On bad mass properties, a frequency table that is not >= 2 increasing values > 0, or a roll natural
+        frequency outside the table.
     """
     say = progress or (lambda stage: None)
     say('hull form')
@@ -225,7 +385,27 @@ def _provenance(form, hs, rho, g, kg, gm, r44, r66, i46, method_text, damping, k
 
 @dataclass(frozen=True)
 class Summary:
-    """The facts ``rollyaw vessel`` prints (SI; angles in rad unless named)."""
+    """The facts ``rollyaw vessel`` prints (SI; angles in rad unless named).
+
+    Attributes
+    ----------
+    omega_n : float
+        Coupled undamped natural frequency, fixed point w = wn(w) (Table 2's wn), rad/s.
+    omega_n4 : float
+        Uncoupled roll natural frequency sqrt(C44 / (I44 + A44)), rad/s.
+    period_imo : float
+        IMO roll period, s.
+    peak_omega, peak_z4c : float
+        Frequency (rad/s) and value (rad/m) of the largest |Z4c| of the vessel without its quadratic damping.
+    peak_omega_potential, peak_z4c_potential : float
+        The same with no viscous damping at all.
+    wave_amplitude : float
+        D of the viscous peak, m.
+    peak_omega_viscous, peak_z4c_viscous : float
+        The largest |Z4c| with the quadratic damping linearized at D (NaN without), rad/s and rad/m.
+    damping_rows : dict
+        Columns at the report amplitudes, at omega_n4 (units in the names).
+    """
 
     omega_n: float              # coupled undamped natural frequency, fixed point w = wn(w) (Table 2's wn)
     omega_n4: float             # uncoupled roll natural frequency sqrt(C44 / (I44 + A44))
@@ -240,11 +420,26 @@ class Summary:
     damping_rows: dict          # columns at the report amplitudes, at omega_n4
 
 
-def viscous_roll_rao(vessel, omega, amplitude):
-    """|Z4c| (rad/m) at ``omega`` (rad/s) with the vessel's quadratic roll damping harmonically linearized at
-    wave amplitude ``amplitude`` (m): at each frequency the fixed point X4a = D |Z4c(B44 + (8/3pi) w X4a B44q)|
-    of :func:`~rollyaw_ros.core.damping.harmonic_fixed_point` (the same bracketed solver,
+def viscous_roll_rao(vessel: Vessel, omega: ArrayLike, amplitude: float) -> np.ndarray:
+    """|Z4c| with the vessel's quadratic roll damping harmonically linearized at a wave amplitude.
+
+    At each frequency the fixed point X4a = D |Z4c(B44 + (8/3pi) w X4a B44q)| of
+    :func:`~rollyaw_ros.core.damping.harmonic_fixed_point` (the same bracketed solver,
     :func:`~rollyaw_ros.core.damping.solve_fixed_points`, batched over the frequencies), divided by D.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel, with its viscous block.
+    omega : array_like
+        Wave frequencies, rad/s.
+    amplitude : float
+        Wave amplitude D, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        |Z4c|, rad/m, at ``omega``.
     """
     omega = np.atleast_1d(np.asarray(omega, float))
     resp = RollYawResponse.from_coefficients(vessel.coefficients(omega))
@@ -266,9 +461,24 @@ def _viscous_peak(vessel, wn, amplitude, samples=121):
     return float(grid[i]), float(z[i])
 
 
-def summarize(run, amplitudes_deg=(5.0, 10.0, 15.0), wave_amplitude=1.0):
-    """A :class:`Summary` of a :class:`ParticularsRun`: natural frequencies, RAO peaks and the roll damping at
-    ``amplitudes_deg`` (at the uncoupled roll natural frequency, where a fraction of critical is defined).
+def summarize(run: ParticularsRun, amplitudes_deg: Sequence[float] = (5.0, 10.0, 15.0),
+              wave_amplitude: float = 1.0) -> Summary:
+    """A :class:`Summary` of a :class:`ParticularsRun`: natural frequencies, RAO peaks and the roll damping.
+
+    Parameters
+    ----------
+    run : ParticularsRun
+        What :func:`vessel_from_particulars` computed.
+    amplitudes_deg : sequence of float
+        Roll amplitudes of the damping rows, deg (at the uncoupled roll natural frequency, where a fraction of
+        critical is defined).
+    wave_amplitude : float
+        Wave amplitude of the viscous RAO peak, m.
+
+    Returns
+    -------
+    Summary
+        The facts ``rollyaw vessel`` prints.
     """
     v = run.vessel
     wn = resonance_frequency(v)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 
@@ -41,10 +42,30 @@ def _alpha(alpha_deg):
     return np.mod(np.asarray(alpha_deg, dtype=float), 360.0)
 
 
-def surf_riding_speed(alpha_deg, length_m, rule='circular'):
-    """The speed (kn) above which 4.2.1 flags surf-riding and broaching-to at encounter angle ``alpha_deg``
-    (deg): 1.8 sqrt(L) / cos(180 - alpha) (``'circular'``) or 1.8 sqrt(L) (``'sector'``) inside
-    135 < alpha < 225 deg; inf outside the sector.
+def surf_riding_speed(alpha_deg: ArrayLike, length_m: float, rule: str = 'circular') -> np.ndarray:
+    """The speed above which 4.2.1 flags surf-riding and broaching-to at an encounter angle.
+
+    1.8 sqrt(L) / cos(180 - alpha) (``'circular'``) or 1.8 sqrt(L) (``'sector'``) inside 135 < alpha < 225 deg;
+    inf outside the sector.
+
+    Parameters
+    ----------
+    alpha_deg : array_like
+        Encounter angle of the circular, deg (0 head sea, 180 following sea).
+    length_m : float
+        Ship length between perpendiculars, m.
+    rule : str
+        ``'circular'`` or ``'sector'``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The threshold speed, kn (inf outside the sector), the shape of ``alpha_deg``.
+
+    Raises
+    ------
+    InputError
+        When ``rule`` is not one of :data:`RULES`.
     """
     if rule not in RULES:
         raise InputError(f"surf-riding rule must be one of {', '.join(RULES)}, not {rule!r}")
@@ -58,15 +79,50 @@ def surf_riding_speed(alpha_deg, length_m, rule='circular'):
         return np.where(inside, base / np.where(inside, c, 1.0), np.inf)
 
 
-def surf_riding(speed_kn, alpha_deg, length_m, rule='circular'):
-    """4.2.1: True where the ship at ``speed_kn`` (kn) and encounter angle ``alpha_deg`` (deg) may surf-ride
-    and broach: 135 < alpha < 225 deg and V > :func:`surf_riding_speed`.
+def surf_riding(speed_kn: ArrayLike, alpha_deg: ArrayLike, length_m: float, rule: str = 'circular') -> np.ndarray:
+    """4.2.1: True where the ship may surf-ride and broach (135 < alpha < 225 deg, V > :func:`surf_riding_speed`).
+
+    Parameters
+    ----------
+    speed_kn : array_like
+        Ship speed, kn.
+    alpha_deg : array_like
+        Encounter angle of the circular, deg.
+    length_m : float
+        Ship length between perpendiculars, m.
+    rule : str
+        ``'circular'`` or ``'sector'`` (:func:`surf_riding_speed`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Booleans of the broadcast shape.
     """
     return np.asarray(speed_kn, dtype=float) > surf_riding_speed(alpha_deg, length_m, rule)
 
 
-def successive_high_waves(encounter_period_s, wave_period_s, wavelength_m, hs_m, length_m):
-    """4.2.2: True where lambda > 0.8 L, H_s > 0.04 L and 1.8 <= T_E / T_W <= 3.0."""
+def successive_high_waves(encounter_period_s: ArrayLike, wave_period_s: ArrayLike, wavelength_m: ArrayLike,
+                          hs_m: ArrayLike, length_m: float) -> np.ndarray:
+    """4.2.2: True where lambda > 0.8 L, H_s > 0.04 L and 1.8 <= T_E / T_W <= 3.0.
+
+    Parameters
+    ----------
+    encounter_period_s : array_like
+        Encounter period T_E, s.
+    wave_period_s : array_like
+        Wave period T_W, s.
+    wavelength_m : array_like
+        Wave length lambda, m.
+    hs_m : array_like
+        Significant wave height H_s, m.
+    length_m : float
+        Ship length L, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        Booleans of the broadcast shape.
+    """
     te = np.asarray(encounter_period_s, dtype=float)
     ratio = te / np.asarray(wave_period_s, dtype=float)
     big = (np.asarray(wavelength_m, dtype=float) > HIGH_WAVE_LENGTH_FRACTION * length_m) & \
@@ -74,15 +130,51 @@ def successive_high_waves(encounter_period_s, wave_period_s, wavelength_m, hs_m,
     return big & (ratio >= HIGH_WAVE_PERIOD_RATIO[0]) & (ratio <= HIGH_WAVE_PERIOD_RATIO[1])
 
 
-def synchronous_roll(encounter_period_s, roll_period_s, band=SYNCHRONOUS_BAND):
-    """4.2.3.1: True where |T_E / T_R - 1| <= ``band``."""
+def synchronous_roll(encounter_period_s: ArrayLike, roll_period_s: float, band: float = SYNCHRONOUS_BAND
+                     ) -> np.ndarray:
+    """4.2.3.1: True where |T_E / T_R - 1| <= ``band``.
+
+    Parameters
+    ----------
+    encounter_period_s : array_like
+        Encounter period T_E, s.
+    roll_period_s : float
+        Natural roll period T_R, s.
+    band : float
+        Relative band, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Booleans of the shape of ``encounter_period_s``.
+    """
     return np.abs(np.asarray(encounter_period_s, dtype=float) / float(roll_period_s) - 1.0) <= float(band)
 
 
-def parametric_roll(encounter_period_s, roll_period_s, wavelength_m, length_m, band=PARAMETRIC_BAND,
-                    wavelength_band=PARAMETRIC_WAVELENGTH):
-    """4.2.3.2: True where |T_E / (T_R / 2) - 1| <= ``band`` and the wave length lies in ``wavelength_band``
-    times the ship's length.
+def parametric_roll(encounter_period_s: ArrayLike, roll_period_s: float, wavelength_m: ArrayLike, length_m: float,
+                    band: float = PARAMETRIC_BAND, wavelength_band: tuple[float, float] = PARAMETRIC_WAVELENGTH
+                    ) -> np.ndarray:
+    """4.2.3.2: True where |T_E / (T_R / 2) - 1| <= ``band`` and lambda / L lies in ``wavelength_band``.
+
+    Parameters
+    ----------
+    encounter_period_s : array_like
+        Encounter period T_E, s.
+    roll_period_s : float
+        Natural roll period T_R, s.
+    wavelength_m : array_like
+        Wave length lambda, m.
+    length_m : float
+        Ship length L, m.
+    band : float
+        Relative band about T_R / 2, dimensionless.
+    wavelength_band : tuple of float
+        (low, high) of lambda / L, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Booleans of the broadcast shape.
     """
     te = np.asarray(encounter_period_s, dtype=float)
     near = np.abs(te / (0.5 * float(roll_period_s)) - 1.0) <= float(band)

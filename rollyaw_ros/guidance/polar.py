@@ -13,15 +13,19 @@ resonance fixed point omega = omega_n(omega) of Eq. 31 at rest, else the uncoupl
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.damping import roll_natural_frequency
 from ..core.encounter import KNOT, encounter_period, wavelength
 from ..core.errors import InputError
 from ..core.natfreq import resonance_frequency
+from ..core.seastate import SpectralSea, TabulatedSpectrum
 from ..core.statistics import DEFAULT_DURATION, response_statistics
+from ..core.vessel import Vessel
 from . import circ1228
 
 COLUMNS = ('speed_kn', 'encounter_angle_deg', 'course_deg', 'encounter_period_s', 'roll_significant_amplitude_deg',
@@ -32,9 +36,18 @@ DEFAULT_ROLL_LIMIT_DEG = 30.0          # the node's roll_limit_angle
 
 @dataclass(frozen=True)
 class PolarTable:
-    """The cells of a polar table: ``columns`` {name: array over cells} in the order of :data:`COLUMNS`, cells
-    speed-major (every angle of the first speed, then the next speed); ``speeds_kn``, ``angles_deg`` the grid;
-    ``meta`` {name: value} of what the table rests on (vessel, sea, T_R, bands, rule).
+    """The cells of a polar table, speed-major (every angle of the first speed, then the next speed).
+
+    Attributes
+    ----------
+    columns : dict
+        {name: array over cells} in the order of :data:`COLUMNS` (units in the names).
+    speeds_kn : numpy.ndarray
+        The speeds of the grid, kn.
+    angles_deg : numpy.ndarray
+        The encounter angles of the grid, deg.
+    meta : dict
+        {name: value} of what the table rests on (vessel, sea, T_R, bands, rule).
     """
 
     columns: dict
@@ -42,18 +55,40 @@ class PolarTable:
     angles_deg: np.ndarray
     meta: dict = field(default_factory=dict)
 
-    def grid(self, name):
-        """Column ``name`` as an array (speeds, angles)."""
+    def grid(self, name: str) -> np.ndarray:
+        """Column ``name`` as an array (speeds, angles).
+
+        Parameters
+        ----------
+        name : str
+            A name of :data:`COLUMNS`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (speeds, angles), in the column's unit.
+        """
         return np.asarray(self.columns[name]).reshape(self.speeds_kn.size, self.angles_deg.size)
 
     @property
-    def hazard(self):
+    def hazard(self) -> np.ndarray:
         """True per cell where any Circ.1228 hazard is flagged."""
         return np.any([np.asarray(self.columns[h], bool) for h in circ1228.HAZARDS], axis=0)
 
 
-def roll_period(vessel):
-    """T_R (s): 2 pi over the coupled roll resonance fixed point at rest (Eq. 31), else the uncoupled one."""
+def roll_period(vessel: Vessel) -> float:
+    """T_R: 2 pi over the coupled roll resonance fixed point at rest (Eq. 31), else the uncoupled one.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+
+    Returns
+    -------
+    float
+        Natural roll period, s.
+    """
     w = resonance_frequency(vessel)
     if not (math.isfinite(w) and w > 0):
         w = roll_natural_frequency(vessel)
@@ -67,15 +102,50 @@ def _check_grid(values, name, lo, hi):
     return v
 
 
-def polar_table(vessel, sea, wave_direction_deg, speeds_kn, angles_deg, duration=DEFAULT_DURATION,
-                roll_limit_deg=DEFAULT_ROLL_LIMIT_DEG, roll_period_s=None, synchronous_band=circ1228.SYNCHRONOUS_BAND,
-                parametric_band=circ1228.PARAMETRIC_BAND, surf_riding_rule='circular', progress=None):
-    """:class:`PolarTable` of ``vessel`` in the spectral ``sea`` whose waves come from ``wave_direction_deg``
-    (compass, deg), at ``speeds_kn`` (kn, >= 0) x ``angles_deg`` (encounter angles alpha, deg in [0, 360)).
-    ``duration`` (s) and ``roll_limit_deg`` (deg) define the exceedance probability; ``roll_period_s``
-    overrides T_R; the bands and the surf-riding rule as in :mod:`.circ1228`. ``progress``: a callable
-    called once per computed cell (the port side of a cell is the mirror of its starboard side and is not
-    computed again).
+def polar_table(vessel: Vessel, sea: SpectralSea | TabulatedSpectrum, wave_direction_deg: float,
+                speeds_kn: ArrayLike, angles_deg: ArrayLike, duration: float = DEFAULT_DURATION,
+                roll_limit_deg: float = DEFAULT_ROLL_LIMIT_DEG, roll_period_s: float | None = None,
+                synchronous_band: float = circ1228.SYNCHRONOUS_BAND, parametric_band: float = circ1228.PARAMETRIC_BAND,
+                surf_riding_rule: str = 'circular', progress: Callable[[], object] | None = None) -> PolarTable:
+    """The :class:`PolarTable` of ``vessel`` in the spectral ``sea`` over speeds x encounter angles.
+
+    The port side of a cell is the mirror of its starboard side and is not computed again.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sea : SpectralSea or TabulatedSpectrum
+        The spectral sea.
+    wave_direction_deg : float
+        Where the waves come from, compass, deg.
+    speeds_kn : array_like
+        Ship speeds, kn, >= 0.
+    angles_deg : array_like
+        Encounter angles alpha, deg in [0, 360).
+    duration : float
+        Exposure of the exceedance probability, s.
+    roll_limit_deg : float
+        Roll angle of the exceedance probability, deg.
+    roll_period_s : float or None
+        Overrides T_R, s (None: :func:`roll_period`).
+    synchronous_band, parametric_band : float
+        The bands of :mod:`.circ1228`, dimensionless.
+    surf_riding_rule : str
+        ``'circular'`` or ``'sector'`` (:func:`~rollyaw_ros.guidance.circ1228.surf_riding_speed`).
+    progress : callable or None
+        Called once per computed cell.
+
+    Returns
+    -------
+    PolarTable
+        The table, cells speed-major.
+
+    Raises
+    ------
+    InputError
+        On a non-finite wave direction, a roll limit outside (0, 180] deg, a roll period <= 0 s or a grid value
+        out of range.
     """
     speeds = _check_grid(speeds_kn, 'speeds', 0.0, 60.0)
     angles = np.unique(np.mod(_check_grid(angles_deg, 'angles', -360.0, 720.0), 360.0))
@@ -135,13 +205,33 @@ def _angle_gap(a, b):
     return np.abs((np.asarray(a, dtype=float) - b + 180.0) % 360.0 - 180.0)
 
 
-def nearest_clearing_change(table, speed_kn, alpha_deg, deg_per_knot=10.0, max_exceedance=None):
-    """(new speed kn, new encounter angle deg, why): the cell of ``table`` (a :class:`PolarTable`) nearest to the
-    present speed and encounter angle that no Circ.1228 hazard flags (and, with ``max_exceedance``, whose roll
-    exceedance probability is at most that). Nearness: |delta alpha| (deg) + ``deg_per_knot`` x |delta V| (kn):
-    by default a 10 deg course change counts as much as 1 kn of speed. The present state is taken at its nearest
-    cell. When it is clear the answer is that cell with why 'clear'; when no cell is clear, (nan, nan, why).
-    A course change follows from the new angle: course = wave direction - alpha (the table's ``course_deg``).
+def nearest_clearing_change(table: PolarTable, speed_kn: float, alpha_deg: float, deg_per_knot: float = 10.0,
+                            max_exceedance: float | None = None) -> tuple[float, float, str]:
+    """The cell of ``table`` nearest to the present speed and encounter angle that no Circ.1228 hazard flags.
+
+    With ``max_exceedance``, the cell's roll exceedance probability must also be at most that. Nearness:
+    |delta alpha| (deg) + ``deg_per_knot`` x |delta V| (kn): by default a 10 deg course change counts as much as
+    1 kn of speed. The present state is taken at its nearest cell. When it is clear the answer is that cell with
+    why 'clear'; when no cell is clear, (nan, nan, why). A course change follows from the new angle:
+    course = wave direction - alpha (the table's ``course_deg``).
+
+    Parameters
+    ----------
+    table : PolarTable
+        The polar table.
+    speed_kn : float
+        Present speed, kn.
+    alpha_deg : float
+        Present encounter angle, deg.
+    deg_per_knot : float
+        Weight of a speed change, deg per kn.
+    max_exceedance : float or None
+        Largest roll exceedance probability of a clearing cell, dimensionless.
+
+    Returns
+    -------
+    tuple of (float, float, str)
+        New speed (kn), new encounter angle (deg), why.
     """
     cols = table.columns
     v = np.asarray(cols['speed_kn'], dtype=float)
