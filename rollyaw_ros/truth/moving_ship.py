@@ -30,14 +30,34 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.interpolate import PchipInterpolator
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
-def jonswap(omega, hs, tp, gamma=3.3):
-    """One-sided JONSWAP spectrum (m^2 s/rad) at ``omega`` rad/s; sigma 0.07 / 0.09; normalized numerically on
-    its own fine grid so that m0 = Hs^2 / 16.
+
+def jonswap(omega: ArrayLike, hs: float, tp: float, gamma: float = 3.3) -> np.ndarray:
+    """One-sided JONSWAP spectrum, sigma 0.07 / 0.09, normalized numerically on its own fine grid (m0 = Hs^2 / 16).
+
+    Parameters
+    ----------
+    omega : array_like
+        Wave frequencies, rad/s.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    gamma : float
+        Peak enhancement factor, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        S(omega), m^2 s/rad.
     """
     wp = 2.0 * math.pi / tp
 
@@ -56,7 +76,23 @@ def jonswap(omega, hs, tp, gamma=3.3):
 
 @dataclass(frozen=True)
 class MovingShipRun:
-    """Sample statistics of the Monte Carlo (SI): per-run arrays and their means with standard errors."""
+    """Sample statistics of the Monte Carlo (SI): per-run arrays and their means with standard errors.
+
+    Attributes
+    ----------
+    roll_m0_runs : numpy.ndarray
+        Roll variance, one per run, rad^2.
+    roll_m2_runs : numpy.ndarray
+        Roll-rate variance, one per run, rad^2/s^2.
+    roll_upcrossings_runs : numpy.ndarray
+        Zero upcrossings of roll counted per run.
+    duration, dt : float
+        Record length and sample interval, s.
+    components : int
+        Wave components per run.
+    encounter_frequencies : numpy.ndarray
+        The signed encounter frequencies of the last run's components, rad/s.
+    """
 
     roll_m0_runs: np.ndarray          # rad^2, one per run
     roll_m2_runs: np.ndarray          # rad^2/s^2
@@ -67,7 +103,8 @@ class MovingShipRun:
     encounter_frequencies: np.ndarray  # the signed encounter frequencies of the last run's components, rad/s
 
     @property
-    def runs(self):
+    def runs(self) -> int:
+        """The number of runs."""
         return self.roll_m0_runs.size
 
     @staticmethod
@@ -75,17 +112,17 @@ class MovingShipRun:
         return float(np.mean(x)), float(np.std(x, ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
 
     @property
-    def roll_m0(self):
+    def roll_m0(self) -> tuple[float, float]:
         """(mean, standard error) of the roll variance, rad^2."""
         return self._mean_se(self.roll_m0_runs)
 
     @property
-    def roll_m2(self):
+    def roll_m2(self) -> tuple[float, float]:
         """(mean, standard error) of the roll-rate variance, rad^2/s^2."""
         return self._mean_se(self.roll_m2_runs)
 
     @property
-    def roll_upcrossing_rate(self):
+    def roll_upcrossing_rate(self) -> tuple[float, float]:
         """(mean, standard error) of the counted zero-upcrossing rate of roll, 1/s."""
         return self._mean_se(self.roll_upcrossings_runs / self.duration)
 
@@ -100,10 +137,28 @@ def _speed_terms(vessel, w_abs, speed):
             -u * col['A24'], u * col['A24'], u * u / wc ** 2 * col['B22'])
 
 
-def component_response(vessel, omega, speed, beta, speed_terms=True):
-    """(we, X4, X6): the signed encounter frequencies (rad/s) of wave components at ``omega`` (rad/s) and the
-    complex roll and yaw per metre of wave amplitude from the 2x2 solve at that signed frequency (module
-    docstring).
+def component_response(vessel: Vessel, omega: ArrayLike, speed: float, beta: float, speed_terms: bool = True
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The signed encounter frequencies of wave components and the roll and yaw from the 2x2 solve there.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data only).
+    omega : array_like
+        Wave frequencies of the components, rad/s.
+    speed : float
+        Ship speed, m/s.
+    beta : float
+        Relative heading, rad (module docstring).
+    speed_terms : bool
+        Include the STF forward-speed additions.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (we, X4, X6): signed encounter frequencies (rad/s) and the complex roll and yaw per metre of wave
+        amplitude (rad/m).
     """
     w = np.asarray(omega, dtype=float)
     g = vessel.g
@@ -126,11 +181,42 @@ def component_response(vessel, omega, speed, beta, speed_terms=True):
     return s, (h22 * f4 - h12 * f6) / det, (h11 * f6 - h21 * f4) / det
 
 
-def simulate(vessel, hs, tp, gamma, speed, beta, rng, runs=20, duration=3600.0, dt=0.5, components=400,
-             speed_terms=True, chunk=2048):
-    """Monte Carlo of the moving ship (module docstring): ``runs`` independent seas of Hs (m), Tp (s), gamma,
-    the ship at ``speed`` (m/s) and relative heading ``beta`` (rad), each sampled every ``dt`` s for ``duration``
-    s. Returns :class:`MovingShipRun`.
+def simulate(vessel: Vessel, hs: float, tp: float, gamma: float, speed: float, beta: float,
+             rng: np.random.Generator, runs: int = 20, duration: float = 3600.0, dt: float = 0.5,
+             components: int = 400, speed_terms: bool = True, chunk: int = 2048) -> MovingShipRun:
+    """Monte Carlo of the moving ship (module docstring): ``runs`` independent seas, each sampled every ``dt``.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data only).
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    gamma : float
+        JONSWAP peak enhancement, dimensionless.
+    speed : float
+        Ship speed, m/s.
+    beta : float
+        Relative heading, rad.
+    rng : numpy.random.Generator
+        The random source (seeded by the caller).
+    runs : int
+        Independent seas.
+    duration, dt : float
+        Record length and sample interval, s.
+    components : int
+        Wave components per run.
+    speed_terms : bool
+        Include the STF forward-speed additions.
+    chunk : int
+        Samples per vectorized block (memory, not results).
+
+    Returns
+    -------
+    MovingShipRun
+        The sample statistics.
     """
     lo, hi = float(vessel.omega[0]), float(vessel.omega[-1])
     edges = np.linspace(lo, hi, components + 1)

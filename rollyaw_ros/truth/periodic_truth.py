@@ -27,11 +27,15 @@ Shares no code with the estimators.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core.angles import wrap_angle
-from .rk4_truth import TruthRun, TruthShip, jonswap
+from .rk4_truth import Scenario, TruthRun, TruthShip, jonswap
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 
 def _solve2(h, f):
@@ -42,12 +46,48 @@ def _solve2(h, f):
     return np.stack([x0, x1], axis=-1)
 
 
-def simulate_periodic(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sigma, oversample=8, tol=1e-9,
-                      max_iter=300):
-    """``runs`` periodic realizations of the stationary scenario ``sc`` (:class:`.rk4_truth.Scenario`) sampled at
-    ``rate`` Hz over one period ``duration`` s (``steps + 1`` samples, the last equal to the first).
-    ``info`` has the iterations and the final relative change (ArithmeticError if above ``tol`` after
-    ``max_iter`` passes: a truth that has not converged is never returned).
+def simulate_periodic(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: int,
+                      rng: np.random.Generator, roll_sigma: float, yaw_sigma: float, oversample: int = 8,
+                      tol: float = 1e-9, max_iter: int = 300) -> TruthRun:
+    """``runs`` periodic realizations of the stationary scenario ``sc`` over one period.
+
+    ``steps + 1`` samples, the last equal to the first. ``info`` has the iterations and the final relative
+    change: a truth that has not converged is never returned.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data only).
+    sc : Scenario
+        A stationary :class:`.rk4_truth.Scenario` (no heel, turn, step or start from rest).
+    duration : float
+        The period, s.
+    rate : float
+        Sample rate, Hz.
+    runs : int
+        Realizations.
+    rng : numpy.random.Generator
+        The random source.
+    roll_sigma, yaw_sigma : float
+        Measurement noise standard deviations, rad.
+    oversample : int
+        Harmonics solved per sample interval.
+    tol : float
+        Relative change at convergence, dimensionless.
+    max_iter : int
+        Largest number of passes.
+
+    Returns
+    -------
+    TruthRun
+        Truth and measurements, rad.
+
+    Raises
+    ------
+    ValueError
+        For a non-stationary scenario, or a regular wave outside the table or off a harmonic k 2 pi / duration.
+    ArithmeticError
+        When the relative change is above ``tol`` after ``max_iter`` passes.
     """
     if sc.heel or sc.turn or sc.step_time is not None or sc.start != 'steady':
         raise ValueError('the periodic truth simulates stationary seas only (no heel, turn, step, start from rest)')

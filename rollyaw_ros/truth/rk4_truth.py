@@ -39,17 +39,37 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.angles import wrap_angle
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 TEN_DEG = math.radians(10.0)
 
 
-def jonswap(omega, hs, wp, gamma=3.3):
-    """One-sided JONSWAP spectrum (m^2 s/rad) at ``omega`` rad/s for Hs (m), peak wp (rad/s); normalized
-    numerically so that m0 = Hs^2/16 (sigma 0.07 below the peak, 0.09 above).
+def jonswap(omega: ArrayLike, hs: float, wp: float, gamma: float = 3.3) -> np.ndarray:
+    """One-sided JONSWAP spectrum, normalized numerically so that m0 = Hs^2/16 (sigma 0.07 below the peak, 0.09 above).
+
+    Parameters
+    ----------
+    omega : array_like
+        Wave frequencies, rad/s.
+    hs : float
+        Significant wave height, m.
+    wp : float
+        Peak frequency, rad/s.
+    gamma : float
+        Peak enhancement factor, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        S(omega), m^2 s/rad.
     """
     def shape(w):
         w = np.asarray(w, dtype=float)
@@ -65,8 +85,48 @@ def jonswap(omega, hs, wp, gamma=3.3):
 
 @dataclass
 class Scenario:
-    """One kf-eval truth (all SI). ``sea``: 'regular' (``omega`` rad/s, ``amplitude`` m) or 'jonswap'
-    (``hs`` m, ``omega`` the peak frequency, ``gamma``). Defaults: linear truth, steady start, no heel/turn.
+    """One kf-eval truth (all SI); defaults: linear truth, steady start, no heel/turn.
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name.
+    sea : str
+        'regular' (``omega``, ``amplitude``) or 'jonswap' (``hs``, ``omega`` the peak frequency, ``gamma``).
+    omega : float
+        Wave frequency or peak frequency, rad/s.
+    amplitude : float
+        Regular wave amplitude, m.
+    hs : float
+        Significant wave height, m.
+    gamma : float
+        JONSWAP peak enhancement, dimensionless.
+    components : int
+        Wave components of a JONSWAP sea.
+    quad_zeta : float
+        Quadratic roll damping, fraction of critical at 10 deg.
+    lin_zeta : float
+        Linear viscous roll damping (skin friction, linear eddy), fraction of critical.
+    b44_factor, a44_factor, gm_factor : float
+        Mismatch factors of B44, A44 and GM, dimensionless.
+    start : str
+        'steady' or 'rest'.
+    warmup : float
+        Warm-up of non-linear truths, s.
+    heel : float
+        Steady heel, rad.
+    turn : float
+        Heading change of a turn, rad.
+    turn_time, turn_duration : float
+        Start and length of the turn, s.
+    step_time : float or None
+        Time of a regular wave frequency step, s.
+    step_omega : float or None
+        Wave frequency after the step, rad/s.
+    tell : str
+        What the filter is told: 'sea' (its own kind) or 'regular' (peak, Hs/2).
+    tags : tuple of str
+        Labels of the scenario.
     """
 
     name: str
@@ -87,15 +147,26 @@ class Scenario:
     turn: float = 0.0                 # rad
     turn_time: float = 200.0          # s, start of the turn
     turn_duration: float = 60.0       # s
-    step_time: float = None           # s: regular wave frequency step
-    step_omega: float = None          # rad/s after the step
+    step_time: float | None = None           # s: regular wave frequency step
+    step_omega: float | None = None          # rad/s after the step
     tell: str = 'sea'                 # what the filter is told: 'sea' (its own kind) or 'regular' (peak, Hs/2)
-    tags: tuple = field(default=())
+    tags: tuple[str, ...] = field(default=())
 
-    def told(self, t):
-        """What the sea-state inputs tell the filter at time t, as numbers: ('regular', omega rad/s, amplitude
-        m) or ('spectral', Hs m, Tp = 2 pi / omega s, gamma). Only what the filter is told; the truth's own sea
-        is simulated here, from its own spectrum (the evaluation builds the model's sea types from it).
+    def told(self, t: float) -> tuple:
+        """What the sea-state inputs tell the filter at time ``t``, as numbers.
+
+        Only what the filter is told; the truth's own sea is simulated here, from its own spectrum (the
+        evaluation builds the model's sea types from it).
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+
+        Returns
+        -------
+        tuple
+            ('regular', omega rad/s, amplitude m) or ('spectral', Hs m, Tp = 2 pi / omega s, gamma).
         """
         if self.sea == 'regular':
             w = self.step_omega if self.step_time is not None and t >= self.step_time else self.omega
@@ -107,6 +178,24 @@ class Scenario:
 
 @dataclass
 class TruthRun:
+    """Sampled truth and measurements of ``N`` runs at ``K + 1`` times.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        (K+1,) sample times, s.
+    roll : numpy.ndarray
+        (K+1, N) true roll, rad.
+    yaw : numpy.ndarray
+        (K+1, N) true total heading, unwrapped, rad.
+    roll_meas : numpy.ndarray
+        (K+1, N) measured roll, rad.
+    yaw_meas : numpy.ndarray
+        (K+1, N) measured heading, wrapped to [-pi, pi), rad.
+    info : dict
+        What the truth used (reference frequency, quadratic coefficient, growth rate; units in the names).
+    """
+
     t: np.ndarray          # (K+1,) s
     roll: np.ndarray       # (K+1, N) rad
     yaw: np.ndarray        # (K+1, N) rad, total heading, unwrapped
@@ -116,9 +205,17 @@ class TruthRun:
 
 
 class TruthShip:
-    """The truth's hydrodynamics: its own 2x2 complex solves on (possibly mismatched) coefficients."""
+    """The truth's hydrodynamics: its own 2x2 complex solves on (possibly mismatched) coefficients.
 
-    def __init__(self, vessel, sc):
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data only).
+    sc : Scenario
+        The scenario, for its mismatch factors and damping.
+    """
+
+    def __init__(self, vessel: Vessel, sc: Scenario) -> None:
         self.vessel, self.sc = vessel, sc
         self.c44 = vessel.C44 * sc.gm_factor
         lo, hi = vessel.omega_range
@@ -142,7 +239,19 @@ class TruthShip:
         ev = np.linalg.eigvals(a)
         self.linear_growth = float(ev[np.abs(ev.imag) > 1e-9].real.max())   # 1/s of the roll mode, < 0
 
-    def matrices(self, omega):
+    def matrices(self, omega: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The truth's mass and damping matrices (roll, yaw) at ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies, rad/s (clamped to the table).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (K, 2, 2) mass (kg m^2) and damping (kg m^2/s).
+        """
         c = self.vessel.coefficients(np.atleast_1d(omega), out_of_range='clamp')
         v, f = self.vessel, self.sc
         m = np.empty((c.omega.size, 2, 2))
@@ -155,8 +264,19 @@ class TruthShip:
         b[:, 1, 1] = c.B66
         return m, b
 
-    def equivalent_force(self, omega):
-        """(K, 2) complex F_eq per m of wave amplitude and the (K, 2) linear RAO (roll, yaw) at omega."""
+    def equivalent_force(self, omega: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The equivalent force on the reference matrices and the linear RAO at ``omega``.
+
+        Parameters
+        ----------
+        omega : array_like
+            Wave frequencies, rad/s.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (K, 2) complex F_eq per m of wave amplitude (N m/m) and the (K, 2) linear RAO (roll, yaw; rad/m).
+        """
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         c = self.vessel.coefficients(omega, out_of_range='clamp')
         m, b = self.matrices(omega)
@@ -197,8 +317,34 @@ def _turn_profile(sc, t):
     return psi, rate, acc
 
 
-def simulate(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sigma, substeps=4):
-    """``runs`` realizations of scenario ``sc`` sampled at ``rate`` Hz for ``duration`` s."""
+def simulate(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: int, rng: np.random.Generator,
+             roll_sigma: float, yaw_sigma: float, substeps: int = 4) -> TruthRun:
+    """``runs`` realizations of scenario ``sc`` sampled at ``rate`` for ``duration``.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel (its data only).
+    sc : Scenario
+        The scenario.
+    duration : float
+        Record length, s.
+    rate : float
+        Sample rate, Hz.
+    runs : int
+        Realizations.
+    rng : numpy.random.Generator
+        The random source.
+    roll_sigma, yaw_sigma : float
+        Measurement noise standard deviations, rad.
+    substeps : int
+        RK4 steps per sample interval.
+
+    Returns
+    -------
+    TruthRun
+        Truth and measurements, rad.
+    """
     ship = TruthShip(vessel, sc)
     dt = 1.0 / (rate * substeps)
     steps = int(round(duration * rate))
@@ -315,5 +461,19 @@ def simulate(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sigma, subst
                     yaw_meas=yaw_meas, info=info)
 
 
-def with_changes(sc, **kw):
+def with_changes(sc: Scenario, **kw: object) -> Scenario:
+    """A copy of ``sc`` with some fields changed.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+    **kw : object
+        New values of its fields.
+
+    Returns
+    -------
+    Scenario
+        The changed copy.
+    """
     return replace(sc, **kw)

@@ -24,8 +24,18 @@ from scipy.integrate import solve_ivp
 
 @dataclass(frozen=True)
 class DecayTruth:
-    """Roll equation parameters: inertia I44 + A44 (kg m^2), linear B1 (kg m^2/s), quadratic B2 (N m s^2),
-    restoring C (N m/rad).
+    """Roll equation parameters of a free decay.
+
+    Attributes
+    ----------
+    inertia : float
+        I44 + A44, kg m^2.
+    b1 : float
+        Linear damping B1, kg m^2/s.
+    b2 : float
+        Quadratic damping B2, N m s^2.
+    c44 : float
+        Restoring C, N m/rad.
     """
 
     inertia: float
@@ -34,16 +44,36 @@ class DecayTruth:
     c44: float
 
     @property
-    def omega0(self):
+    def omega0(self) -> float:
+        """Undamped natural frequency sqrt(C / I), rad/s."""
         return math.sqrt(self.c44 / self.inertia)
 
     @property
-    def zeta(self):
+    def zeta(self) -> float:
+        """Linear fraction of critical B1 / (2 sqrt(C I)), dimensionless."""
         return self.b1 / (2.0 * math.sqrt(self.c44 * self.inertia))
 
     @classmethod
-    def from_nondimensional(cls, period_s, zeta, q_per_rad, inertia=1.0):
-        """From the undamped period (s), the linear fraction of critical and q = B2 / I (1/rad)."""
+    def from_nondimensional(cls, period_s: float, zeta: float, q_per_rad: float, inertia: float = 1.0
+                            ) -> DecayTruth:
+        """From the undamped period, the linear fraction of critical and q = B2 / I.
+
+        Parameters
+        ----------
+        period_s : float
+            Undamped period, s.
+        zeta : float
+            Linear fraction of critical, dimensionless.
+        q_per_rad : float
+            q = B2 / I, 1/rad.
+        inertia : float
+            I44 + A44, kg m^2.
+
+        Returns
+        -------
+        DecayTruth
+            The parameters.
+        """
         w0 = 2 * math.pi / period_s
         return cls(inertia, 2 * zeta * w0 * inertia, q_per_rad * inertia, w0 * w0 * inertia)
 
@@ -53,9 +83,43 @@ def _smoothstep(x):
     return x * x * (3 - 2 * x)
 
 
-def simulate(truth, phi0, duration, dt, release='instant', hold=0.0, release_time=0.0, forced_cycles=4,
-             offset=0.0, drift=0.0, noise_std=0.0, quantum=0.0, seed=0):
-    """(t s, measured roll rad, true roll rad about the equilibrium) of a decay record."""
+def simulate(truth: DecayTruth, phi0: float, duration: float, dt: float, release: str = 'instant',
+             hold: float = 0.0, release_time: float = 0.0, forced_cycles: int = 4, offset: float = 0.0,
+             drift: float = 0.0, noise_std: float = 0.0, quantum: float = 0.0, seed: int = 0
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A decay record: the true roll about the equilibrium (``solve_ivp``) and its measurement.
+
+    Parameters
+    ----------
+    truth : DecayTruth
+        The roll equation.
+    phi0 : float
+        Initial (or forced, or held) heel, rad.
+    duration, dt : float
+        Record length and sample interval, s.
+    release : str
+        'instant', 'ramp' (the equilibrium moves from ``phi0`` to 0 over ``release_time`` after ``hold``) or
+        'forced' (a resonant moment for ``forced_cycles`` periods from rest).
+    hold, release_time : float
+        Of the 'ramp' release, s.
+    forced_cycles : int
+        Of the 'forced' release, periods.
+    offset : float
+        Measurement offset, rad.
+    drift : float
+        Measurement drift, rad/s.
+    noise_std : float
+        Measurement noise standard deviation, rad.
+    quantum : float
+        Measurement quantization step, rad (0: none).
+    seed : int
+        Seed of the noise.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (t s, measured roll rad, true roll rad about the equilibrium).
+    """
     w0 = truth.omega0
     period = 2 * math.pi / w0
 

@@ -15,15 +15,36 @@ from dataclasses import replace
 import numpy as np
 
 from ..core.errors import InputError
+from ..core.vessel import Vessel
 
 INERTIA = ('A44', 'A46', 'A66')
 DAMPING = ('B44', 'B46', 'B66', 'B44_visc')
 
 
-def froude_scaled(vessel, length_m, roll_period_s=None, name=None):
-    """``vessel`` Froude-scaled to ``length_m`` (m), with its GM set for the uncoupled roll period
-    ``roll_period_s`` (s; None keeps the scaled GM). InputError when no positive GM gives that period inside the
-    scaled coefficient table.
+def froude_scaled(vessel: Vessel, length_m: float, roll_period_s: float | None = None, name: str | None = None
+                  ) -> Vessel:
+    """``vessel`` Froude-scaled to ``length_m``, with its GM set for an uncoupled roll period.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    length_m : float
+        The new length, m.
+    roll_period_s : float or None
+        The uncoupled roll period, s (None keeps the scaled GM).
+    name : str or None
+        The new vessel's name (None: from the scale).
+
+    Returns
+    -------
+    Vessel
+        The scaled vessel, SI.
+
+    Raises
+    ------
+    InputError
+        When the length is not finite and > 0, or no positive GM gives that period inside the scaled table.
     """
     lam = float(length_m) / vessel.length
     if not (math.isfinite(lam) and lam > 0):
@@ -50,8 +71,19 @@ def froude_scaled(vessel, length_m, roll_period_s=None, name=None):
     return replace(out, gm=gm)
 
 
-def variants(vessel):
-    """{name: vessel}: the ships of the data-driven evaluation (60 m with an 8 s roll, 250 m with 14 s and 20 s)."""
+def variants(vessel: Vessel) -> dict[str, Vessel]:
+    """The ships of the data-driven evaluation (60 m with an 8 s roll, 250 m with 14 s and 20 s).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel to scale (the default vessel).
+
+    Returns
+    -------
+    dict
+        {name: vessel}.
+    """
     return {'60m-8s': froude_scaled(vessel, 60.0, 8.0, 'default x 0.4 (60 m), roll 8 s'),
             '250m-14s': froude_scaled(vessel, 250.0, 14.0, 'default x 1.67 (250 m), roll 14 s'),
             '250m-20s': froude_scaled(vessel, 250.0, 20.0, 'default x 1.67 (250 m), roll 20 s')}
