@@ -9,18 +9,37 @@ exceeds 1 % of sqrt(A44 A66).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.vessel import Vessel, VesselError
+
+if TYPE_CHECKING:
+    from ..core.hull import Hull
+    from ..core.hydro_coefficients import HydroCoefficients
+    from ..core.vessel import HeadingTable
 
 RECIPROCITY_NOTE = 0.01
 
 
 @dataclass(frozen=True)
 class Particulars:
-    """What a vessel needs besides its coefficients, SI: lengths in m, mass in kg, inertias in kg m^2.
-    ``zg``: z of the centre of gravity (m above the waterline, negative below); ``gm``: transverse GM, m.
+    """What a vessel needs besides its coefficients, SI.
+
+    Attributes
+    ----------
+    length, beam, draught : float
+        Main dimensions, m.
+    mass : float
+        Displacement mass, kg.
+    zg : float
+        z of the centre of gravity, m above the waterline (negative below).
+    gm : float
+        Transverse GM, m.
+    I44, I66, I46 : float
+        Roll, yaw and roll-yaw moments of inertia, kg m^2.
     """
 
     length: float
@@ -34,8 +53,24 @@ class Particulars:
     I46: float
 
 
-def roll_yaw_table(coef):
-    """(table dict, F4, F6, notes) for the vessel file from sway/roll/yaw coefficients (modes 2, 4, 6)."""
+def roll_yaw_table(coef: HydroCoefficients) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, list[str]]:
+    """The vessel file's table and loads from sway/roll/yaw coefficients (modes 2, 4, 6).
+
+    Parameters
+    ----------
+    coef : HydroCoefficients
+        3-D coefficients, SI.
+
+    Returns
+    -------
+    tuple
+        (table {column: array} in SI, F4 (N m/m), F6 (N m/m), notes).
+
+    Raises
+    ------
+    VesselError
+        When roll or yaw is missing, or a diagonal damping is negative.
+    """
     r, y = coef.mode(4), coef.mode(6)
     a, b = coef.added_mass, coef.damping
     f = coef.excitation
@@ -67,11 +102,26 @@ def roll_yaw_table(coef):
 HEAD_FOLLOWING_RTOL = 1e-3
 
 
-def heading_table(coef, f4, f6, notes):
-    """The :class:`~rollyaw_ros.core.vessel.HeadingTable` of coefficients with loads at several headings, or
-    None (with a note when they cannot make one): the beam-sea column is the beam-sea F4, F6 exactly; in head and
-    following seas the moments of a hull symmetric about its centre plane vanish (within 1e-3 of the largest,
-    then exactly 0), otherwise no table is made.
+def heading_table(coef: HydroCoefficients, f4: np.ndarray, f6: np.ndarray, notes: list[str]) -> HeadingTable | None:
+    """The :class:`~rollyaw_ros.core.vessel.HeadingTable` of coefficients with loads at several headings, or None.
+
+    The beam-sea column is the beam-sea F4, F6 exactly; in head and following seas the moments of a hull
+    symmetric about its centre plane vanish (within 1e-3 of the largest, then exactly 0), otherwise no table is
+    made.
+
+    Parameters
+    ----------
+    coef : HydroCoefficients
+        3-D coefficients with ``headings``.
+    f4, f6 : numpy.ndarray
+        The beam-sea roll and yaw moments, N m/m.
+    notes : list of str
+        Where a note is appended when no table can be made.
+
+    Returns
+    -------
+    HeadingTable or None
+        The table, or None.
     """
     from ..core.encounter import clean_cos_sin
     from ..core.vessel import HeadingTable
@@ -98,9 +148,32 @@ def heading_table(coef, f4, f6, notes):
     return HeadingTable(beta=beta, F4=h4, F6=h6, source='3-D panel method')
 
 
-def build_vessel(coef, particulars, *, name, source='', provenance='', b44_visc=None):
-    """A :class:`Vessel` from coefficients and :class:`Particulars`; returns (vessel, notes). Loads at several
-    headings (``coef.headings``) become the vessel's heading table (:func:`heading_table`).
+def build_vessel(coef: HydroCoefficients, particulars: Particulars, *, name: str, source: str = '',
+                 provenance: str = '', b44_visc: ArrayLike | None = None) -> tuple[Vessel, list[str]]:
+    """A :class:`~rollyaw_ros.core.vessel.Vessel` from coefficients and :class:`Particulars`.
+
+    Loads at several headings (``coef.headings``) become the vessel's heading table (:func:`heading_table`).
+
+    Parameters
+    ----------
+    coef : HydroCoefficients
+        3-D coefficients, SI.
+    particulars : Particulars
+        Mass properties and dimensions.
+    name, source, provenance : str
+        The vessel's name, source file and provenance text.
+    b44_visc : array_like or None
+        Viscous roll damping per table frequency, kg m^2/s.
+
+    Returns
+    -------
+    tuple of (Vessel, list of str)
+        The vessel and the notes.
+
+    Raises
+    ------
+    VesselError
+        For fewer than 2 frequencies, GM <= 0 or a dimension or mass not > 0.
     """
     table, f4, f6, notes = roll_yaw_table(coef)
     p = Particulars(**{k: float(v) for k, v in particulars.__dict__.items()})
@@ -121,8 +194,27 @@ def build_vessel(coef, particulars, *, name, source='', provenance='', b44_visc=
                   headings=headings), notes
 
 
-def particulars_from_hull(hull, rho, kg, r44, r66, i46):
-    """Particulars of a hull file's hull at KG (m above the keel), radii of gyration r44, r66 (m), I46."""
+def particulars_from_hull(hull: Hull, rho: float, kg: float, r44: float, r66: float, i46: float) -> Particulars:
+    """The :class:`Particulars` of a hull file's hull at a KG and radii of gyration.
+
+    Parameters
+    ----------
+    hull : Hull
+        The hull.
+    rho : float
+        Water density, kg/m^3.
+    kg : float
+        Height of G above the keel, m.
+    r44, r66 : float
+        Radii of gyration, m.
+    i46 : float
+        Roll-yaw product of inertia, kg m^2.
+
+    Returns
+    -------
+    Particulars
+        SI.
+    """
     hs = hull.hydrostatics()
     mass = rho * hs.volume
     return Particulars(length=hs.length, beam=hs.beam, draught=hs.draught, mass=mass, zg=hs.keel_z + kg,

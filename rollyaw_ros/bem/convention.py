@@ -39,10 +39,15 @@ The inverse, :func:`to_capytaine_arrays`, exists only to test the round trip.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..core.errors import InputError
 from ..core.hydro_coefficients import MODES, HydroCoefficients
+
+if TYPE_CHECKING:
+    import xarray
 
 CAPYTAINE_DOFS = {2: 'Sway', 4: 'Roll', 6: 'Yaw'}
 BEAM_SEAS_CAPYTAINE_RAD = np.pi / 2
@@ -106,13 +111,27 @@ def _transform(center, x_ref, present):
     return t
 
 
-def from_capytaine(ds, x_ref=None):
+def from_capytaine(ds: xarray.Dataset, x_ref: float | None = None) -> HydroCoefficients:
     """Sway/roll/yaw coefficients of a Capytaine dataset in this project's conventions (module docstring).
 
-    ``ds``: an ``xarray.Dataset`` as Capytaine's ``assemble_dataset``/``fill_dataset`` returns it (complex
-    values merged), with dofs named Sway, Roll, Yaw (Roll and Yaw required) and the beam-sea direction
-    pi/2 among its wave directions. ``x_ref``: x (m) of the yaw axis wanted; default: the x of the
-    dataset's rotation centre. Returns :class:`~rollyaw_ros.core.hydro_coefficients.HydroCoefficients`.
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        As Capytaine's ``assemble_dataset``/``fill_dataset`` returns it (complex values merged), with dofs named
+        Sway, Roll, Yaw (Roll and Yaw required) and the beam-sea direction pi/2 among its wave directions.
+    x_ref : float or None
+        x of the yaw axis wanted, m; default: the x of the dataset's rotation centre.
+
+    Returns
+    -------
+    HydroCoefficients
+        :class:`~rollyaw_ros.core.hydro_coefficients.HydroCoefficients`, SI.
+
+    Raises
+    ------
+    ConventionError
+        For a dataset that is not a Capytaine radiation and diffraction dataset with Roll, Yaw and beam seas, that
+        varies along another dimension, or whose rotation centre cannot be moved to the project's axes.
     """
     if 'added_mass' not in ds or 'radiation_damping' not in ds:
         raise ConventionError('the dataset has no added_mass / radiation_damping (not a radiation dataset)')
@@ -222,10 +241,19 @@ def _headings(ds, by_heading, omega, t, x_ref, missing):
     return heads, out
 
 
-def to_capytaine_arrays(coef):
-    """The inverse of :func:`from_capytaine` for a rotation centre at (x_ref, 0, 0): Capytaine-convention
-    arrays {'added_mass': (F, rad, inf), 'radiation_damping', 'Froude_Krylov_force': (F, inf),
-    'diffraction_force'} in the dof order Sway, Roll, Yaw. For tests of the round trip.
+def to_capytaine_arrays(coef: HydroCoefficients) -> dict[str, np.ndarray]:
+    """The inverse of :func:`from_capytaine` for a rotation centre at (x_ref, 0, 0), for tests of the round trip.
+
+    Parameters
+    ----------
+    coef : HydroCoefficients
+        3-D coefficients, SI.
+
+    Returns
+    -------
+    dict
+        Capytaine-convention arrays {'added_mass': (F, rad, inf), 'radiation_damping', 'Froude_Krylov_force':
+        (F, inf), 'diffraction_force'} in the dof order Sway, Roll, Yaw, SI.
     """
     return {'added_mass': np.swapaxes(coef.added_mass, 1, 2), 'radiation_damping': np.swapaxes(coef.damping, 1, 2),
             'Froude_Krylov_force': np.conj(coef.froude_krylov), 'diffraction_force': np.conj(coef.diffraction)}

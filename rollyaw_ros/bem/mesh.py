@@ -23,14 +23,28 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from ..core.hull import HullError, contour_corners, graded_points
+from ..core.hull import Hull, HullError, contour_corners, graded_points
 
 CORNER_DEG = 15.0
 
 
 @dataclass(frozen=True)
 class HalfMesh:
-    """The port half of the wetted hull: vertices (n, 3) in m and faces (lists of 3 or 4 vertex indices)."""
+    """The port half of the wetted hull.
+
+    Attributes
+    ----------
+    vertices : numpy.ndarray
+        (n, 3) vertices, m.
+    faces : list
+        Lists of 3 or 4 vertex indices.
+    x_mid : float
+        The hull is fore-aft symmetric about this x (m) when ``fore_aft`` is True.
+    fore_aft : bool
+        Only the aft half (x <= x_mid) is in the mesh, to be mirrored.
+    panel_size : float
+        The panel size asked for, m.
+    """
 
     vertices: np.ndarray
     faces: list
@@ -39,11 +53,12 @@ class HalfMesh:
     panel_size: float
 
     @property
-    def n_faces(self):
+    def n_faces(self) -> int:
+        """The number of faces."""
         return len(self.faces)
 
-    def face_geometry(self):
-        """(centres, normals, areas) of the faces; normals out of the body (quads split into 2 triangles)."""
+    def face_geometry(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(centres m, unit normals out of the body, areas m^2) of the faces (quads split into 2 triangles)."""
         cen, nor, area = [], [], []
         v = self.vertices
         for f in self.faces:
@@ -60,7 +75,7 @@ class HalfMesh:
             area.append(np.linalg.norm(n_sum))
         return np.array(cen), np.array(nor), np.array(area)
 
-    def volume(self):
+    def volume(self) -> float:
         """Displaced volume of the whole (both halves, whole length) hull, m^3, from the divergence theorem."""
         c, n, a = self.face_geometry()
         half = float(np.sum(c[:, 2] * n[:, 2] * a))
@@ -154,10 +169,30 @@ def _cap(contour_y, contour_z, x, h, index0):
     return np.array(verts), faces
 
 
-def hull_half_mesh(hull, panel_size, use_fore_aft_symmetry=True):
-    """The port half of the wetted surface of ``hull`` (a :class:`~rollyaw_ros.core.hull.Hull`) with
-    panels of about ``panel_size`` m. With ``use_fore_aft_symmetry`` and a fore-aft symmetric hull only the
-    aft half (x <= the mid-length) is meshed and ``fore_aft`` is set.
+def hull_half_mesh(hull: Hull, panel_size: float, use_fore_aft_symmetry: bool = True) -> HalfMesh:
+    """The port half of the wetted surface of ``hull`` with panels of about ``panel_size``.
+
+    With ``use_fore_aft_symmetry`` and a fore-aft symmetric hull only the aft half (x <= the mid-length) is
+    meshed and ``fore_aft`` is set.
+
+    Parameters
+    ----------
+    hull : Hull
+        A :class:`~rollyaw_ros.core.hull.Hull`.
+    panel_size : float
+        Panel size, m.
+    use_fore_aft_symmetry : bool
+        Mesh only the aft half of a fore-aft symmetric hull.
+
+    Returns
+    -------
+    HalfMesh
+        The half mesh, m.
+
+    Raises
+    ------
+    HullError
+        When the panel size is not > 0 or no station has area.
     """
     h = float(panel_size)
     if not h > 0:
