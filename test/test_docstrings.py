@@ -43,7 +43,7 @@ EXCEPTIONS = {
 }
 
 # Packages of SCOPE whose public API is not annotated yet (rule 1 skips them): this list only shrinks.
-PENDING = ('strip', 'analysis', 'cli')
+PENDING = ('analysis', 'cli')
 
 # Stale references (rule 2) in the packages out of this change's scope: (module, role, target) -> what exists.
 STALE_OUT_OF_SCOPE = {

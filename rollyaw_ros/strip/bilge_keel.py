@@ -30,6 +30,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 
@@ -39,7 +40,20 @@ GIRTH_POINTS = 4000            # midpoint rule on each branch of the girth (erro
 
 @dataclass(frozen=True)
 class BilgeKeels:
-    """A pair of bilge keels: ``length`` (m, each) and ``height`` (m, their breadth normal to the hull)."""
+    """A pair of bilge keels.
+
+    Attributes
+    ----------
+    length : float
+        Length of each keel, m.
+    height : float
+        Their breadth normal to the hull, m.
+
+    Raises
+    ------
+    InputError
+        When either is not a finite number > 0 m.
+    """
 
     length: float
     height: float
@@ -53,8 +67,20 @@ class BilgeKeels:
 
 @dataclass(frozen=True)
 class KeelSection:
-    """The section the keels sit on: half-breadth ``b`` and draught ``d`` (m), bilge radius ``radius`` (m),
-    area coefficient ``sigma``, and the roll axis a depth ``og`` (m) below the waterline (negative above).
+    """The section the keels sit on.
+
+    Attributes
+    ----------
+    half_breadth : float
+        Half-breadth b, m.
+    draught : float
+        Draught d, m.
+    radius : float
+        Bilge radius, m.
+    sigma : float
+        Area coefficient, dimensionless.
+    og : float
+        Depth of the roll axis below the waterline, m (negative above).
     """
 
     half_breadth: float
@@ -63,18 +89,18 @@ class KeelSection:
     sigma: float
     og: float
 
-    def keel_point(self):
+    def keel_point(self) -> tuple[float, float]:
         """(y, z) of the keel root: the 45 degree point of the bilge arc (the corner when R = 0), m."""
         c = self.radius * (1.0 - math.sqrt(0.5))
         return self.half_breadth - c, -self.draught + c
 
-    def lever(self):
+    def lever(self) -> float:
         """r: distance from the roll axis (0, -og) to the keel root, m (ITTC 7.5-02-07-04.5 eq. 2.31)."""
         y, z = self.keel_point()
         return math.hypot(y, z + self.og)
 
-    def speed_up(self):
-        """The speed-up f = 1 + 0.3 exp(-160 (1 - sigma)) of the flow at the bilge."""
+    def speed_up(self) -> float:
+        """The speed-up f = 1 + 0.3 exp(-160 (1 - sigma)) of the flow at the bilge, dimensionless."""
         return 1.0 + 0.3 * math.exp(-160.0 * (1.0 - self.sigma))
 
 
@@ -113,12 +139,25 @@ def _branches(sec, n=GIRTH_POINTS):
     return out
 
 
-def pressure_integrals(sec, s0):
-    """(I_minus, I_plus), m^2: the moments (per metre of length, per unit pressure coefficient, both keels) of
-    Ikeda's hull-pressure model on the section, by the midpoint rule along the girth: C_p- acts over the girth
-    ``s0`` (m) behind a keel (one keel's 'behind' is towards the side, the other's towards the bottom: the
-    roll flow is mirrored), C_p+ in front, falling linearly from the keel to 0 at the girth's end. The moment
-    of both keels is I = -C_p- I_minus + C_p+ I_plus.
+def pressure_integrals(sec: KeelSection, s0: float) -> tuple[float, float]:
+    """The moments of Ikeda's hull-pressure model on the section, by the midpoint rule along the girth.
+
+    Per metre of length, per unit pressure coefficient, both keels: C_p- acts over the girth ``s0`` behind a
+    keel (one keel's 'behind' is towards the side, the other's towards the bottom: the roll flow is mirrored),
+    C_p+ in front, falling linearly from the keel to 0 at the girth's end. The moment of both keels is
+    I = -C_p- I_minus + C_p+ I_plus.
+
+    Parameters
+    ----------
+    sec : KeelSection
+        The section.
+    s0 : float
+        Girth behind a keel over which C_p- acts, m.
+
+    Returns
+    -------
+    tuple of float
+        (I_minus, I_plus), m^2.
     """
     br = _branches(sec)
     i_minus = i_plus = 0.0
@@ -130,9 +169,32 @@ def pressure_integrals(sec, s0):
     return i_minus, i_plus
 
 
-def bilge_keel_damping(omega, phi_a, keels, sec, rho):
-    """Equivalent linear damping (kg m^2/s) of the bilge keels at roll amplitude ``phi_a`` (rad) and
-    frequencies ``omega`` (rad/s): {'normal': B_N, 'hull': B_H}, each an array over omega.
+def bilge_keel_damping(omega: ArrayLike, phi_a: float, keels: BilgeKeels, sec: KeelSection, rho: float
+                       ) -> dict[str, np.ndarray]:
+    """Equivalent linear damping of the bilge keels at a roll amplitude.
+
+    Parameters
+    ----------
+    omega : array_like
+        Frequencies, rad/s.
+    phi_a : float
+        Roll amplitude, rad, > 0.
+    keels : BilgeKeels
+        The keels.
+    sec : KeelSection
+        The section they sit on.
+    rho : float
+        Water density, kg/m^3.
+
+    Returns
+    -------
+    dict
+        {'normal': B_N, 'hull': B_H}, each an array over omega, kg m^2/s.
+
+    Raises
+    ------
+    InputError
+        When ``phi_a`` is not > 0.
     """
     omega = np.asarray(omega, float)
     if not phi_a > 0:

@@ -28,6 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from ..core.hull import contour_corners, graded_points
@@ -37,47 +38,61 @@ from .sectional import SectionCoefficients, oblique_incident
 
 @dataclass(frozen=True)
 class Panels:
-    """A panelled half section: vertices keel -> waterline (port side) and the lid vertices."""
+    """A panelled half section: vertices keel -> waterline (port side) and the lid vertices.
+
+    Attributes
+    ----------
+    y, z : numpy.ndarray
+        Body vertices (n + 1), m.
+    lid_y : numpy.ndarray
+        Lid vertices on z = 0 from the centre to the waterline (n_lid + 1), m.
+    """
 
     y: np.ndarray         # body vertices, m (n + 1)
     z: np.ndarray
     lid_y: np.ndarray     # lid vertices on z = 0 from the centre to the waterline, m (n_lid + 1)
 
     @property
-    def n(self):
+    def n(self) -> int:
+        """The number of body panels."""
         return len(self.y) - 1
 
     @property
-    def n_lid(self):
+    def n_lid(self) -> int:
+        """The number of lid panels."""
         return len(self.lid_y) - 1
 
     @property
-    def length(self):
+    def length(self) -> np.ndarray:
+        """Panel lengths, m."""
         return np.hypot(np.diff(self.y), np.diff(self.z))
 
     @property
-    def mid(self):
+    def mid(self) -> tuple[np.ndarray, np.ndarray]:
+        """(y, z) of the panel midpoints, m."""
         return 0.5 * (self.y[1:] + self.y[:-1]), 0.5 * (self.z[1:] + self.z[:-1])
 
     @property
-    def tangent(self):
+    def tangent(self) -> tuple[np.ndarray, np.ndarray]:
+        """Unit tangents (y, z) of the panels, keel-to-waterline."""
         ln = self.length
         return np.diff(self.y) / ln, np.diff(self.z) / ln
 
     @property
-    def normal(self):
+    def normal(self) -> tuple[np.ndarray, np.ndarray]:
         """Unit normal out of the body into the fluid (keel-to-waterline order on the port side)."""
         ty, tz = self.tangent
         return tz, -ty
 
-    def generalized_normals(self):
-        """(n2, n4) at the panel midpoints: n_y and y n_z - z n_y (roll about the waterline centre)."""
+    def generalized_normals(self) -> tuple[np.ndarray, np.ndarray]:
+        """(n2, n4) at the panel midpoints: n_y and y n_z - z n_y (roll about the waterline centre; n4 in m)."""
         ny, nz = self.normal
         my, mz = self.mid
         return ny, my * nz - mz * ny
 
 
-def panelize(y, z, n_panels=32, corner_deg=15.0, lid_panels=None):
+def panelize(y: ArrayLike, z: ArrayLike, n_panels: int = 32, corner_deg: float = 15.0,
+             lid_panels: int | None = None) -> Panels:
     """Panels for the half contour (y, z) (keel to waterline, as validated by :mod:`rollyaw_ros.core.hull`).
 
     Vertices where the contour turns by more than ``corner_deg`` are kept; between them (a "stretch")
@@ -86,6 +101,27 @@ def panelize(y, z, n_panels=32, corner_deg=15.0, lid_panels=None):
     waterline, corners, and the keel if the section meets the centreline at an angle (a V keel). The lid
     gets panels of about four times the mean body panel length (at least 3): it only has to close the
     interior, and a finer lid makes the waterline corner slightly less accurate.
+
+    Parameters
+    ----------
+    y, z : array_like
+        The half contour, m.
+    n_panels : int
+        Body panels, >= 2.
+    corner_deg : float
+        Turn that keeps a vertex, deg.
+    lid_panels : int or None
+        Lid panels (None: from the mean body panel length).
+
+    Returns
+    -------
+    Panels
+        The panelled half section.
+
+    Raises
+    ------
+    InputError
+        When ``n_panels`` < 2.
     """
     y, z = np.asarray(y, float), np.asarray(z, float)
     if n_panels < 2:
@@ -156,10 +192,23 @@ def _log_panel(py, pz, ay, az, by, bz, self_diag=False):
     return integral, gy, gz
 
 
-def rankine_influence(panels, py, pz, self_points=False):
-    """Potential and gradient at points (py, pz) of the Rankine part ln r - ln r1 of all body panels,
-    antisymmetric mirror included: arrays (P, N). ``self_points``: the points are the panel midpoints
-    (principal value on the diagonal; the jump pi is not included).
+def rankine_influence(panels: Panels, py: np.ndarray, pz: np.ndarray, self_points: bool = False
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Potential and gradient at points of the Rankine part ln r - ln r1 of all body panels, mirror included.
+
+    Parameters
+    ----------
+    panels : Panels
+        The body panels.
+    py, pz : numpy.ndarray
+        Field points, m.
+    self_points : bool
+        The points are the panel midpoints (principal value on the diagonal; the jump pi is not included).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Potential (m), d/dy and d/dz (dimensionless), each (P, N).
     """
     py, pz = np.asarray(py)[:, None], np.asarray(pz)[:, None]
     ay, az, by, bz = panels.y[None, :-1], panels.z[None, :-1], panels.y[None, 1:], panels.z[None, 1:]
@@ -178,9 +227,17 @@ def rankine_influence(panels, py, pz, self_points=False):
 # --------------------------------------------------------------------------------------- the solver
 
 class FrankSection:
-    """Frequency-independent set-up of one panelled section; :meth:`solve` does the frequencies."""
+    """Frequency-independent set-up of one panelled section; :meth:`solve` does the frequencies.
 
-    def __init__(self, panels, lid=True):
+    Parameters
+    ----------
+    panels : Panels
+        The panelled half section.
+    lid : bool
+        Collocation points on the interior free surface (irregular frequencies).
+    """
+
+    def __init__(self, panels: Panels, lid: bool = True) -> None:
         self.p = panels
         self.lid = lid and panels.n_lid > 0
         nb = panels.n
@@ -210,9 +267,18 @@ class FrankSection:
         self.n2, self.n4 = panels.generalized_normals()
         self.ln = panels.length
 
-    def influence(self, k):
-        """Potential influence Phi (F, C, N) at all collocation points and normal-derivative influence
-        at the body points (F, Nb, N), for wavenumbers k (F,).
+    def influence(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Potential influence at all collocation points and normal-derivative influence at the body points.
+
+        Parameters
+        ----------
+        k : numpy.ndarray
+            Wavenumbers (F,), 1/m.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            Phi (F, C, N) and dPhi/dn (F, Nb, N), per unit source strength.
         """
         f, h, ex = self.wave.evaluate(k)                          # (F, 2, C, V)
         keep = self.ia
@@ -240,10 +306,33 @@ class FrankSection:
         dn[:, idx, idx] += np.pi
         return phi, dn
 
-    def solve(self, omega, rho=1025.0, g=9.81, headings=None):
-        """Sectional coefficients at ``omega`` (rad/s, array) as :class:`SectionCoefficients`; with ``headings``
-        (rad) also the loads of the oblique incident waves (:mod:`.sectional`), from a second solve with the same
-        matrix (the beam-sea numbers are those of a run without headings, bit for bit).
+    def solve(self, omega: ArrayLike, rho: float = 1025.0, g: float = 9.81, headings: ArrayLike | None = None
+              ) -> SectionCoefficients:
+        """Sectional coefficients at ``omega`` as :class:`SectionCoefficients`.
+
+        With ``headings`` also the loads of the oblique incident waves (:mod:`.sectional`), from a second solve
+        with the same matrix (the beam-sea numbers are those of a run without headings, bit for bit).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies, rad/s.
+        rho : float
+            Water density, kg/m^3.
+        g : float
+            Gravity, m/s^2.
+        headings : array_like or None
+            Relative headings, rad.
+
+        Returns
+        -------
+        SectionCoefficients
+            Per metre of section, SI.
+
+        Raises
+        ------
+        InputError
+            When a frequency is not finite and > 0 rad/s.
         """
         omega = np.atleast_1d(np.asarray(omega, float))
         if np.any(omega <= 0) or not np.all(np.isfinite(omega)):
@@ -304,8 +393,19 @@ class FrankSection:
             fk2=fk[:, 0], dif2=dif[:, 0], fk4=fk[:, 1], dif4=dif[:, 1], method='frank' + ('+lid' if self.lid else ''),
             haskind2=hask[:, 0], haskind4=hask[:, 1], info=info, **oblique)
 
-    def infinite_frequency(self, rho=1025.0):
-        """Added masses for K -> infinity (phi = 0 on the free surface: G = ln r - ln r1), 2x2 (sway, roll)."""
+    def infinite_frequency(self, rho: float = 1025.0) -> np.ndarray:
+        """Added masses for K -> infinity (phi = 0 on the free surface: G = ln r - ln r1), 2x2 (sway, roll).
+
+        Parameters
+        ----------
+        rho : float
+            Water density, kg/m^3.
+
+        Returns
+        -------
+        numpy.ndarray
+            2x2 [[a22 kg/m, a24 kg], [a42 kg, a44 kg m]].
+        """
         nb = self.nb
         dn = self.ny[:, None] * self.r_gy + self.nz[:, None] * self.r_gz
         dn[np.arange(nb), np.arange(nb)] += np.pi
@@ -315,6 +415,31 @@ class FrankSection:
         return -rho * (nj @ pot)
 
 
-def frank_coefficients(y, z, omega, rho=1025.0, g=9.81, n_panels=32, lid=True, headings=None):
-    """Sectional coefficients of the half contour (y, z) (keel to waterline) by Frank's method."""
+def frank_coefficients(y: ArrayLike, z: ArrayLike, omega: ArrayLike, rho: float = 1025.0, g: float = 9.81,
+                       n_panels: int = 32, lid: bool = True, headings: ArrayLike | None = None
+                       ) -> SectionCoefficients:
+    """Sectional coefficients of the half contour (y, z) (keel to waterline) by Frank's method.
+
+    Parameters
+    ----------
+    y, z : array_like
+        The half contour, m.
+    omega : array_like
+        Frequencies, rad/s.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Gravity, m/s^2.
+    n_panels : int
+        Body panels.
+    lid : bool
+        Collocation points on the interior free surface.
+    headings : array_like or None
+        Relative headings, rad.
+
+    Returns
+    -------
+    SectionCoefficients
+        Per metre of section, SI.
+    """
     return FrankSection(panelize(y, z, n_panels), lid=lid).solve(omega, rho, g, headings)

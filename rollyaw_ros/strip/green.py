@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.special import exp1
 
 from ..core.errors import InputError
@@ -51,10 +52,20 @@ def _check(x):
                          'for this section depth to evaluate e^X E1(X) in double precision)')
 
 
-def exp_e1_upper(x, series=None):
+def exp_e1_upper(x: np.ndarray, series: np.ndarray | None = None) -> np.ndarray:
     """e^X E1(X) for X with Re X <= 0 and Im X >= 0 (principal branch, X = -x + i0 on the negative axis).
 
-    ``series``: optional precomputed S(X) (same shape) for the points with |X| <= SERIES_RADIUS.
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Complex X, dimensionless.
+    series : numpy.ndarray or None
+        Optional precomputed S(X) (same shape) for the points with |X| <= SERIES_RADIUS.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, the shape of ``x``.
     """
     x = np.asarray(x, dtype=complex)
     _check(x)
@@ -80,8 +91,19 @@ def _series(x):
     return acc
 
 
-def exp_e1(x):
-    """e^X E1(X) for Re X <= 0, either half-plane (conjugate symmetry; X real negative: the +i0 side)."""
+def exp_e1(x: np.ndarray) -> np.ndarray:
+    """e^X E1(X) for Re X <= 0, either half-plane (conjugate symmetry; X real negative: the +i0 side).
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Complex X, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, the shape of ``x``.
+    """
     x = np.asarray(x, dtype=complex)
     lower = x.imag < 0
     xu = np.where(lower, np.conj(x), x.real + 1j * np.abs(x.imag))
@@ -89,8 +111,19 @@ def exp_e1(x):
     return np.where(lower, np.conj(val), val)
 
 
-def pv_function(x):
-    """F(X) = PV int_0^inf e^{kX/K}/(k-K) dk (dimensionless form), analytic for Re X < 0."""
+def pv_function(x: np.ndarray) -> np.ndarray:
+    """F(X) = PV int_0^inf e^{kX/K}/(k-K) dk (dimensionless form), analytic for Re X < 0.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Complex X, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex F, the shape of ``x``.
+    """
     x = np.asarray(x, dtype=complex)
     lower = x.imag < 0
     xu = x.real + 1j * np.abs(x.imag)
@@ -99,8 +132,19 @@ def pv_function(x):
     return np.where(lower, np.conj(val), val)
 
 
-def pv_antiderivative(x):
-    """H(X) = e^X E1(X) + ln X + i pi sgn(Im X)(e^X - 1), the analytic antiderivative of F; H(0) = -gamma."""
+def pv_antiderivative(x: np.ndarray) -> np.ndarray:
+    """H(X) = e^X E1(X) + ln X + i pi sgn(Im X)(e^X - 1), the analytic antiderivative of F; H(0) = -gamma.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Complex X, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex H, the shape of ``x``.
+    """
     x = np.asarray(x, dtype=complex)
     lower = x.imag < 0
     xu = x.real + 1j * np.abs(x.imag)
@@ -114,8 +158,23 @@ def _antiderivative_upper(xu, ee1, ex):
     return np.where(xu == 0, -EULER_GAMMA, val)
 
 
-def green(y, z, eta, zeta, k):
-    """G(p, q) at field points (y, z) for sources (eta, zeta) (broadcasting), wavenumber K = omega^2/g."""
+def green(y: ArrayLike, z: ArrayLike, eta: ArrayLike, zeta: ArrayLike, k: float) -> np.ndarray:
+    """G(p, q) at field points (y, z) for sources (eta, zeta) (broadcasting), wavenumber K = omega^2/g.
+
+    Parameters
+    ----------
+    y, z : array_like
+        Field points, m.
+    eta, zeta : array_like
+        Source points, m.
+    k : float
+        Wavenumber K, 1/m.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex G, dimensionless, of the broadcast shape.
+    """
     y, z, eta, zeta = (np.asarray(a, dtype=float) for a in (y, z, eta, zeta))
     r = np.hypot(y - eta, z - zeta)
     r1 = np.hypot(y - eta, z + zeta)
@@ -130,9 +189,19 @@ class WaveTerms:
     terms, (n_freq x n_terms) @ (n_terms x n_points), and ln X = ln K + ln D; the points with
     |K D| > SERIES_RADIUS are redone with scipy's exp1. D = 0 is not allowed (a collocation point on a
     vertex at the free surface).
+
+    Parameters
+    ----------
+    d : numpy.ndarray
+        The complex lengths D, m.
+
+    Raises
+    ------
+    InputError
+        When D = 0 (a field point coincides with a source point on the free surface).
     """
 
-    def __init__(self, d):
+    def __init__(self, d: np.ndarray) -> None:
         d = np.asarray(d, dtype=complex)
         self.shape = d.shape
         du = (d.real + 1j * np.abs(d.imag)).ravel()
@@ -147,7 +216,24 @@ class WaveTerms:
         self.scale = float(np.max(np.abs(du)))
         self.powers = (du / self.scale)[None, :] ** _N[:, None]          # (n_terms, n_points)
 
-    def evaluate(self, k):
+    def evaluate(self, k: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """F, H and e^X at X = K D for each wavenumber.
+
+        Parameters
+        ----------
+        k : array_like
+            Wavenumbers K, 1/m.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            F, H, e^X, each (len(K),) + D.shape.
+
+        Raises
+        ------
+        InputError
+            When a point lies above the still-water level or K*depth is too large.
+        """
         k = np.atleast_1d(np.asarray(k, dtype=float))
         xu = k[:, None] * self.du[None, :]
         if np.max(k) * self.min_real < -MAX_ABS_REAL:

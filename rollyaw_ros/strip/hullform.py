@@ -41,6 +41,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import brentq
 
 from ..core.errors import InputError
@@ -60,30 +61,90 @@ class HullFormError(InputError):
     """Main particulars no hull of this family can have (one line, with the numbers)."""
 
 
-def midship_coefficient_hsva(cb):
-    """C_M(C_B) = 1 / (1 + (1 - C_B)^3.5) (HSVA; Schneekluth & Bertram 1998)."""
+def midship_coefficient_hsva(cb: ArrayLike) -> np.ndarray:
+    """C_M(C_B) = 1 / (1 + (1 - C_B)^3.5) (HSVA; Schneekluth & Bertram 1998).
+
+    Parameters
+    ----------
+    cb : array_like
+        Block coefficient, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Midship coefficient, dimensionless.
+    """
     return 1.0 / (1.0 + (1.0 - cb) ** 3.5)
 
 
-def midship_coefficient_kerlen(cb):
-    """C_M(C_B) = 1.006 - 0.0056 C_B^-3.56 (Kerlen 1970; > 1 above C_B = 0.92), for comparison only."""
+def midship_coefficient_kerlen(cb: ArrayLike) -> np.ndarray:
+    """C_M(C_B) = 1.006 - 0.0056 C_B^-3.56 (Kerlen 1970; > 1 above C_B = 0.92), for comparison only.
+
+    Parameters
+    ----------
+    cb : array_like
+        Block coefficient, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Midship coefficient, dimensionless.
+    """
     return 1.006 - 0.0056 * cb ** -3.56
 
 
-def waterplane_coefficient_schneekluth(cb):
-    """C_WP(C_B) = (1 + 2 C_B) / 3 (Schneekluth; Schneekluth & Bertram 1998)."""
+def waterplane_coefficient_schneekluth(cb: ArrayLike) -> np.ndarray:
+    """C_WP(C_B) = (1 + 2 C_B) / 3 (Schneekluth; Schneekluth & Bertram 1998).
+
+    Parameters
+    ----------
+    cb : array_like
+        Block coefficient, dimensionless.
+
+    Returns
+    -------
+    numpy.ndarray
+        Waterplane coefficient, dimensionless.
+    """
     return (1.0 + 2.0 * cb) / 3.0
 
 
-def bilge_radius(beam, draught, cm):
-    """Radius (m) of the circular bilge of a flat-bottomed, wall-sided section of area C_M B T:
+def bilge_radius(beam: float, draught: float, cm: float) -> float:
+    """Radius of the circular bilge of a flat-bottomed, wall-sided section of area C_M B T.
+
     A = B T - (2 - pi/2) R^2, so R = sqrt((1 - C_M) B T / (2 - pi/2)).
+
+    Parameters
+    ----------
+    beam, draught : float
+        B and T, m.
+    cm : float
+        Midship coefficient, dimensionless.
+
+    Returns
+    -------
+    float
+        R, m.
     """
     return math.sqrt(max(1.0 - cm, 0.0) * beam * draught / (2.0 - 0.5 * math.pi))
 
 
-def bilge_contour(half_breadth, draught, radius, arc_points=BILGE_ARC_POINTS):
-    """(y, z) of the port half of the bilge section, keel (0, -T) -> bilge -> waterline (b, 0), m."""
+def bilge_contour(half_breadth: float, draught: float, radius: float, arc_points: int = BILGE_ARC_POINTS
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """(y, z) of the port half of the bilge section, keel (0, -T) -> bilge -> waterline (b, 0).
+
+    Parameters
+    ----------
+    half_breadth, draught, radius : float
+        b, T and the bilge radius, m.
+    arc_points : int
+        Points on the bilge arc.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        y and z, m.
+    """
     if radius <= 0:
         return np.array([0.0, half_breadth, half_breadth]), np.array([-draught, -draught, 0.0])
     th = np.linspace(-0.5 * math.pi, 0.0, arc_points + 1)
@@ -95,8 +156,23 @@ def bilge_contour(half_breadth, draught, radius, arc_points=BILGE_ARC_POINTS):
     return y[keep], z[keep]
 
 
-def bilge_section(x, beam, draught, radius, label=''):
-    """A :class:`~rollyaw_ros.core.hull.Section`: flat bottom, vertical sides, circular bilge of ``radius`` (m)."""
+def bilge_section(x: float, beam: float, draught: float, radius: float, label: str = '') -> Section:
+    """A :class:`~rollyaw_ros.core.hull.Section`: flat bottom, vertical sides, circular bilge of ``radius``.
+
+    Parameters
+    ----------
+    x : float
+        Station position, m.
+    beam, draught, radius : float
+        B, T and the bilge radius, m.
+    label : str
+        The station's label.
+
+    Returns
+    -------
+    Section
+        The section, m.
+    """
     y, z = validate_offsets(*bilge_contour(0.5 * beam, draught, radius), label)
     return Section(x=float(x), y=y, z=z, label=label)
 
@@ -107,9 +183,22 @@ def _polygon_area(y, z):
     return float(np.sum(py * np.roll(pz, -1) - np.roll(py, -1) * pz))
 
 
-def bilge_radius_for_area(beam, draught, area):
-    """The bilge radius (m) whose sampled section (:func:`bilge_contour`, the polygon the strip theory and the
-    hydrostatics see) has exactly ``area`` (m^2); None if even the largest radius, min(T, B/2), leaves more.
+def bilge_radius_for_area(beam: float, draught: float, area: float) -> float | None:
+    """The bilge radius whose sampled section has exactly ``area``.
+
+    The sampled section is :func:`bilge_contour`, the polygon the strip theory and the hydrostatics see.
+
+    Parameters
+    ----------
+    beam, draught : float
+        B and T, m.
+    area : float
+        Section area, m^2.
+
+    Returns
+    -------
+    float or None
+        The radius, m; None if even the largest radius, min(T, B/2), leaves more area.
     """
     r_max = min(draught, 0.5 * beam)
 
@@ -130,10 +219,28 @@ def _lewis_ok(beam, draught, sigma):
         return False
 
 
-def lewis_sigma_range(beam, draught, high=True):
-    """(lowest, highest) area coefficient of a valid Lewis form of this beam and draught (m), found by
-    bisection on :func:`~.lewis.lewis_parameters` (the code's own validity rule; the valid set is one
-    interval); ``high=False`` skips the upper end (returned as NaN).
+def lewis_sigma_range(beam: float, draught: float, high: bool = True) -> tuple[float, float]:
+    """(lowest, highest) area coefficient of a valid Lewis form of this beam and draught.
+
+    Found by bisection on :func:`~rollyaw_ros.core.lewis_form.lewis_parameters` (the code's own validity rule;
+    the valid set is one interval).
+
+    Parameters
+    ----------
+    beam, draught : float
+        B and T, m.
+    high : bool
+        False skips the upper end (returned as NaN).
+
+    Returns
+    -------
+    tuple of float
+        Lowest and highest sigma, dimensionless.
+
+    Raises
+    ------
+    HullFormError
+        When no Lewis form exists for this B/T.
     """
     inside = next((s for s in (math.pi / 4, 0.7, 0.9, 0.6, 1.0) if _lewis_ok(beam, draught, s)), None)
     if inside is None:
@@ -161,9 +268,26 @@ def _trapezoid_weights(u):
     return w
 
 
-def power_curve(u, p, n, end=0.0):
-    """The half-body curve on u in [0, 1] (0 amidships, 1 at the end): 1 on [0, p], then
-    1 - (1 - end) s^n with s = (u - p) / (1 - p).
+def power_curve(u: ArrayLike, p: float, n: float, end: float = 0.0) -> np.ndarray:
+    """The half-body curve on u in [0, 1] (0 amidships, 1 at the end): 1 on [0, p], then 1 - (1 - end) s^n.
+
+    s = (u - p) / (1 - p).
+
+    Parameters
+    ----------
+    u : array_like
+        Position, fraction of the half length.
+    p : float
+        Parallel part, fraction of the half length.
+    n : float
+        Exponent.
+    end : float
+        Value at the end, fraction of the midship value.
+
+    Returns
+    -------
+    numpy.ndarray
+        The curve, fraction of the midship value.
     """
     u = np.asarray(u, float)
     if p >= 1.0:
@@ -174,7 +298,17 @@ def power_curve(u, p, n, end=0.0):
 
 @dataclass(frozen=True)
 class HalfCurve:
-    """One half body's curve: parallel part ``p`` (fraction of the half length), exponent ``n``, end value."""
+    """One half body's curve (:func:`power_curve`).
+
+    Attributes
+    ----------
+    p : float
+        Parallel part, fraction of the half length.
+    n : float
+        Exponent.
+    end : float
+        End value, fraction of the midship value.
+    """
 
     p: float
     n: float
@@ -188,11 +322,29 @@ def _mean(u, curve):
     return float(np.dot(_trapezoid_weights(u), curve(u)))
 
 
-def solve_half_curve(u, target):
-    """The area :class:`HalfCurve` whose trapezoidal mean over the stations ``u`` (0 ... 1) is ``target``:
-    no parallel middle body while the end shape alone can be that full (``END_FULLNESS``), else the end shape
+def solve_half_curve(u: np.ndarray, target: float) -> HalfCurve:
+    """The area :class:`HalfCurve` whose trapezoidal mean over the stations ``u`` is ``target``.
+
+    No parallel middle body while the end shape alone can be that full (``END_FULLNESS``), else the end shape
     n = END_EXPONENT after a parallel middle body, else (fuller than a zero-area end allows) every station full
     but the end one, which keeps an area (a transom).
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Stations, fraction of the half length (0 ... 1).
+    target : float
+        Half-body prismatic coefficient, dimensionless.
+
+    Returns
+    -------
+    HalfCurve
+        The curve.
+
+    Raises
+    ------
+    HullFormError
+        When ``target`` is outside what the family can reach.
     """
     if not MIN_HALF_PRISMATIC <= target <= 1 + 1e-12:
         raise HullFormError(f'a half-body prismatic coefficient of {target:.4g} is outside '
@@ -210,10 +362,25 @@ def solve_half_curve(u, target):
     return HalfCurve(u[-2], 1.0, (target - (1.0 - w[-1])) / w[-1])
 
 
-def solve_waterline(u, target, area):
-    """(waterline :class:`HalfCurve`, its mean) for the half-body waterplane coefficient ``target`` with the
-    parallel middle body of the ``area`` curve; never thinner than the area curve, and capped at the fullest
-    waterline that still ends where the area curve ends (a zero-area end has zero beam).
+def solve_waterline(u: np.ndarray, target: float, area: HalfCurve) -> tuple[HalfCurve, float]:
+    """The waterline :class:`HalfCurve` for a half-body waterplane coefficient, and its mean.
+
+    It keeps the parallel middle body of the ``area`` curve; never thinner than the area curve, and capped at
+    the fullest waterline that still ends where the area curve ends (a zero-area end has zero beam).
+
+    Parameters
+    ----------
+    u : numpy.ndarray
+        Stations, fraction of the half length (0 ... 1).
+    target : float
+        Half-body waterplane coefficient, dimensionless.
+    area : HalfCurve
+        The area curve.
+
+    Returns
+    -------
+    tuple of (HalfCurve, float)
+        The waterline and its mean, dimensionless.
     """
     if area.p >= 1:
         return area, 1.0
@@ -235,16 +402,30 @@ def solve_waterline(u, target, area):
 
 @dataclass(frozen=True)
 class MainParticulars:
-    """What :func:`generate_hull` needs, SI: lengths in m. ``cm``, ``cwp`` None: the default relations;
-    ``lcb``: x of the centre of buoyancy, m forward of the mid-length (0: a fore-aft symmetric hull).
+    """What :func:`generate_hull` needs, SI.
+
+    Attributes
+    ----------
+    length, beam, draught : float
+        L, B and T, m.
+    cb : float
+        Block coefficient, dimensionless.
+    cm, cwp : float or None
+        Midship and waterplane coefficients (None: the default relations).
+    lcb : float
+        x of the centre of buoyancy, m forward of the mid-length (0: a fore-aft symmetric hull).
+    stations : int
+        Stations, odd (one amidships).
+    name : str
+        The hull's name.
     """
 
     length: float
     beam: float
     draught: float
     cb: float
-    cm: float = None
-    cwp: float = None
+    cm: float | None = None
+    cwp: float | None = None
     lcb: float = 0.0
     stations: int = DEFAULT_STATIONS
     name: str = ''
@@ -252,9 +433,25 @@ class MainParticulars:
 
 @dataclass(frozen=True)
 class Station:
-    """One generated station: x (m), kind ('bilge', 'lewis', 'thin', 'transom'), beam (m), draught (m),
-    area (m^2), the area coefficient the curves asked for and the one built (they differ where the beam was
-    narrowed to reach a Lewis form), and the bilge radius (m) of a bilge section.
+    """One generated station.
+
+    Attributes
+    ----------
+    x : float
+        Position, m.
+    kind : str
+        'bilge', 'lewis', 'thin' or 'transom'.
+    beam, draught : float
+        m.
+    area : float
+        m^2.
+    sigma_wanted, sigma : float
+        The area coefficient the curves asked for and the one built (they differ where the beam was narrowed to
+        reach a Lewis form).
+    beam_wanted : float
+        The beam the curves asked for, m.
+    radius : float
+        The bilge radius of a bilge section, m.
     """
 
     x: float
@@ -270,21 +467,43 @@ class Station:
 
 @dataclass(frozen=True)
 class HullForm:
-    """A generated hull: the :class:`~rollyaw_ros.core.hull.Hull`, its stations, the curves and the facts to report."""
+    """A generated hull: the :class:`~rollyaw_ros.core.hull.Hull`, its stations, the curves and the facts.
+
+    Attributes
+    ----------
+    particulars : MainParticulars
+        What it was generated from.
+    cm, cp, cwp_wanted : float
+        Midship, prismatic and the waterplane coefficient asked for.
+    hull : Hull
+        The hull.
+    stations : tuple of Station
+        The stations.
+    area_curves : tuple of HalfCurve
+        (aft, fore) area curves.
+    waterlines : tuple of HalfCurve
+        (aft, fore) waterlines.
+    bilge_radius : float
+        Midship bilge radius, m.
+    warnings : tuple of str
+        What was changed to make the hull.
+    notes : dict
+        Facts to report.
+    """
 
     particulars: MainParticulars
     cm: float
     cp: float
     cwp_wanted: float
     hull: Hull
-    stations: tuple
-    area_curves: tuple          # (aft HalfCurve, fore HalfCurve)
-    waterlines: tuple
+    stations: tuple[Station, ...]
+    area_curves: tuple[HalfCurve, HalfCurve]   # (aft, fore)
+    waterlines: tuple[HalfCurve, HalfCurve]
     bilge_radius: float
-    warnings: tuple = ()
+    warnings: tuple[str, ...] = ()
     notes: dict = field(default_factory=dict)
 
-    def achieved(self):
+    def achieved(self) -> dict[str, float]:
         """The hull's own L, B, T, C_B, C_M, C_P, C_WP, LCB (m forward of the mid-length), volume (m^3)."""
         hs = self.hull.hydrostatics()
         p = self.particulars
@@ -337,8 +556,24 @@ def _split(u, cp, lcb_u):
     return solve_half_curve(u, cp - d), solve_half_curve(u, cp + d), d
 
 
-def generate_hull(p):
-    """A :class:`HullForm` from :class:`MainParticulars` (see the module docstring for every rule)."""
+def generate_hull(p: MainParticulars) -> HullForm:
+    """A :class:`HullForm` from :class:`MainParticulars` (see the module docstring for every rule).
+
+    Parameters
+    ----------
+    p : MainParticulars
+        The main particulars.
+
+    Returns
+    -------
+    HullForm
+        The generated hull.
+
+    Raises
+    ------
+    HullFormError
+        For particulars no hull of this family can have (one line, with the numbers).
+    """
     _check(p)
     L, B, T, cb = float(p.length), float(p.beam), float(p.draught), float(p.cb)
     cm = midship_coefficient_hsva(cb) if p.cm is None else float(p.cm)
@@ -434,11 +669,29 @@ def _widest(lo, hi, fits, rel=1e-10):
     return lo
 
 
-def station_section(x, beam, draught, area, label=''):
-    """(Section, Station, note) of one station of beam, draught (m) and area (m^2): the bilge section when its
-    area coefficient is at least that of the largest bilge radius, else the Lewis form; a Lewis form that does
-    not exist or bulges past the beam or the draught gets the beam narrowed (area kept) until a form fits, and
-    the note says so.
+def station_section(x: float, beam: float, draught: float, area: float, label: str = ''
+                    ) -> tuple[Section, Station, str | None]:
+    """(Section, Station, note) of one station of a beam, draught and area.
+
+    The bilge section when its area coefficient is at least that of the largest bilge radius, else the Lewis
+    form; a Lewis form that does not exist or bulges past the beam or the draught gets the beam narrowed (area
+    kept) until a form fits, and the note says so.
+
+    Parameters
+    ----------
+    x : float
+        Station position, m.
+    beam, draught : float
+        m.
+    area : float
+        m^2.
+    label : str
+        The station's label.
+
+    Returns
+    -------
+    tuple
+        (Section, Station, note or None).
     """
     sigma_w = area / (beam * draught)
 

@@ -35,17 +35,23 @@ Checks that keep the 2-D coefficients honest (issue 14; each was a silent error 
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
-from ..core.hull import HullError
+from ..core.hull import Hull, HullError, Section
 from ..core.lewis_form import lewis_contour
 from ..core.vessel import Vessel
 from .frank import FrankSection, panelize
 from .lewis import LewisSection
 from .sectional import SectionCoefficients
+
+if TYPE_CHECKING:
+    from ..core.vessel import HeadingTable
 
 METHODS = ('frank', 'lewis')
 AUTO_START, MAX_PANELS = 32, 256
@@ -57,10 +63,40 @@ CHECKED = ('a22', 'b22', 'a24', 'b24', 'a44', 'b44', 'f2', 'f4')
 
 @dataclass(frozen=True)
 class StripResult:
+    """The strip integrals of a hull at ``omega`` about the yaw axis ``x_ref`` (SI).
+
+    Attributes
+    ----------
+    omega : numpy.ndarray
+        Frequencies, rad/s.
+    x : numpy.ndarray
+        Station x in the hull frame, m.
+    x_ref : float
+        x of the yaw axis, m.
+    sections : tuple of SectionCoefficients
+        Per station.
+    A44, A46, A66 : numpy.ndarray
+        Added inertias, kg m^2.
+    B44, B46, B66 : numpy.ndarray
+        Damping, kg m^2/s.
+    F4, F6 : numpy.ndarray
+        Complex exciting moments, N m per m of wave amplitude.
+    method : str
+        The 2-D method.
+    warnings : tuple of str
+        Facts the user must see (printed by the CLI, kept in the provenance).
+    A22, B22, A24, B24 : numpy.ndarray or None
+        int a22 dxi (kg), B22 (kg/s), A24 = int a24 dxi (kg m), B24 (kg m/s).
+    headings : numpy.ndarray or None
+        Relative headings of F4_h, F6_h, rad.
+    F4_h, F6_h : numpy.ndarray or None
+        (omega, headings) complex, N m per m, phase at the yaw axis.
+    """
+
     omega: np.ndarray
     x: np.ndarray                 # station x in the hull frame, m
     x_ref: float                  # x of the yaw axis, m
-    sections: tuple               # SectionCoefficients per station
+    sections: tuple[SectionCoefficients, ...]
     A44: np.ndarray
     A46: np.ndarray
     A66: np.ndarray
@@ -70,20 +106,34 @@ class StripResult:
     F4: np.ndarray                # complex, N m per m of wave amplitude
     F6: np.ndarray
     method: str
-    warnings: tuple = ()          # facts the user must see (printed by the CLI, kept in the provenance)
-    A22: np.ndarray = None        # int a22 dxi (kg), B22 (kg/s), A24 = int a24 dxi (kg m), B24 (kg m/s)
-    B22: np.ndarray = None
-    A24: np.ndarray = None
-    B24: np.ndarray = None
-    headings: np.ndarray = None   # relative headings of F4_h, F6_h (rad)
-    F4_h: np.ndarray = None       # (omega, headings) complex, N m per m, phase at the yaw axis
-    F6_h: np.ndarray = None
+    warnings: tuple[str, ...] = ()  # facts the user must see (printed by the CLI, kept in the provenance)
+    A22: np.ndarray | None = None        # int a22 dxi (kg), B22 (kg/s), A24 = int a24 dxi (kg m), B24 (kg m/s)
+    B22: np.ndarray | None = None
+    A24: np.ndarray | None = None
+    B24: np.ndarray | None = None
+    headings: np.ndarray | None = None   # relative headings of F4_h, F6_h (rad)
+    F4_h: np.ndarray | None = None       # (omega, headings) complex, N m per m, phase at the yaw axis
+    F6_h: np.ndarray | None = None
 
 
-def deviation(got, ref, names=CHECKED):
-    """(largest relative difference, coefficient name, omega) of two :class:`SectionCoefficients` at the
-    same frequencies; each difference is relative to max(|ref(omega)|, 0.1 max over omega |ref|), so a
-    coefficient that crosses zero is judged against its size, and |F| is compared for the loads.
+def deviation(got: SectionCoefficients, ref: SectionCoefficients, names: Sequence[str] = CHECKED
+              ) -> tuple[float, str, float]:
+    """The largest relative difference of two :class:`SectionCoefficients` at the same frequencies.
+
+    Each difference is relative to max(|ref(omega)|, 0.1 max over omega |ref|), so a coefficient that crosses
+    zero is judged against its size, and |F| is compared for the loads.
+
+    Parameters
+    ----------
+    got, ref : SectionCoefficients
+        The coefficients compared, and the reference.
+    names : sequence of str
+        The coefficients compared.
+
+    Returns
+    -------
+    tuple of (float, str, float)
+        (largest relative difference, coefficient name, omega rad/s).
     """
     worst = (0.0, names[0], float(ref.omega[0]))
     for k in names:
@@ -123,14 +173,46 @@ def _thin(section, omega, rho, g, n_panels, lid, headings=None):
     return replace(c, method='frank thin section', info=dict(c.info, thin_half_breadth=h))
 
 
-def section_coefficients(section, omega, rho, g, method='frank', n_panels='auto', lid=True, n_terms=24,
-                         headings=None):
+def section_coefficients(section: Section, omega: ArrayLike, rho: float, g: float, method: str = 'frank',
+                         n_panels: int | str = 'auto', lid: bool = True, n_terms: int = 24,
+                         headings: ArrayLike | None = None) -> SectionCoefficients:
     """2-D coefficients of one :class:`~rollyaw_ros.core.hull.Section`.
 
-    ``method='lewis'`` uses the section's Lewis form, or for offsets the Lewis form with the same beam, draught
-    and area. ``n_panels``: Frank panels per half section, or ``'auto'``
-    (see the module docstring). A thin section is always solved by Frank.
-    ``headings`` (rad): also the loads of oblique waves (:mod:`.sectional`).
+    A thin section is always solved by Frank.
+
+    Parameters
+    ----------
+    section : Section
+        The section.
+    omega : array_like
+        Frequencies, rad/s.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Gravity, m/s^2.
+    method : str
+        'frank', or 'lewis': the section's Lewis form, or for offsets the Lewis form with the same beam,
+        draught and area.
+    n_panels : int or str
+        Frank panels per half section, or ``'auto'`` (see the module docstring).
+    lid : bool
+        Frank's interior free-surface points.
+    n_terms : int
+        Multipoles of the Lewis method.
+    headings : array_like or None
+        Also the loads of oblique waves (:mod:`.sectional`), rad.
+
+    Returns
+    -------
+    SectionCoefficients
+        Per metre of section, SI.
+
+    Raises
+    ------
+    HullError
+        When no Lewis form fits the section.
+    InputError
+        For an unknown method.
     """
     omega = np.atleast_1d(np.asarray(omega, float))
     if section.empty:
@@ -150,9 +232,29 @@ def section_coefficients(section, omega, rho, g, method='frank', n_panels='auto'
     raise InputError(f'unknown section method {method!r}; known: {", ".join(METHODS)}')
 
 
-def lewis_check(section, lewis, omega, rho, g, lid=True):
-    """(None or a sentence with the deviation of the Lewis result from Frank (64 panels) on the Lewis
-    contour when it exceeds LEWIS_WARN, the Frank coefficients).
+def lewis_check(section: Section, lewis: SectionCoefficients, omega: ArrayLike, rho: float, g: float,
+                lid: bool = True) -> tuple[str | None, SectionCoefficients]:
+    """The deviation of the Lewis result from Frank (64 panels) on the Lewis contour, when above LEWIS_WARN.
+
+    Parameters
+    ----------
+    section : Section
+        The section.
+    lewis : SectionCoefficients
+        Its Lewis-method coefficients.
+    omega : array_like
+        Frequencies, rad/s.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Gravity, m/s^2.
+    lid : bool
+        Frank's interior free-surface points.
+
+    Returns
+    -------
+    tuple
+        (None or a sentence with the deviation, the Frank coefficients).
     """
     if section.lewis is not None:
         y, z = lewis_contour(*section.lewis, 96)
@@ -206,10 +308,22 @@ def _end_warnings(hull):
     return out
 
 
-def phase_weights(xi, q):
-    """Weights W (q.shape + (stations,)) with sum_i W_i g(xi_i) = int g(xi) e^{-i q xi} dxi for g linear between
-    the stations ``xi`` (m, increasing) and wave numbers ``q`` (rad/m, any shape): exact for the exponential;
-    the trapezoidal weights where q = 0 (exactly: I0 = 1, I1 = 1/2 there).
+def phase_weights(xi: np.ndarray, q: ArrayLike) -> np.ndarray:
+    """Weights W with sum_i W_i g(xi_i) = int g(xi) e^{-i q xi} dxi for g linear between the stations.
+
+    Exact for the exponential; the trapezoidal weights where q = 0 (exactly: I0 = 1, I1 = 1/2 there).
+
+    Parameters
+    ----------
+    xi : numpy.ndarray
+        The stations, m, increasing.
+    q : array_like
+        Wave numbers, rad/m, any shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex W, q.shape + (stations,), m.
     """
     xi = np.asarray(xi, float)
     h = np.diff(xi)
@@ -238,10 +352,42 @@ def phase_weights(xi, q):
     return w
 
 
-def integrate(hull, omega, rho, g, x_ref='lcb', method='frank', n_panels='auto', lid=True, headings=None):
-    """Strip-theory A, B, F of the hull at ``omega`` (rad/s) about the yaw axis at ``x_ref``
-    ('lcb' or a number, m in the hull frame). ``n_panels``: Frank panels per half section or 'auto'.
-    ``headings`` (relative headings, rad): also F4_h, F6_h of oblique seas (module docstring).
+def integrate(hull: Hull, omega: ArrayLike, rho: float, g: float, x_ref: str | float = 'lcb', method: str = 'frank',
+              n_panels: int | str = 'auto', lid: bool = True, headings: ArrayLike | None = None) -> StripResult:
+    """Strip-theory A, B, F of the hull at ``omega`` about the yaw axis at ``x_ref``.
+
+    Parameters
+    ----------
+    hull : Hull
+        The hull.
+    omega : array_like
+        Frequencies, rad/s, strictly increasing.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Gravity, m/s^2.
+    x_ref : str or float
+        'lcb' or x of the yaw axis in the hull frame, m.
+    method : str
+        The 2-D method (:func:`section_coefficients`).
+    n_panels : int or str
+        Frank panels per half section or 'auto'.
+    lid : bool
+        Frank's interior free-surface points.
+    headings : array_like or None
+        Relative headings, rad: also F4_h, F6_h of oblique seas (module docstring).
+
+    Returns
+    -------
+    StripResult
+        The integrals, SI.
+
+    Raises
+    ------
+    InputError
+        When the frequencies are not strictly increasing.
+    HullError
+        When the Lewis method differs from Frank beyond LEWIS_REFUSE.
     """
     omega = np.atleast_1d(np.asarray(omega, float))
     if omega.ndim != 1 or np.any(np.diff(omega) <= 0):
@@ -306,8 +452,19 @@ def integrate(hull, omega, rho, g, x_ref='lcb', method='frank', n_panels='auto',
         A22=integral('a22'), B22=integral('b22'), A24=integral('a24'), B24=integral('b24'), **oblique)
 
 
-def panel_summary(result):
-    """Panel counts used per distinct section (auto choice), e.g. '64-128 (auto)', or '' if fixed."""
+def panel_summary(result: StripResult) -> str:
+    """Panel counts used per distinct section (auto choice), e.g. '64-128 (auto)', or '' if fixed.
+
+    Parameters
+    ----------
+    result : StripResult
+        The strip result.
+
+    Returns
+    -------
+    str
+        The summary.
+    """
     counts = sorted({c.info['panels_auto'] for c in result.sections if 'panels_auto' in c.info})
     if not counts:
         return ''
@@ -315,10 +472,40 @@ def panel_summary(result):
 
 
 
-def build_vessel(hull, result, rho, g, kg, r44, r66, i46, b44_visc=None, source='', provenance=''):
-    """A :class:`~rollyaw_ros.core.vessel.Vessel` (SI) from the strip result and the mass properties:
-    KG (m above the keel), radii of gyration r44, r66 (m) about the roll and yaw axes, product of
-    inertia I46 (kg m^2). ``b44_visc``: viscous roll damping on the frequency grid (kg m^2/s) or None.
+def build_vessel(hull: Hull, result: StripResult, rho: float, g: float, kg: float, r44: float, r66: float,
+                 i46: float, b44_visc: ArrayLike | None = None, source: str = '', provenance: str = '') -> Vessel:
+    """A :class:`~rollyaw_ros.core.vessel.Vessel` (SI) from the strip result and the mass properties.
+
+    Parameters
+    ----------
+    hull : Hull
+        The hull.
+    result : StripResult
+        Its strip integrals.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Gravity, m/s^2.
+    kg : float
+        Height of G above the keel, m.
+    r44, r66 : float
+        Radii of gyration about the roll and yaw axes, m.
+    i46 : float
+        Product of inertia I46, kg m^2.
+    b44_visc : array_like or None
+        Viscous roll damping on the frequency grid, kg m^2/s.
+    source, provenance : str
+        The vessel's source file and provenance text.
+
+    Returns
+    -------
+    Vessel
+        The vessel.
+
+    Raises
+    ------
+    HullError
+        When GM = KM - KG is not > 0.
     """
     hs = hull.hydrostatics()
     gm = hs.gm(kg)
@@ -337,10 +524,21 @@ def build_vessel(hull, result, rho, g, kg, r44, r66, i46, b44_visc=None, source=
                   F4=result.F4, F6=result.F6, headings=heading_table(result))
 
 
-def heading_table(result):
-    """The :class:`~rollyaw_ros.core.vessel.HeadingTable` of a strip result computed with headings in
-    [0, pi] (None without): the beam-sea column replaced by the beam-sea F4, F6 (the same numbers to round-off),
-    head and following seas exactly 0.
+def heading_table(result: StripResult) -> HeadingTable | None:
+    """The :class:`~rollyaw_ros.core.vessel.HeadingTable` of a strip result computed with headings in [0, pi].
+
+    The beam-sea column is replaced by the beam-sea F4, F6 (the same numbers to round-off), head and following
+    seas are exactly 0.
+
+    Parameters
+    ----------
+    result : StripResult
+        The strip result.
+
+    Returns
+    -------
+    HeadingTable or None
+        The table, or None without headings.
     """
     from ..core.encounter import clean_cos_sin
     from ..core.vessel import HeadingTable

@@ -28,6 +28,7 @@ contour, whose weights also integrate the pressure. No panels and no integral eq
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from ..core.lewis_form import check_lewis, lewis_parameters
@@ -35,8 +36,21 @@ from .green import pv_function
 from .sectional import SectionCoefficients, oblique_incident
 
 
-def dipole(y, z, k):
-    """phi_D and its gradient (d/dy, d/dz) at points (y, z), wavenumbers k: arrays (F, P)."""
+def dipole(y: np.ndarray, z: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """phi_D and its gradient (d/dy, d/dz) at points (y, z) for wavenumbers k.
+
+    Parameters
+    ----------
+    y, z : numpy.ndarray
+        Points, m (z up, 0 at the waterline).
+    k : numpy.ndarray
+        Wavenumbers omega^2 / g, 1/m.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        phi_D, d phi_D/dy, d phi_D/dz, each (F, P).
+    """
     k = np.asarray(k, float)[:, None]
     y, z = np.asarray(y, float)[None, :], np.asarray(z, float)[None, :]
     r2 = y * y + z * z
@@ -51,9 +65,21 @@ def dipole(y, z, k):
 
 
 class LewisSection:
-    """Multipole solver for one Lewis form; :meth:`solve` does all frequencies at once."""
+    """Multipole solver for one Lewis form; :meth:`solve` does all frequencies at once.
 
-    def __init__(self, a1, a3, m, n_terms=24, n_points=None):
+    Parameters
+    ----------
+    a1, a3 : float
+        Lewis coefficients, dimensionless.
+    m : float
+        Lewis scale, m.
+    n_terms : int
+        Multipoles.
+    n_points : int or None
+        Gauss points on the quarter contour (None: 3 (n_terms + 1)).
+    """
+
+    def __init__(self, a1: float, a3: float, m: float, n_terms: int = 24, n_points: int | None = None) -> None:
         check_lewis(a1, a3)
         self.a1, self.a3, self.m = float(a1), float(a3), float(m)
         self.n_terms = int(n_terms)
@@ -87,9 +113,33 @@ class LewisSection:
             dpsi = dpsi + (-n * coef * p).real          # zeta Psi'(zeta) on |zeta| = 1
         return psi, dpsi / self.jac[None, :, None]
 
-    def solve(self, omega, rho=1025.0, g=9.81, headings=None):
-        """Sectional coefficients at ``omega`` (rad/s); with ``headings`` (rad) also the oblique-wave loads
-        (:mod:`.sectional`), fitted separately so the beam-sea numbers are those of a run without headings.
+    def solve(self, omega: ArrayLike, rho: float = 1025.0, g: float = 9.81, headings: ArrayLike | None = None
+              ) -> SectionCoefficients:
+        """Sectional coefficients at ``omega``, with ``headings`` also the oblique-wave loads.
+
+        The oblique-wave loads (:mod:`.sectional`) are fitted separately so the beam-sea numbers are those of a
+        run without headings.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies, rad/s.
+        rho : float
+            Water density, kg/m^3.
+        g : float
+            Gravity, m/s^2.
+        headings : array_like or None
+            Relative headings, rad.
+
+        Returns
+        -------
+        SectionCoefficients
+            Per metre of section, SI.
+
+        Raises
+        ------
+        InputError
+            When a frequency is not finite and > 0 rad/s.
         """
         omega = np.atleast_1d(np.asarray(omega, float))
         if np.any(omega <= 0) or not np.all(np.isfinite(omega)):
@@ -143,7 +193,32 @@ class LewisSection:
             haskind2=hask[:, 0], haskind4=hask[:, 1], info=info, **oblique)
 
 
-def lewis_coefficients(beam, draught, sigma, omega, rho=1025.0, g=9.81, n_terms=24, headings=None):
-    """Sectional coefficients of the Lewis form (B, T, sigma) by the multipole method."""
+def lewis_coefficients(beam: float, draught: float, sigma: float, omega: ArrayLike, rho: float = 1025.0,
+                       g: float = 9.81, n_terms: int = 24, headings: ArrayLike | None = None
+                       ) -> SectionCoefficients:
+    """Sectional coefficients of the Lewis form (B, T, sigma) by the multipole method.
+
+    Parameters
+    ----------
+    beam, draught : float
+        Section beam and draught, m.
+    sigma : float
+        Section area coefficient, dimensionless.
+    omega : array_like
+        Frequencies, rad/s.
+    rho : float
+        Water density, kg/m^3.
+    g : float
+        Gravity, m/s^2.
+    n_terms : int
+        Multipoles.
+    headings : array_like or None
+        Relative headings of oblique-wave loads, rad.
+
+    Returns
+    -------
+    SectionCoefficients
+        Per metre of section, SI.
+    """
     a1, a3, m = lewis_parameters(beam, draught, sigma)
     return LewisSection(a1, a3, m, n_terms).solve(omega, rho, g, headings)

@@ -22,15 +22,18 @@ the fitted linear + quadratic model at any amplitude.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import nnls
 
 from ..core.damping import HARMONIC_FACTOR
+from ..core.hull import Hull
 from ..core.vessel import ViscousRollDamping
 from ..core.viscous_estimates import ikeda
-from .bilge_keel import bilge_keel_damping
+from .bilge_keel import BilgeKeels, KeelSection, bilge_keel_damping
 
 FIT_AMPLITUDES_DEG = (5.0, 15.0)
 FIT_POINTS = 37
@@ -39,12 +42,32 @@ REFERENCE_AMPLITUDE = math.radians(10.0)   # where friction and eddy are evaluat
 
 @dataclass(frozen=True)
 class RollDamping:
-    """Ikeda's components of a hull at the table frequencies ``omega`` (rad/s), SI.
+    """Ikeda's components of a hull at the table frequencies ``omega``, SI.
 
-    ``friction``: linear, kg m^2/s per row; ``eddy_q``: B44q of eddy making, N m s^2; the bilge keels'
-    ``keel_linear`` (per row, kg m^2/s) and ``keel_q`` (N m s^2), ``keel_fit_error`` the largest relative error
-    of the fitted keel damping over the fit range; ``keels``/``section``: the inputs of the direct formulas
-    (None without keels).
+    Attributes
+    ----------
+    omega : numpy.ndarray
+        Table frequencies, rad/s.
+    rho : float
+        Water density, kg/m^3.
+    friction : numpy.ndarray
+        Linear friction damping per row, kg m^2/s.
+    eddy_q : float
+        B44q of eddy making, N m s^2.
+    keel_linear : numpy.ndarray
+        The bilge keels' fitted linear part per row, kg m^2/s.
+    keel_q : float
+        The bilge keels' fitted quadratic part, N m s^2.
+    keel_fit_error : float
+        The largest relative error of the fitted keel damping over the fit range, dimensionless.
+    fit_amplitudes_deg : tuple of float
+        The fit range, deg.
+    keels : BilgeKeels or None
+        Input of the direct formulas (None without keels).
+    section : KeelSection or None
+        Input of the direct formulas (None without keels).
+    friction_info : dict or None
+        What the friction estimate used.
     """
 
     omega: np.ndarray
@@ -54,24 +77,35 @@ class RollDamping:
     keel_linear: np.ndarray
     keel_q: float
     keel_fit_error: float
-    fit_amplitudes_deg: tuple
-    keels: object = None
-    section: object = None
-    friction_info: dict = None
+    fit_amplitudes_deg: tuple[float, ...]
+    keels: BilgeKeels | None = None
+    section: KeelSection | None = None
+    friction_info: dict | None = None
 
     @property
-    def linear(self):
+    def linear(self) -> np.ndarray:
         """The vessel file's linear viscous roll damping per row (kg m^2/s): friction + keels' linear part."""
         return self.friction + self.keel_linear
 
     @property
-    def quadratic(self):
+    def quadratic(self) -> float:
         """The vessel file's B44q (N m s^2): eddy making + the keels' quadratic part."""
         return self.eddy_q + self.keel_q
 
-    def components_at(self, omega, phi_a):
-        """Direct formulas at roll amplitude ``phi_a`` (rad): {name: equivalent linear damping (kg m^2/s)} at
-        ``omega`` (rad/s; friction interpolated on the table).
+    def components_at(self, omega: ArrayLike, phi_a: float) -> dict[str, np.ndarray]:
+        """The direct formulas at a roll amplitude (friction interpolated on the table).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies, rad/s.
+        phi_a : float
+            Roll amplitude, rad.
+
+        Returns
+        -------
+        dict
+            {name: equivalent linear damping at ``omega``, kg m^2/s}.
         """
         omega = np.atleast_1d(np.asarray(omega, float))
         # Kato's friction: w C_f with C_f ~ w^-1/2 (and phi_a^-1, cancelling phi_a): exactly ~ sqrt(w)
@@ -84,15 +118,26 @@ class RollDamping:
             out['bilge_keel_normal'] = out['bilge_keel_hull'] = np.zeros_like(omega)
         return out
 
-    def model_at(self, omega, phi_a):
-        """The vessel file's model at ``phi_a``: linear(omega) + (8/3pi) omega phi_a B44q (kg m^2/s)."""
+    def model_at(self, omega: ArrayLike, phi_a: float) -> np.ndarray:
+        """The vessel file's model at ``phi_a``: linear(omega) + (8/3pi) omega phi_a B44q.
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies, rad/s.
+        phi_a : float
+            Roll amplitude, rad.
+
+        Returns
+        -------
+        numpy.ndarray
+            Equivalent linear damping, kg m^2/s.
+        """
         omega = np.atleast_1d(np.asarray(omega, float))
         return np.interp(omega, self.omega, self.linear) + HARMONIC_FACTOR * omega * phi_a * self.quadratic
 
-    def viscous_block(self):
-        """The :class:`~rollyaw_ros.core.vessel.ViscousRollDamping` of the vessel (its linear parts go into the
-        table's B44_visc column separately).
-        """
+    def viscous_block(self) -> ViscousRollDamping:
+        """The :class:`~rollyaw_ros.core.vessel.ViscousRollDamping` of the vessel (linear parts: B44_visc column)."""
         parts = [('ikeda_friction', self.friction, 'kg m^2/s', 'Kato (1958) via Ikeda, per table row'),
                  ('ikeda_eddy', self.eddy_q, 'N m s^2', 'Ikeda (1978) eddy making, naked hull')]
         if self.keels is not None:
@@ -109,11 +154,32 @@ class RollDamping:
                                   source=source)
 
 
-def roll_damping(hull, omega, rho, zg, keels=None, section=None, fit_amplitudes_deg=FIT_AMPLITUDES_DEG):
-    """:class:`RollDamping` of ``hull`` (a :class:`~rollyaw_ros.core.hull.Hull`) at ``omega`` (rad/s).
+def roll_damping(hull: Hull, omega: ArrayLike, rho: float, zg: float, keels: BilgeKeels | None = None,
+                 section: KeelSection | None = None, fit_amplitudes_deg: Sequence[float] = FIT_AMPLITUDES_DEG
+                 ) -> RollDamping:
+    """:class:`RollDamping` of ``hull`` (a :class:`~rollyaw_ros.core.hull.Hull`) at ``omega``.
 
-    About the axis at height ``zg`` (m, z of G). ``keels``: :class:`~.bilge_keel.BilgeKeels` on ``section``
-    (:class:`~.bilge_keel.KeelSection`), or None.
+    Parameters
+    ----------
+    hull : Hull
+        The hull.
+    omega : array_like
+        Table frequencies, rad/s.
+    rho : float
+        Water density, kg/m^3.
+    zg : float
+        z of G, the roll axis, m.
+    keels : BilgeKeels or None
+        :class:`~rollyaw_ros.strip.bilge_keel.BilgeKeels` on ``section``, or None.
+    section : KeelSection or None
+        The :class:`~rollyaw_ros.strip.bilge_keel.KeelSection` the keels sit on.
+    fit_amplitudes_deg : sequence of float
+        Roll amplitudes of the linear + quadratic fit of the keels' damping, deg.
+
+    Returns
+    -------
+    RollDamping
+        The components, SI.
     """
     omega = np.asarray(omega, float)
     phi = REFERENCE_AMPLITUDE

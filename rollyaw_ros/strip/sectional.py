@@ -27,10 +27,39 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass(frozen=True)
 class SectionCoefficients:
+    """2-D sway/roll coefficients of one section per metre of length at ``omega`` (SI).
+
+    Attributes
+    ----------
+    omega : numpy.ndarray
+        Frequencies, rad/s.
+    a22, b22 : numpy.ndarray
+        Sway added mass (kg/m) and damping (kg/(m s)).
+    a24, b24, a42, b42 : numpy.ndarray
+        Sway-roll coupling added mass (kg) and damping (kg/s).
+    a44, b44 : numpy.ndarray
+        Roll added inertia (kg m) and damping (kg m/s).
+    fk2, dif2 : numpy.ndarray
+        Froude-Krylov and diffraction sway force of the beam-sea wave, complex, N/m per m of wave amplitude.
+    fk4, dif4 : numpy.ndarray
+        The same for the roll moment, N m/m per m of wave amplitude.
+    method : str
+        What computed them.
+    haskind2, haskind4 : numpy.ndarray or None
+        The exciting loads from the radiation potential (Haskind), for checking.
+    info : dict
+        Solver facts.
+    headings : numpy.ndarray or None
+        Relative headings of the oblique-wave loads below, rad.
+    fk2_h, dif2_h, fk4_h, dif4_h, haskind2_h, haskind4_h : numpy.ndarray or None
+        (omega, headings) complex, as fk2 ... for the oblique wave at the station.
+    """
+
     omega: np.ndarray
     a22: np.ndarray
     b22: np.ndarray
@@ -45,39 +74,56 @@ class SectionCoefficients:
     fk4: np.ndarray
     dif4: np.ndarray
     method: str = ''
-    haskind2: np.ndarray = None    # sway force from the radiation potential (Haskind), for checking
-    haskind4: np.ndarray = None
+    haskind2: np.ndarray | None = None    # sway force from the radiation potential (Haskind), for checking
+    haskind4: np.ndarray | None = None
     info: dict = field(default_factory=dict)
-    headings: np.ndarray = None    # relative headings of the oblique-wave loads below, rad
-    fk2_h: np.ndarray = None       # (omega, headings) complex, as fk2 ... for the oblique wave at the station
-    dif2_h: np.ndarray = None
-    fk4_h: np.ndarray = None
-    dif4_h: np.ndarray = None
-    haskind2_h: np.ndarray = None
-    haskind4_h: np.ndarray = None
+    headings: np.ndarray | None = None    # relative headings of the oblique-wave loads below, rad
+    fk2_h: np.ndarray | None = None       # (omega, headings) complex, as fk2 ... for the oblique wave at the station
+    dif2_h: np.ndarray | None = None
+    fk4_h: np.ndarray | None = None
+    dif4_h: np.ndarray | None = None
+    haskind2_h: np.ndarray | None = None
+    haskind4_h: np.ndarray | None = None
 
     @property
-    def f2_h(self):
+    def f2_h(self) -> np.ndarray:
         """Exciting sway force of the oblique waves at the station (N/m/m), (omega, headings)."""
         return self.fk2_h + self.dif2_h
 
     @property
-    def f4_h(self):
+    def f4_h(self) -> np.ndarray:
         """Exciting roll moment of the oblique waves at the station (N m/m/m), (omega, headings)."""
         return self.fk4_h + self.dif4_h
 
     @property
-    def f2(self):
+    def f2(self) -> np.ndarray:
         """Total exciting sway force per m of wave amplitude (N/m/m)."""
         return self.fk2 + self.dif2
 
     @property
-    def f4(self):
+    def f4(self) -> np.ndarray:
         """Total exciting roll moment per m of wave amplitude (N m/m/m)."""
         return self.fk4 + self.dif4
 
     @classmethod
-    def zero(cls, omega, method='empty section', headings=None):
+    def zero(cls, omega: ArrayLike, method: str = 'empty section', headings: ArrayLike | None = None
+             ) -> SectionCoefficients:
+        """All-zero coefficients (a section with no wetted area).
+
+        Parameters
+        ----------
+        omega : array_like
+            Frequencies, rad/s.
+        method : str
+            What to call them.
+        headings : array_like or None
+            Relative headings of the (zero) oblique-wave loads, rad.
+
+        Returns
+        -------
+        SectionCoefficients
+            Zeros of the shape of ``omega``.
+        """
         z = np.zeros(np.shape(omega))
         c = z.astype(complex)
         out = cls(np.asarray(omega, float), z, z, z, z, z, z, z, z, c, c, c, c, method, c, c)
@@ -87,7 +133,7 @@ class SectionCoefficients:
         return replace(out, headings=np.asarray(headings, float), fk2_h=h, dif2_h=h, fk4_h=h, dif4_h=h,
                        haskind2_h=h, haskind4_h=h)
 
-    def columns(self):
+    def columns(self) -> dict[str, np.ndarray]:
         """Named SI columns (for CSV output)."""
         return {'omega_rad_per_s': self.omega, 'a22_kg_per_m': self.a22, 'b22_kg_per_m_s': self.b22,
                 'a24_kg': self.a24, 'b24_kg_per_s': self.b24, 'a42_kg': self.a42, 'b42_kg_per_s': self.b42,
@@ -96,11 +142,31 @@ class SectionCoefficients:
                 'F4_abs_N_m_per_m2': np.abs(self.f4), 'F4_arg_deg': np.degrees(np.angle(self.f4))}
 
 
-def oblique_incident(omega, g, headings, y, z, ny, nz):
-    """The antisymmetric part of the oblique incident potential at body points, per unit wave amplitude:
-    (phi0, dphi0/dn), each (omega, points, headings): phi0 = (g / omega) e^{Kz} sin(K sin(beta) y) (the part of
-    (i g / omega) e^{Kz} e^{-i K y sin beta} odd in y; sway and roll see only it), K = omega^2 / g. At beta = pi/2
-    it is the beam-sea wave of the solvers. ``sin(beta)`` within 1e-12 of 0 is exactly 0.
+def oblique_incident(omega: np.ndarray, g: float, headings: ArrayLike, y: np.ndarray, z: np.ndarray, ny: np.ndarray,
+                     nz: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The antisymmetric part of the oblique incident potential at body points, per unit wave amplitude.
+
+    phi0 = (g / omega) e^{Kz} sin(K sin(beta) y) (the part of (i g / omega) e^{Kz} e^{-i K y sin beta} odd in y;
+    sway and roll see only it), K = omega^2 / g. At beta = pi/2 it is the beam-sea wave of the solvers.
+    ``sin(beta)`` within 1e-12 of 0 is exactly 0.
+
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        Frequencies, rad/s.
+    g : float
+        Gravity, m/s^2.
+    headings : array_like
+        Relative headings beta, rad.
+    y, z : numpy.ndarray
+        Body points, m.
+    ny, nz : numpy.ndarray
+        Unit normals at the points.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (phi0 m^2/s per m, dphi0/dn m/s per m), each (omega, points, headings).
     """
     from ..core.encounter import clean_cos_sin
     _, s = clean_cos_sin(np.atleast_1d(np.asarray(headings, float)))
