@@ -43,7 +43,7 @@ EXCEPTIONS = {
 }
 
 # Packages of SCOPE whose public API is not annotated yet (rule 1 skips them): this list only shrinks.
-PENDING = ('analysis', 'cli')
+PENDING = ('analysis',)
 
 # Stale references (rule 2) in the packages out of this change's scope: (module, role, target) -> what exists.
 STALE_OUT_OF_SCOPE = {
@@ -180,7 +180,7 @@ def check_function(func, qualname, node, params_doc=None, is_init=False):
                 faults.append(f'Parameters does not name {", ".join(sorted(want - got))}')
             if got - want:
                 faults.append(f'Parameters names {", ".join(sorted(got - want))}, not parameters')
-    returns_none = sig.return_annotation in (None, 'None')
+    returns_none = sig.return_annotation in (None, 'None', 'NoReturn', typing.NoReturn)    # NoReturn: it exits
     if params and not is_init and not returns_none and not ({'Returns', 'Yields'} & set(secs)):
         faults.append('no Returns section')
     if node is not None and _raises(node) and 'Raises' not in secs:

@@ -12,6 +12,8 @@ import argparse
 import importlib
 import os
 import sys
+from collections.abc import Sequence
+from typing import NoReturn
 
 from ..core.errors import RollyawError, bounded
 from ..io.files import path_text
@@ -21,10 +23,23 @@ COMMAND_MODULES = ('hydro_cmd', 'spectrum_cmd', 'polar_cmd', 'groups_cmd', 'kf_c
                    'decay_cmd', 'strip_cmd', 'bem_cmd', 'vessel_cmd', 'imports_cmd')
 
 
-def one_line(message, limit=600):
-    """``message`` as one printable line (control characters escaped) of at most ``limit`` characters: the
-    messages are built that way at their source; this keeps the promise for argparse's own messages, which
+def one_line(message: object, limit: int = 600) -> str:
+    """``message`` as one printable line (control characters escaped) of at most ``limit`` characters.
+
+    The messages are built that way at their source; this keeps the promise for argparse's own messages, which
     quote arguments whole.
+
+    Parameters
+    ----------
+    message : object
+        The message (its ``str``).
+    limit : int
+        Largest length, characters.
+
+    Returns
+    -------
+    str
+        The line.
     """
     text = ''.join(c if c.isprintable() else repr(c)[1:-1] for c in str(message))
     return bounded(text, limit)
@@ -33,11 +48,19 @@ def one_line(message, limit=600):
 class Parser(argparse.ArgumentParser):
     """argparse with one-line errors: ``rollyaw ...: error: message`` and exit status 2."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
+        """Exit with status 2 and ``rollyaw ...: error: message (see rollyaw ... --help)`` on one line.
+
+        Parameters
+        ----------
+        message : str
+            argparse's message.
+        """
         self.exit(2, f'{self.prog}: error: {one_line(message)} (see {self.prog} --help)\n')
 
 
-def build_parser():
+def build_parser() -> Parser:
+    """The ``rollyaw`` parser with the sub-commands of every module of :data:`COMMAND_MODULES`."""
     parser = Parser(
         prog='rollyaw', description='Coupled roll-yaw response of a ship in beam waves (Baghfalaki, Das & Das '
         '2012): RAO tables, natural frequencies, irregular-sea statistics, group models, time-domain solutions, '
@@ -53,7 +76,19 @@ def build_parser():
     return parser
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``rollyaw``: the exit status (2 and one line for a bad argument, input file or value).
+
+    Parameters
+    ----------
+    argv : sequence of str or None
+        The arguments (None: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0, 2 for the project's own errors and OS errors about a named file, 130 on Ctrl-C.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

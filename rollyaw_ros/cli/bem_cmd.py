@@ -3,9 +3,12 @@ file (issue 14, docs/bem.md). Capytaine is imported only when the command runs.
 """
 from __future__ import annotations
 
+import argparse
 import math
+from collections.abc import Iterable, Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..io.progress import add_progress_options, progress_choice
 from ..io.vessel_file import load_vessel, write_vessel
@@ -24,7 +27,16 @@ from .strip_cmd import DEFAULT_G, DEFAULT_HEADINGS, DEFAULT_RHO, headings_option
 COMPARED = ('A44', 'A66', 'B44', 'B66', 'F4')
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser(
         'bem', help='3-D panel method (Capytaine): sway, roll and yaw coefficients of a hull file (or a mesh '
         'file) in beam seas, to a vessel file')
@@ -97,10 +109,23 @@ class _Masses:
         return float(value)
 
 
-def mesh_hydrostatics(vertices, faces):
-    """(volume m^3, z_B m, I_T m^4) of a wetted mesh closed by the waterplane z = 0, from the divergence
-    theorem with a quadrature exact for quadratics on each triangle (edge midpoints): V = int z n_z dS,
+def mesh_hydrostatics(vertices: ArrayLike, faces: Iterable[Sequence[int]]) -> tuple[float, float, float]:
+    """(volume, z_B, I_T) of a wetted mesh closed by the waterplane z = 0, from the divergence theorem.
+
+    With a quadrature exact for quadratics on each triangle (edge midpoints): V = int z n_z dS,
     V z_B = int z^2/2 n_z dS, I_T = -int y^2 n_z dS over the hull (normals out of the body).
+
+    Parameters
+    ----------
+    vertices : array_like
+        (n, 3) vertices, m.
+    faces : iterable of sequence of int
+        Vertex indices of each face (3 or more, fanned into triangles).
+
+    Returns
+    -------
+    tuple of float
+        Volume (m^3), z_B (m), I_T (m^4).
     """
     v = np.asarray(vertices, float)
     vol = mom = it = 0.0
@@ -146,7 +171,22 @@ def _summary(coef):
             'B66': coef.damping[:, y, y], 'F4': coef.excitation[:, r]}
 
 
-def cmd_bem(args):
+def cmd_bem(args: argparse.Namespace) -> None:
+    """Run ``rollyaw bem``.
+
+    3-D panel method (Capytaine): sway, roll and yaw coefficients of a hull file (or a mesh file) in beam seas,
+    to a vessel file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw bem`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..bem.assemble import build_vessel, particulars_from_hull
     from ..bem.convention import ConventionError, from_capytaine
     from ..bem.solve import BemError, body_from_hull, body_from_mesh_file, default_panel_size, solve
@@ -291,7 +331,22 @@ def cmd_bem(args):
     write_columns(columns, args.format, meta=meta)
 
 
-def cmd_plot_coefficients(args):
+def cmd_plot_coefficients(args: argparse.Namespace) -> None:
+    """Run ``rollyaw plot coefficients``.
+
+    A44, B44, A66, B66, |F4|, arg F4 of one or more vessel files against omega (e.g. rollyaw strip against
+    rollyaw bem of the same hull).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw plot coefficients`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..analysis.coefficient_plots import plot_coefficients
     from ..io.vessel_file import resolve_vessel_path
     vessels = [load_vessel(resolve_vessel_path(v)) for v in args.vessel]

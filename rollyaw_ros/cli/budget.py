@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ..core.errors import excerpt
@@ -61,6 +62,20 @@ BASE_BYTES = 200 * 1024 ** 2               # the interpreter, numpy, scipy, the 
 
 @dataclass(frozen=True)
 class Estimate:
+    """The estimated cost of a request.
+
+    Attributes
+    ----------
+    seconds : float
+        Time, s.
+    bytes : float
+        Peak memory, bytes.
+    what : str
+        The size of the request, e.g. '9000001 frequencies'.
+    hint : str
+        What to change.
+    """
+
     seconds: float
     bytes: float
     what: str          # the size of the request, e.g. '9000001 frequencies'
@@ -80,14 +95,25 @@ def _env_budget(name, default, scale):
     return value * scale
 
 
-def budgets():
+def budgets() -> tuple[float, float]:
     """(time budget s, memory budget bytes) of this run: the defaults or the environment's."""
     return (_env_budget(ENV_TIME, TIME_BUDGET_S, 1.0),
             _env_budget(ENV_MEMORY, MEMORY_BUDGET_BYTES, 1024.0 ** 2))
 
 
-def count_text(x):
-    """A count for a message: its whole part up to 10^12, else 3 significant digits ('inf' stays 'inf')."""
+def count_text(x: float) -> str:
+    """A count for a message: its whole part up to 10^12, else 3 significant digits ('inf' stays 'inf').
+
+    Parameters
+    ----------
+    x : float
+        The count.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     return f'{int(x)}' if math.isfinite(x) and abs(x) < 1e12 else f'{x:.3g}'
 
 
@@ -109,8 +135,21 @@ def _size(nbytes):
     return f'{nbytes / 1024:.3g} KiB'
 
 
-def check(command, estimate):
-    """Raise :class:`CliError` when ``estimate`` is over this run's time or memory budget."""
+def check(command: str, estimate: Estimate) -> None:
+    """Raise :class:`~rollyaw_ros.cli.common.CliError` when ``estimate`` is over this run's time or memory budget.
+
+    Parameters
+    ----------
+    command : str
+        The command, for the message.
+    estimate : Estimate
+        Its estimated cost.
+
+    Raises
+    ------
+    CliError
+        With the estimate, the budget and what to change.
+    """
     time_budget, memory_budget = budgets()
     seconds, nbytes = estimate.seconds, estimate.bytes + BASE_BYTES
     if seconds <= time_budget and nbytes <= memory_budget:
@@ -122,24 +161,92 @@ def check(command, estimate):
                    f'{estimate.hint} (budgets: {ENV_TIME}, {ENV_MEMORY})')
 
 
-def rows(command, count, unit, hint):
-    """Estimate of a command whose work is ``count`` rows (``PER_ROW[command]``)."""
+def rows(command: str, count: float, unit: str, hint: str) -> Estimate:
+    """Estimate of a command whose work is ``count`` rows (``PER_ROW[command]``).
+
+    Parameters
+    ----------
+    command : str
+        A key of ``PER_ROW``.
+    count : float
+        Rows.
+    unit : str
+        What a row is, for the message.
+    hint : str
+        What to change.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     seconds, nbytes = PER_ROW[command]
     return Estimate(count * seconds, count * nbytes, f'{count_text(count)} {unit}', hint)
 
 
-def check_rows(command, count, unit='frequencies', hint='use a coarser --omega step or split the range'):
+def check_rows(command: str, count: float, unit: str = 'frequencies',
+               hint: str = 'use a coarser --omega step or split the range') -> None:
+    """:func:`check` of :func:`rows`.
+
+    Parameters
+    ----------
+    command : str
+        A key of ``PER_ROW``.
+    count : float
+        Rows.
+    unit : str
+        What a row is, for the message.
+    hint : str
+        What to change.
+    """
     check(command, rows(command, count, unit, hint))
 
 
-def simulation_samples(t_end, dt):
-    """Samples of ``time_grid(t_end, dt)``, as a float (inf when it would not fit)."""
+def simulation_samples(t_end: float, dt: float) -> float:
+    """Samples of ``time_grid(t_end, dt)``, as a float (inf when it would not fit).
+
+    Parameters
+    ----------
+    t_end, dt : float
+        End time and step, s.
+
+    Returns
+    -------
+    float
+        The number of samples.
+    """
     ratio = t_end / dt if dt > 0 else math.inf
     return math.floor(ratio + 1e-9) + 1.0 if math.isfinite(ratio) else math.inf
 
 
-def kf_eval(n_omega, runs, n_models, duration, rate, burn_in, horizons, forecast_every):
-    """Estimate of ``analysis.kfeval.evaluate`` for these options."""
+def kf_eval(n_omega: int, runs: int, n_models: int, duration: float, rate: float, burn_in: float,
+            horizons: Sequence[float], forecast_every: float) -> Estimate:
+    """Estimate of ``analysis.kfeval.evaluate`` for these options.
+
+    Parameters
+    ----------
+    n_omega : int
+        Wave frequencies.
+    runs : int
+        Monte Carlo runs.
+    n_models : int
+        Filters.
+    duration : float
+        Record length, s.
+    rate : float
+        Sample rate, Hz.
+    burn_in : float
+        Time before scoring, s.
+    horizons : sequence of float
+        Forecast horizons, s.
+    forecast_every : float
+        Time between forecast origins, s.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     steps = duration * rate
     h_max = max(horizons) if len(horizons) else 0.0
     every = max(1.0, round(forecast_every * rate)) if math.isfinite(forecast_every * rate) else math.inf
@@ -158,9 +265,24 @@ def _frank(panels):
     return STRIP_FRANK_P2_S * panels ** 2 + STRIP_FRANK_P3_S * panels ** 3
 
 
-def strip(n_sections, n_omega, method, panels):
-    """Estimate of ``strip.integrate.integrate`` over ``n_sections`` non-empty sections; ``panels='auto'``
-    is estimated as the usual doubling 32, 64, 128 (its memory at the 256 it may reach).
+def strip(n_sections: int, n_omega: int, method: str, panels: int | str) -> Estimate:
+    """Estimate of ``strip.integrate.integrate`` over ``n_sections`` non-empty sections.
+
+    ``panels='auto'`` is estimated as the usual doubling 32, 64, 128 (its memory at the 256 it may reach).
+
+    Parameters
+    ----------
+    n_sections, n_omega : int
+        Distinct sections and frequencies.
+    method : str
+        'frank' or 'lewis'.
+    panels : int or str
+        Frank panels per half section, or 'auto'.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
     """
     if method == 'frank':
         auto = panels == 'auto'
@@ -182,15 +304,43 @@ BEM_PAIR_S = 0.6e-6
 BEM_PAIR_BYTES = 110.0
 
 
-def bem_panels(wetted_surface_m2, waterplane_m2, panel_size_m, lid):
-    """Panels of a mesh of square panels of side ``panel_size_m`` on the hull (and the lid), as a float."""
+def bem_panels(wetted_surface_m2: float, waterplane_m2: float, panel_size_m: float, lid: bool) -> float:
+    """Panels of a mesh of square panels of side ``panel_size_m`` on the hull (and the lid), as a float.
+
+    Parameters
+    ----------
+    wetted_surface_m2, waterplane_m2 : float
+        Areas, m^2.
+    panel_size_m : float
+        Panel side, m.
+    lid : bool
+        Count a lid over the waterplane.
+
+    Returns
+    -------
+    float
+        The number of panels.
+    """
     area = wetted_surface_m2 + (waterplane_m2 if lid else 0.0)
     return area / panel_size_m ** 2 if panel_size_m > 0 else math.inf
 
 
-def bem(n_panels, n_omega, convergence=False):
-    """Estimate of a ``rollyaw bem`` run on ``n_panels`` (hull + lid) panels; ``--convergence`` adds a run
-    with panels sqrt(2) larger (half the panels).
+def bem(n_panels: float, n_omega: int, convergence: bool = False) -> Estimate:
+    """Estimate of a ``rollyaw bem`` run on ``n_panels`` (hull + lid) panels.
+
+    Parameters
+    ----------
+    n_panels : float
+        Panels, hull + lid.
+    n_omega : int
+        Frequencies.
+    convergence : bool
+        ``--convergence``: a run with panels sqrt(2) larger (half the panels) too.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
     """
     pairs = n_panels ** 2 * (1.25 if convergence else 1.0)
     return Estimate(pairs * n_omega * BEM_PAIR_S, n_panels ** 2 * BEM_PAIR_BYTES,
@@ -204,7 +354,21 @@ SPECTRUM_POINT_S = 3.5e-6
 SPECTRUM_POINT_BYTES = 250.0
 
 
-def spectrum(n_seas, points):
+def spectrum(n_seas: float, points: int) -> Estimate:
+    """Estimate of ``rollyaw spectrum`` over ``n_seas`` sea states.
+
+    Parameters
+    ----------
+    n_seas : float
+        Sea states.
+    points : int
+        Frequency points per sea.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     return Estimate(n_seas * points * SPECTRUM_POINT_S, n_seas * points * SPECTRUM_POINT_BYTES,
                     f'{count_text(n_seas)} sea states x {points} points', 'use fewer --hs / --tp values or --points')
 
@@ -217,8 +381,19 @@ POLAR_CELL_BYTES = 2000.0
 POLAR_GRID_BYTES = 60 * 1024 ** 2
 
 
-def polar(n_cells):
-    """Estimate of ``rollyaw polar`` computing ``n_cells`` distinct speed x encounter-angle cells."""
+def polar(n_cells: int) -> Estimate:
+    """Estimate of ``rollyaw polar`` computing ``n_cells`` distinct speed x encounter-angle cells.
+
+    Parameters
+    ----------
+    n_cells : int
+        Cells.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     return Estimate(n_cells * POLAR_CELL_S, POLAR_GRID_BYTES + n_cells * POLAR_CELL_BYTES,
                     f'{count_text(n_cells)} speed x encounter-angle cells',
                     'use a coarser --speeds or --angles step')
@@ -229,7 +404,25 @@ SCENARIO_SECOND_S = 7e-3
 SCENARIO_SECOND_BYTES = 4000.0
 
 
-def scenarios(n_scenarios, runs, duration, n_filters):
+def scenarios(n_scenarios: int, runs: float, duration: float, n_filters: int) -> Estimate:
+    """Estimate of ``rollyaw kf-eval --scenarios``.
+
+    Parameters
+    ----------
+    n_scenarios : int
+        Scenarios.
+    runs : float
+        Runs per scenario.
+    duration : float
+        Record length, s.
+    n_filters : int
+        Filters.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     seconds = n_scenarios * runs * n_filters * duration * SCENARIO_SECOND_S
     return Estimate(seconds, runs * duration * SCENARIO_SECOND_BYTES,
                     f'{n_scenarios} scenarios x {count_text(runs)} runs x {n_filters} filters x {duration:g} s',
@@ -246,12 +439,32 @@ REPLAY_HORIZON_BYTES = 250.0
 REPLAY_EVENT_BYTES = 300.0
 
 
-def replay_max_events():
+def replay_max_events() -> int:
     """Input events a replay may hold within this run's memory budget."""
     return int(max(0.0, budgets()[1] - BASE_BYTES) / REPLAY_EVENT_BYTES)
 
 
-def replay(n_events, n_rows, span_s, update_rate, n_horizons):
+def replay(n_events: int, n_rows: int, span_s: float, update_rate: float, n_horizons: int) -> Estimate:
+    """Estimate of ``rollyaw replay`` over a recording.
+
+    Parameters
+    ----------
+    n_events : int
+        Input events.
+    n_rows : int
+        IMU rows (output rows).
+    span_s : float
+        Time spanned, s.
+    update_rate : float
+        The node's timer rate, Hz.
+    n_horizons : int
+        Forecast horizons.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     ticks = span_s * update_rate
     seconds = ticks * REPLAY_TICK_S + n_rows * (REPLAY_ROW_S + n_horizons * REPLAY_HORIZON_S)
     nbytes = n_events * REPLAY_EVENT_BYTES + n_rows * (REPLAY_ROW_BYTES + n_horizons * REPLAY_HORIZON_BYTES)
@@ -268,7 +481,21 @@ SEASTATE_SAMPLE_S = 5e-6
 SEASTATE_ROW_BYTES = 2000.0
 
 
-def seastate(n_samples, n_estimates):
+def seastate(n_samples: int, n_estimates: int) -> Estimate:
+    """Estimate of ``rollyaw seastate`` over a recording.
+
+    Parameters
+    ----------
+    n_samples : int
+        IMU samples.
+    n_estimates : int
+        Estimation windows.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     return Estimate(n_estimates * SEASTATE_ESTIMATE_S + n_samples * SEASTATE_SAMPLE_S,
                     n_samples * REPLAY_EVENT_BYTES + n_estimates * SEASTATE_ROW_BYTES,
                     f'{count_text(n_estimates)} estimates over {count_text(n_samples)} IMU samples',
@@ -284,7 +511,19 @@ DECAY_FIT_MAX_SAMPLES = 40_000
 DECAY_ROW_BYTES = 2000.0
 
 
-def decay(n_samples):
+def decay(n_samples: int) -> Estimate:
+    """Estimate of ``rollyaw decay`` over a record.
+
+    Parameters
+    ----------
+    n_samples : int
+        Samples.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     fit = min(n_samples, DECAY_FIT_MAX_SAMPLES)
     return Estimate(n_samples * DECAY_ROW_S + fit * DECAY_FIT_SAMPLE_S, n_samples * DECAY_ROW_BYTES,
                     f'{count_text(n_samples)} samples', 'analyse a shorter record')
@@ -297,9 +536,25 @@ def decay(n_samples):
 VESSEL_SETUP_S = 3.0
 
 
-def vessel(n_sections, n_omega, method, panels, bem_panels=None):
-    """Estimate of ``rollyaw vessel``: ``n_sections`` distinct sections x ``n_omega`` frequencies by strip theory,
-    or ``bem_panels`` (hull + lid) panels by the panel method.
+def vessel(n_sections: int, n_omega: int, method: str, panels: int | str, bem_panels: float | None = None
+           ) -> Estimate:
+    """Estimate of ``rollyaw vessel``: strip theory, or the panel method with ``bem_panels``.
+
+    Parameters
+    ----------
+    n_sections, n_omega : int
+        Distinct sections and frequencies.
+    method : str
+        The strip theory's 2-D method.
+    panels : int or str
+        Frank panels per half section, or 'auto'.
+    bem_panels : float or None
+        Panels (hull + lid) of the panel method, None for strip theory.
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
     """
     if bem_panels is not None:
         est = bem(bem_panels, n_omega)

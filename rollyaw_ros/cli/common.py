@@ -7,21 +7,46 @@ import io
 import json
 import math
 import sys
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
 
 from ..core.errors import RollyawError, excerpt
 from ..io.vessel_file import DEFAULT_VESSEL_FILE, load_vessel, resolve_vessel_path
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
 
 class CliError(RollyawError):
     """A user error found by the command line itself: printed as one line, exit status 2."""
 
 
-def parse_grid(text, option, unit, *, allow_zero=False, max_count=10_000_000):
+def parse_grid(text: str, option: str, unit: str, *, allow_zero: bool = False, max_count: int = 10_000_000
+               ) -> np.ndarray:
     """'START:STOP:STEP' (STOP included when it falls on the grid) or a comma list -> array.
 
-    Values must be finite and > 0 (>= 0 with ``allow_zero``); ``option`` and ``unit`` name them in errors.
+    Parameters
+    ----------
+    text : str
+        The argument.
+    option, unit : str
+        The option and the unit of its values, named in errors.
+    allow_zero : bool
+        Accept 0 (values >= 0 instead of > 0).
+    max_count : int
+        Largest number of values.
+
+    Returns
+    -------
+    numpy.ndarray
+        The values, in ``unit``.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For a malformed grid or list, too many values, or values that are not finite and > 0 (>= 0).
     """
     text = text.strip()
     shown = excerpt(text)
@@ -58,14 +83,39 @@ def parse_grid(text, option, unit, *, allow_zero=False, max_count=10_000_000):
     return values
 
 
-def parse_omega(text):
-    """Wave frequencies in rad/s: 'START:STOP:STEP' or a comma list, every one > 0."""
+def parse_omega(text: str) -> np.ndarray:
+    """Wave frequencies in rad/s: 'START:STOP:STEP' or a comma list, every one > 0.
+
+    Parameters
+    ----------
+    text : str
+        The ``--omega`` argument.
+
+    Returns
+    -------
+    numpy.ndarray
+        Frequencies, rad/s.
+    """
     return parse_grid(text, '--omega', 'rad/s')
 
 
-def number(low=None, high=None, *, integer=False, low_open=False, high_open=False):
-    """An argparse type: a finite number (a whole number with ``integer``) within [low, high]; an end
-    flagged open is excluded. ``None`` leaves that side unbounded.
+def number(low: float | None = None, high: float | None = None, *, integer: bool = False, low_open: bool = False,
+           high_open: bool = False) -> Callable[[str], float]:
+    """An argparse type: a finite number (a whole number with ``integer``) within [low, high].
+
+    Parameters
+    ----------
+    low, high : float or None
+        The bounds, in the option's unit (None leaves that side unbounded).
+    integer : bool
+        Whole numbers only.
+    low_open, high_open : bool
+        Exclude that end.
+
+    Returns
+    -------
+    callable
+        ``convert(text)``: the number, or argparse.ArgumentTypeError naming the bounds.
     """
     lo_sign, hi_sign = ('>' if low_open else '>='), ('<' if high_open else '<=')
     if low is not None and high is not None:
@@ -77,7 +127,24 @@ def number(low=None, high=None, *, integer=False, low_open=False, high_open=Fals
     else:
         need = ''
 
-    def convert(text):
+    def convert(text: str) -> float:
+        """The number of an option's argument, within the bounds of :func:`number`.
+
+        Parameters
+        ----------
+        text : str
+            The argument.
+
+        Returns
+        -------
+        float
+            The value (an int with ``integer``), in the option's unit.
+
+        Raises
+        ------
+        argparse.ArgumentTypeError
+            When it is not a finite (whole) number within the bounds.
+        """
         try:
             value = int(text) if integer else float(text)
         except ValueError:
@@ -100,7 +167,16 @@ nonnegative_float = number(0.0)
 finite_float = number()
 
 
-def add_vessel_options(parser, omega=True):
+def add_vessel_options(parser: argparse.ArgumentParser, omega: bool = True) -> None:
+    """Add ``--vessel`` and, with ``omega``, ``--omega`` (rad/s) and ``--out-of-range``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The sub-command's parser.
+    omega : bool
+        Also the frequency options.
+    """
     parser.add_argument('--vessel', default=DEFAULT_VESSEL_FILE, metavar='FILE',
                         help='vessel file (YAML, see docs/vessel_format.md); default: the paper\'s 150 m vessel')
     if omega:
@@ -111,25 +187,79 @@ def add_vessel_options(parser, omega=True):
                                  'nearest table end and flag the row (column "clamped")')
 
 
-def add_plot_output(parser):
+def add_plot_output(parser: argparse.ArgumentParser) -> None:
+    """Add the required ``--out FILE.png`` (png, pdf or svg).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The figure's parser.
+    """
     parser.add_argument('--out', required=True, metavar='FILE.png', help='output image (png, pdf or svg)')
 
 
-def add_format_option(parser, extra=()):
+def add_format_option(parser: argparse.ArgumentParser, extra: Sequence[str] = ()) -> None:
+    """Add ``--format`` (table, csv, json and ``extra``).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The sub-command's parser.
+    extra : sequence of str
+        Further formats (they need ``--out FILE``).
+    """
     parser.add_argument('--format', choices=('table', 'csv', 'json', *extra), default='table',
                         help='output format (default: an aligned table)'
                         + (f'; {", ".join(extra)} needs --out FILE' if extra else ''))
 
 
-def vessel_from_args(args):
+def vessel_from_args(args: argparse.Namespace) -> Vessel:
+    """The vessel of ``--vessel`` (a file, or a name of the package's vessels).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    Vessel
+        The vessel, SI.
+    """
     return load_vessel(resolve_vessel_path(args.vessel))
 
 
-def omega_from_args(args, vessel):
+def omega_from_args(args: argparse.Namespace, vessel: Vessel) -> np.ndarray:
+    """The frequencies of ``--omega``, else the vessel table's.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+    vessel : Vessel
+        The vessel.
+
+    Returns
+    -------
+    numpy.ndarray
+        Frequencies, rad/s.
+    """
     return vessel.omega if getattr(args, 'omega', None) is None else args.omega
 
 
-def format_cell(value):
+def format_cell(value: object) -> str:
+    """A table cell: true/false, a whole number, 6 significant digits or 'nan', '' for None, else ``str``.
+
+    Parameters
+    ----------
+    value : object
+        The value.
+
+    Returns
+    -------
+    str
+        The cell.
+    """
     if isinstance(value, (bool, np.bool_)):
         return 'true' if value else 'false'
     if isinstance(value, (int, np.integer)):
@@ -139,7 +269,19 @@ def format_cell(value):
     return '' if value is None else str(value)
 
 
-def json_value(value):
+def json_value(value: object) -> object:
+    """A JSON-ready value: numpy scalars as Python ones, a non-finite float as None (null).
+
+    Parameters
+    ----------
+    value : object
+        The value.
+
+    Returns
+    -------
+    object
+        bool, int, float, None or ``value`` unchanged.
+    """
     if isinstance(value, (np.bool_, bool)):
         return bool(value)
     if isinstance(value, (np.integer,)):
@@ -149,8 +291,21 @@ def json_value(value):
     return value
 
 
-def write_columns(columns, fmt, out=None, meta=None):
-    """Write named, equal-length columns as an aligned table, CSV or JSON (records plus ``meta``)."""
+def write_columns(columns: dict[str, Sequence], fmt: str, out: TextIO | None = None, meta: dict | None = None
+                  ) -> None:
+    """Write named, equal-length columns as an aligned table, CSV or JSON (records plus ``meta``).
+
+    Parameters
+    ----------
+    columns : dict
+        {name with its unit suffix: values}.
+    fmt : str
+        'table', 'csv' or 'json'.
+    out : text file or None
+        Where to write (None: standard output).
+    meta : dict or None
+        What the table rests on: JSON 'meta', '# key: value' lines of the table.
+    """
     out = out or sys.stdout
     names = list(columns)
     n = len(next(iter(columns.values()))) if columns else 0

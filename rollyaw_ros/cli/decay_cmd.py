@@ -8,6 +8,7 @@ restoring C44 (``--vessel``, ``--c44`` or ``--gm`` with ``--volume``), a figure 
 """
 from __future__ import annotations
 
+import argparse
 import json
 import math
 import sys
@@ -22,7 +23,16 @@ def _amplitudes(text):
     return parse_grid(text, '--amplitudes', 'deg', max_count=1000)
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('decay', help='roll-decay analysis: release, extrema, natural period, linear and '
                             'quadratic damping (decrement curve and whole-record fit), equivalent linear damping '
                             'at stated amplitudes, the vessel file\'s viscous block')
@@ -114,7 +124,17 @@ class _Progress:
             self.bar.stop()
 
 
-def cmd_decay(args):
+def cmd_decay(args: argparse.Namespace) -> None:
+    """Run ``rollyaw decay``.
+
+    Roll-decay analysis: release, extrema, natural period, linear and quadratic damping (decrement curve and
+    whole-record fit), equivalent linear damping at stated amplitudes, the vessel file's viscous block.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw decay`` (see its ``--help``, units there).
+    """
     from ..identification.roll_decay import DecayOptions, amplitude_rows, analyze_decay, peak_rows, summary
     from ..io.decay_file import load_decay_csv
     c44, vessel, c44_from = _c44(args)

@@ -90,7 +90,16 @@ def _add_simulation_options(parser, plot):
                              'sin(wt + eps_p) form is eps = eps_p - 90)')
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('groups', help="normalized coefficients (Eq. 35), present/absent per case and the "
                             'derived frequency groups (a Table-3-like table)')
     add_vessel_options(p)
@@ -124,7 +133,17 @@ def _threshold_of_args(args, default='full'):
 
 # ------------------------------------------------------------------------------------------------ groups
 
-def cmd_groups(args):
+def cmd_groups(args: argparse.Namespace) -> None:
+    """Run ``rollyaw groups``.
+
+    Normalized coefficients (Eq. 35), present/absent per case and the derived frequency groups (a Table-3-like
+    table).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw groups`` (see its ``--help``, units there).
+    """
     vessel = vessel_from_args(args)
     omega = omega_from_args(args, vessel)
     budget.check_rows('groups', omega.size)
@@ -204,7 +223,17 @@ def _check_samples(command, args, curves=1):
     budget.check_rows(command, curves * samples, unit=unit, hint='raise --dt or lower --t-end')
 
 
-def cmd_simulate(args):
+def cmd_simulate(args: argparse.Namespace) -> None:
+    """Run ``rollyaw simulate``.
+
+    Time-domain solution of the group model at one wave frequency (CSV: t_s, X4_rad, X4dot_rad_per_s, X6_rad,
+    X6dot_rad_per_s).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw simulate`` (see its ``--help``, units there).
+    """
     _check_samples('simulate', args)
     vessel = vessel_from_args(args)
     model, label, group = _model(vessel, args.omega, args)
@@ -217,7 +246,16 @@ def cmd_simulate(args):
     write_columns(traj.columns(), args.format, meta=meta)
 
 
-def cmd_plot_simulate(args):
+def cmd_plot_simulate(args: argparse.Namespace) -> None:
+    """Run ``rollyaw plot simulate``.
+
+    Roll and yaw time histories, both initial conditions on one plot (the paper's Figs. 5-7).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw plot simulate`` (see its ``--help``, units there).
+    """
     from ..analysis.plots import plot_simulation
     vessel = vessel_from_args(args)
     omegas = [float(w) for w in args.omega]

@@ -1,10 +1,13 @@
 """``rollyaw rao``, ``rollyaw natfreq``, ``rollyaw coefficients`` and ``rollyaw plot rao``."""
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.natfreq import natural_frequencies, peak_response_frequency, resonance_frequency
 from ..core.rao import compute_rao
@@ -21,12 +24,24 @@ from .common import (
     write_columns,
 )
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
 # Largest roll amplitude, deg, that `rollyaw rao --wave-amplitude` passes without a word on a vessel without viscous
 # roll damping: beyond it the linear model (small angles, no viscous damping) is not a roll a ship can have.
 LINEAR_ROLL_LIMIT_DEG = 30.0
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('rao', help='uncoupled (Eq. 12) and coupled (Eq. 13) roll/yaw RAO table')
     add_vessel_options(p)
     p.add_argument('--wave-amplitude', type=nonnegative_float, default=None, metavar='M',
@@ -75,7 +90,14 @@ def _meta(vessel, **extra):
     return {'vessel': vessel.name, 'vessel_file': vessel.source, **extra}
 
 
-def cmd_rao(args):
+def cmd_rao(args: argparse.Namespace) -> None:
+    """``rollyaw rao``: uncoupled (Eq. 12) and coupled (Eq. 13) roll/yaw RAO table.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw rao`` (see its ``--help``, units there).
+    """
     vessel, coef = _coefficients(args)
     meta = _meta(vessel, units='RAO per m of wave amplitude (rad/m)')
     if args.wave_amplitude is None:
@@ -92,10 +114,26 @@ def cmd_rao(args):
         print(f'rollyaw rao: warning: {warning}', file=sys.stderr)
 
 
-def linear_amplitude_warning(vessel, columns, vessel_arg):
-    """The one-line warning (or '') for a vessel without viscous roll damping whose predicted roll amplitude
-    |Z4c| D exceeds :data:`LINEAR_ROLL_LIMIT_DEG` somewhere: the linear RAO, undamped but for the wave damping,
-    is not a physical roll angle there (the node's ERROR limit, ``roll_limit_angle``, is the same 30 deg).
+def linear_amplitude_warning(vessel: Vessel, columns: dict[str, ArrayLike], vessel_arg: str | Path) -> str:
+    """The one-line warning (or '') for a vessel without viscous roll damping whose roll amplitude is too large.
+
+    When the predicted roll amplitude |Z4c| D exceeds :data:`LINEAR_ROLL_LIMIT_DEG` somewhere: the linear RAO,
+    undamped but for the wave damping, is not a physical roll angle there (the node's ERROR limit,
+    ``roll_limit_angle``, is the same 30 deg).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    columns : dict
+        The RAO table's columns (``roll_amplitude_deg``, ``omega_rad_per_s``).
+    vessel_arg : str or pathlib.Path
+        The ``--vessel`` argument (to suggest the fix).
+
+    Returns
+    -------
+    str
+        The warning, or ''.
     """
     if vessel.viscous is not None:
         return ''
@@ -142,7 +180,14 @@ def _amplitude_rao(vessel, coef, amplitude, meta):
     return _with_clamped(columns, coef)
 
 
-def cmd_natfreq(args):
+def cmd_natfreq(args: argparse.Namespace) -> None:
+    """``rollyaw natfreq``: natural frequencies wn, wnR, wnI, wnRI, wn4 (Eqs. 28-32) and the resonance fixed point.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw natfreq`` (see its ``--help``, units there).
+    """
     vessel, coef = _coefficients(args)
     columns = _with_clamped(natural_frequencies(coef).columns(), coef)
     w_peak, z_peak = peak_response_frequency(vessel)
@@ -152,7 +197,22 @@ def cmd_natfreq(args):
     write_columns(columns, args.format, meta=meta)
 
 
-def cmd_coefficients(args):
+def cmd_coefficients(args: argparse.Namespace) -> None:
+    """Run ``rollyaw coefficients``.
+
+    Interpolated added mass, damping and exciting moments (SI); --format netcdf writes them with their units and
+    conventions (xarray-readable).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw coefficients`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     vessel, coef = _coefficients(args)
     if args.format == 'netcdf':
         if not args.out:
@@ -175,7 +235,16 @@ def cmd_coefficients(args):
     write_columns(_with_clamped(columns, coef), args.format, meta=meta)
 
 
-def cmd_plot_rao(args):
+def cmd_plot_rao(args: argparse.Namespace) -> None:
+    """Run ``rollyaw plot rao``.
+
+    The paper's Fig. 4: real, imaginary part and norm of the uncoupled and coupled roll and yaw RAO.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw plot rao`` (see its ``--help``, units there).
+    """
     from ..analysis.plots import plot_rao
     vessel = vessel_from_args(args)
     omega = omega_from_args(args, vessel)

@@ -5,6 +5,7 @@ or, for files written by ``rollyaw bem --dataset-out``, the file itself.
 """
 from __future__ import annotations
 
+import argparse
 import math
 from pathlib import Path
 
@@ -32,7 +33,16 @@ def _particular_options(p):
     add_format_option(p)
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     imp = commands.add_parser('import', help='3-D panel-code results (Capytaine NetCDF, WAMIT .1/.3/.hst) to a '
                               'vessel file')
     kinds = imp.add_subparsers(dest='import_kind', metavar='KIND')
@@ -109,7 +119,21 @@ def _finish(args, coef, part, name, provenance):
                   meta={'vessel_file': str(args.out), 'GM_m': round(part.gm, 6), 'rows': len(vessel.omega)})
 
 
-def cmd_import_capytaine(args):
+def cmd_import_capytaine(args: argparse.Namespace) -> None:
+    """Run ``rollyaw import capytaine``.
+
+    A Capytaine dataset saved as NetCDF (capytaine.export_dataset): Sway/Roll/Yaw dofs, beam-sea direction pi/2.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw import capytaine`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..bem.convention import ConventionError, from_capytaine
     from ..io.capytaine_nc import CapytaineFileError, particulars_from_attrs, read_capytaine_dataset
     try:
@@ -136,7 +160,21 @@ def cmd_import_capytaine(args):
     _finish(args, coef, part, name, provenance)
 
 
-def cmd_import_wamit(args):
+def cmd_import_wamit(args: argparse.Namespace) -> None:
+    """Run ``rollyaw import wamit``.
+
+    WAMIT numeric output BASE.1, BASE.3 (or BASE.2), BASE.hst, non-dimensionalization undone.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw import wamit`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..io.wamit import WamitError, read_wamit
     base = Path(args.base)
     hst = base.with_suffix('.hst')

@@ -100,7 +100,16 @@ def _add_run_options(p):
     add_progress_options(p)
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('kf-eval', help='Monte Carlo evaluation of the roll/yaw Kalman filter on the full '
                             'model, Case B and Case A, against persistence and the RAO predictor')
     _add_run_options(p)
@@ -158,7 +167,16 @@ def _scenario_doc(args):
                               seed=args.seed, filters=filters, show_progress=progress_choice(args))
 
 
-def print_scenarios(doc, fmt):
+def print_scenarios(doc: dict, fmt: str) -> None:
+    """Print the scenario rows of a ``kf-eval --scenarios`` document as a table (units in the column names).
+
+    Parameters
+    ----------
+    doc : dict
+        The kf-eval document ({'scenarios': rows, 'meta': ...}).
+    fmt : str
+        'json' (the whole document) or a table format of :func:`~rollyaw_ros.cli.common.write_columns`.
+    """
     rows = doc['scenarios']
     if fmt == 'json':
         print(json.dumps(doc, indent=1))
@@ -183,7 +201,17 @@ def _ships(args):
     return rows, keys
 
 
-def cmd_kf_eval(args):
+def cmd_kf_eval(args: argparse.Namespace) -> None:
+    """Run ``rollyaw kf-eval``.
+
+    Monte Carlo evaluation of the roll/yaw Kalman filter on the full model, Case B and Case A, against
+    persistence and the RAO predictor.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw kf-eval`` (see its ``--help``, units there).
+    """
     if args.ships:
         rows, keys = _ships(args)
         if args.format == 'json':
@@ -226,7 +254,19 @@ def cmd_kf_eval(args):
     write_columns(cols, 'table')
 
 
-def cmd_plot_kf_eval(args):
+def cmd_plot_kf_eval(args: argparse.Namespace) -> None:
+    """``rollyaw plot kf-eval``: forecast RMS error of roll and yaw against horizon for each model.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw plot kf-eval`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..analysis.plots import plot_kf_eval
     if args.input:
         doc = read_kfeval_json(args.input)

@@ -3,6 +3,7 @@ docs/underway.md), with its polar diagram.
 """
 from __future__ import annotations
 
+import argparse
 import sys
 
 import numpy as np
@@ -29,7 +30,16 @@ def _grid(option, unit, high):
     return convert
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser(
         'polar', help='IMO MSC.1/Circ.1228 guidance: roll statistics and the synchronous-roll, parametric-roll, '
         'successive-high-wave and surf-riding hazards per speed and encounter angle in one sea state')
@@ -83,7 +93,22 @@ def _present(text):
     return speed, course
 
 
-def cmd_polar(args):
+def cmd_polar(args: argparse.Namespace) -> None:
+    """Run ``rollyaw polar``.
+
+    IMO MSC.1/Circ.1228 guidance: roll statistics and the synchronous-roll, parametric-roll,
+    successive-high-wave and surf-riding hazards per speed and encounter angle in one sea state.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw polar`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     if args.hs <= 0:
         raise CliError('--hs must be > 0 m (a calm sea has no hazards to map)')
     vessel = vessel_from_args(args)

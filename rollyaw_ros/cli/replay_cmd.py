@@ -1,6 +1,7 @@
 """``rollyaw replay``: the node's estimator over recorded data (CSV or rosbag2), estimates and forecasts."""
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 import sys
@@ -20,7 +21,16 @@ def _horizons(text):
     return values
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('replay', help="run the node's estimator (same code, same parameters file) over a "
                             'recorded CSV or rosbag2 and write estimates and forecasts')
     p.add_argument('input', help='CSV (t_s, roll_rad, yaw_rad [, omega_rad_per_s, amplitude_m, hs_m, tp_s, '
@@ -34,7 +44,17 @@ def register(commands, plots):
     p.set_defaults(func=cmd_replay)
 
 
-def cmd_replay(args):
+def cmd_replay(args: argparse.Namespace) -> None:
+    """Run ``rollyaw replay``.
+
+    Run the node's estimator (same code, same parameters file) over a recorded CSV or rosbag2 and write
+    estimates and forecasts.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw replay`` (see its ``--help``, units there).
+    """
     from ..app.parameters import load_params
     from ..app.replay import Replay, columns, score
     from ..io.recording import read_recording

@@ -4,14 +4,19 @@ recording (the inputs of ``rollyaw replay``: CSV or rosbag2), with the node's es
 """
 from __future__ import annotations
 
+import argparse
 import math
 import sys
+from typing import TYPE_CHECKING
 
 from ..identification.analyze import GM_METHODS
 from ..io.progress import add_progress_options, progress_bar, progress_choice
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
 from . import budget
 from .common import CliError, add_format_option, add_plot_output, number, write_columns
+
+if TYPE_CHECKING:
+    from ..identification.result import SeaStateEstimate
 
 MAX_ESTIMATES = 100_000
 
@@ -45,7 +50,16 @@ def _add_options(p):
                    'docs/seastate.md')
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('seastate', help='sea state (Hs, Tp), roll natural frequency, damping and GM '
                             'estimated from the IMU roll and yaw of a recording, over time')
     _add_options(p)
@@ -106,7 +120,22 @@ def _estimator(args):
                              gm_tolerance=args.gm_tolerance, gamma=args.gamma, cross=args.cross, **more)
 
 
-def cmd_seastate(args):
+def cmd_seastate(args: argparse.Namespace) -> None:
+    """Run ``rollyaw seastate``.
+
+    Sea state (Hs, Tp), roll natural frequency, damping and GM estimated from the IMU roll and yaw of a
+    recording, over time.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw seastate`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..identification import column_names
     samples, _, span = _samples(args)
     n_est = math.floor(span / args.step) + 1
@@ -143,10 +172,21 @@ NEEDS_VESSEL = ('hs_m', 'hs_sigma_m', 'tp_s', 'tp_sigma_s', 'gamma', 'gamma_sigm
                 'roll_damping_extra_ratio', 'gm_m', 'gm_sigma_m', 'gm_file_m', 'gm_change', 'gm_change_sigma')
 
 
-def unknown_ship_columns(estimate):
-    """The columns of ``estimate`` for a ship with no vessel file (--unknown-ship): the vessel-dependent ones
-    (:data:`NEEDS_VESSEL`) NaN, the verdict 'unknown'; ``valid`` and ``reason`` are the fit's (the natural
-    period's), the roll's own statistics are filled whenever the window had a spectrum.
+def unknown_ship_columns(estimate: SeaStateEstimate) -> dict[str, object]:
+    """The columns of ``estimate`` for a ship with no vessel file (--unknown-ship).
+
+    The vessel-dependent ones (:data:`NEEDS_VESSEL`) NaN, the verdict 'unknown'; ``valid`` and ``reason`` are
+    the fit's (the natural period's), the roll's own statistics are filled whenever the window had a spectrum.
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate
+        The IMU sea-state estimate.
+
+    Returns
+    -------
+    dict
+        {column: value}, units in the names.
     """
     cols = estimate.columns()
     for name in NEEDS_VESSEL:
@@ -156,7 +196,22 @@ def unknown_ship_columns(estimate):
     return cols
 
 
-def cmd_plot_seastate(args):
+def cmd_plot_seastate(args: argparse.Namespace) -> None:
+    """Run ``rollyaw plot seastate``.
+
+    Estimated vs true (when the input has it) wave spectrum and estimated vs measured roll (and yaw) response
+    spectrum of one window.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw plot seastate`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..analysis.plots import plot_seastate
     est = _estimator(args)
     samples, true_sea, _ = _samples(args, est.vessel)

@@ -1,6 +1,7 @@
 """``rollyaw spectrum`` (roll and yaw statistics in a spectral sea) and ``rollyaw plot spectrum``."""
 from __future__ import annotations
 
+import argparse
 import itertools
 import math
 
@@ -44,7 +45,16 @@ def _add_sea_options(parser):
                         help='starting frequency grid over the vessel table (refined automatically; default 4001)')
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser('spectrum', help='roll and yaw statistics in an irregular sea (JONSWAP or a '
                             'tabulated spectrum): moments, significant amplitudes, Tz, most probable maximum '
                             'and exceedance probability in a duration')
@@ -79,7 +89,17 @@ def _seas(args):
     return [SpectralSea(float(h), float(t), gamma, args.normalization) for h, t in itertools.product(args.hs, args.tp)]
 
 
-def cmd_spectrum(args):
+def cmd_spectrum(args: argparse.Namespace) -> None:
+    """Run ``rollyaw spectrum``.
+
+    Roll and yaw statistics in an irregular sea (JONSWAP or a tabulated spectrum): moments, significant
+    amplitudes, Tz, most probable maximum and exceedance probability in a duration.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw spectrum`` (see its ``--help``, units there).
+    """
     vessel = vessel_from_args(args)
     seas = _seas(args)
     angle = None if args.angle is None else math.radians(args.angle)
@@ -116,7 +136,19 @@ def _write_vertical(columns, meta):
         print(f'{key.ljust(width)}  {format_cell(np.asarray(value).ravel()[0])}')
 
 
-def cmd_plot_spectrum(args):
+def cmd_plot_spectrum(args: argparse.Namespace) -> None:
+    """``rollyaw plot spectrum``: wave spectrum and the roll and yaw response spectra.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw plot spectrum`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..analysis.plots import plot_spectrum
     vessel = vessel_from_args(args)
     seas = _seas(args)

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,12 +17,32 @@ from ..strip.integrate import build_vessel, integrate, panel_summary
 from . import budget
 from .common import CliError, add_format_option, number, parse_grid, parse_omega, write_columns
 
+if TYPE_CHECKING:
+    from ..core.hull import Hull
+
 DEFAULT_RHO = 1025.0
 DEFAULT_G = 9.81
 RADIUS = number(0.0, MAX_LENGTH_M, low_open=True)
 
 
-def x_ref_option(text):
+def x_ref_option(text: str) -> float | str:
+    """--x-ref: 'lcb' or the station x of the yaw axis, m.
+
+    Parameters
+    ----------
+    text : str
+        The argument.
+
+    Returns
+    -------
+    float or str
+        x, m, or 'lcb'.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        When it is neither 'lcb' nor a finite number within the largest length.
+    """
     if text == 'lcb':
         return text
     try:
@@ -36,8 +57,24 @@ def x_ref_option(text):
 DEFAULT_HEADINGS = '0:180:15'
 
 
-def headings_option(text):
-    """--headings: 'none', or relative headings in degrees (START:STOP:STEP or a list) in [0, 180]."""
+def headings_option(text: str) -> np.ndarray | None:
+    """--headings: 'none', or relative headings in degrees (START:STOP:STEP or a list) in [0, 180].
+
+    Parameters
+    ----------
+    text : str
+        The argument.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        At least 2 distinct headings, deg, ascending; None for 'none'.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For a heading above 180 deg or fewer than 2 headings.
+    """
     if text.strip() == 'none':
         return None
     values = parse_grid(text, '--headings', 'deg', allow_zero=True, max_count=361)
@@ -50,13 +87,34 @@ def headings_option(text):
     return values
 
 
-def panels_option(text):
+def panels_option(text: str) -> int | str:
+    """--panels: 'auto' or a whole number of Frank panels per half section in [4, 400].
+
+    Parameters
+    ----------
+    text : str
+        The argument.
+
+    Returns
+    -------
+    int or str
+        The number, or 'auto'.
+    """
     if text == 'auto':
         return text
     return number(4, 400, integer=True)(text)
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser(
         'strip', help='strip theory (Salvesen-Tuck-Faltinsen; Frank close-fit or Lewis sections): '
         'a hull file to a vessel file')
@@ -101,7 +159,30 @@ def register(commands, plots):
     p.set_defaults(func=cmd_strip)
 
 
-def mass_property(args, hull, key, what):
+def mass_property(args: argparse.Namespace, hull: Hull, key: str, what: str) -> float:
+    """A mass property from its option, else from the hull file's ``mass_properties``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+    hull : Hull
+        The hull read.
+    key : str
+        The option and mass-property name (``kg``, ``r44``, ...).
+    what : str
+        What it is, with its unit, for the message.
+
+    Returns
+    -------
+    float
+        The value, in the unit of the option (m, kg m^2).
+
+    Raises
+    ------
+    CliError
+        When neither gives it.
+    """
     value = getattr(args, key)
     if value is None:
         value = hull.mass_properties.get(key)
@@ -110,7 +191,21 @@ def mass_property(args, hull, key, what):
     return float(value)
 
 
-def cmd_strip(args):
+def cmd_strip(args: argparse.Namespace) -> None:
+    """Run ``rollyaw strip``.
+
+    Strip theory (Salvesen-Tuck-Faltinsen; Frank close-fit or Lewis sections): a hull file to a vessel file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw strip`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     hull = load_hull(args.hull)
     rho = args.rho or hull.rho or DEFAULT_RHO
     g = args.g or hull.g or DEFAULT_G

@@ -56,7 +56,16 @@ def _name(text):
     return text
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot``.
+    """
     p = commands.add_parser(
         'vessel', help='a vessel file from the main particulars: a hull of that form, strip theory (or the panel '
         'method) and Ikeda roll damping with bilge keels')
@@ -170,7 +179,22 @@ def _sig(value, digits=6):
     return float(f'{value:.{digits}g}') if isinstance(value, float) and math.isfinite(value) else value
 
 
-def cmd_vessel(args):
+def cmd_vessel(args: argparse.Namespace) -> None:
+    """Run ``rollyaw vessel``.
+
+    A vessel file from the main particulars: a hull of that form, strip theory (or the panel method) and Ikeda
+    roll damping with bilge keels.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw vessel`` (see its ``--help``, units there).
+
+    Raises
+    ------
+    CliError
+        On a bad argument or input (printed as one line, exit status 2).
+    """
     from ..bem.solve import default_panel_size
     from ..design.particulars import distinct_sections, summarize, vessel_from_particulars
     from ..io.vessel_file import load_vessel, write_vessel
