@@ -8,10 +8,28 @@ Nothing of the ship model enters: it is the "learn the roll from the roll" basel
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 class OnlineAR:
-    def __init__(self, runs, order=16, memory=120.0, step=0.5, delta=1e2):
+    """An online AR baseline per run: recursive least squares with forgetting on decimated roll samples.
+
+    Parameters
+    ----------
+    runs : int
+        Independent runs.
+    order : int
+        AR order, decimated samples.
+    memory : float
+        Forgetting time constant, s.
+    step : float
+        Decimation step, s.
+    delta : float
+        Initial inverse covariance scale of the recursive least squares.
+    """
+
+    def __init__(self, runs: int, order: int = 16, memory: float = 120.0, step: float = 0.5, delta: float = 1e2
+                 ) -> None:
         self.p, self.step = int(order), float(step)
         self.lam = float(np.exp(-step / memory))
         self.theta = np.zeros((runs, self.p + 1))
@@ -22,8 +40,14 @@ class OnlineAR:
     def _regressor(self):
         return np.concatenate([self.hist, np.ones((self.hist.shape[0], 1))], axis=1)
 
-    def add(self, y):
-        """Take one decimated sample per run (shape (runs,))."""
+    def add(self, y: np.ndarray) -> None:
+        """Take one decimated sample per run.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            Roll, rad, shape (runs,).
+        """
         if self.count >= self.p:
             phi = self._regressor()
             pphi = np.einsum('nij,nj->ni', self.cov, phi)
@@ -34,8 +58,19 @@ class OnlineAR:
         self.hist = np.concatenate([y[:, None], self.hist[:, :-1]], axis=1)
         self.count += 1
 
-    def forecast(self, steps):
-        """(runs, steps + 1) predicted roll at 0, 1, ..., steps decimation steps ahead (0: the last sample)."""
+    def forecast(self, steps: int) -> np.ndarray:
+        """Predicted roll at 0, 1, ..., steps decimation steps ahead (0: the last sample).
+
+        Parameters
+        ----------
+        steps : int
+            Decimation steps ahead.
+
+        Returns
+        -------
+        numpy.ndarray
+            (runs, steps + 1), rad.
+        """
         hist = self.hist.copy()
         out = np.empty((hist.shape[0], steps + 1))
         out[:, 0] = hist[:, 0]
@@ -47,10 +82,27 @@ class OnlineAR:
         return out
 
 
-def forecasts_at(measured, rate, origins, horizons, step=0.5):
-    """The AR baseline as kf-eval scores it: :class:`OnlineAR` on ``measured`` ((K+1, runs) samples at ``rate``
-    Hz) decimated to about ``step`` s, forecasts made at the sample indices ``origins`` (increasing) for
-    ``horizons`` (s): an array (len(origins), len(horizons), runs), NaN at origins off the decimated grid.
+def forecasts_at(measured: np.ndarray, rate: float, origins: np.ndarray, horizons: ArrayLike, step: float = 0.5
+                 ) -> np.ndarray:
+    """The AR baseline as kf-eval scores it: :class:`OnlineAR` on ``measured`` decimated to about ``step``.
+
+    Parameters
+    ----------
+    measured : numpy.ndarray
+        (K+1, runs) roll samples, rad.
+    rate : float
+        Sample rate, Hz.
+    origins : numpy.ndarray
+        Sample indices of the forecasts, increasing.
+    horizons : array_like
+        Horizons, s.
+    step : float
+        Decimation step, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        (len(origins), len(horizons), runs) forecasts, rad; NaN at origins off the decimated grid.
     """
     dec = max(1, int(round(step * rate)))
     ar = OnlineAR(measured.shape[1], step=dec / rate)

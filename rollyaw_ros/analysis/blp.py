@@ -26,6 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 
@@ -41,17 +42,50 @@ def _block(rate, step):
     return d
 
 
-def default_order(rate, step=STEP_S):
-    """Blocks of history: ORDER (25.6 s at 0.2 s) when a block holds at least one IMU sample, else SLOW_ORDER
-    samples (64 s at 1 Hz: the issue's AR(64)).
+def default_order(rate: float, step: float = STEP_S) -> int:
+    """Blocks of history: ORDER (25.6 s at 0.2 s) when a block holds an IMU sample, else SLOW_ORDER samples.
+
+    SLOW_ORDER is 64 s at 1 Hz: the issue's AR(64).
+
+    Parameters
+    ----------
+    rate : float
+        IMU sample rate, Hz.
+    step : float
+        Block length, s.
+
+    Returns
+    -------
+    int
+        The order.
     """
     return ORDER if float(step) * float(rate) >= 1.0 - 1e-9 else SLOW_ORDER
 
 
-def features(measured, rate, origins, order=ORDER, step=STEP_S):
-    """(J, N, order + 1) regressors at sample indices ``origins`` of ``measured`` ((K+1, N) at ``rate`` Hz): the means
-    of the ``order`` blocks of ``step`` s ending at each origin (newest first), then 1 (the intercept); NaN rows
-    where the history does not reach back far enough.
+def features(measured: np.ndarray, rate: float, origins: np.ndarray, order: int = ORDER, step: float = STEP_S
+             ) -> np.ndarray:
+    """The regressors at sample indices ``origins``: block means of the history, newest first, then 1.
+
+    The means of the ``order`` blocks of ``step`` s ending at each origin, then 1 (the intercept); NaN rows where
+    the history does not reach back far enough.
+
+    Parameters
+    ----------
+    measured : numpy.ndarray
+        (K+1, N) roll samples, rad.
+    rate : float
+        Sample rate, Hz.
+    origins : numpy.ndarray
+        Sample indices.
+    order : int
+        Blocks.
+    step : float
+        Block length, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        (J, N, order + 1), rad (the intercept 1).
     """
     z = np.asarray(measured, dtype=float)
     if z.ndim == 1:
@@ -72,9 +106,25 @@ def features(measured, rate, origins, order=ORDER, step=STEP_S):
 
 @dataclass(frozen=True)
 class DirectPredictor:
-    """Per-horizon regression coefficients ``coef`` (H, order + 1) for ``horizons`` (s) on :func:`features` of
-    ``order`` blocks of ``step`` s at ``rate`` Hz; ``mse`` the residual mean square of each horizon on the training
-    record (rad^2, noisy target: the forecast MSE plus the IMU noise variance); ``rows`` the training size.
+    """Per-horizon regression coefficients on :func:`features` (the direct linear predictor).
+
+    Attributes
+    ----------
+    horizons : numpy.ndarray
+        Horizons, s.
+    coef : numpy.ndarray
+        (H, order + 1) regression coefficients (the last one rad, the others dimensionless).
+    rate : float
+        Sample rate, Hz.
+    order : int
+        Blocks of history.
+    step : float
+        Block length, s.
+    mse : numpy.ndarray
+        The residual mean square of each horizon on the training record, rad^2 (noisy target: the forecast MSE
+        plus the IMU noise variance).
+    rows : int
+        The training size.
     """
 
     horizons: np.ndarray
@@ -85,9 +135,20 @@ class DirectPredictor:
     mse: np.ndarray
     rows: int
 
-    def forecasts_at(self, measured, origins):
-        """(J, H, N) forecasts of the roll at ``origins`` (sample indices) + each horizon, NaN without enough
-        history.
+    def forecasts_at(self, measured: np.ndarray, origins: np.ndarray) -> np.ndarray:
+        """Forecasts of the roll at ``origins`` + each horizon, NaN without enough history.
+
+        Parameters
+        ----------
+        measured : numpy.ndarray
+            (K+1, N) roll samples, rad.
+        origins : numpy.ndarray
+            Sample indices.
+
+        Returns
+        -------
+        numpy.ndarray
+            (J, H, N), rad.
         """
         f = features(measured, self.rate, origins, self.order, self.step)    # (J, N, p + 1)
         return np.einsum('jnp,hp->jhn', f, self.coef)
@@ -105,11 +166,37 @@ def _design(z, rate, hidx, order, step, first):
     return a, y, d
 
 
-def fit_direct(measured, rate, horizons, order=ORDER, step=STEP_S, first=0):
-    """The direct linear predictor of ``measured`` (a long (K+1, N) record at ``rate`` Hz, N independent runs of the
-    same sea) ``horizons`` s ahead, least squares pooled over every origin from sample ``first`` on (the targets are
-    the noisy samples: their noise is independent of the past, so the regression converges to the predictor of the
-    noise-free roll).
+def fit_direct(measured: np.ndarray, rate: float, horizons: ArrayLike, order: int = ORDER, step: float = STEP_S,
+               first: int = 0) -> DirectPredictor:
+    """The direct linear predictor of ``measured`` ``horizons`` ahead, least squares pooled over every origin.
+
+    The targets are the noisy samples: their noise is independent of the past, so the regression converges to
+    the predictor of the noise-free roll.
+
+    Parameters
+    ----------
+    measured : numpy.ndarray
+        A long (K+1, N) record, rad: N independent runs of the same sea.
+    rate : float
+        Sample rate, Hz.
+    horizons : array_like
+        Horizons, s, >= 0.
+    order : int
+        Blocks of history.
+    step : float
+        Block length, s.
+    first : int
+        First sample index of an origin.
+
+    Returns
+    -------
+    DirectPredictor
+        The fitted predictor.
+
+    Raises
+    ------
+    InputError
+        For non-finite samples, a negative horizon or too little training data.
     """
     z = np.asarray(measured, dtype=float)
     if z.ndim == 1:
@@ -129,11 +216,33 @@ def fit_direct(measured, rate, horizons, order=ORDER, step=STEP_S, first=0):
                            mse=np.mean(resid * resid, axis=0), rows=int(a.shape[0]))
 
 
-def wiener_coefficients(acov, noise_var, order, h):
-    """(a (order,), mse): the best linear predictor of y(k + h) from z(k), z(k-1), ..., z(k - order + 1), z = y + v,
-    for a stationary y with autocovariance ``acov`` (lags 0, 1, ... in samples, at least order + h of them) and white
-    v of variance ``noise_var``: (R + noise_var I) a = r, R_ij = acov(|i - j|), r_i = acov(h + i); mse =
-    acov(0) - a . r, the error of y(k + h) (not of z).
+def wiener_coefficients(acov: ArrayLike, noise_var: float, order: int, h: int) -> tuple[np.ndarray, float]:
+    """The best linear predictor of y(k + h) from z(k), z(k-1), ..., z(k - order + 1), z = y + v.
+
+    For a stationary y with autocovariance ``acov`` and white v of variance ``noise_var``:
+    (R + noise_var I) a = r, R_ij = acov(|i - j|), r_i = acov(h + i); mse = acov(0) - a . r, the error of
+    y(k + h) (not of z).
+
+    Parameters
+    ----------
+    acov : array_like
+        Autocovariance at lags 0, 1, ... samples (at least order + h of them), rad^2.
+    noise_var : float
+        Variance of v, rad^2.
+    order : int
+        Samples of history.
+    h : int
+        Horizon, samples.
+
+    Returns
+    -------
+    tuple of (numpy.ndarray, float)
+        a (order,), dimensionless, and mse, rad^2.
+
+    Raises
+    ------
+    InputError
+        When ``acov`` has fewer than order + h lags.
     """
     r = np.asarray(acov, dtype=float)
     if r.size < order + h:
@@ -145,10 +254,42 @@ def wiener_coefficients(acov, noise_var, order, h):
     return a, float(r[0] - a @ rhs)
 
 
-def leave_one_out(measured, rate, horizons, origins, extra=None, order=None, step=STEP_S, first=0):
-    """(J, H, N) forecasts of each run of ``measured`` ((K+1, N)) at ``origins`` by the direct predictor fitted on
-    every *other* run and on the runs of ``extra`` (more realizations of the same sea, or None): each run is
-    predicted by a predictor that never saw it (normal equations summed per run, the run's own share removed).
+def leave_one_out(measured: np.ndarray, rate: float, horizons: ArrayLike, origins: np.ndarray,
+                  extra: np.ndarray | None = None, order: int | None = None, step: float = STEP_S, first: int = 0
+                  ) -> np.ndarray:
+    """Forecasts of each run of ``measured`` by the direct predictor fitted on every *other* run.
+
+    And on the runs of ``extra``: each run is predicted by a predictor that never saw it (normal equations
+    summed per run, the run's own share removed).
+
+    Parameters
+    ----------
+    measured : numpy.ndarray
+        (K+1, N) roll samples, rad.
+    rate : float
+        Sample rate, Hz.
+    horizons : array_like
+        Horizons, s, >= 0.
+    origins : numpy.ndarray
+        Sample indices of the forecasts.
+    extra : numpy.ndarray or None
+        More realizations of the same sea, (K'+1, N') rad, or None.
+    order : int or None
+        Blocks of history (None: :func:`default_order`).
+    step : float
+        Block length, s.
+    first : int
+        First sample index of a training origin.
+
+    Returns
+    -------
+    numpy.ndarray
+        (J, H, N) forecasts, rad.
+
+    Raises
+    ------
+    InputError
+        For non-finite samples, a negative horizon or too little training data.
     """
     z = np.asarray(measured, dtype=float)
     h = np.asarray(horizons, dtype=float).reshape(-1)

@@ -3,16 +3,41 @@ against the 3-D panel method, or two meshes, on one figure (matplotlib, Agg).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .plots import plt, save_figure
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 PANELS = (('A44', 'A44 (kg m^2)'), ('B44', 'B44 (kg m^2/s)'), ('A66', 'A66 (kg m^2)'),
           ('B66', 'B66 (kg m^2/s)'), ('F4_abs', '|F4| (N m per m)'), ('F4_arg', 'arg F4 (deg)'))
 
 
-def plot_coefficients(vessels, path, labels=None, title=''):
-    """A44, B44, A66, B66, |F4| and arg F4 against omega at each vessel's table rows, one line per vessel."""
+def plot_coefficients(vessels: Sequence[Vessel], path: str | Path, labels: Sequence[str] | None = None,
+                      title: str = '') -> Path:
+    """A44, B44, A66, B66, |F4| and arg F4 against omega at each vessel's table rows, one line per vessel.
+
+    Parameters
+    ----------
+    vessels : sequence of Vessel
+        The vessels (SI tables).
+    path : str or pathlib.Path
+        The image file (:func:`~rollyaw_ros.analysis.plots.save_figure`).
+    labels : sequence of str or None
+        Legend labels (None: the vessels' names).
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     labels = labels or [v.name for v in vessels]
     fig, axes = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
     for v, label in zip(vessels, labels):

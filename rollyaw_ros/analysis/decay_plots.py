@@ -4,18 +4,39 @@ and the equivalent linear damping against amplitude (docs/decay.md).
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..identification.roll_decay import HARMONIC_Q, simulate_model
 from .plots import plt, save_figure
 
+if TYPE_CHECKING:
+    from ..identification.roll_decay import DecayAnalysis
 
-def plot_decay(analysis, path, title=''):
-    """Three panels: (a) roll (deg) against time (s): the record, the low-passed record, the equilibrium line,
-    the release, the extrema used, the fitted whole-record model and the decrement model; (b) the half-cycle
-    decrement (deg) against the mean amplitude (deg) with the fitted curve and the record fit's; (c) the
-    equivalent linear damping ratio against amplitude (deg) of both fits, 1-sigma bands, extrapolation dashed.
+
+def plot_decay(analysis: DecayAnalysis, path: str | Path, title: str = '') -> Path:
+    """Three panels of a roll-decay analysis: the record, the decrement and the damping ratio.
+
+    (a) roll (deg) against time (s): the record, the low-passed record, the equilibrium line, the release, the
+    extrema used, the fitted whole-record model and the decrement model; (b) the half-cycle decrement (deg)
+    against the mean amplitude (deg) with the fitted curve and the record fit's; (c) the equivalent linear
+    damping ratio against amplitude (deg) of both fits, 1-sigma bands, extrapolation dashed.
+
+    Parameters
+    ----------
+    analysis : DecayAnalysis
+        What :func:`~rollyaw_ros.identification.roll_decay.analyze_decay` found.
+    path : str or pathlib.Path
+        The image file.
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     a = analysis
     fig, axes = plt.subplots(3, 1, figsize=(10, 11))

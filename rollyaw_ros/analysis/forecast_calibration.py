@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import math
 import zlib
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.special import ndtr
@@ -24,14 +26,52 @@ from ..app.measured_sea import run_model_free
 from ..estimation.estimator import Estimator, config_for
 from .scenarios import MODEL_FREE, simulate_scenario, told_sea
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..estimation.filter_config import FilterConfigBase
+    from ..truth.rk4_truth import Scenario
+
 HORIZONS = tuple(float(h) for h in range(1, 31))
 
 
-def calibrate(vessel, sc, kind='spectral', runs=4, duration=600.0, seed=0, rate=10.0, burn_in=60.0, every=2.0,
-              horizons=HORIZONS, bins=10, config=None):
-    """The calibration figures of the module docstring on scenario ``sc`` (a kf-eval Scenario) for the filter
-    ``kind`` ('spectral', or 'measured': the model-free one). Returns a dict of per-horizon arrays and the joint
-    statistic.
+def calibrate(vessel: Vessel, sc: Scenario, kind: str = 'spectral', runs: int = 4, duration: float = 600.0,
+              seed: int = 0, rate: float = 10.0, burn_in: float = 60.0, every: float = 2.0,
+              horizons: Sequence[float] = HORIZONS, bins: int = 10, config: FilterConfigBase | None = None
+              ) -> dict[str, object]:
+    """The calibration figures of the module docstring on a kf-eval scenario for one filter.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sc : Scenario
+        The kf-eval scenario (its independent truth).
+    kind : str
+        'spectral', or 'measured': the model-free one.
+    runs : int
+        Monte Carlo runs.
+    duration : float
+        Record length, s.
+    seed : int
+        Seed of the truth.
+    rate : float
+        IMU rate, Hz.
+    burn_in : float
+        Time before the first forecast origin, s.
+    every : float
+        Time between forecast origins, s.
+    horizons : sequence of float
+        Horizons, s.
+    bins : int
+        Bins of the PIT histogram.
+    config : FilterConfigBase or None
+        The filter's settings (None: the defaults of ``kind``).
+
+    Returns
+    -------
+    dict
+        Per-horizon arrays (``horizons_s``, ``cover2``, ``pit``, ``pit_max_dev``) and the joint statistic
+        ``mahalanobis_mean_per_horizon`` (dimensionless).
     """
     cfg = config or config_for('spectral' if kind == MODEL_FREE else kind)
     h = np.asarray(horizons, dtype=float)

@@ -4,6 +4,8 @@ its sectional area curve and waterline, and the roll RAO with and without the vi
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -11,12 +13,33 @@ from ..core.rao import compute_rao
 from ..design.particulars import viscous_roll_rao
 from .plots import plt, save_figure
 
+if TYPE_CHECKING:
+    from ..design.particulars import ParticularsRun, Summary
 
-def plot_particulars(run, summary, path, title=''):
-    """Three panels: (a) body plan (m): the aft half's sections on the left, the fore half's on the right, as
-    a lines plan draws them; (b) A(x)/A_M and b(x)/(B/2) against x (m) with the stations; (c) |Z4c| (deg per m
-    of wave amplitude) against omega (rad/s): no viscous damping, the vessel file's linear parts, and the
-    quadratic part linearized at the summary's wave amplitude; the natural frequency marked.
+
+def plot_particulars(run: ParticularsRun, summary: Summary, path: str | Path, title: str = '') -> Path:
+    """Three panels of a vessel from particulars: body plan, area and waterline curves, and |Z4c|.
+
+    (a) body plan (m): the aft half's sections on the left, the fore half's on the right, as a lines plan
+    draws them; (b) A(x)/A_M and b(x)/(B/2) against x (m) with the stations; (c) |Z4c| (deg per m of wave
+    amplitude) against omega (rad/s): no viscous damping, the vessel file's linear parts, and the quadratic
+    part linearized at the summary's wave amplitude; the natural frequency marked.
+
+    Parameters
+    ----------
+    run : ParticularsRun
+        What :func:`~rollyaw_ros.design.particulars.vessel_from_particulars` computed.
+    summary : Summary
+        Its :func:`~rollyaw_ros.design.particulars.summarize`.
+    path : str or pathlib.Path
+        The image file.
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     form = run.form
     p = form.particulars

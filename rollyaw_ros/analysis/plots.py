@@ -1,7 +1,9 @@
 """Figures (matplotlib, drawn off-screen with the Agg backend). Each function writes a file and returns its path."""
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -10,8 +12,37 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from ..core.errors import InputError
 
+if TYPE_CHECKING:
+    import numpy as np
+    from matplotlib.figure import Figure
 
-def save_figure(fig, path):
+    from ..core.rao import RAO
+    from ..core.statistics import ResponseStatistics
+    from ..core.timedomain import Trajectory
+    from ..core.vessel import Vessel
+    from ..identification.result import SeaStateEstimate
+
+
+def save_figure(fig: Figure, path: str | Path) -> Path:
+    """Save ``fig`` to a PNG, PDF or SVG file and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or pathlib.Path
+        The file, ending in .png, .pdf or .svg.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    InputError
+        For another suffix.
+    """
     path = Path(path)
     if path.suffix.lower() not in ('.png', '.pdf', '.svg'):
         raise InputError(f'{path}: plot file must end in .png, .pdf or .svg')
@@ -20,9 +51,24 @@ def save_figure(fig, path):
     return path
 
 
-def plot_rao(rao, path, title=''):
-    """The paper's Fig. 4 layout: (a) uncoupled roll, (b) uncoupled yaw, (c) coupled roll, (d) coupled yaw;
-    real part, imaginary part and norm against wave frequency.
+def plot_rao(rao: RAO, path: str | Path, title: str = '') -> Path:
+    """The paper's Fig. 4 layout: real part, imaginary part and norm against wave frequency.
+
+    (a) uncoupled roll, (b) uncoupled yaw, (c) coupled roll, (d) coupled yaw.
+
+    Parameters
+    ----------
+    rao : RAO
+        The RAO, rad/m against rad/s.
+    path : str or pathlib.Path
+        The image file (:func:`save_figure`).
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     fig, axes = plt.subplots(2, 2, figsize=(11, 8), sharex=True)
     panels = (('Z4', '(a) uncoupled roll'), ('Z6', '(b) uncoupled yaw'),
@@ -46,10 +92,22 @@ def plot_rao(rao, path, title=''):
     return save_figure(fig, path)
 
 
-def plot_simulation(runs, path, title=''):
+def plot_simulation(runs: Sequence[tuple[str, Trajectory]], path: str | Path, title: str = '') -> Path:
     """The paper's Figs. 5-7 layout: roll X4 (top) and yaw X6 (bottom) against time, one curve per run.
 
-    ``runs`` is a list of (label, :class:`~rollyaw_ros.core.timedomain.Trajectory`), e.g. I.C.1 and I.C.2.
+    Parameters
+    ----------
+    runs : sequence of (str, Trajectory)
+        (label, :class:`~rollyaw_ros.core.timedomain.Trajectory`), e.g. I.C.1 and I.C.2; rad against s.
+    path : str or pathlib.Path
+        The image file.
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     for label, traj in runs:
@@ -67,9 +125,24 @@ def plot_simulation(runs, path, title=''):
     return save_figure(fig, path)
 
 
-def plot_kf_eval(doc, path, title=''):
-    """Forecast RMS error of roll and yaw (deg) against horizon (s) for each model of a ``rollyaw kf-eval``
-    JSON document; one row of panels per wave frequency.
+def plot_kf_eval(doc: dict, path: str | Path, title: str = '') -> Path:
+    """Forecast RMS error of roll and yaw (deg) against horizon (s) for each model of a kf-eval document.
+
+    One row of panels per wave frequency.
+
+    Parameters
+    ----------
+    doc : dict
+        A ``rollyaw kf-eval`` JSON document.
+    path : str or pathlib.Path
+        The image file.
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     import math
     rows = doc['forecast']
@@ -103,13 +176,33 @@ def plot_kf_eval(doc, path, title=''):
     return save_figure(fig, path)
 
 
-def plot_spectrum(curves, stats, path, title='', linear=None, table=None, full_wave=None):
+def plot_spectrum(curves: tuple, stats: ResponseStatistics, path: str | Path, title: str = '',
+                  linear: tuple | None = None, table: tuple[float, float] | None = None,
+                  full_wave: tuple[np.ndarray, np.ndarray] | None = None) -> Path:
     """Wave spectrum (top) and the roll and yaw response spectra (middle, bottom) against wave frequency.
 
-    ``curves`` = (omega, S_wave, S_roll, S_yaw, B44_eq) from :func:`rollyaw_ros.core.statistics.response_spectra`
-    (with the equivalent linear damping at this sea); ``linear`` the same without the quadratic damping
-    (dashed), ``stats`` the :class:`~rollyaw_ros.core.statistics.ResponseStatistics` written in the legend,
-    ``table`` the vessel table's (lo, hi) and ``full_wave`` the sea, drawn beyond the table.
+    Parameters
+    ----------
+    curves : tuple
+        (omega rad/s, S_wave m^2 s/rad, S_roll rad^2 s/rad, S_yaw rad^2 s/rad, B44_eq kg m^2/s) from
+        :func:`rollyaw_ros.core.statistics.response_spectra` (with the equivalent linear damping at this sea).
+    stats : ResponseStatistics
+        The :class:`~rollyaw_ros.core.statistics.ResponseStatistics` written in the legend.
+    path : str or pathlib.Path
+        The image file.
+    title : str
+        The figure title.
+    linear : tuple or None
+        ``curves`` without the quadratic damping (dashed).
+    table : tuple of float or None
+        The vessel table's (lo, hi), rad/s.
+    full_wave : tuple of numpy.ndarray or None
+        The sea (omega rad/s, S m^2 s/rad), drawn beyond the table.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     import math
 
@@ -149,9 +242,22 @@ def plot_spectrum(curves, stats, path, title='', linear=None, table=None, full_w
     return save_figure(fig, path)
 
 
-def plot_scenarios(doc, path):
-    """Roll forecast RMS error (deg) against horizon for each predictor (filters and the zero, persistence,
-    AR baselines), one panel per scenario of a ``rollyaw kf-eval --scenarios`` JSON document.
+def plot_scenarios(doc: dict, path: str | Path) -> Path:
+    """Roll forecast RMS error (deg) against horizon (s) for each predictor, one panel per scenario.
+
+    The predictors are the filters and the zero, persistence and AR baselines.
+
+    Parameters
+    ----------
+    doc : dict
+        A ``rollyaw kf-eval --scenarios`` JSON document.
+    path : str or pathlib.Path
+        The image file.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     import math
     rows = doc['forecast']
@@ -183,11 +289,28 @@ def plot_scenarios(doc, path):
     return save_figure(fig, path)
 
 
-def plot_seastate(estimate, vessel, path, true_sea=None):
-    """One window's estimate (issue 13): (a) the fitted JONSWAP and the wave spectrum the measured roll and yaw
-    spectra imply through |Z|^2 (where the RAO signal is above the noise floor), and the true spectrum when
-    given (``true_sea`` = (Hs m, Tp s), or a recorded spectrum with ``spectrum(omega)``); (b) measured vs model
-    roll and (c) yaw response spectra (log scale).
+def plot_seastate(estimate: SeaStateEstimate, vessel: Vessel, path: str | Path, true_sea: object = None) -> Path:
+    """One window's estimate (issue 13) against the spectra it came from.
+
+    (a) the fitted JONSWAP and the wave spectrum the measured roll and yaw spectra imply through |Z|^2 (where
+    the RAO signal is above the noise floor), and the true spectrum when given; (b) measured vs model roll and
+    (c) yaw response spectra (log scale).
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate
+        The estimate.
+    vessel : Vessel
+        The vessel it used.
+    path : str or pathlib.Path
+        The image file.
+    true_sea : tuple, spectrum or None
+        (Hs m, Tp s), or a recorded spectrum with ``spectrum(omega)``.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     import numpy as np
 

@@ -6,6 +6,8 @@ and speed as a marker. This is the layout of onboard guidance polars (speed ring
 from __future__ import annotations
 
 import math
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -15,6 +17,9 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from .plots import save_figure  # noqa: E402
+
+if TYPE_CHECKING:
+    from ..guidance.polar import PolarTable
 
 HAZARD_STYLE = {   # column: (label, colour, hatch)
     'synchronous_roll': ('synchronous roll (T_E near T_R)', 'tab:red', '//'),
@@ -36,9 +41,25 @@ def _edges(values, period=None):
     return np.concatenate([[max(0.0, v[0] - (mids[0] - v[0]))], mids, [v[-1] + (v[-1] - mids[-1])]])
 
 
-def plot_polar(table, path, present=None, title=''):
-    """Draw ``table`` (:class:`~rollyaw_ros.guidance.polar.PolarTable`) to ``path``; ``present``: (speed kn,
-    course deg) marked on the chart, or None.
+def plot_polar(table: PolarTable, path: str | Path, present: tuple[float, float] | None = None, title: str = ''
+               ) -> Path:
+    """Draw a :class:`~rollyaw_ros.guidance.polar.PolarTable` to ``path``.
+
+    Parameters
+    ----------
+    table : PolarTable
+        The polar table.
+    path : str or pathlib.Path
+        The image file.
+    present : tuple of float or None
+        (speed kn, course deg) marked on the chart, or None.
+    title : str
+        The figure title.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
     """
     meta = table.meta
     speeds, angles = table.speeds_kn, table.angles_deg

@@ -16,7 +16,9 @@ forecast made every second over the last ``score_last`` s, against the true roll
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,18 +29,45 @@ from ..truth.periodic_truth import simulate_periodic
 from ..truth.rk4_truth import Scenario, simulate
 from .arpredict import forecasts_at as ar_forecasts_at
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
 HORIZON = 5.0
 MODES = ('correct', 'calibrated', 'uncalibrated')
 
 
 @dataclass
 class CalibrationEvalConfig:
+    """The cases of the self-calibration evaluation.
+
+    Attributes
+    ----------
+    seeds : int
+        Seeds per sea and GM error.
+    duration : float
+        Record length, s.
+    score_last : float
+        The scored end of the record, s.
+    rate : float
+        IMU rate, Hz.
+    seas : tuple of (float, float)
+        (Hs m, Tp s) of each sea.
+    gm_errors : tuple of float
+        The vessel file's GM / the true GM - 1, dimensionless.
+    quad_zeta : float
+        The truth's quadratic roll damping, fraction of critical at 10 deg.
+    truth : str
+        'periodic' or 'time-domain'.
+    seed : int
+        Base seed.
+    """
+
     seeds: int = 3
     duration: float = 1500.0
     score_last: float = 600.0
     rate: float = 5.0
-    seas: tuple = ((2.0, 9.0), (3.0, 11.0))     # (Hs m, Tp s)
-    gm_errors: tuple = (0.3, -0.3)              # the vessel file's GM / the true GM - 1
+    seas: tuple[tuple[float, float], ...] = ((2.0, 9.0), (3.0, 11.0))     # (Hs m, Tp s)
+    gm_errors: tuple[float, ...] = (0.3, -0.3)  # the vessel file's GM / the true GM - 1
     quad_zeta: float = 0.10
     truth: str = 'periodic'                     # or 'time-domain'
     seed: int = 31
@@ -54,8 +83,30 @@ def _events(truth, hs, tp, rate):
     return out
 
 
-def run_case(vessel, cfg, hs, tp, gm_error, seed):
-    """One sea, GM error and seed: {mode: 5 s roll forecast RMS (rad), 'zero', 'ar', 'calibrated_gm_m', ...}."""
+def run_case(vessel: Vessel, cfg: CalibrationEvalConfig, hs: float, tp: float, gm_error: float, seed: int
+             ) -> dict[str, float]:
+    """One sea, GM error and seed: the 5 s roll forecast RMS of each mode and of the baselines.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The true vessel.
+    cfg : CalibrationEvalConfig
+        The evaluation's settings.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    gm_error : float
+        The vessel file's GM / the true GM - 1, dimensionless.
+    seed : int
+        Seed of the truth.
+
+    Returns
+    -------
+    dict
+        {mode: 5 s roll forecast RMS (rad), 'zero', 'ar', 'calibrated_gm_m', ...}.
+    """
     sc = Scenario(f'Hs {hs:g} Tp {tp:g}', sea='jonswap', hs=hs, omega=2.0 * math.pi / tp, quad_zeta=cfg.quad_zeta)
     values = dict(P.defaults(), vessel='baghfalaki2012_150m_viscous.yaml', sea_state_source='topics',
                   sea_estimate_period=60.0)
@@ -91,8 +142,24 @@ def run_case(vessel, cfg, hs, tp, gm_error, seed):
     return out
 
 
-def evaluate(vessel, cfg, progress=None):
-    """Every sea, GM error and seed: a list of :func:`run_case` dicts."""
+def evaluate(vessel: Vessel, cfg: CalibrationEvalConfig, progress: Callable[[dict], object] | None = None
+             ) -> list[dict[str, float]]:
+    """Every sea, GM error and seed: a list of :func:`run_case` dicts.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The true vessel.
+    cfg : CalibrationEvalConfig
+        The evaluation's settings.
+    progress : callable or None
+        Called with each finished row.
+
+    Returns
+    -------
+    list of dict
+        The :func:`run_case` rows.
+    """
     rows = []
     for hs, tp in cfg.seas:
         for err in cfg.gm_errors:
@@ -103,8 +170,19 @@ def evaluate(vessel, cfg, progress=None):
     return rows
 
 
-def markdown(rows):
-    """The table of docs/node.md, *Self-calibration*."""
+def markdown(rows: Sequence[dict[str, float]]) -> str:
+    """The table of docs/node.md, *Self-calibration*.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        :func:`evaluate`'s rows.
+
+    Returns
+    -------
+    str
+        A Markdown table, angles in deg.
+    """
     lines = ['| sea | vessel file GM | seed | correct (deg) | calibrated (deg) | ratio | uncalibrated (deg) | ratio | '
              'calibrated GM (m) | zero (deg) | AR(16) (deg) |',
              '|---|---|---|---|---|---|---|---|---|---|---|']

@@ -10,19 +10,50 @@ linear predictor in the same run, the +-2 sigma coverage of the 5 s forecast, th
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from ..truth.rk4_truth import Scenario
 from ..truth.ship_variants import variants
 from .scenarios import MODEL_FREE, QZ, evaluate_scenario
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 # (ship, peak frequency / roll natural frequency, Hs m)
 CASES = (('60m-8s', 1.4, 1.5), ('250m-14s', 1.0, 4.0), ('250m-20s', 1.4, 4.0))
 RATES = (10.0, 1.0)
 
 
-def evaluate_ships(vessel, runs=4, duration=600.0, seed=0, burn_in=180.0, cases=CASES, rates=RATES,
-                   progress=None):
-    """Rows (one per case, IMU rate and predictor) of the evaluation in the module docstring."""
+def evaluate_ships(vessel: Vessel, runs: int = 4, duration: float = 600.0, seed: int = 0, burn_in: float = 180.0,
+                   cases: Sequence[tuple[str, float, float]] = CASES, rates: Sequence[float] = RATES,
+                   progress: Callable[[int], object] | None = None) -> list[dict]:
+    """Rows (one per case, IMU rate and predictor) of the evaluation in the module docstring.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel to Froude-scale (:func:`~rollyaw_ros.truth.ship_variants.variants`).
+    runs : int
+        Monte Carlo runs per case.
+    duration : float
+        Record length, s.
+    seed : int
+        Seed of the truths.
+    burn_in : float
+        Time before scoring, s.
+    cases : sequence of tuple
+        (ship variant, peak frequency / roll natural frequency, Hs m) of :data:`CASES`.
+    rates : sequence of float
+        IMU rates, Hz.
+    progress : callable or None
+        Called with 1 per finished case and rate.
+
+    Returns
+    -------
+    list of dict
+        The rows, units in the keys.
+    """
     ships = variants(vessel)
     rows = []
     for name, ratio, hs in cases:
