@@ -16,9 +16,12 @@ Compared predictors of roll and y6 at t + h:
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import expm, solve_sylvester
 from scipy.stats import chi2
 
@@ -31,14 +34,36 @@ from ..estimation.filter_config import GroupFilterConfig
 from ..estimation.group_filter import GroupFilter
 from ..estimation.group_state_space import NX
 
+if TYPE_CHECKING:
+    from ..core.groups import ReducedModel
+    from ..core.vessel import Vessel
+
 FILTER_MODELS = ('C', 'B', 'A')
 # Filter labels and the group-model case each one runs: 'C' is the filter on the truth model; 'paper-C' the
 # paper's Case C (threshold 0.01), which differs from the full model below 0.6 rad/s on the default vessel.
 EXTRA_FILTERS = ('paper-C', 'full')
 
 
-def filter_case(label, truth_case):
-    """The group-model case of a filter label (see FILTER_MODELS, EXTRA_FILTERS)."""
+def filter_case(label: str, truth_case: str) -> str:
+    """The group-model case of a filter label (see FILTER_MODELS, EXTRA_FILTERS).
+
+    Parameters
+    ----------
+    label : str
+        The filter label ('C', 'B', 'A', 'paper-C', 'full').
+    truth_case : str
+        The truth's case ('full' uses the truth's own).
+
+    Returns
+    -------
+    str
+        The case.
+
+    Raises
+    ------
+    InputError
+        For an unknown label.
+    """
     if label == 'C':
         return truth_case
     if label == 'paper-C':
@@ -69,8 +94,21 @@ def _sqrtm_psd(q):
     return v * np.sqrt(np.clip(w, 0.0, None))
 
 
-def truth_matrix(model, tau):
-    """Continuous matrix of the truth state [X4, X4', Psi, X6', eta_c, eta_s, psi_bar]."""
+def truth_matrix(model: ReducedModel, tau: float) -> np.ndarray:
+    """Continuous matrix of the truth state [X4, X4', Psi, X6', eta_c, eta_s, psi_bar].
+
+    Parameters
+    ----------
+    model : ReducedModel
+        The group model at the wave frequency.
+    tau : float
+        Time constant of the mean heading, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        (7, 7), 1/s.
+    """
     a = np.zeros((7, 7))
     a[:4, :4] = model.A                     # row 2: dPsi/dt = X6'
     f = np.array([[model.f4.real, -model.f4.imag], [model.f6.real, -model.f6.imag]])
@@ -82,6 +120,20 @@ def truth_matrix(model, tau):
 
 @dataclass
 class Truth:
+    """Truth realizations of the group model's stochastic dynamics, in filter coordinates.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        (K+1,) sample times, s.
+    state : numpy.ndarray
+        (K+1, N, 7) filter coordinates [X4, X4', y6, X6', eta_c, eta_s, psi_bar] (rad, rad/s, m).
+    roll_meas : numpy.ndarray
+        (K+1, N) measured roll, rad (index 0 unused).
+    yaw_meas : numpy.ndarray
+        (K+1, N) measured yaw, rad, wrapped to [-pi, pi).
+    """
+
     t: np.ndarray            # (K+1,) s
     state: np.ndarray        # (K+1, N, 7) filter coordinates [X4, X4', y6, X6', eta_c, eta_s, psi_bar]
     roll_meas: np.ndarray    # (K+1, N) rad (index 0 unused)
@@ -116,17 +168,54 @@ def _truth_steps(vessel, omega, case, config, wave_psd, dt):
     return a, out[0], out[1]
 
 
-def simulate_truth(vessel, omega, amplitude, config, duration, rate, runs, rng, case='full',
-                   gaussian_wave=False, wave_psd=0.0, switch=None):
+def simulate_truth(vessel: Vessel, omega: float, amplitude: float, config: GroupFilterConfig, duration: float,
+                   rate: float, runs: int, rng: np.random.Generator, case: str = 'full', gaussian_wave: bool = False,
+                   wave_psd: float = 0.0, switch: tuple[float, float, float] | None = None) -> Truth:
     """``runs`` truth realizations on t = 0, 1/rate, ..., duration (vectorized over runs).
 
     Harmonic wave (``gaussian_wave=False``): eta = D e^{i(w t + eps)}, eps uniform; the motion starts on the
     periodic forced response plus the response to ``config.initial_window`` s of process noise.
     ``gaussian_wave=True`` draws eta(0) ~ N(0, D^2/2 I) instead (the filter's own prior) and lets the wave
-    diffuse with ``wave_psd`` (m^2/s): then truth and filter agree in every assumption.
-    ``switch = (t_s, omega2, amplitude2)`` changes the sea at t_s: from then on the wave rotates at omega2
-    with amplitude2 (wave states scaled by amplitude2/amplitude, phase continuous) and the truth model is
-    the one at omega2; the motion carries over.
+    diffuse with ``wave_psd``: then truth and filter agree in every assumption. ``switch`` changes the sea at
+    t_s: from then on the wave rotates at omega2 with amplitude2 (wave states scaled by amplitude2/amplitude,
+    phase continuous) and the truth model is the one at omega2; the motion carries over.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    omega : float
+        Wave frequency, rad/s.
+    amplitude : float
+        Wave amplitude D, m.
+    config : GroupFilterConfig
+        The filter's noise settings, shared by the truth.
+    duration : float
+        Record length, s.
+    rate : float
+        Sample rate, Hz.
+    runs : int
+        Realizations.
+    rng : numpy.random.Generator
+        The random source.
+    case : str
+        The truth's group-model case.
+    gaussian_wave : bool
+        Draw the wave from the filter's prior.
+    wave_psd : float
+        Wave diffusion, m^2/s.
+    switch : tuple of float or None
+        (t_s s, omega2 rad/s, amplitude2 m).
+
+    Returns
+    -------
+    Truth
+        The realizations.
+
+    Raises
+    ------
+    InputError
+        When the truth model is too stiff for the sample period.
     """
     dt = 1.0 / rate
     steps = int(round(duration * rate))
@@ -177,9 +266,20 @@ def simulate_truth(vessel, omega, amplitude, config, duration, rate, runs, rng, 
 
 # ------------------------------------------------------------------------------------------------ runs
 
-def nees(filt, true_state):
-    """Normalized estimation error squared of the full filter state against a truth row in filter
-    coordinates (the truth's last entry the absolute mean heading).
+def nees(filt: GroupFilter, true_state: np.ndarray) -> float:
+    """Normalized estimation error squared of the full filter state against a truth row.
+
+    Parameters
+    ----------
+    filt : GroupFilter
+        The filter.
+    true_state : numpy.ndarray
+        The truth row in filter coordinates (the last entry the absolute mean heading, rad).
+
+    Returns
+    -------
+    float
+        NEES, dimensionless.
     """
     e = filt.x - true_state
     e[6] = float(wrap_angle(filt.x[6] - (true_state[6] - filt.yaw_reference)))
@@ -188,6 +288,22 @@ def nees(filt, true_state):
 
 @dataclass
 class RunResult:
+    """One filter through one truth realization.
+
+    Attributes
+    ----------
+    roll_est : numpy.ndarray
+        (K+1,) filtered roll, rad.
+    yaw_est : numpy.ndarray
+        (K+1,) filtered yaw about the mean heading, rad.
+    forecast_roll, forecast_yaw : numpy.ndarray
+        (J, H) forecast means at the forecast origins, rad.
+    nees_final : float
+        NEES at the end, dimensionless.
+    accepted, rejected : int
+        Measurements the filter took and gated out.
+    """
+
     roll_est: np.ndarray     # (K+1,) filtered roll
     yaw_est: np.ndarray      # (K+1,) filtered yaw about the mean heading
     forecast_roll: np.ndarray  # (J, H) forecast means at the forecast origins
@@ -197,8 +313,38 @@ class RunResult:
     rejected: int
 
 
-def run_filter(vessel, omega, amplitude, case, config, truth, run, origins, horizons, truth_case='full'):
-    """One filter through one truth realization: estimates, forecasts at ``origins`` (sample indices)."""
+def run_filter(vessel: Vessel, omega: float, amplitude: float, case: str, config: GroupFilterConfig, truth: Truth,
+               run: int, origins: np.ndarray, horizons: np.ndarray, truth_case: str = 'full') -> RunResult:
+    """One filter through one truth realization: estimates, forecasts at ``origins`` (sample indices).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    omega : float
+        Wave frequency, rad/s.
+    amplitude : float
+        Wave amplitude, m.
+    case : str
+        The filter label (:func:`filter_case`).
+    config : GroupFilterConfig
+        The filter's settings.
+    truth : Truth
+        The realizations.
+    run : int
+        Which realization.
+    origins : numpy.ndarray
+        Sample indices of the forecasts.
+    horizons : numpy.ndarray
+        Horizons, s.
+    truth_case : str
+        The truth's case.
+
+    Returns
+    -------
+    RunResult
+        Estimates and forecasts, rad.
+    """
     filt = GroupFilter(vessel, RegularWave(omega, amplitude), case=filter_case(case, truth_case), config=config)
     steps = truth.t.size - 1
     dt = truth.t[1] - truth.t[0]
@@ -220,9 +366,35 @@ def run_filter(vessel, omega, amplitude, case, config, truth, run, origins, hori
                      nees_final=nees(filt, truth.state[-1, run]), accepted=filt.accepted, rejected=filt.rejected)
 
 
-def monte_carlo_nees(vessel, omega, amplitude, config, runs, duration, rate, seed, case='full'):
+def monte_carlo_nees(vessel: Vessel, omega: float, amplitude: float, config: GroupFilterConfig, runs: int,
+                     duration: float, rate: float, seed: int, case: str = 'full') -> tuple[np.ndarray, int]:
     """NEES at t = duration over ``runs`` runs with truth = the filter's own model and assumptions.
-    Returns (values, dof).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    omega : float
+        Wave frequency, rad/s.
+    amplitude : float
+        Wave amplitude, m.
+    config : GroupFilterConfig
+        The filter's settings.
+    runs : int
+        Realizations.
+    duration : float
+        Record length, s.
+    rate : float
+        Sample rate, Hz.
+    seed : int
+        Seed.
+    case : str
+        The group-model case.
+
+    Returns
+    -------
+    tuple of (numpy.ndarray, int)
+        (NEES values, dof).
     """
     rng = np.random.default_rng(seed)
     truth = simulate_truth(vessel, omega, amplitude, config, duration, rate, runs, rng, case=case,
@@ -237,8 +409,23 @@ def monte_carlo_nees(vessel, omega, amplitude, config, runs, duration, rate, see
     return values, NX
 
 
-def nees_bounds(runs, dof, confidence=0.95):
-    """Two-sided chi-square bounds of the average NEES over ``runs`` independent runs of ``dof`` states."""
+def nees_bounds(runs: int, dof: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Two-sided chi-square bounds of the average NEES over ``runs`` independent runs of ``dof`` states.
+
+    Parameters
+    ----------
+    runs : int
+        Runs.
+    dof : int
+        States.
+    confidence : float
+        Two-sided confidence, dimensionless.
+
+    Returns
+    -------
+    tuple of float
+        (low, high) of the average NEES.
+    """
     lo, hi = chi2(runs * dof).ppf([(1 - confidence) / 2, (1 + confidence) / 2])
     return float(lo / runs), float(hi / runs)
 
@@ -247,14 +434,33 @@ def nees_bounds(runs, dof, confidence=0.95):
 
 @dataclass
 class Evaluation:
-    omega: list
+    """The kf-eval result.
+
+    Attributes
+    ----------
+    omega : list of float
+        Wave frequencies, rad/s.
+    horizons : numpy.ndarray
+        Horizons, s.
+    nees : dict
+        The truth-model filter's NEES, pooled over omegas.
+    forecast : list of dict
+        Rows {model, omega_rad_per_s, horizon_s, roll_rms_rad, ...}.
+    estimation : list of dict
+        Rows {model, omega_rad_per_s, roll_rms_rad, yaw_rms_rad, ...}.
+    meta : dict
+        What the evaluation rests on.
+    """
+
+    omega: list[float]
     horizons: np.ndarray
     nees: dict                               # the truth-model filter, pooled over omegas
     forecast: list = field(default_factory=list)    # rows {model, omega_rad_per_s, horizon_s, roll_rms_rad, ...}
     estimation: list = field(default_factory=list)  # rows {model, omega_rad_per_s, roll_rms_rad, yaw_rms_rad, ...}
     meta: dict = field(default_factory=dict)
 
-    def to_json(self):
+    def to_json(self) -> dict:
+        """The JSON document of ``rollyaw kf-eval`` (units in the keys)."""
         return {'nees': self.nees, 'forecast': self.forecast, 'estimation': self.estimation, 'meta': self.meta}
 
 
@@ -269,10 +475,53 @@ def _check_horizons(horizons, rate):
     return h, idx.astype(int)
 
 
-def evaluate(vessel, omegas, amplitude=0.5, config=None, duration=300.0, rate=10.0, runs=10, seed=0,
-             burn_in=60.0, horizons=DEFAULT_HORIZONS, forecast_every=1.0, truth_case='full',
-             models=FILTER_MODELS):
-    """The kf-eval Monte Carlo over each wave frequency in ``omegas``; see the module docstring."""
+def evaluate(vessel: Vessel, omegas: Sequence[float], amplitude: float = 0.5,
+             config: GroupFilterConfig | None = None, duration: float = 300.0, rate: float = 10.0, runs: int = 10,
+             seed: int = 0, burn_in: float = 60.0, horizons: ArrayLike = DEFAULT_HORIZONS,
+             forecast_every: float = 1.0, truth_case: str = 'full', models: Sequence[str] = FILTER_MODELS
+             ) -> Evaluation:
+    """The kf-eval Monte Carlo over each wave frequency in ``omegas``; see the module docstring.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    omegas : sequence of float
+        Wave frequencies, rad/s.
+    amplitude : float
+        Wave amplitude, m.
+    config : GroupFilterConfig or None
+        The filter's settings (None: the defaults).
+    duration : float
+        Record length, s.
+    rate : float
+        IMU rate, Hz.
+    runs : int
+        Realizations, >= 1.
+    seed : int
+        Seed.
+    burn_in : float
+        Time before scoring, s.
+    horizons : array_like
+        Horizons, s, multiples of the IMU period.
+    forecast_every : float
+        Time between forecast origins, s.
+    truth_case : str
+        The truth's group-model case.
+    models : sequence of str
+        Filter labels.
+
+    Returns
+    -------
+    Evaluation
+        The result.
+
+    Raises
+    ------
+    InputError
+        For a duration, IMU rate or forecast interval not > 0, runs < 1, a burn-in outside [0, duration), no forecast
+        origin, or horizons that are not finite multiples of the IMU period.
+    """
     config = (config if config is not None else GroupFilterConfig()).validated()
     for name, value in (('duration', duration), ('imu rate', rate), ('forecast interval', forecast_every)):
         if not math.isfinite(value) or value <= 0:

@@ -21,7 +21,9 @@ from __future__ import annotations
 
 import math
 import zlib
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +36,9 @@ from ..io.progress import progress_bar
 from ..truth.rk4_truth import Scenario, TruthRun, simulate
 from .arpredict import forecasts_at as ar_forecasts_at
 from .blp import leave_one_out
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 QZ = 0.10     # quadratic roll damping of the non-linear truths: 0.10 of critical at 10 deg (the issue-11 vessel)
 SCENARIOS = {s.name: s for s in (
@@ -61,16 +66,43 @@ BLP_RUNS = 12        # at least this many training realizations for the best lin
 
 @dataclass
 class ScenarioResult:
+    """One scenario's evaluation.
+
+    Attributes
+    ----------
+    name : str
+        The scenario.
+    horizons : numpy.ndarray
+        Horizons, s.
+    rows : list of dict
+        Per predictor: metrics (units in the keys).
+    curves : list of dict
+        Per predictor and horizon: roll/yaw forecast RMS, rad.
+    info : dict
+        What the truth used.
+    """
+
     name: str
     horizons: np.ndarray
-    rows: list = field(default_factory=list)       # per predictor: metrics
-    curves: list = field(default_factory=list)     # per predictor and horizon: roll/yaw forecast RMS
+    rows: list[dict] = field(default_factory=list)  # per predictor: metrics
+    curves: list[dict] = field(default_factory=list)  # per predictor and horizon: roll/yaw forecast RMS
     info: dict = field(default_factory=dict)
 
 
-def told_sea(sc, t):
-    """The sea state a scenario's inputs tell the filter at ``t`` s (:meth:`Scenario.told` as a RegularWave or
-    a SpectralSea).
+def told_sea(sc: Scenario, t: float) -> RegularWave | SpectralSea:
+    """The sea state a scenario's inputs tell the filter at ``t``.
+
+    Parameters
+    ----------
+    sc : Scenario
+        The scenario.
+    t : float
+        Time, s.
+
+    Returns
+    -------
+    RegularWave or SpectralSea
+        :meth:`~rollyaw_ros.truth.rk4_truth.Scenario.told` as a sea-state type.
     """
     kind, *numbers = sc.told(t)
     return RegularWave(*numbers) if kind == 'regular' else SpectralSea(*numbers)
@@ -167,13 +199,54 @@ def _imu_noise(configs):
     return noise.pop()
 
 
-def evaluate_scenario(vessel, sc, configs=None, runs=20, duration=600.0, rate=10.0, seed=0, burn_in=60.0,
-                      horizons=(0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0), forecast_every=1.0,
-                      filters=('spectral',), progress=None, blp_runs=BLP_RUNS, imu_every=1):
-    """One scenario: truth, each filter, the baselines; see the module docstring. ``configs``: {filter kind:
-    its configuration} (a kind left out runs on its defaults); the truth's IMU noise is their roll_sigma and
-    yaw_sigma. ``imu_every``: the truth is integrated at ``rate`` Hz and the IMU reports every ``imu_every``-th
-    sample (a 1 Hz IMU on the same 10 Hz truth).
+def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None, runs: int = 20,
+                      duration: float = 600.0, rate: float = 10.0, seed: int = 0, burn_in: float = 60.0,
+                      horizons: Sequence[float] = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0), forecast_every: float = 1.0,
+                      filters: Sequence[str] = ('spectral',), progress: Callable[[int], object] | None = None,
+                      blp_runs: int = BLP_RUNS, imu_every: int = 1) -> ScenarioResult:
+    """One scenario: truth, each filter, the baselines; see the module docstring.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sc : Scenario
+        The scenario.
+    configs : dict or None
+        {filter kind: its configuration} (a kind left out runs on its defaults); the truth's IMU noise is their
+        roll_sigma and yaw_sigma.
+    runs : int
+        Realizations.
+    duration : float
+        Record length, s.
+    rate : float
+        The truth's sample rate, Hz.
+    seed : int
+        Seed.
+    burn_in : float
+        Time before scoring, s.
+    horizons : sequence of float
+        Horizons, s.
+    forecast_every : float
+        Time between forecast origins, s.
+    filters : sequence of str
+        Filter kinds.
+    progress : callable or None
+        Called with 1 per filter run.
+    blp_runs : int
+        At least this many training realizations for the best linear predictor.
+    imu_every : int
+        The IMU reports every ``imu_every``-th truth sample (a 1 Hz IMU on the same 10 Hz truth).
+
+    Returns
+    -------
+    ScenarioResult
+        Rows and curves.
+
+    Raises
+    ------
+    InputError
+        When the filters compared do not share roll_sigma and yaw_sigma.
     """
     configs = {kind: (configs or {}).get(kind) or config_for('spectral' if kind in MEASURED_KINDS else kind)
                for kind in filters}
@@ -253,7 +326,34 @@ def evaluate_scenario(vessel, sc, configs=None, runs=20, duration=600.0, rate=10
     return res
 
 
-def simulate_scenario(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sigma, every):
+def simulate_scenario(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: int,
+                      rng: np.random.Generator, roll_sigma: float, yaw_sigma: float, every: int) -> TruthRun:
+    """The truth of ``sc`` at ``rate``, kept every ``every``-th sample.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sc : Scenario
+        The scenario.
+    duration : float
+        Record length, s.
+    rate : float
+        Integration sample rate, Hz.
+    runs : int
+        Realizations.
+    rng : numpy.random.Generator
+        The random source.
+    roll_sigma, yaw_sigma : float
+        IMU noise standard deviations, rad.
+    every : int
+        Decimation.
+
+    Returns
+    -------
+    TruthRun
+        Truth and measurements, rad.
+    """
     truth = simulate(vessel, sc, duration, rate, runs, rng, roll_sigma, yaw_sigma)
     if every == 1:
         return truth
@@ -266,8 +366,24 @@ SCENARIO_CLASSES = {'regular': 'regular seas (linear truth)', 'irregular': 'JONS
                     'informed': 'an irregular sea told to the filter as a regular wave (peak, Hs/2): the node today'}
 
 
-def select(names):
-    """Scenario objects for a comma list of names, class names (regular, irregular, robust) or 'all'."""
+def select(names: str) -> list[Scenario]:
+    """Scenario objects for a comma list of names, class names (regular, irregular, robust) or 'all'.
+
+    Parameters
+    ----------
+    names : str
+        The list.
+
+    Returns
+    -------
+    list of Scenario
+        Each once, in order.
+
+    Raises
+    ------
+    InputError
+        For an unknown name.
+    """
     out = []
     for name in [n.strip() for n in names.split(',') if n.strip()]:
         if name == 'all':
@@ -287,10 +403,37 @@ def select(names):
     return uniq
 
 
-def evaluate_scenarios(vessel, scenarios, configs=None, runs=20, duration=600.0, seed=0, filters=('spectral',),
-                       horizons=(0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0), show_progress=None):
-    """Every scenario in turn, with a progress bar over filter runs on stderr (``show_progress``: True, False
-    or None, only when stderr is a terminal; :func:`rollyaw_ros.io.progress.progress_bar`); a JSON-ready dict.
+def evaluate_scenarios(vessel: Vessel, scenarios: Sequence[Scenario], configs: dict | None = None, runs: int = 20,
+                       duration: float = 600.0, seed: int = 0, filters: Sequence[str] = ('spectral',),
+                       horizons: Sequence[float] = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0),
+                       show_progress: bool | None = None) -> dict:
+    """Every scenario in turn, with a progress bar over filter runs on stderr; a JSON-ready dict.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    scenarios : sequence of Scenario
+        The scenarios.
+    configs : dict or None
+        {filter kind: configuration}.
+    runs : int
+        Realizations per scenario.
+    duration : float
+        Record length, s.
+    seed : int
+        Seed.
+    filters : sequence of str
+        Filter kinds.
+    horizons : sequence of float
+        Horizons, s.
+    show_progress : bool or None
+        The bar: True, False or None, only when stderr is a terminal (:func:`rollyaw_ros.io.progress.progress_bar`).
+
+    Returns
+    -------
+    dict
+        {'scenarios': rows, 'forecast': curves, 'meta': ...}, units in the keys.
     """
     rows, curves, info = [], [], {}
     with progress_bar('kf-eval scenarios', len(scenarios) * runs * len(filters), show_progress, unit='runs') as bar:
