@@ -22,8 +22,10 @@ it uses the same vessel data and the core's RAO.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.linalg import expm
 
 from ..core.damping import equivalent_vessel, quadratic_coefficient
@@ -34,6 +36,11 @@ from ..core.response_spectra import RollYawResponse, SpectralGrid
 from ..core.seastate import RegularWave
 from ..core.timedomain import augmented, make_forcing, steady_state
 
+if TYPE_CHECKING:
+    from ..core.groups import ReducedModel
+    from ..core.seastate import SpectralSea, TabulatedSpectrum
+    from ..core.vessel import Vessel
+
 MAX_STEP = 0.05          # s, longest RK4 step of the nonlinear paths
 MIN_COMPONENTS = 100
 
@@ -41,11 +48,25 @@ MIN_COMPONENTS = 100
 class FrozenShip:
     """M x'' + B x' + C x + [B44q |x4'| x4', 0] = u(t) on y = [X4, X4', X6, X6'], coefficients at omega_ref.
 
-    M = M + A(omega_ref), B = B(omega_ref) with ``extra_b44`` (kg m^2/s) added to B44, C = diag(C44, 0).
+    M = M + A(omega_ref), B = B(omega_ref) with ``extra_b44`` added to B44, C = diag(C44, 0).
     Vectorized: y has shape (..., 4) and u (..., 2) (N m).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    omega_ref : float
+        Frequency of the frozen coefficients, rad/s.
+    b44q : float or None
+        Quadratic roll damping, N m s^2 (None: the vessel's).
+    extra_b44 : float
+        Linear roll damping added to B44, kg m^2/s.
+    out_of_range : str
+        'error' or 'clamp' for ``omega_ref`` outside the table.
     """
 
-    def __init__(self, vessel, omega_ref, b44q=None, extra_b44=0.0, out_of_range='error'):
+    def __init__(self, vessel: Vessel, omega_ref: float, b44q: float | None = None, extra_b44: float = 0.0,
+                 out_of_range: str = 'error') -> None:
         coef = vessel.coefficients(np.atleast_1d(float(omega_ref)), out_of_range=out_of_range)
         mass, damp, restoring = (m[0] for m in coef.matrices())
         damp = damp.copy()
@@ -57,7 +78,21 @@ class FrozenShip:
         self.b44q = quadratic_coefficient(vessel) if b44q is None else float(b44q)
         self.F = np.array([complex(coef.F4[0]), complex(coef.F6[0])])
 
-    def derivative(self, y, u):
+    def derivative(self, y: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """dy/dt of the frozen equations.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            (..., 4) state [X4 rad, X4' rad/s, X6 rad, X6' rad/s].
+        u : numpy.ndarray
+            (..., 2) roll and yaw moments, N m.
+
+        Returns
+        -------
+        numpy.ndarray
+            (..., 4), per s.
+        """
         x, v = y[..., 0::2], y[..., 1::2]
         force = u - v @ self.damping.T - x @ self.restoring.T
         force[..., 0] -= self.b44q * np.abs(v[..., 0]) * v[..., 0]
@@ -66,8 +101,23 @@ class FrozenShip:
         out[..., 0::2], out[..., 1::2] = v, acc
         return out
 
-    def rk4(self, y, dt, u0, uh, u1):
-        """One classical Runge-Kutta step of ``dt`` s with the forcing at t, t + dt/2 and t + dt."""
+    def rk4(self, y: np.ndarray, dt: float, u0: np.ndarray, uh: np.ndarray, u1: np.ndarray) -> np.ndarray:
+        """One classical Runge-Kutta step of ``dt`` with the forcing at t, t + dt/2 and t + dt.
+
+        Parameters
+        ----------
+        y : numpy.ndarray
+            (..., 4) state.
+        dt : float
+            Step, s.
+        u0, uh, u1 : numpy.ndarray
+            (..., 2) moments at t, t + dt/2, t + dt, N m.
+
+        Returns
+        -------
+        numpy.ndarray
+            The state after the step.
+        """
         k1 = self.derivative(y, u0)
         k2 = self.derivative(y + 0.5 * dt * k1, uh)
         k3 = self.derivative(y + 0.5 * dt * k2, uh)
@@ -84,9 +134,16 @@ class SeaSimulator:
     at rest), given by :meth:`start`; without it the first :meth:`step` starts from rest. With quadratic
     damping the start is the harmonic-linearization steady state (the periodic solution to within its
     higher harmonics, which then settle).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    max_step : float
+        Largest integration step, s.
     """
 
-    def __init__(self, vessel, max_step=MAX_STEP):
+    def __init__(self, vessel: Vessel, max_step: float = MAX_STEP) -> None:
         self.vessel = vessel
         self.nonlinear = quadratic_coefficient(vessel) > 0
         self.max_step = float(max_step)
@@ -96,19 +153,56 @@ class SeaSimulator:
         self._ship = None
 
     @staticmethod
-    def steady_state(model, amplitude):
-        """Real state x(0) = Re(Xs) of the periodic forced response to D cos(omega t) (phase 0)."""
+    def steady_state(model: ReducedModel, amplitude: float) -> np.ndarray:
+        """Real state x(0) = Re(Xs) of the periodic forced response to D cos(omega t) (phase 0).
+
+        Parameters
+        ----------
+        model : ReducedModel
+            The group model at the wave frequency.
+        amplitude : float
+            Wave amplitude D, m.
+
+        Returns
+        -------
+        numpy.ndarray
+            The state, rad and rad/s.
+        """
         return steady_state(model, make_forcing(model, 'harmonic', amplitude)).real
 
-    def start(self, omega, amplitude):
-        """Put the ship in the steady state of a wave of ``omega`` rad/s and ``amplitude`` m, phase 0."""
+    def start(self, omega: float, amplitude: float) -> None:
+        """Put the ship in the steady state of a wave of ``omega`` and ``amplitude``, phase 0.
+
+        Parameters
+        ----------
+        omega : float
+            Wave frequency, rad/s.
+        amplitude : float
+            Wave amplitude, m.
+        """
         vessel = self.vessel
         if self.nonlinear:
             vessel, _ = equivalent_vessel(vessel, RegularWave(omega, amplitude))
         self.z = np.concatenate([self.steady_state(group_model(vessel, omega, case='full'), amplitude),
                                  [1.0, 0.0]])
 
-    def step(self, omega, amplitude, dt):
+    def step(self, omega: float, amplitude: float, dt: float) -> np.ndarray:
+        """Advance by ``dt`` under the wave of ``omega`` and ``amplitude`` (phase continuous).
+
+        Parameters
+        ----------
+        omega : float
+            Wave frequency, rad/s.
+        amplitude : float
+            Wave amplitude, m.
+        dt : float
+            Time step, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            [X4, X4', X6, X6'] (rad, rad/s).
+        """
         if self.nonlinear:
             return self._step_nonlinear(omega, amplitude, dt)
         key = (round(omega, 9), amplitude, dt)
@@ -143,10 +237,33 @@ class SeaSimulator:
         return self.z[:4]
 
 
-def wave_components(sea, lo, hi, n, rng):
-    """(omega rad/s, amplitude m, phase rad) of ``n`` components over [lo, hi]: equal bins of width
-    dw = (hi - lo)/n, one frequency drawn uniformly in each (no repeat period), amplitude sqrt(2 S dw),
-    phase uniform in [0, 2 pi).
+def wave_components(sea: SpectralSea | TabulatedSpectrum, lo: float, hi: float, n: int, rng: np.random.Generator
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``n`` random-frequency wave components of ``sea`` over [lo, hi].
+
+    Equal bins of width dw = (hi - lo)/n, one frequency drawn uniformly in each (no repeat period), amplitude
+    sqrt(2 S dw), phase uniform in [0, 2 pi).
+
+    Parameters
+    ----------
+    sea : SpectralSea or TabulatedSpectrum
+        The sea.
+    lo, hi : float
+        The band, rad/s.
+    n : int
+        Components.
+    rng : numpy.random.Generator
+        The random source.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (omega rad/s, amplitude m, phase rad).
+
+    Raises
+    ------
+    InputError
+        For fewer than MIN_COMPONENTS components.
     """
     if n < MIN_COMPONENTS:
         raise InputError(f'an irregular sea needs at least {MIN_COMPONENTS} components, got {n}')
@@ -159,13 +276,31 @@ def wave_components(sea, lo, hi, n, rng):
 class IrregularSeaSimulator:
     """The ship in an irregular (spectral) sea, :attr:`t` from 0 (see the module docstring).
 
-    ``sea``: a :class:`~rollyaw_ros.core.seastate.SpectralSea` or
-    :class:`~rollyaw_ros.core.seastate.TabulatedSpectrum`; components only inside the vessel's table
-    (the part of the wave energy outside is in :attr:`outside_fraction`). :meth:`step` advances by ``dt``
-    and returns [X4, X4', X6, X6'] (rad, rad/s); :meth:`elevation` is the simulated wave at the origin.
+    Components only inside the vessel's table (the part of the wave energy outside is in
+    :attr:`outside_fraction`). :meth:`step` advances by ``dt`` and returns [X4, X4', X6, X6'] (rad, rad/s);
+    :meth:`elevation` is the simulated wave at the origin.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sea : SpectralSea or TabulatedSpectrum
+        A :class:`~rollyaw_ros.core.seastate.SpectralSea` or :class:`~rollyaw_ros.core.seastate.TabulatedSpectrum`.
+    n_components : int
+        Wave components.
+    seed : int
+        Seed of the components.
+    max_step : float
+        Largest integration step, s.
+
+    Raises
+    ------
+    InputError
+        For fewer than MIN_COMPONENTS components.
     """
 
-    def __init__(self, vessel, sea, n_components=200, seed=0, max_step=MAX_STEP):
+    def __init__(self, vessel: Vessel, sea: SpectralSea | TabulatedSpectrum, n_components: int = 200, seed: int = 0,
+                 max_step: float = MAX_STEP) -> None:
         self.vessel = vessel
         self.sea = sea
         self.max_step = float(max_step)
@@ -192,21 +327,56 @@ class IrregularSeaSimulator:
         self.t = 0.0
         self.d = np.zeros(4)
 
-    def linear_state(self, t):
-        """x_eq at times ``t`` (s): array t.shape + (4,)."""
+    def linear_state(self, t: ArrayLike) -> np.ndarray:
+        """x_eq at times ``t``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            t.shape + (4,), rad and rad/s.
+        """
         t = np.asarray(t, dtype=float)
         e = np.exp(1j * np.multiply.outer(t, self.omega))
         return (e @ self._c.T).real
 
-    def elevation(self, t):
-        """Wave elevation at the origin from the simulated components, m."""
+    def elevation(self, t: ArrayLike) -> np.ndarray:
+        """Wave elevation at the origin from the simulated components.
+
+        Parameters
+        ----------
+        t : array_like
+            Times, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            Elevation, m, the shape of ``t``.
+        """
         t = np.asarray(t, dtype=float)
         return (self.amplitude * np.cos(np.multiply.outer(t, self.omega) + self.phase)).sum(axis=-1)
 
-    def state(self):
+    def state(self) -> np.ndarray:
+        """[X4, X4', X6, X6'] now (rad, rad/s)."""
         return self.linear_state(self.t) + self.d
 
-    def step(self, dt):
+    def step(self, dt: float) -> np.ndarray:
+        """Advance by ``dt``.
+
+        Parameters
+        ----------
+        dt : float
+            Time step, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            [X4, X4', X6, X6'] (rad, rad/s).
+        """
         dt = float(dt)
         if self._ship is not None:
             n = max(1, int(math.ceil(dt / self.max_step - 1e-9)))

@@ -19,17 +19,46 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from ..core.rao import coupled_rao
 from .model_simulation import FrozenShip
 
+if TYPE_CHECKING:
+    from ..core.seastate import SpectralSea, TabulatedSpectrum
+    from ..core.vessel import Vessel
 
-def fft_components(vessel, sea, duration, dt):
-    """(omega, amplitude, indices) of the FFT-grid components inside the vessel table for a record of
-    ``duration`` s sampled every ``dt`` s (the table must lie below the Nyquist frequency pi/dt).
+
+def fft_components(vessel: Vessel, sea: SpectralSea | TabulatedSpectrum, duration: float, dt: float
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The FFT-grid wave components inside the vessel table for a record of ``duration`` sampled every ``dt``.
+
+    The table must lie below the Nyquist frequency pi/dt.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sea : SpectralSea or TabulatedSpectrum
+        The sea.
+    duration : float
+        Record length, s.
+    dt : float
+        Sample interval, s.
+
+    Returns
+    -------
+    tuple
+        (omega rad/s, amplitude m, FFT indices, samples n).
+
+    Raises
+    ------
+    InputError
+        When the Nyquist frequency is below the table end.
     """
     n = int(round(duration / dt))
     dw = 2.0 * math.pi / (n * dt)
@@ -48,13 +77,37 @@ def _synthesize(n, k, coeffs):
     return np.fft.irfft(spec, n=n, axis=-1) * (n / 2.0)
 
 
-def linear_records(vessel, sea, duration, dt, realizations=1, seed=0, random_amplitudes=False):
-    """(t, roll, roll rate, yaw) of the linear system, arrays (realizations, n) in s, rad, rad/s, rad.
+def linear_records(vessel: Vessel, sea: SpectralSea | TabulatedSpectrum, duration: float, dt: float,
+                   realizations: int = 1, seed: int = 0, random_amplitudes: bool = False
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(t, roll, roll rate, yaw) records of the linear system.
 
     Deterministic amplitudes sqrt(2 S dw) with random phases (the usual wave synthesis: the variance of a
     record is then the discrete sum, by Parseval), or with ``random_amplitudes`` complex Gaussian
     coefficients of the same mean square (Rayleigh amplitudes: a Gaussian process, whose record variance
     scatters like a real measurement's).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sea : SpectralSea or TabulatedSpectrum
+        The sea.
+    duration : float
+        Record length, s.
+    dt : float
+        Sample interval, s.
+    realizations : int
+        Records.
+    seed : int
+        Seed.
+    random_amplitudes : bool
+        Rayleigh amplitudes instead of deterministic ones.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        t (n,) s; roll, roll rate, yaw (realizations, n) in rad, rad/s, rad.
     """
     omega, amp, k, n = fft_components(vessel, sea, duration, dt)
     z4, z6 = coupled_rao(vessel.coefficients(omega))
@@ -70,10 +123,37 @@ def linear_records(vessel, sea, duration, dt, realizations=1, seed=0, random_amp
     return dt * np.arange(n), roll, rate, yaw
 
 
-def nonlinear_records(vessel, sea, duration, dt, realizations, seed=0, transient=300.0, omega_ref=None):
-    """(t, roll, roll rate) of the nonlinear equations (true quadratic damping), frozen at ``omega_ref``
-    (default the table middle), RK4 with step ``dt`` from rest; arrays (realizations, n) over the last
-    ``duration`` s, which is exactly one period of the forcing (components on the FFT grid of ``duration``).
+def nonlinear_records(vessel: Vessel, sea: SpectralSea | TabulatedSpectrum, duration: float, dt: float,
+                      realizations: int, seed: int = 0, transient: float = 300.0, omega_ref: float | None = None
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, roll, roll rate) of the nonlinear equations (true quadratic damping), frozen at ``omega_ref``.
+
+    RK4 with step ``dt`` from rest; the records are the last ``duration`` s, which is exactly one period of the
+    forcing (components on the FFT grid of ``duration``).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    sea : SpectralSea or TabulatedSpectrum
+        The sea.
+    duration : float
+        Record length, s.
+    dt : float
+        RK4 step and sample interval, s.
+    realizations : int
+        Records.
+    seed : int
+        Seed.
+    transient : float
+        Time simulated before the record, s.
+    omega_ref : float or None
+        Frequency of the frozen coefficients, rad/s (None: the table middle).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        t (n,) s; roll and roll rate (realizations, n) in rad and rad/s.
     """
     lo, hi = vessel.omega_range
     ship = FrozenShip(vessel, 0.5 * (lo + hi) if omega_ref is None else omega_ref)
@@ -97,6 +177,24 @@ def nonlinear_records(vessel, sea, duration, dt, realizations, seed=0, transient
 
 @dataclass(frozen=True)
 class RecordStatistics:
+    """Sample statistics of roll records.
+
+    Attributes
+    ----------
+    m0 : float
+        Sample variance of roll about its mean, rad^2.
+    m2 : float
+        Sample variance of the roll rate, rad^2/s^2.
+    levels : numpy.ndarray
+        Levels, rad.
+    upcrossing_rate : numpy.ndarray
+        Counted upcrossings of each level per unit time, 1/s.
+    upcrossings : numpy.ndarray
+        Counts.
+    duration : float
+        Total time counted, s.
+    """
+
     m0: float                 # rad^2, sample variance of roll about its mean
     m2: float                 # rad^2/s^2, sample variance of the roll rate
     levels: np.ndarray        # rad
@@ -105,8 +203,25 @@ class RecordStatistics:
     duration: float           # s, total time counted
 
 
-def record_statistics(t, roll, rate, levels):
-    """Sample m0, m2 and counted upcrossing rates of ``levels`` (rad) over every record (rows)."""
+def record_statistics(t: np.ndarray, roll: np.ndarray, rate: np.ndarray, levels: ArrayLike) -> RecordStatistics:
+    """Sample m0, m2 and counted upcrossing rates of ``levels`` over every record (rows).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times, s.
+    roll : numpy.ndarray
+        (records, n) roll, rad.
+    rate : numpy.ndarray
+        (records, n) roll rate, rad/s.
+    levels : array_like
+        Levels, rad.
+
+    Returns
+    -------
+    RecordStatistics
+        The statistics.
+    """
     roll = np.atleast_2d(roll)
     rate = np.atleast_2d(rate)
     dt = float(t[1] - t[0])
