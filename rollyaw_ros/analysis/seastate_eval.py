@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,6 +32,10 @@ from ..identification.sea_state_estimator import without_spectra
 from ..identification.stability import verdict
 from ..truth.periodic_truth import simulate_periodic
 from ..truth.rk4_truth import Scenario, simulate
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..identification.result import SeaStateEstimate
 
 # 'quadratic' integrates in time with constant coefficients (truth/rk4_truth.py); 'quadratic-fd' is the periodic
 # steady state with the table's frequency-dependent coefficients (truth/periodic_truth.py). Seed offsets per
@@ -51,6 +57,42 @@ DERIVED = {'composite': 'whittle', 'transfer': 'transfer', 'combined': 'combined
 
 @dataclass
 class EvalConfig:
+    """The cases of the sea-state and GM evaluation (module docstring).
+
+    Attributes
+    ----------
+    seeds : int
+        Realizations per case.
+    duration : float
+        Record length, s.
+    rate : float
+        IMU rate, Hz.
+    imu_sigma : float
+        IMU noise on roll and yaw, rad.
+    components : int
+        Wave components of the truth.
+    gamma : float
+        JONSWAP peak enhancement, dimensionless.
+    seed : int
+        Base seed.
+    hs : tuple of float
+        Significant wave heights of the sea-state cases, m.
+    tp : tuple of float
+        Peak periods of the sea-state cases, s.
+    gm_factors : tuple of float
+        True GM / the file's GM of the GM cases, dimensionless.
+    gm_seas : tuple of (float, float)
+        (Hs m, Tp s) of the GM cases.
+    truths : tuple of str
+        Keys of :data:`TRUTHS`.
+    sea_methods, gm_methods : tuple of str
+        Keys of :data:`METHODS` (and :data:`DERIVED` for GM).
+    gm_only : bool
+        Skip the sea-state cases (the GM cases keep their seeds).
+    ships : tuple
+        Other ships (issue 23): (name, vessel, hs m, tp s) cases, see :func:`other_ships`.
+    """
+
     seeds: int = 20
     duration: float = 1200.0
     rate: float = 2.0
@@ -58,13 +100,13 @@ class EvalConfig:
     components: int = 200
     gamma: float = 3.3
     seed: int = 13
-    hs: tuple = (1.0, 2.5, 4.0)
-    tp: tuple = (7.0, 10.0, 14.0)
-    gm_factors: tuple = (0.8, 0.9, 1.0, 1.1)
-    gm_seas: tuple = ((1.5, 9.0), (3.0, 11.0))
-    truths: tuple = ('linear', 'quadratic')
-    sea_methods: tuple = ('composite',)
-    gm_methods: tuple = ('composite', 'bivariate')
+    hs: tuple[float, ...] = (1.0, 2.5, 4.0)
+    tp: tuple[float, ...] = (7.0, 10.0, 14.0)
+    gm_factors: tuple[float, ...] = (0.8, 0.9, 1.0, 1.1)
+    gm_seas: tuple[tuple[float, float], ...] = ((1.5, 9.0), (3.0, 11.0))
+    truths: tuple[str, ...] = ('linear', 'quadratic')
+    sea_methods: tuple[str, ...] = ('composite',)
+    gm_methods: tuple[str, ...] = ('composite', 'bivariate')
     gm_only: bool = False       # skip the sea-state cases (the GM cases keep their seeds)
     ships: tuple = field(default=())    # other ships (issue 23): (name, vessel, hs, tp) cases, see other_ships()
 
@@ -128,7 +170,26 @@ def _cover(err, sig, k):
     return float(np.mean(np.abs(err[ok]) <= k * sig[ok])) if ok.any() else math.nan
 
 
-def sea_row(truth, method, hs, tp, results):
+def sea_row(truth: str, method: str, hs: float, tp: float, results: Sequence[tuple[SeaStateEstimate, dict]]
+            ) -> dict[str, object]:
+    """The sea-state row of one case: median errors, sigma coverage, valid share and the baselines.
+
+    Parameters
+    ----------
+    truth, method : str
+        The truth and the estimator method.
+    hs : float
+        Nominal significant wave height, m.
+    tp : float
+        Peak period, s.
+    results : sequence of (SeaStateEstimate, dict)
+        Per realization the estimate and its baselines ({'hs' m, 'tp' s, 'gm' m}).
+
+    Returns
+    -------
+    dict
+        The row: relative errors and fractions dimensionless, the rest with units in the keys.
+    """
     valid = [e.valid for e, _ in results]
     est = [(e, b) for e, b in results if e.valid]
     tp_err = [(e.tp_s - tp) / tp for e, _ in est]
@@ -144,7 +205,35 @@ def sea_row(truth, method, hs, tp, results):
             'reasons': sorted({e.reason.split(':')[0] for e, _ in results if not e.valid})}
 
 
-def gm_row(truth, method, hs, tp, factor, gm_file, results, ship='', wn_true=math.nan):
+def gm_row(truth: str, method: str, hs: float, tp: float, factor: float, gm_file: float,
+           results: Sequence[tuple[SeaStateEstimate, dict]], ship: str = '', wn_true: float = math.nan
+           ) -> dict[str, object]:
+    """The GM row of one case: median errors, verdict rates, sigma coverage and the baselines.
+
+    Parameters
+    ----------
+    truth, method : str
+        The truth and the estimator method.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    factor : float
+        True GM / the file's GM, dimensionless.
+    gm_file : float
+        The vessel file's GM, m.
+    results : sequence of (SeaStateEstimate, dict)
+        Per realization the estimate and its baselines.
+    ship : str
+        The ship's name (other ships).
+    wn_true : float
+        The true roll natural frequency, rad/s.
+
+    Returns
+    -------
+    dict
+        The row: relative errors and fractions dimensionless, the rest with units in the keys.
+    """
     gm_true = gm_file * factor
     fitted = [e for e, _ in results if math.isfinite(e.gm_m)]
     err = [(e.gm_m - gm_true) / gm_true for e in fitted]
@@ -166,10 +255,24 @@ def gm_row(truth, method, hs, tp, factor, gm_file, results, ship='', wn_true=mat
             'gm_err_peak': _median_abs([(b['gm'] - gm_true) / gm_true for _, b in results])}
 
 
-def froude_scaled(vessel, length):
-    """The vessel Froude-scaled to ``length`` m (lambda = length / L): lengths x lambda, masses x lambda^3,
-    inertias and added inertias x lambda^5, damping x lambda^4.5, moments per m of wave x lambda^3, frequencies
-    x lambda^-0.5 (the quadratic roll damping B44q, kg m^2, x lambda^5), the GM x lambda.
+def froude_scaled(vessel: Vessel, length: float) -> Vessel:
+    """The vessel Froude-scaled to ``length`` (lambda = length / L).
+
+    Lengths x lambda, masses x lambda^3, inertias and added inertias x lambda^5, damping x lambda^4.5, moments
+    per m of wave x lambda^3, frequencies x lambda^-0.5 (the quadratic roll damping B44q, kg m^2, x lambda^5),
+    the GM x lambda.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    length : float
+        The new length, m.
+
+    Returns
+    -------
+    Vessel
+        The scaled vessel.
     """
     lam = float(length) / vessel.length
     table = {k: np.asarray(v, dtype=float) * (lam ** 5 if k.startswith('A') else lam ** 4.5)
@@ -186,16 +289,40 @@ def froude_scaled(vessel, length):
                                F6=vessel.F6 * lam ** 3, viscous=viscous)
 
 
-def with_roll_period(vessel, period):
-    """The vessel with the GM that puts its undamped roll natural period at ``period`` s (same hull)."""
+def with_roll_period(vessel: Vessel, period: float) -> Vessel:
+    """The vessel with the GM that puts its undamped roll natural period at ``period`` (same hull).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    period : float
+        Roll natural period, s.
+
+    Returns
+    -------
+    Vessel
+        The vessel with the new GM.
+    """
     from ..identification.response_model import NaturalFrequency
     f = NaturalFrequency(vessel).factor(2.0 * math.pi / period)
     return dataclasses.replace(vessel, name=f'{vessel.name}, GM for a {period:g} s roll period', gm=vessel.gm * f)
 
 
-def other_ships(vessel):
-    """(name, vessel, hs, tp) of the issue-23 ships: the vessel at 60 m and 250 m (Froude), and at 150 m with the
-    GM of a 15 s roll period; seas scaled with the ship (Tp x sqrt(lambda), Hs x lambda) from Hs 3 m, Tp 10 s.
+def other_ships(vessel: Vessel) -> tuple[tuple[str, Vessel, float, float], ...]:
+    """The issue-23 ships: the vessel at 60 m and 250 m (Froude), and at 150 m with the GM of a 15 s roll period.
+
+    Seas are scaled with the ship (Tp x sqrt(lambda), Hs x lambda) from Hs 3 m, Tp 10 s.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The 150 m vessel.
+
+    Returns
+    -------
+    tuple
+        (name, vessel, hs m, tp s) per ship.
     """
     out = []
     for length in (60.0, 250.0):
@@ -205,9 +332,33 @@ def other_ships(vessel):
     return tuple(out)
 
 
-def evaluate_ships(cfg, ships, truths, gm_factors=(0.8, 1.0), methods=('auto',), progress=None, estimator_vessel=None):
-    """GM rows of each ship in ``ships`` ((name, vessel, hs, tp)) on each truth, the estimator given the ship's own
-    vessel (or ``estimator_vessel``: a ship the package has no file for).
+def evaluate_ships(cfg: EvalConfig, ships: Sequence[tuple[str, Vessel, float, float]], truths: Sequence[str],
+                   gm_factors: Sequence[float] = (0.8, 1.0), methods: Sequence[str] = ('auto',),
+                   progress: Callable[[str, int, int], object] | None = None, estimator_vessel: Vessel | None = None
+                   ) -> list[dict[str, object]]:
+    """GM rows of each ship on each truth, the estimator given the ship's own vessel.
+
+    Parameters
+    ----------
+    cfg : EvalConfig
+        The evaluation's settings.
+    ships : sequence of tuple
+        (name, vessel, hs m, tp s) per ship (:func:`other_ships`).
+    truths : sequence of str
+        Keys of :data:`TRUTHS`.
+    gm_factors : sequence of float
+        True GM / the file's GM, dimensionless.
+    methods : sequence of str
+        GM methods.
+    progress : callable or None
+        ``progress(case, done, seeds)`` after each realization.
+    estimator_vessel : Vessel or None
+        A vessel for the estimator instead (a ship the package has no file for).
+
+    Returns
+    -------
+    list of dict
+        :func:`gm_row` rows.
     """
     rows = []
     for k, (name, ship, hs, tp) in enumerate(ships):
@@ -227,8 +378,24 @@ def _ship_wn(ship, gm_factor):
     return NaturalFrequency(ship)(gm_factor)
 
 
-def evaluate(vessel, cfg=None, progress=None):
-    """{'sea': rows, 'gm': rows, 'config': ...} (see the module docstring)."""
+def evaluate(vessel: Vessel, cfg: EvalConfig | None = None, progress: Callable[[str, int, int], object] | None = None
+             ) -> dict[str, object]:
+    """Every case of ``cfg`` (see the module docstring).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    cfg : EvalConfig or None
+        The settings (None: the defaults).
+    progress : callable or None
+        ``progress(case, done, seeds)`` after each realization.
+
+    Returns
+    -------
+    dict
+        {'sea': :func:`sea_row` rows, 'gm': :func:`gm_row` rows, 'config': the settings}.
+    """
     cfg = cfg or EvalConfig()
     sea, gm = [], []
     for truth in cfg.truths:
@@ -249,8 +416,19 @@ def evaluate(vessel, cfg=None, progress=None):
     return {'sea': sea, 'gm': gm, 'config': dict(cfg.__dict__)}
 
 
-def summary(result):
-    """Pooled numbers per truth: the done-when's medians and coverages, warning and false-alarm rates."""
+def summary(result: dict[str, object]) -> dict[str, object]:
+    """Pooled numbers per truth: the done-when's medians and coverages, warning and false-alarm rates.
+
+    Parameters
+    ----------
+    result : dict
+        What :func:`evaluate` returned.
+
+    Returns
+    -------
+    dict
+        {truth: pooled numbers}, dimensionless.
+    """
     out = {}
     keys = sorted({(r['truth'], r['method']) for r in result['sea'] + result['gm']})
     for truth, method in keys:
@@ -273,8 +451,19 @@ def _f(x, pct=True):
         f'{100 * x:.1f} %' if pct else f'{x:g}')
 
 
-def markdown(result):
-    """The measured tables as Markdown (docs/seastate.md)."""
+def markdown(result: dict[str, object]) -> str:
+    """The measured tables as Markdown (docs/seastate.md).
+
+    Parameters
+    ----------
+    result : dict
+        What :func:`evaluate` returned.
+
+    Returns
+    -------
+    str
+        Markdown tables.
+    """
     lines = ['| truth | method | Hs m | Tp s | valid | Tp err | Hs err | Tp in 1σ / 2σ | Hs in 1σ / 2σ | '
              'Tp err, roll peak | Hs err, RAO at peak | not valid because |', '|' + '---|' * 12]
     for r in result['sea']:
@@ -294,10 +483,36 @@ def markdown(result):
     return '\n'.join(lines)
 
 
-def evaluate_gm_loss(vessel, cfg, truths=('quadratic', 'quadratic-fd', 'heavy-fd'), seas=((3.0, 9.5),),
-                     gm_factors=(0.8, 1.0), methods=('auto',), progress=None):
-    """GM rows of the issue-23 GM-loss case (GM 4.0 -> 3.2 m, Hs 3 m, Tp 9.5 s: gm_factor 0.8 on the vessel;
-    1.0 for the false alarms) on each truth; seeds [cfg.seed, 2000 + ...], apart from every other case's.
+def evaluate_gm_loss(vessel: Vessel, cfg: EvalConfig, truths: Sequence[str] = ('quadratic', 'quadratic-fd', 'heavy-fd'),
+                     seas: Sequence[tuple[float, float]] = ((3.0, 9.5),), gm_factors: Sequence[float] = (0.8, 1.0),
+                     methods: Sequence[str] = ('auto',), progress: Callable[[str, int, int], object] | None = None
+                     ) -> list[dict[str, object]]:
+    """GM rows of the issue-23 GM-loss case on each truth.
+
+    GM 4.0 -> 3.2 m, Hs 3 m, Tp 9.5 s: gm_factor 0.8 on the vessel; 1.0 for the false alarms; seeds
+    [cfg.seed, 2000 + ...], apart from every other case's.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    cfg : EvalConfig
+        The evaluation's settings.
+    truths : sequence of str
+        Keys of :data:`TRUTHS`.
+    seas : sequence of (float, float)
+        (Hs m, Tp s).
+    gm_factors : sequence of float
+        True GM / the file's GM, dimensionless.
+    methods : sequence of str
+        GM methods.
+    progress : callable or None
+        ``progress(case, done, seeds)`` after each realization.
+
+    Returns
+    -------
+    list of dict
+        :func:`gm_row` rows.
     """
     rows = []
     for a, truth in enumerate(truths):
@@ -310,9 +525,21 @@ def evaluate_gm_loss(vessel, cfg, truths=('quadratic', 'quadratic-fd', 'heavy-fd
     return rows
 
 
-def markdown_gm(rows):
-    """GM rows with the issue-23 columns: the share of decided verdicts (ok / warn) within 10 %, the worst
-    decided error, the natural-frequency error, and the sea state's errors in the same windows.
+def markdown_gm(rows: Sequence[dict[str, object]]) -> str:
+    """GM rows as Markdown with the issue-23 columns.
+
+    The share of decided verdicts (ok / warn) within 10 %, the worst decided error, the natural-frequency
+    error, and the sea state's errors in the same windows.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        :func:`gm_row` rows.
+
+    Returns
+    -------
+    str
+        A Markdown table.
     """
     lines = ['| ship | truth | method | Hs m | Tp s | GM change | valid | Hs err | Tp err | wn err | GM err | '
              'within 5 % | warn | unknown | decided within 10 % | worst decided | GM in 1σ / 2σ |', '|' + '---|' * 17]
@@ -331,12 +558,38 @@ SAMPLINGS = (('10 Hz', 0.1, 0.0, 0.0), ('2 Hz', 0.5, 0.0, 0.0), ('1 Hz', 1.0, 0.
              ('1.3 Hz, jitter +-0.1 s', 1.0 / 1.3, 0.1, 0.0))
 
 
-def evaluate_rates(vessel, cfg, hs=2.5, tp=10.0, gm_factor=0.9, truth='quadratic-fd', samplings=SAMPLINGS,
-                   progress=None):
-    """Issue 23 item 1: one periodic-truth realization per seed sampled every way of ``samplings`` (its harmonics
-    evaluated exactly at each sample time, IMU noise ``cfg.imu_sigma``): per sampling the median |error| of Hs,
-    Tp and GM, the valid share, and the median |difference| from the 2 Hz estimate of the same realization in
-    units of that estimate's sigma.
+def evaluate_rates(vessel: Vessel, cfg: EvalConfig, hs: float = 2.5, tp: float = 10.0, gm_factor: float = 0.9,
+                   truth: str = 'quadratic-fd', samplings: Sequence[tuple[str, float, float, float]] = SAMPLINGS,
+                   progress: Callable[[str, int, int], object] | None = None) -> list[dict[str, object]]:
+    """Issue 23 item 1: one periodic-truth realization per seed sampled every way of ``samplings``.
+
+    Its harmonics are evaluated exactly at each sample time, IMU noise ``cfg.imu_sigma``: per sampling the
+    median |error| of Hs, Tp and GM, the valid share, and the median |difference| from the 2 Hz estimate of the
+    same realization in units of that estimate's sigma.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    cfg : EvalConfig
+        The evaluation's settings.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    gm_factor : float
+        True GM / the file's GM, dimensionless.
+    truth : str
+        A key of :data:`TRUTHS`.
+    samplings : sequence of tuple
+        (name, interval s, jitter s, dropped fraction) of :data:`SAMPLINGS`.
+    progress : callable or None
+        ``progress(case, done, seeds)`` after each realization.
+
+    Returns
+    -------
+    list of dict
+        One row per sampling.
     """
     spec = dict(TRUTHS[truth])
     assert spec.pop('solver', None) == 'periodic', 'evaluate_rates needs the periodic truth (any sample time)'
@@ -379,7 +632,19 @@ def evaluate_rates(vessel, cfg, hs=2.5, tp=10.0, gm_factor=0.9, truth='quadratic
     return rows
 
 
-def markdown_rates(rows):
+def markdown_rates(rows: Sequence[dict[str, object]]) -> str:
+    """:func:`evaluate_rates` rows as a Markdown table.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        The rows.
+
+    Returns
+    -------
+    str
+        A Markdown table.
+    """
     lines = ['| sampling | interval used | valid | Hs err | Tp err | GM err | warn (GM −10 %) | vs 2 Hz: Hs / Tp / GM '
              '(median, in σ) |', '|' + '---|' * 8]
     for r in rows:

@@ -22,7 +22,9 @@ against the true roll (RMS, rad). Nothing is tuned to a seed; the seeds are inde
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -30,8 +32,11 @@ from ..app import parameters as P
 from ..app.replay import Replay, score
 from ..io.recording import Event
 from ..truth.periodic_truth import simulate_periodic
-from ..truth.rk4_truth import Scenario, simulate
+from ..truth.rk4_truth import Scenario, TruthRun, simulate
 from .arpredict import forecasts_at as ar_forecasts_at
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 HORIZON = 5.0
 MODES = ('topics', 'auto')
@@ -39,11 +44,39 @@ MODES = ('topics', 'auto')
 
 @dataclass
 class NodeEvalConfig:
+    """The cases of the node evaluation (module docstring).
+
+    Attributes
+    ----------
+    seeds : int
+        Realizations per sea state.
+    duration : float
+        Record length, s.
+    score_last : float
+        The scored end of the record, s.
+    rate : float
+        IMU rate, Hz.
+    seas : tuple of (float, float)
+        (Hs m, Tp s) of each sea state.
+    gamma : float
+        JONSWAP peak enhancement, dimensionless.
+    quad_zeta : float
+        The truth's quadratic roll damping, fraction of critical at 10 deg.
+    components : int
+        Wave components of the truth.
+    seed : int
+        Base seed.
+    truth : str
+        'time-domain' or 'periodic': truth/periodic_truth.py (frequency-dependent coefficients).
+    params : dict
+        Node parameter overrides for both runs.
+    """
+
     seeds: int = 3
     duration: float = 2400.0
     score_last: float = 1200.0
     rate: float = 10.0
-    seas: tuple = ((1.0, 7.0), (2.0, 9.0), (2.5, 11.0), (4.0, 14.0))     # (Hs m, Tp s)
+    seas: tuple[tuple[float, float], ...] = ((1.0, 7.0), (2.0, 9.0), (2.5, 11.0), (4.0, 14.0))     # (Hs m, Tp s)
     gamma: float = 3.3
     quad_zeta: float = 0.10
     components: int = 80
@@ -52,8 +85,26 @@ class NodeEvalConfig:
     params: dict = field(default_factory=dict)       # node parameter overrides for both runs
 
 
-def node_values(mode, overrides=None):
-    """The node's parameters (defaults + ``overrides``) of one mode, checked."""
+def node_values(mode: str, overrides: dict | None = None) -> tuple[dict, Vessel]:
+    """The node's parameters (defaults + ``overrides``) of one mode, checked.
+
+    Parameters
+    ----------
+    mode : str
+        'topics' or 'auto' (``sea_state_source``).
+    overrides : dict or None
+        Parameter overrides.
+
+    Returns
+    -------
+    tuple of (dict, Vessel)
+        The parameter values and the vessel they name.
+
+    Raises
+    ------
+    ValueError
+        When the parameters do not pass the node's checks.
+    """
     values = dict(P.defaults(), **(overrides or {}))
     values['sea_state_source'] = mode
     if mode == 'topics':
@@ -64,9 +115,30 @@ def node_values(mode, overrides=None):
     return values, vessel
 
 
-def events_of(truth, run, mode, hs, tp, rate):
-    """Replay events of one truth run: IMU (with the true roll and heading) at every sample; Hs/Tp every second
-    in ``topics``.
+def events_of(truth: TruthRun, run: int, mode: str, hs: float, tp: float, rate: float) -> list[Event]:
+    """Replay events of one truth run: IMU (with the true roll and heading) at every sample.
+
+    In ``topics`` also Hs and Tp every second.
+
+    Parameters
+    ----------
+    truth : TruthRun
+        The truth.
+    run : int
+        Which realization.
+    mode : str
+        'topics' or 'auto'.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    rate : float
+        IMU rate, Hz.
+
+    Returns
+    -------
+    list of Event
+        The events, in time order.
     """
     out, every = [], max(1, int(round(rate)))
     for k, t in enumerate(truth.t):
@@ -86,8 +158,29 @@ def _baselines(truth, run, origins, rate):
     return {'zero': rms(target), 'persistence': rms(truth.roll[origins, run] - target), 'ar': rms(fc - target)}
 
 
-def run_case(vessel, cfg, index, hs, tp, seed):
-    """One sea state and seed: {mode or baseline: RMS rad, 'estimates': [...], ...}."""
+def run_case(vessel: Vessel, cfg: NodeEvalConfig, index: int, hs: float, tp: float, seed: int) -> dict[str, object]:
+    """One sea state and seed: the 5 s roll forecast RMS of each mode and baseline.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    cfg : NodeEvalConfig
+        The evaluation's settings.
+    index : int
+        The sea state's index in ``cfg.seas``.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    seed : int
+        Seed.
+
+    Returns
+    -------
+    dict
+        {mode or baseline: RMS rad, 'estimates': [...], ...}.
+    """
     sc = Scenario(f'Hs {hs:g} Tp {tp:g}', sea='jonswap', hs=hs, omega=2.0 * math.pi / tp, gamma=cfg.gamma,
                   quad_zeta=cfg.quad_zeta, components=cfg.components)
     values, _ = node_values('topics', cfg.params)
@@ -121,8 +214,26 @@ def run_case(vessel, cfg, index, hs, tp, seed):
     return out
 
 
-def evaluate(vessel, cfg, jobs=1, progress=None):
-    """Every (sea state, seed) of ``cfg``: a list of :func:`run_case` dicts."""
+def evaluate(vessel: Vessel, cfg: NodeEvalConfig, jobs: int = 1, progress: Callable[[dict], object] | None = None
+             ) -> list[dict[str, object]]:
+    """Every (sea state, seed) of ``cfg``: a list of :func:`run_case` dicts.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The vessel.
+    cfg : NodeEvalConfig
+        The evaluation's settings.
+    jobs : int
+        Worker processes.
+    progress : callable or None
+        Called with each finished case.
+
+    Returns
+    -------
+    list of dict
+        The :func:`run_case` rows, in task order.
+    """
     tasks = [(i, hs, tp, s) for i, (hs, tp) in enumerate(cfg.seas) for s in range(cfg.seeds)]
     if jobs <= 1:
         out = []
@@ -142,8 +253,21 @@ def evaluate(vessel, cfg, jobs=1, progress=None):
     return out
 
 
-def markdown(results, cfg):
-    """The table of docs/node.md: per sea state, 5 s roll forecast RMS (deg, pooled over seeds) per method."""
+def markdown(results: Sequence[dict[str, object]], cfg: NodeEvalConfig) -> str:
+    """The table of docs/node.md: per sea state, 5 s roll forecast RMS (deg, pooled over seeds) per method.
+
+    Parameters
+    ----------
+    results : sequence of dict
+        :func:`evaluate`'s rows.
+    cfg : NodeEvalConfig
+        The evaluation's settings.
+
+    Returns
+    -------
+    str
+        A Markdown table.
+    """
     names = ('topics', 'auto', 'zero', 'persistence', 'ar')
     lines = [f'| Hs (m) | Tp (s) | seeds | true sea on topics | auto, IMU estimate | ratio auto/topics (per seed) | '
              f'zero | persistence | AR | estimated Hs / Tp / gamma (median, last {cfg.score_last:g} s) | '
