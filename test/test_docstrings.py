@@ -17,10 +17,13 @@
 3. docs/architecture.md is true: its layer diagram names every sub-package, the files it names exist, and
    every ``module.py`` ``name(args)`` it quotes is there with those leading parameters.
 
-``PENDING`` lists the packages of ``SCOPE`` whose public API rule 1 does not check yet (work not finished): the list
-only shrinks. ``STALE_OUT_OF_SCOPE`` lists the references of 2 that are stale in packages another engineer is changing
+``STALE_OUT_OF_SCOPE`` lists the references of 2 that are stale in packages another engineer is changing
 (app/, ros/, estimation/, identification/): the integrator empties it. An entry that resolves fails the test
 (remove it), so the list only shrinks.
+
+``ADDED_ON_MAIN``, ``STALE_ADDED_ON_MAIN`` and ``PATHS_ADDED_ON_MAIN`` name what main gained after this branch was
+cut (merge-base 9c77d90) and this change did not annotate or fix: absent before the merge, they are skipped
+after it until annotated; an entry that exists and keeps the rules fails the test (remove it).
 """
 import ast
 import dataclasses
@@ -42,8 +45,34 @@ SCOPE = ('core', 'io', 'strip', 'bem', 'guidance', 'design', 'truth', 'analysis'
 EXCEPTIONS = {
 }
 
-# Packages of SCOPE whose public API is not annotated yet (rule 1 skips them): this list only shrinks.
-PENDING = ('analysis',)
+# Modules, or module.name, that main added after this branch was cut and that rule 1 skips until they are annotated.
+ADDED_ON_MAIN = {
+    'rollyaw_ros.core.quiescence': 'issue 25, quiet windows (main 8e3a99c): no type hints or numpydoc yet',
+    'rollyaw_ros.truth.parametric_truth': 'issue 25, the parametric-roll truth (main cec31cc): not annotated yet',
+    'rollyaw_ros.cli.parametric_cmd': 'rollyaw parametric-eval (main cec31cc): not annotated yet',
+    'rollyaw_ros.cli.budget.parametric_eval': 'its work estimate (main cec31cc): not annotated yet',
+    'rollyaw_ros.analysis.parametric_eval': 'rollyaw parametric-eval (main cec31cc): not annotated yet',
+    'rollyaw_ros.analysis.parametric_plots': 'its figure (main cec31cc): not annotated yet',
+    'rollyaw_ros.analysis.quiescence_eval': 'quiet-window reliability (main 4476a60): not annotated yet',
+    'rollyaw_ros.analysis.knowledge_eval': 'issue 23 item 6 (main 878057e): not annotated yet',
+}
+# Stale references and missing paths in docstrings of modules main added after this branch was cut.
+STALE_ADDED_ON_MAIN = {
+    ('rollyaw_ros.analysis.parametric_eval', 'func', 'design_threshold'):
+        'rollyaw_ros.identification.parametric_roll.design_threshold (imported inside the function)',
+}
+PATHS_ADDED_ON_MAIN = {
+    ('rollyaw_ros.analysis.knowledge_eval', 'docs/any_ship.md'): 'no such page on main at merge-base + main',
+}
+
+
+def _exists(dotted):
+    """True when a module, or module.name, of the package exists in this tree."""
+    module, _, attr = dotted.rpartition('.')
+    if _source_file(dotted).exists():
+        return True
+    return _source_file(module).exists() and hasattr(importlib.import_module(module), attr)
+
 
 # Stale references (rule 2) in the packages out of this change's scope: (module, role, target) -> what exists.
 STALE_OUT_OF_SCOPE = {
@@ -196,11 +225,14 @@ def _unwrap(member):
 
 def public_api_faults():
     faults = []
-    for name in _module_names(tuple(p for p in SCOPE if p not in PENDING)):
+    for name in _module_names(SCOPE):
+        if name in ADDED_ON_MAIN:
+            continue
         module = importlib.import_module(name)
         nodes = _ast_index(_source_file(name))
         for attr, obj in sorted(vars(module).items()):
-            if attr.startswith('_') or getattr(obj, '__module__', None) != name or f'{name}.{attr}' in EXCEPTIONS:
+            if (attr.startswith('_') or getattr(obj, '__module__', None) != name or f'{name}.{attr}' in EXCEPTIONS
+                    or f'{name}.{attr}' in ADDED_ON_MAIN):
                 continue
             where = f'{name}.{attr}'
             if callable(obj) and inspect.isfunction(inspect.unwrap(obj)):       # functools wrappers (lru_cache)
@@ -258,6 +290,23 @@ def check_class(cls, qualname, nodes):
 def test_public_functions_have_type_hints_and_numpydoc():
     faults = public_api_faults()
     assert not faults, f'{len(faults)} faults:\n' + '\n'.join(faults)
+
+
+def test_added_on_main_entries_still_need_their_exemption():
+    kept = []
+    for dotted in list(ADDED_ON_MAIN):
+        if not _exists(dotted):                        # before the merge of main: nothing to check
+            continue
+        saved = ADDED_ON_MAIN.pop(dotted)
+        try:
+            module = dotted if _source_file(dotted).exists() else dotted.rpartition('.')[0]
+            faults = [f for f in public_api_faults() if f.startswith(dotted + '.') or f.startswith(dotted + ':')
+                      or (module == dotted and f.startswith(module))]
+        finally:
+            ADDED_ON_MAIN[dotted] = saved
+        if not faults:
+            kept.append(dotted)
+    assert not kept, f'these keep rule 1 now: remove them from ADDED_ON_MAIN: {kept}'
 
 
 def test_the_numpydoc_checks_see_what_they_must():
@@ -398,10 +447,12 @@ def stale_references():
 
 def test_every_docstring_cross_reference_resolves():
     stale = stale_references()
-    new = sorted(stale - set(STALE_OUT_OF_SCOPE))
-    fixed = sorted(set(STALE_OUT_OF_SCOPE) - stale)
+    allowed = set(STALE_OUT_OF_SCOPE) | set(STALE_ADDED_ON_MAIN)
+    new = sorted(stale - allowed)
+    fixed = sorted(k for k in allowed - stale if _exists(k[0]))
     assert not new, 'stale references (module, role, target):\n' + '\n'.join(map(str, new))
-    assert not fixed, 'these resolve now: remove them from STALE_OUT_OF_SCOPE:\n' + '\n'.join(map(str, fixed))
+    assert not fixed, ('these resolve now: remove them from STALE_OUT_OF_SCOPE / STALE_ADDED_ON_MAIN:\n'
+                       + '\n'.join(map(str, fixed)))
 
 
 def test_the_reference_resolver_sees_what_it_must():
@@ -430,8 +481,11 @@ def test_every_path_in_a_docstring_exists():
         for doc, _ in _docstrings(path):
             for p in PATH.findall(doc):
                 if not any((base / p).exists() for base in (ROOT, PACKAGE, ROOT / 'test')):
-                    missing.append(f'{name}: {p}')
-    assert not missing, '\n'.join(missing)
+                    missing.append((name, p))
+    new = sorted(set(missing) - set(PATHS_ADDED_ON_MAIN))
+    fixed = sorted(k for k in set(PATHS_ADDED_ON_MAIN) - set(missing) if _exists(k[0]))
+    assert not new, '\n'.join(f'{m}: {p}' for m, p in new)
+    assert not fixed, f'these exist now: remove them from PATHS_ADDED_ON_MAIN: {fixed}'
 
 
 # ---------------------------------------------------------------------------------------------- rule 3
@@ -478,7 +532,8 @@ def test_the_names_the_architecture_doc_quotes_exist():
             assert params[:len(wanted)] == wanted, f'{path}.py {name}({", ".join(params)}), the doc says {args}'
 
 
-# README's layout rows of the packages out of this change's scope that are not true yet: the integrator empties it.
+# README's layout rows of the packages out of this change's scope that are not true yet: the integrator empties it
+# (main's README already names these modules: after the merge the rows are true and the entries can go).
 LAYOUT_OUT_OF_SCOPE = {
     'app': 'names calibration.py (now self_calibration.py); measured_sea.py, self_calibration.py not named',
     'identification': 'measured_response.py not named',
@@ -499,4 +554,4 @@ def test_the_readme_layout_names_every_module_that_exists():
         elsewhere = {n for n in named - modules if not list(PACKAGE.glob(f'*/{n}'))}
         if elsewhere or modules - named:
             faults[package] = f'names {sorted(elsewhere)} that do not exist, not {sorted(modules - named)}'
-    assert set(faults) == set(LAYOUT_OUT_OF_SCOPE), faults
+    assert set(faults) <= set(LAYOUT_OUT_OF_SCOPE), {k: v for k, v in faults.items() if k not in LAYOUT_OUT_OF_SCOPE}
