@@ -13,10 +13,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 from ..core.errors import InputError
 
 if TYPE_CHECKING:
-    import numpy as np
     from matplotlib.figure import Figure
 
     from ..core.rao import RAO
+    from ..core.seastate import SpectralSea, TabulatedSpectrum
     from ..core.statistics import ResponseStatistics
     from ..core.timedomain import Trajectory
     from ..core.vessel import Vessel
@@ -178,7 +178,7 @@ def plot_kf_eval(doc: dict, path: str | Path, title: str = '') -> Path:
 
 def plot_spectrum(curves: tuple, stats: ResponseStatistics, path: str | Path, title: str = '',
                   linear: tuple | None = None, table: tuple[float, float] | None = None,
-                  full_wave: tuple[np.ndarray, np.ndarray] | None = None) -> Path:
+                  full_wave: SpectralSea | TabulatedSpectrum | None = None) -> Path:
     """Wave spectrum (top) and the roll and yaw response spectra (middle, bottom) against wave frequency.
 
     Parameters
@@ -196,8 +196,8 @@ def plot_spectrum(curves: tuple, stats: ResponseStatistics, path: str | Path, ti
         ``curves`` without the quadratic damping (dashed).
     table : tuple of float or None
         The vessel table's (lo, hi), rad/s.
-    full_wave : tuple of numpy.ndarray or None
-        The sea (omega rad/s, S m^2 s/rad), drawn beyond the table.
+    full_wave : SpectralSea or TabulatedSpectrum or None
+        The sea (its ``spectrum(omega)``, m^2 s/rad), drawn beyond the table.
 
     Returns
     -------

@@ -171,7 +171,7 @@ def _cover(err, sig, k):
 
 
 def sea_row(truth: str, method: str, hs: float, tp: float, results: Sequence[tuple[SeaStateEstimate, dict]]
-            ) -> dict[str, object]:
+            ) -> dict:
     """The sea-state row of one case: median errors, sigma coverage, valid share and the baselines.
 
     Parameters
@@ -207,7 +207,7 @@ def sea_row(truth: str, method: str, hs: float, tp: float, results: Sequence[tup
 
 def gm_row(truth: str, method: str, hs: float, tp: float, factor: float, gm_file: float,
            results: Sequence[tuple[SeaStateEstimate, dict]], ship: str = '', wn_true: float = math.nan
-           ) -> dict[str, object]:
+           ) -> dict:
     """The GM row of one case: median errors, verdict rates, sigma coverage and the baselines.
 
     Parameters
@@ -335,7 +335,7 @@ def other_ships(vessel: Vessel) -> tuple[tuple[str, Vessel, float, float], ...]:
 def evaluate_ships(cfg: EvalConfig, ships: Sequence[tuple[str, Vessel, float, float]], truths: Sequence[str],
                    gm_factors: Sequence[float] = (0.8, 1.0), methods: Sequence[str] = ('auto',),
                    progress: Callable[[str, int, int], object] | None = None, estimator_vessel: Vessel | None = None
-                   ) -> list[dict[str, object]]:
+                   ) -> list[dict]:
     """GM rows of each ship on each truth, the estimator given the ship's own vessel.
 
     Parameters
@@ -379,7 +379,7 @@ def _ship_wn(ship, gm_factor):
 
 
 def evaluate(vessel: Vessel, cfg: EvalConfig | None = None, progress: Callable[[str, int, int], object] | None = None
-             ) -> dict[str, object]:
+             ) -> dict:
     """Every case of ``cfg`` (see the module docstring).
 
     Parameters
@@ -416,7 +416,7 @@ def evaluate(vessel: Vessel, cfg: EvalConfig | None = None, progress: Callable[[
     return {'sea': sea, 'gm': gm, 'config': dict(cfg.__dict__)}
 
 
-def summary(result: dict[str, object]) -> dict[str, object]:
+def summary(result: dict) -> dict:
     """Pooled numbers per truth: the done-when's medians and coverages, warning and false-alarm rates.
 
     Parameters
@@ -451,7 +451,7 @@ def _f(x, pct=True):
         f'{100 * x:.1f} %' if pct else f'{x:g}')
 
 
-def markdown(result: dict[str, object]) -> str:
+def markdown(result: dict) -> str:
     """The measured tables as Markdown (docs/seastate.md).
 
     Parameters
@@ -486,7 +486,7 @@ def markdown(result: dict[str, object]) -> str:
 def evaluate_gm_loss(vessel: Vessel, cfg: EvalConfig, truths: Sequence[str] = ('quadratic', 'quadratic-fd', 'heavy-fd'),
                      seas: Sequence[tuple[float, float]] = ((3.0, 9.5),), gm_factors: Sequence[float] = (0.8, 1.0),
                      methods: Sequence[str] = ('auto',), progress: Callable[[str, int, int], object] | None = None
-                     ) -> list[dict[str, object]]:
+                     ) -> list[dict]:
     """GM rows of the issue-23 GM-loss case on each truth.
 
     GM 4.0 -> 3.2 m, Hs 3 m, Tp 9.5 s: gm_factor 0.8 on the vessel; 1.0 for the false alarms; seeds
@@ -525,7 +525,7 @@ def evaluate_gm_loss(vessel: Vessel, cfg: EvalConfig, truths: Sequence[str] = ('
     return rows
 
 
-def markdown_gm(rows: Sequence[dict[str, object]]) -> str:
+def markdown_gm(rows: Sequence[dict]) -> str:
     """GM rows as Markdown with the issue-23 columns.
 
     The share of decided verdicts (ok / warn) within 10 %, the worst decided error, the natural-frequency
@@ -560,7 +560,7 @@ SAMPLINGS = (('10 Hz', 0.1, 0.0, 0.0), ('2 Hz', 0.5, 0.0, 0.0), ('1 Hz', 1.0, 0.
 
 def evaluate_rates(vessel: Vessel, cfg: EvalConfig, hs: float = 2.5, tp: float = 10.0, gm_factor: float = 0.9,
                    truth: str = 'quadratic-fd', samplings: Sequence[tuple[str, float, float, float]] = SAMPLINGS,
-                   progress: Callable[[str, int, int], object] | None = None) -> list[dict[str, object]]:
+                   progress: Callable[[str, int, int], object] | None = None) -> list[dict]:
     """Issue 23 item 1: one periodic-truth realization per seed sampled every way of ``samplings``.
 
     Its harmonics are evaluated exactly at each sample time, IMU noise ``cfg.imu_sigma``: per sampling the
@@ -632,7 +632,7 @@ def evaluate_rates(vessel: Vessel, cfg: EvalConfig, hs: float = 2.5, tp: float =
     return rows
 
 
-def markdown_rates(rows: Sequence[dict[str, object]]) -> str:
+def markdown_rates(rows: Sequence[dict]) -> str:
     """:func:`evaluate_rates` rows as a Markdown table.
 
     Parameters

@@ -158,7 +158,7 @@ def _baselines(truth, run, origins, rate):
     return {'zero': rms(target), 'persistence': rms(truth.roll[origins, run] - target), 'ar': rms(fc - target)}
 
 
-def run_case(vessel: Vessel, cfg: NodeEvalConfig, index: int, hs: float, tp: float, seed: int) -> dict[str, object]:
+def run_case(vessel: Vessel, cfg: NodeEvalConfig, index: int, hs: float, tp: float, seed: int) -> dict:
     """One sea state and seed: the 5 s roll forecast RMS of each mode and baseline.
 
     Parameters
@@ -215,7 +215,7 @@ def run_case(vessel: Vessel, cfg: NodeEvalConfig, index: int, hs: float, tp: flo
 
 
 def evaluate(vessel: Vessel, cfg: NodeEvalConfig, jobs: int = 1, progress: Callable[[dict], object] | None = None
-             ) -> list[dict[str, object]]:
+             ) -> list[dict]:
     """Every (sea state, seed) of ``cfg``: a list of :func:`run_case` dicts.
 
     Parameters
@@ -253,7 +253,7 @@ def evaluate(vessel: Vessel, cfg: NodeEvalConfig, jobs: int = 1, progress: Calla
     return out
 
 
-def markdown(results: Sequence[dict[str, object]], cfg: NodeEvalConfig) -> str:
+def markdown(results: Sequence[dict], cfg: NodeEvalConfig) -> str:
     """The table of docs/node.md: per sea state, 5 s roll forecast RMS (deg, pooled over seeds) per method.
 
     Parameters

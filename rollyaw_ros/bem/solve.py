@@ -206,7 +206,7 @@ def body_from_hull(hull: Hull, panel_size: float, x_ref: float, lid: bool = True
 
 
 def body_from_mesh_file(path: str | Path, x_ref: float | None, lid: bool | str = True, panel_size: float | None = None,
-                        check_panels: Callable[[int], object] | None = None, omega_max: float | None = None,
+                        check_panels: Callable[[float], object] | None = None, omega_max: float | None = None,
                         g: float = 9.81) -> tuple[cpt.FloatingBody, float, str]:
     """A Capytaine FloatingBody from a mesh file Capytaine can read (STL, GDF, Nemoh .dat, ...).
 

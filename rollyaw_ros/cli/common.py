@@ -7,7 +7,7 @@ import io
 import json
 import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, TextIO
 
 import numpy as np
@@ -291,8 +291,8 @@ def json_value(value: object) -> object:
     return value
 
 
-def write_columns(columns: dict[str, Sequence], fmt: str, out: TextIO | None = None, meta: dict | None = None
-                  ) -> None:
+def write_columns(columns: Mapping[str, Sequence | np.ndarray], fmt: str, out: TextIO | None = None,
+                  meta: dict | None = None) -> None:
     """Write named, equal-length columns as an aligned table, CSV or JSON (records plus ``meta``).
 
     Parameters

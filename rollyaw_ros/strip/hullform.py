@@ -61,7 +61,7 @@ class HullFormError(InputError):
     """Main particulars no hull of this family can have (one line, with the numbers)."""
 
 
-def midship_coefficient_hsva(cb: ArrayLike) -> np.ndarray:
+def midship_coefficient_hsva(cb: ArrayLike) -> float | np.ndarray:
     """C_M(C_B) = 1 / (1 + (1 - C_B)^3.5) (HSVA; Schneekluth & Bertram 1998).
 
     Parameters
@@ -71,13 +71,13 @@ def midship_coefficient_hsva(cb: ArrayLike) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray
-        Midship coefficient, dimensionless.
+    float or numpy.ndarray
+        Midship coefficient, dimensionless, the shape of ``cb``.
     """
     return 1.0 / (1.0 + (1.0 - cb) ** 3.5)
 
 
-def midship_coefficient_kerlen(cb: ArrayLike) -> np.ndarray:
+def midship_coefficient_kerlen(cb: ArrayLike) -> float | np.ndarray:
     """C_M(C_B) = 1.006 - 0.0056 C_B^-3.56 (Kerlen 1970; > 1 above C_B = 0.92), for comparison only.
 
     Parameters
@@ -87,13 +87,13 @@ def midship_coefficient_kerlen(cb: ArrayLike) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray
-        Midship coefficient, dimensionless.
+    float or numpy.ndarray
+        Midship coefficient, dimensionless, the shape of ``cb``.
     """
     return 1.006 - 0.0056 * cb ** -3.56
 
 
-def waterplane_coefficient_schneekluth(cb: ArrayLike) -> np.ndarray:
+def waterplane_coefficient_schneekluth(cb: ArrayLike) -> float | np.ndarray:
     """C_WP(C_B) = (1 + 2 C_B) / 3 (Schneekluth; Schneekluth & Bertram 1998).
 
     Parameters
@@ -103,8 +103,8 @@ def waterplane_coefficient_schneekluth(cb: ArrayLike) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray
-        Waterplane coefficient, dimensionless.
+    float or numpy.ndarray
+        Waterplane coefficient, dimensionless, the shape of ``cb``.
     """
     return (1.0 + 2.0 * cb) / 3.0
 
