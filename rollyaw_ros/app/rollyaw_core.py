@@ -620,7 +620,7 @@ class RollYawCore:
         return self.calibration.vessel(self.vessel) if self.calibration is not None else self.vessel
 
     def _calibrate(self, t, estimate):
-        """Self-calibration from a new IMU estimate (the rule: :mod:`.calibration`)."""
+        """Self-calibration from a new IMU estimate (the rule: :mod:`.self_calibration`)."""
         p = self.values
         if not p['self_calibration']:
             self.calibration_note = 'self_calibration is off'

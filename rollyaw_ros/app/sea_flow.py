@@ -36,8 +36,8 @@ class SeaFlow:
     """The sea state in use and the model at it, for one vessel and parameter set (module docstring).
 
     ``worker`` is the class that runs heavy work (:mod:`.workers`). :attr:`result` is the
-    :class:`~.sea_model.SeaResult` in use (None before the first sea state); :attr:`latest_estimate` the latest
-    IMU estimate, valid or not.
+    :class:`~.sea_model.SeaResult` in use (None before the first sea state); ``source.latest`` the latest
+    IMU estimate, valid or not (:mod:`.sea_source`).
     """
 
     def __init__(self, vessel, p, worker):

@@ -1,5 +1,5 @@
 """One worker thread for the node's heavy computations, off the executor (no ROS): the latest submitted job
-is the one that matters, polled from the node's timers (:mod:`.sea_model`, :mod:`.sea_estimate`).
+is the one that matters, polled from the node's timers (:mod:`.sea_model`, :mod:`.sea_estimate_worker`).
 """
 from __future__ import annotations
 

@@ -41,7 +41,7 @@ _WAVE = slice(WAVE_C, WAVE_S + 1)
 
 
 def continuous_model(model, tau):
-    """The 7x7 continuous system matrix of the filter state for a :class:`~rollyaw_ros.groups.ReducedModel`
+    """The 7x7 continuous system matrix of the filter state for a :class:`~rollyaw_ros.core.groups.ReducedModel`
     and mean-heading time constant ``tau`` (s). See the module docstring.
     """
     if np.any(model.A[:, 2] != 0.0):
