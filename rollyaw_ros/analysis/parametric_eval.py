@@ -239,8 +239,9 @@ def calibrate(rates=RATES_HZ, periods=CALIBRATION_PERIODS_S, families=CALIBRATIO
               mtbfa_h=DESIGN_MTBFA_H, options=None, progress=None):
     """The false-alarm design on calibration records (other seeds, roll periods and families than
     :func:`evaluate`'s): per rate, the CUSUM threshold of the detector and the thresholds of the baselines for
-    a mean time between false alarms of ``mtbfa_h`` hours (:func:`~rollyaw_ros.identification.parametric_roll.design_threshold`); the largest over the
-    rates is the design. ``runs`` one-hour records per family and period.
+    a mean time between false alarms of ``mtbfa_h`` hours
+    (:func:`~rollyaw_ros.identification.parametric_roll.design_threshold`); the largest over the rates is the
+    design. ``runs`` one-hour records per family and period.
     """
     from ..identification.parametric_roll import design_threshold
     options = (options if options is not None else ParametricRollOptions()).validated()

@@ -52,7 +52,9 @@ class SeaStateEstimator:
             self._bins.clear()
 
     def estimate(self, now=None):
-        """The :class:`~rollyaw_ros.identification.result.SeaStateEstimate` of the window ending at ``now`` s (default: the newest sample)."""
+        """The :class:`~rollyaw_ros.identification.result.SeaStateEstimate` of the window ending at ``now`` s
+        (default: the newest sample).
+        """
         with self._lock:
             t, roll, yaw, count = self._bins.occupied()
         if now is None:
