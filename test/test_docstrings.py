@@ -39,7 +39,8 @@ import rollyaw_ros
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / 'rollyaw_ros'
-SCOPE = ('core', 'io', 'strip', 'bem', 'guidance', 'design', 'truth', 'analysis', 'cli')
+SCOPE = ('core', 'io', 'strip', 'bem', 'guidance', 'design', 'truth', 'analysis', 'cli', 'app', 'ros', 'estimation',
+         'identification')
 
 # Public names of the modules in SCOPE that need not follow rule 1, with the reason.
 EXCEPTIONS = {
@@ -56,6 +57,66 @@ ADDED_ON_MAIN = {
     'rollyaw_ros.analysis.quiescence_eval': 'quiet-window reliability (main 4476a60): not annotated yet',
     'rollyaw_ros.analysis.knowledge_eval': 'issue 23 item 6 (main 878057e): not annotated yet',
 }
+# app/ and ros/, brought into rule 1 module by module (issue 22 item 5): each listed module is skipped until annotated.
+APP_ROS_TODO = (
+    'rollyaw_ros.app.frames',
+    'rollyaw_ros.app.guidance_flow',
+    'rollyaw_ros.app.inputs',
+    'rollyaw_ros.app.log_throttle',
+    'rollyaw_ros.app.measured_sea',
+    'rollyaw_ros.app.parameters',
+    'rollyaw_ros.app.parametric_watch',
+    'rollyaw_ros.app.quiet_flow',
+    'rollyaw_ros.app.replay',
+    'rollyaw_ros.app.reports',
+    'rollyaw_ros.app.resonance',
+    'rollyaw_ros.app.response',
+    'rollyaw_ros.app.rollyaw_core',
+    'rollyaw_ros.app.runner',
+    'rollyaw_ros.app.sea_estimate_worker',
+    'rollyaw_ros.app.sea_flow',
+    'rollyaw_ros.app.sea_inputs',
+    'rollyaw_ros.app.sea_model',
+    'rollyaw_ros.app.sea_source',
+    'rollyaw_ros.app.self_calibration',
+    'rollyaw_ros.app.status',
+    'rollyaw_ros.app.vessel_loader',
+    'rollyaw_ros.app.workers',
+    'rollyaw_ros.ros.convert',
+    'rollyaw_ros.ros.main',
+    'rollyaw_ros.ros.node',
+    'rollyaw_ros.ros.parameter_descriptors',
+    'rollyaw_ros.ros.qos',
+    'rollyaw_ros.ros.tables',
+    'rollyaw_ros.ros.wave_source',
+)
+
+# estimation/ and identification/, the same way.
+ESTIMATION_TODO = (
+    'rollyaw_ros.estimation.estimator',
+    'rollyaw_ros.estimation.filter_config',
+    'rollyaw_ros.estimation.group_filter',
+    'rollyaw_ros.estimation.group_forecast',
+    'rollyaw_ros.estimation.group_state_space',
+    'rollyaw_ros.estimation.motion_filter',
+    'rollyaw_ros.estimation.spectral_filter',
+    'rollyaw_ros.estimation.spectral_readout',
+    'rollyaw_ros.estimation.waveband',
+    'rollyaw_ros.identification.analyze',
+    'rollyaw_ros.identification.fit',
+    'rollyaw_ros.identification.imu_spectra',
+    'rollyaw_ros.identification.measured_response',
+    'rollyaw_ros.identification.parametric_roll',
+    'rollyaw_ros.identification.response_model',
+    'rollyaw_ros.identification.result',
+    'rollyaw_ros.identification.roll_decay',
+    'rollyaw_ros.identification.sea_state_estimator',
+    'rollyaw_ros.identification.stability',
+    'rollyaw_ros.identification.transfer',
+)
+
+ADDED_ON_MAIN.update({m: 'not annotated yet (issue 22 item 5)' for m in APP_ROS_TODO + ESTIMATION_TODO})
+
 # Stale references and missing paths in docstrings of modules main added after this branch was cut.
 STALE_ADDED_ON_MAIN = {
 }
@@ -213,16 +274,18 @@ def _unwrap(member):
     return member
 
 
-def public_api_faults():
+def public_api_faults(skip=None):
+    """Rule 1's faults of the modules in SCOPE, skipping the modules and names in ``skip`` (ADDED_ON_MAIN)."""
+    skip = ADDED_ON_MAIN if skip is None else skip
     faults = []
     for name in _module_names(SCOPE):
-        if name in ADDED_ON_MAIN:
+        if name in skip:
             continue
         module = importlib.import_module(name)
         nodes = _ast_index(_source_file(name))
         for attr, obj in sorted(vars(module).items()):
             if (attr.startswith('_') or getattr(obj, '__module__', None) != name or f'{name}.{attr}' in EXCEPTIONS
-                    or f'{name}.{attr}' in ADDED_ON_MAIN):
+                    or f'{name}.{attr}' in skip):
                 continue
             where = f'{name}.{attr}'
             if callable(obj) and inspect.isfunction(inspect.unwrap(obj)):       # functools wrappers (lru_cache)
@@ -284,16 +347,13 @@ def test_public_functions_have_type_hints_and_numpydoc():
 
 def test_added_on_main_entries_still_need_their_exemption():
     kept = []
+    every = public_api_faults(skip=set())              # once, nothing skipped
     for dotted in list(ADDED_ON_MAIN):
         if not _exists(dotted):                        # before the merge of main: nothing to check
             continue
-        saved = ADDED_ON_MAIN.pop(dotted)
-        try:
-            module = dotted if _source_file(dotted).exists() else dotted.rpartition('.')[0]
-            faults = [f for f in public_api_faults() if f.startswith(dotted + '.') or f.startswith(dotted + ':')
-                      or (module == dotted and f.startswith(module))]
-        finally:
-            ADDED_ON_MAIN[dotted] = saved
+        module = dotted if _source_file(dotted).exists() else dotted.rpartition('.')[0]
+        faults = [f for f in every if f.startswith(dotted + '.') or f.startswith(dotted + ':')
+                  or (module == dotted and f.startswith(module))]
         if not faults:
             kept.append(dotted)
     assert not kept, f'these keep rule 1 now: remove them from ADDED_ON_MAIN: {kept}'
