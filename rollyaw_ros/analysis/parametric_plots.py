@@ -1,13 +1,29 @@
 """``rollyaw parametric-eval --plot``: the parametric-roll evaluation's figure (matplotlib, Agg)."""
 from __future__ import annotations
 
+from pathlib import Path
+from typing import TYPE_CHECKING
+
 import numpy as np
 
+if TYPE_CHECKING:
+    from .parametric_eval import Evaluation
 
-def plot_parametric_eval(ev, path):
-    """(a) the distribution of the alarm delay after the roll envelope doubles (roll periods; a missed onset
+
+def plot_parametric_eval(ev: Evaluation, path: str | Path) -> None:
+    """The parametric-roll evaluation's three-panel figure, written to ``path``.
+
+    (a) the distribution of the alarm delay after the roll envelope doubles (roll periods; a missed onset
     counts as never) per rate and detector; (b) the detector's hit rate within one period per growth and roll
     period; (c) false alarms per hour per family with their 95 % upper bounds.
+
+    Parameters
+    ----------
+    ev : Evaluation
+        The result of :func:`rollyaw_ros.analysis.parametric_eval.evaluate` (delays in roll periods, rates in
+        Hz, roll periods in s, false alarms per hour).
+    path : str or pathlib.Path
+        The image file to write (its suffix picks the format).
     """
     import matplotlib
     matplotlib.use('Agg')

@@ -584,8 +584,30 @@ PARAM_SAMPLE_BYTES = 80.0
 PARAM_ONSET_PERIODS = 37.0 + 20.0
 
 
-def parametric_eval(n_conditions, runs, rates, periods, null_hours, families):
-    """Estimate of ``rollyaw parametric-eval`` for these options."""
+def parametric_eval(n_conditions: int, runs: int, rates: Sequence[float], periods: Sequence[float],
+                    null_hours: float, families: Sequence[str]) -> Estimate:
+    """Estimate of ``rollyaw parametric-eval`` for these options.
+
+    Parameters
+    ----------
+    n_conditions : int
+        Onset conditions (roll periods x growths x seas).
+    runs : int
+        Seeds per onset condition.
+    rates : sequence of float
+        IMU sample rates, Hz.
+    periods : sequence of float
+        Natural roll periods, s.
+    null_hours : float
+        Simulated hours per false-alarm family, h.
+    families : sequence of str
+        False-alarm families (``kf-eval`` costs an RK4 truth hour per hour).
+
+    Returns
+    -------
+    Estimate
+        Time (s) and peak memory (bytes).
+    """
     n_period = max(1, len(periods))
     mean_period = sum(periods) / n_period if periods else 20.0
     onset_runs = n_conditions * runs

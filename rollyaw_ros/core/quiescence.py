@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.special import ndtri
 from scipy.stats import qmc
 
@@ -49,6 +50,31 @@ class QuietWindows:
     within the grid is quiet; ``expected_wait_s`` the mean wait until the first quiet window given there is
     one (NaN if no sampled path has one), ``median_wait_s`` the median wait over all paths (inf when more than
     half have none); ``samples`` the number of sampled paths.
+
+    Attributes
+    ----------
+    start_s : numpy.ndarray
+        (M,) window starts on the horizon grid whose window fits inside it, s after now.
+    probability : numpy.ndarray
+        (M,) probability that the window starting there is quiet (dimensionless).
+    standard_error : numpy.ndarray
+        (M,) standard error of those probabilities, sqrt(p (1 - p) / samples) (dimensionless).
+    p_quiet_now : float
+        Probability that the window starting at the first horizon is quiet (NaN when no window fits).
+    p_none : float
+        Probability that no window within the grid is quiet.
+    expected_wait_s : float
+        Mean wait from the first horizon to the first quiet window given there is one, s (NaN: none sampled).
+    median_wait_s : float
+        Median wait over all paths, s (inf when more than half have none).
+    samples : int
+        Number of sampled paths.
+    window_s : float
+        The window length asked, s.
+    limit_rad : float
+        The limit on |roll|, rad.
+    rate_limit_rad_per_s : float
+        The limit on |roll rate|, rad/s (NaN: no rate limit).
     """
 
     start_s: np.ndarray
@@ -63,8 +89,8 @@ class QuietWindows:
     limit_rad: float
     rate_limit_rad_per_s: float
 
-    def columns(self):
-        """Per-start columns with units in their names (for a table or CSV)."""
+    def columns(self) -> dict[str, np.ndarray]:
+        """Per-start columns with units in their names (a table or CSV): ``start_s``, ``p_quiet``, ``p_quiet_se``."""
         return {'start_s': self.start_s, 'p_quiet': self.probability, 'p_quiet_se': self.standard_error}
 
 
@@ -97,9 +123,26 @@ def _check(horizons, mean, cov, limit, window, rate_limit, samples):
     return h, m, c
 
 
-def factor(cov):
-    """A matrix L with L L^T = cov (Cholesky; for a semi-definite or rounding-noisy cov the symmetric square
-    root with negative eigenvalues set to 0). Raises InputError for a clearly indefinite cov.
+def factor(cov: ArrayLike) -> np.ndarray:
+    """A matrix L with L L^T = cov.
+
+    Cholesky; for a semi-definite or rounding-noisy cov the symmetric square root with negative eigenvalues
+    set to 0.
+
+    Parameters
+    ----------
+    cov : array_like
+        (n, n) symmetric covariance, in the squared units of the variables (rad^2, rad^2/s^2, rad^2/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, n) factor L, in the units of the variables (lower-triangular when Cholesky succeeds).
+
+    Raises
+    ------
+    InputError
+        For a clearly indefinite cov (an eigenvalue below -1e-8 of the largest magnitude).
     """
     c = np.asarray(cov, dtype=float)
     try:
@@ -124,17 +167,72 @@ def _normal_points(n, samples, seed):
     return z
 
 
-def gaussian_paths(mean, cov, samples, seed=0):
-    """(samples, n) draws of N(mean, cov) by scrambled Sobol points through the normal quantile (seeded)."""
+def gaussian_paths(mean: ArrayLike, cov: ArrayLike, samples: int, seed: int = 0) -> np.ndarray:
+    """(samples, n) draws of N(mean, cov) by scrambled Sobol points through the normal quantile (seeded).
+
+    Parameters
+    ----------
+    mean : array_like
+        (n,) mean, in the units of the variables (rad, rad/s).
+    cov : array_like
+        (n, n) covariance, in their squared units; factored by :func:`factor`.
+    samples : int
+        Number of paths (a power of two keeps the Sobol sequence balanced).
+    seed : int
+        Seed of the scrambling (the same seed gives the same paths).
+
+    Returns
+    -------
+    numpy.ndarray
+        (samples, n) paths, in the units of ``mean``.
+
+    Raises
+    ------
+    InputError
+        From :func:`factor`, for a clearly indefinite ``cov``.
+    """
     m = np.asarray(mean, dtype=float).reshape(-1)
     low = factor(cov)
     return m + _normal_points(m.size, int(samples), int(seed)) @ low.T
 
 
-def quiet_windows(horizons, mean, cov, limit, window, rate_limit=None, samples=4096, seed=0):
-    """P(quiet over [s, s + window]) for every start s on ``horizons`` (s) and the wait to the first quiet
-    window, from the forecast's joint Gaussian (see the module docstring). ``limit`` rad on |roll|,
-    ``rate_limit`` rad/s on |roll rate| (optional: then ``mean``/``cov`` include the rate), ``window`` s.
+def quiet_windows(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike, limit: float, window: float,
+                  rate_limit: float | None = None, samples: int = 4096, seed: int = 0) -> QuietWindows:
+    """P(quiet over [s, s + window]) for every start s on ``horizons`` and the wait to the first quiet window.
+
+    From the forecast's joint Gaussian (see the module docstring). ``limit`` rad on |roll|, ``rate_limit``
+    rad/s on |roll rate| (optional: then ``mean``/``cov`` include the rate), ``window`` s.
+
+    Parameters
+    ----------
+    horizons : array_like
+        (H,) strictly increasing forecast horizons, s after now (1 to :data:`MAX_HORIZONS`).
+    mean : array_like
+        (H,) forecast roll mean, rad; (2H,) [roll (rad), roll rate (rad/s)] with ``rate_limit``.
+    cov : array_like
+        (H, H) joint covariance of the roll forecast, rad^2; (2H, 2H) in the order of ``mean`` with
+        ``rate_limit`` (rad^2, rad^2/s, rad^2/s^2).
+    limit : float
+        Limit on |roll|, rad (> 0).
+    window : float
+        Length of the quiet window, s (>= 0).
+    rate_limit : float or None
+        Limit on |roll rate|, rad/s (> 0); None: roll only.
+    samples : int
+        Number of quasi-Monte Carlo paths, in [16, :data:`MAX_SAMPLES`].
+    seed : int
+        Seed of the scrambled Sobol sequence.
+
+    Returns
+    -------
+    QuietWindows
+        The probability per start (s), its standard error and the wait to the first quiet window (s).
+
+    Raises
+    ------
+    InputError
+        For a bad grid, shapes, non-finite or asymmetric values, limits or sample count, or a clearly
+        indefinite covariance (one line, no values echoed but the offending scalar).
     """
     h, m, c = _check(horizons, mean, cov, limit, window, rate_limit, samples)
     x = gaussian_paths(m, c, int(samples), seed)
@@ -165,11 +263,36 @@ def quiet_windows(horizons, mean, cov, limit, window, rate_limit=None, samples=4
                         rate_limit_rad_per_s=float(rate_limit) if rate_limit is not None else math.nan)
 
 
-def quiet_probability_genz(horizons, mean, cov, limit, window, start=0, rate_limit=None, seed=0, abseps=1e-3,
-                           points_per_dimension=2000):
-    """P(quiet over the window starting at grid point ``start``) by scipy's multivariate normal CDF over the
-    box |x_j| < limit (Genz's quasi-random integration, to ``abseps``): an independent cross-check of
+def quiet_probability_genz(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike, limit: float, window: float,
+                           start: int = 0, rate_limit: float | None = None, seed: int = 0, abseps: float = 1e-3,
+                           points_per_dimension: int = 2000) -> float:
+    """P(quiet over the window starting at grid point ``start``) by scipy's multivariate normal CDF.
+
+    Over the box |x_j| < limit (Genz's quasi-random integration, to ``abseps``): an independent cross-check of
     :func:`quiet_windows`, one start at a time (slow beyond a few tens of points).
+
+    Parameters
+    ----------
+    horizons, mean, cov, limit, window, rate_limit : see :func:`quiet_windows`
+        Horizons (s), forecast mean (rad, rad/s) and joint covariance, limits (rad, rad/s), window (s).
+    start : int
+        Index of the window's first grid point.
+    seed : int
+        Seed of the integration's random generator.
+    abseps : float
+        Absolute error tolerance of the probability (dimensionless).
+    points_per_dimension : int
+        Integrand evaluations per dimension of the box (the budget is this times its dimension).
+
+    Returns
+    -------
+    float
+        Probability that every grid point of the window is quiet (dimensionless).
+
+    Raises
+    ------
+    InputError
+        For the inputs :func:`quiet_windows` refuses.
     """
     from scipy.stats import multivariate_normal
     h, m, c = _check(horizons, mean, cov, limit, window, rate_limit, 4096)
