@@ -24,7 +24,9 @@ in the same run.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -38,6 +40,9 @@ from ..truth.ship_variants import variants
 from .arpredict import forecasts_at as ar_forecasts_at
 from .blp import leave_one_out
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
 HORIZONS = (5.0, 10.0)
 LEVELS = ('imu only', 'particulars', 'vessel file', 'told sea')
 RHO = 1025.0
@@ -45,6 +50,31 @@ RHO = 1025.0
 
 @dataclass
 class KnowledgeEvalConfig:
+    """The options of the knowledge evaluation (SI but the IMU rate, Hz).
+
+    Attributes
+    ----------
+    ships : tuple
+        ((ship, peak frequency / roll frequency, Hs m), ...): the ship is a key of
+        :func:`~rollyaw_ros.truth.ship_variants.variants` ('60m-8s': its roll period, s, after the dash).
+    runs : int
+        Realizations per ship replayed and scored.
+    blp_extra : int
+        More realizations of the same sea, only to train the best linear predictor.
+    duration : float
+        Record length scored, s (the truth runs the longest horizon longer).
+    burn_in : float
+        Time before the first scored forecast origin, s.
+    rate : float
+        IMU sample rate, Hz.
+    quad_zeta : float
+        The truth's quadratic roll damping, as a fraction of critical at 10 deg roll amplitude (dimensionless).
+    seed : int
+        Random seed (with the ship's length and Hs).
+    overrides : tuple
+        ((parameter, value), ...) on top of the node's defaults (:mod:`rollyaw_ros.app.parameters`).
+    """
+
     ships: tuple = (('60m-8s', 1.4, 1.5), ('250m-14s', 1.0, 4.0))   # (ship, peak / roll frequency, Hs m)
     runs: int = 3                     # realizations per ship replayed and scored
     blp_extra: int = 4                # more realizations of the same sea, only to train the BLP
@@ -56,8 +86,21 @@ class KnowledgeEvalConfig:
     overrides: tuple = ()             # ((parameter, value), ...) on top of the node's defaults
 
 
-def particulars_of(ship):
-    """The ship's main particulars and mass radii as a naval architect would give them (SI)."""
+def particulars_of(ship: Vessel) -> tuple[MainParticulars, dict[str, float]]:
+    """The ship's main particulars and mass radii as a naval architect would give them (SI).
+
+    Parameters
+    ----------
+    ship : Vessel
+        The truth's ship (its length, beam, draught, mass, GM and inertias, SI).
+
+    Returns
+    -------
+    tuple of (MainParticulars, dict)
+        Length, beam, draught (m) and block coefficient (capped at 0.99); {``gm``, ``roll_radius``,
+        ``yaw_radius``}, m, the keyword arguments of
+        :func:`~rollyaw_ros.design.particulars.vessel_from_particulars`.
+    """
     cb = ship.mass / (RHO * ship.length * ship.beam * ship.draught)
     return (MainParticulars(ship.length, ship.beam, ship.draught, min(cb, 0.99), name=f'{ship.name} (particulars)'),
             dict(gm=ship.gm, roll_radius=math.sqrt(ship.I44 / ship.mass), yaw_radius=math.sqrt(ship.I66 / ship.mass)))
@@ -89,9 +132,40 @@ def _scored(rows, t_end, burn_in, truth_t, truth_roll):
     return out, float(a[0, 0])
 
 
-def evaluate_ship(default_vessel, ship, roll_period, peak_ratio, hs, cfg, particulars_vessel=None, progress=None):
-    """Rows (one per knowledge level and baseline) for one ship with its roll period (s) in a sea of peak
-    frequency ``peak_ratio`` x the roll frequency and ``hs`` m: dicts of the module docstring's scores.
+def evaluate_ship(default_vessel: Vessel, ship: Vessel, roll_period: float, peak_ratio: float, hs: float,
+                  cfg: KnowledgeEvalConfig, particulars_vessel: Vessel | None = None,
+                  progress: Callable[[str], object] | None = None) -> list[dict[str, object]]:
+    """Rows (one per knowledge level and baseline) for one ship in one sea.
+
+    For one ship with its roll period (s) in a sea of peak frequency ``peak_ratio`` x the roll frequency and
+    ``hs`` m: dicts of the module docstring's scores.
+
+    Parameters
+    ----------
+    default_vessel : Vessel
+        The vessel file of the node as installed (the ``imu only`` level).
+    ship : Vessel
+        The truth's ship (also the ``vessel file`` and ``told sea`` levels' model).
+    roll_period : float
+        The ship's natural roll period, s.
+    peak_ratio : float
+        The sea's peak frequency over the roll frequency (dimensionless).
+    hs : float
+        Significant wave height, m.
+    cfg : KnowledgeEvalConfig
+        Runs, duration (s), burn-in (s), IMU rate (Hz), damping, seed and parameter overrides.
+    particulars_vessel : Vessel or None
+        The ``particulars`` level's vessel; None: made from :func:`particulars_of` by
+        :func:`~rollyaw_ros.design.particulars.vessel_from_particulars`.
+    progress : callable or None
+        Called with a one-line description after every replay.
+
+    Returns
+    -------
+    list of dict
+        One row per level of :data:`LEVELS` and per baseline: ``ship``, ``hs_m`` (m), ``tp_s`` (s),
+        ``imu_rate_hz`` (Hz), ``runs``, ``roll_std_deg`` (deg), ``predictor``, ``rms_5_deg``, ``rms_10_deg``
+        (deg), ``coverage_5`` (fraction; NaN for a baseline), ``first_forecast_s`` (s), ``model_at_end``.
     """
     name = ship.name
     w_roll = 2.0 * math.pi / roll_period
@@ -154,8 +228,24 @@ def evaluate_ship(default_vessel, ship, roll_period, peak_ratio, hs, cfg, partic
     return rows
 
 
-def evaluate(default_vessel, cfg, progress=None):
-    """Every ship of ``cfg``: the rows of :func:`evaluate_ship`, in order."""
+def evaluate(default_vessel: Vessel, cfg: KnowledgeEvalConfig,
+             progress: Callable[[str], object] | None = None) -> list[dict[str, object]]:
+    """Every ship of ``cfg``: the rows of :func:`evaluate_ship`, in order.
+
+    Parameters
+    ----------
+    default_vessel : Vessel
+        The default vessel file: the node's as installed, and the one the ships are Froude-scaled from.
+    cfg : KnowledgeEvalConfig
+        The ships, seas and options.
+    progress : callable or None
+        Called with a one-line description after every replay.
+
+    Returns
+    -------
+    list of dict
+        The rows of :func:`evaluate_ship` for every ship (angles in deg, times in s, Hs in m).
+    """
     ships = variants(default_vessel)
     rows = []
     for key, ratio, hs in cfg.ships:
@@ -164,8 +254,19 @@ def evaluate(default_vessel, cfg, progress=None):
     return rows
 
 
-def markdown(rows):
-    """The table of docs/any_ship.md."""
+def markdown(rows: list[dict[str, object]]) -> str:
+    """The table of docs/any_ship.md.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The rows of :func:`evaluate` (angles in deg, times in s, Hs in m, rate in Hz).
+
+    Returns
+    -------
+    str
+        A Markdown table (RMS in deg, coverage in %, first forecast in s).
+    """
     lines = ['| ship, sea | IMU | knows | 5 s roll RMS (deg) | 10 s (deg) | ±2σ 5 s | first forecast (s) | '
              'model at the end |',
              '|---|---|---|---|---|---|---|---|']

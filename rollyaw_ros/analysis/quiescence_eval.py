@@ -25,7 +25,10 @@ rate (origins predicted quiet whose window was not, over all predicted quiet).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +37,9 @@ from ..app.replay import Replay
 from ..io.recording import Event
 from ..truth.rk4_truth import Scenario, simulate
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
 COARSE_BINS = (0.0, 0.2, 0.8, 1.0)
 FINE_BINS = tuple(np.round(np.linspace(0.0, 1.0, 11), 6))
 PREDICTORS = ('filter', 'persistence of quiet', 'climatology')
@@ -41,6 +47,34 @@ PREDICTORS = ('filter', 'persistence of quiet', 'climatology')
 
 @dataclass
 class QuiescenceEvalConfig:
+    """The options of the quiet-window reliability evaluation (SI but the rates, Hz, and the limits, deg).
+
+    Attributes
+    ----------
+    seas : tuple
+        ((Hs m, Tp s, roll limit deg), ...): the seas and the |roll| limit of their quiet windows.
+    runs : int
+        Realizations per sea.
+    duration : float
+        Record length, s (the truth runs a quiet window longer).
+    burn_in : float
+        Time before the first forecast origin, s.
+    spacing : float
+        Time between forecast origins, s.
+    rate : float
+        IMU sample rate, Hz.
+    update_rate : float
+        Rate of the core's ticks, Hz (the quiet windows are evaluated at ticks).
+    quad_zeta : float
+        The truth's quadratic roll damping, a fraction of critical at 10 deg roll amplitude (dimensionless).
+    decision : float
+        The probability at or above which a window is called quiet.
+    seed : int
+        Random seed (with Hs and Tp).
+    overrides : tuple
+        ((parameter, value), ...) on top of the node's defaults (:mod:`rollyaw_ros.app.parameters`).
+    """
+
     # (Hs m, Tp s, roll limit deg): the default vessel rolls 1.2 deg (std) in 5 cm of sea at 8 s and 6 deg in
     # 1 m at 16 s; a crew sets its own limit, so the cases pair seas with limits that leave windows quiet
     # sometimes (roll std / limit from about 0.3 to 1)
@@ -87,9 +121,34 @@ def _cat(arrays):
     return np.concatenate(arrays) if arrays else np.zeros(0)
 
 
-def evaluate_sea(vessel, hs, tp, limit_deg, cfg, progress=None):
-    """{'p': {predictor: (M,)}, 'quiet': (M,), 'roll_std_deg'} over the origins of every realization of one sea
+def evaluate_sea(vessel: Vessel, hs: float, tp: float, limit_deg: float, cfg: QuiescenceEvalConfig,
+                 progress: Callable[[str], object] | None = None) -> dict[str, object]:
+    """Predicted quiet probabilities and the truth's outcomes over the origins of one sea.
+
+    {'p': {predictor: (M,)}, 'quiet': (M,), 'roll_std_deg'} over the origins of every realization of one sea
     (Hs m, Tp s) with the roll limit ``limit_deg``.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship of the truth and of the node.
+    hs : float
+        Significant wave height, m.
+    tp : float
+        Peak period, s.
+    limit_deg : float
+        The |roll| limit of a quiet window, deg.
+    cfg : QuiescenceEvalConfig
+        Runs, duration (s), burn-in (s), origin spacing (s), rates (Hz), damping, seed and overrides.
+    progress : callable or None
+        Called with a one-line description after every realization.
+
+    Returns
+    -------
+    dict
+        ``p``: {predictor of :data:`PREDICTORS`: (M,) predicted probabilities}; ``quiet``: (M,) 1.0 where the
+        truth's |roll| stayed below the limit over the window, else 0.0; ``roll_std_deg``: the truth's roll
+        standard deviation after the burn-in, deg.
     """
     values = dict(P.defaults(), sea_state_source='topics', update_rate=cfg.update_rate,
                   quiescence_roll_limit=math.radians(limit_deg), **dict(cfg.overrides))
@@ -130,9 +189,26 @@ def evaluate_sea(vessel, hs, tp, limit_deg, cfg, progress=None):
             'roll_std_deg': math.degrees(float(np.std(truth.roll[t >= t[0] + cfg.burn_in])))}
 
 
-def reliability(p, quiet, edges):
-    """Rows per bin [lo, hi) (the last closed): count, mean predicted probability, observed quiet fraction and
+def reliability(p: np.ndarray, quiet: np.ndarray, edges: Sequence[float]) -> list[dict[str, object]]:
+    """The reliability table: one row per probability bin.
+
+    Rows per bin [lo, hi) (the last closed): count, mean predicted probability, observed quiet fraction and
     its binomial standard error.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        (M,) predicted probabilities of a quiet window.
+    quiet : numpy.ndarray
+        (M,) outcomes, 1.0 quiet, 0.0 not.
+    edges : sequence of float
+        Increasing bin edges in [0, 1] (:data:`COARSE_BINS`, :data:`FINE_BINS`).
+
+    Returns
+    -------
+    list of dict
+        ``bin`` ('lo-hi'), ``cases``, ``mean_probability``, ``observed_fraction``, ``observed_se`` (NaN for an
+        empty bin).
     """
     rows = []
     for i in range(len(edges) - 1):
@@ -146,8 +222,25 @@ def reliability(p, quiet, edges):
     return rows
 
 
-def scores(p, quiet, decision):
-    """Brier score, hit rate and false-quiet rate at p >= ``decision``."""
+def scores(p: np.ndarray, quiet: np.ndarray, decision: float) -> dict[str, object]:
+    """Brier score, hit rate and false-quiet rate at p >= ``decision``.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        (M,) predicted probabilities of a quiet window.
+    quiet : numpy.ndarray
+        (M,) outcomes, 1.0 quiet, 0.0 not.
+    decision : float
+        The probability at or above which a window is called quiet.
+
+    Returns
+    -------
+    dict
+        ``cases``, ``quiet_fraction``, ``brier``, ``called_quiet``, ``hit_rate`` (quiet windows called quiet,
+        over all quiet windows), ``false_quiet_rate`` (called quiet but not, over all called quiet); fractions,
+        NaN when undefined.
+    """
     called = p >= decision
     n_quiet = quiet.sum()
     return dict(cases=int(p.size), quiet_fraction=float(quiet.mean()) if p.size else math.nan,
@@ -157,8 +250,27 @@ def scores(p, quiet, decision):
                 false_quiet_rate=float((called & (quiet == 0)).sum() / called.sum()) if called.any() else math.nan)
 
 
-def evaluate(vessel, cfg, progress=None):
-    """Every sea of ``cfg``: {'seas': [per-sea summary], 'predictors': {name: {'scores', 'coarse', 'fine'}}}."""
+def evaluate(vessel: Vessel, cfg: QuiescenceEvalConfig,
+             progress: Callable[[str], object] | None = None) -> dict[str, object]:
+    """Every sea of ``cfg``: {'seas': [per-sea summary], 'predictors': {name: {'scores', 'coarse', 'fine'}}}.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship of the truth and of the node.
+    cfg : QuiescenceEvalConfig
+        The seas, limits (deg) and options.
+    progress : callable or None
+        Called with a one-line description after every realization.
+
+    Returns
+    -------
+    dict
+        ``seas``: per sea ``hs_m`` (m), ``tp_s`` (s), ``roll_limit_deg`` (deg), ``cases``, ``roll_std_deg``
+        (deg), ``quiet_fraction``, ``mean_probability``; ``predictors``: {name: {``scores`` (:func:`scores`),
+        ``coarse``, ``fine`` (:func:`reliability`)}}; ``probabilities``: {name: list of p}; ``quiet``: the
+        outcomes (lists, for JSON).
+    """
     seas, ps, qs = [], {k: [] for k in PREDICTORS}, []
     for hs, tp, limit in cfg.seas:
         got = evaluate_sea(vessel, hs, tp, limit, cfg, progress)
@@ -179,8 +291,21 @@ def evaluate(vessel, cfg, progress=None):
             'quiet': quiet.tolist()}
 
 
-def markdown(result, decision=0.9):
-    """The tables of docs/parametric_roll.md, *Quiet windows*."""
+def markdown(result: dict[str, object], decision: float = 0.9) -> str:
+    """The tables of docs/parametric_roll.md, *Quiet windows*.
+
+    Parameters
+    ----------
+    result : dict
+        The result of :func:`evaluate`.
+    decision : float
+        The probability at or above which a window is called quiet (the header's).
+
+    Returns
+    -------
+    str
+        Two Markdown tables: per predictor (Brier, coarse reliability, rates in %), per sea (m, s, deg).
+    """
     lines = ['| predictor | cases | Brier | bin 0-0.2: mean p / observed (n) | 0.2-0.8 | 0.8-1 | '
              f'hit rate at p ≥ {decision:g} | false-quiet rate |', '|---|---|---|---|---|---|---|---|']
     for k, r in result['predictors'].items():
@@ -198,8 +323,16 @@ def markdown(result, decision=0.9):
     return '\n'.join(lines)
 
 
-def reliability_plot(result, path):
-    """The reliability diagram (tenths) of every predictor, with the diagonal, to ``path`` (PNG)."""
+def reliability_plot(result: dict[str, object], path: str | Path) -> None:
+    """The reliability diagram (tenths) of every predictor, with the diagonal, to ``path`` (PNG).
+
+    Parameters
+    ----------
+    result : dict
+        The result of :func:`evaluate`.
+    path : str or pathlib.Path
+        The image file to write.
+    """
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt

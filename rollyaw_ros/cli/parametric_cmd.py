@@ -10,12 +10,16 @@ import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core.errors import excerpt
 from . import budget
 from .common import json_value, number, parse_grid, write_columns
+
+if TYPE_CHECKING:
+    from ..analysis.parametric_eval import Evaluation
 
 ROWS = ('summary', 'onsets', 'false-alarms')
 
@@ -56,7 +60,16 @@ def _choices(option, allowed):
     return parse
 
 
-def register(commands, plots):
+def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
+    """Add this module's sub-commands to ``commands`` and its figures to ``plots``.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The top-level sub-parser set.
+    plots : argparse._SubParsersAction
+        The sub-parser set under ``rollyaw plot`` (``parametric-eval`` has its figure in ``--plot``).
+    """
     from ..analysis.parametric_eval import GROWTHS, NULL_FAMILIES, PERIODS_S, SEAS
     p = commands.add_parser(
         'parametric-eval', help='parametric-roll detector on its independent truth: detection delay after the '
@@ -115,9 +128,25 @@ class _Progress:
             self.bar.stop()
 
 
-def summary_rows(ev):
-    """Per rate and detector: onsets, hits, hit rate, delay quantiles (roll periods after the doubling),
+def summary_rows(ev: Evaluation) -> list[dict[str, object]]:
+    """The summary rows of ``rollyaw parametric-eval``, one per rate and detector.
+
+    Per rate and detector: onsets, hits, hit rate, delay quantiles (roll periods after the doubling),
     false alarms over all families but 'tuned' and in 'tuned'.
+
+    Parameters
+    ----------
+    ev : Evaluation
+        The result of :func:`rollyaw_ros.analysis.parametric_eval.evaluate`.
+
+    Returns
+    -------
+    list of dict
+        {column: value} rows: ``rate_Hz`` (Hz), ``detector``, ``onsets``, ``hits``, ``hit_rate``,
+        ``within_2_periods``, ``within_3_periods`` (fractions), ``missed``, ``delay_p10_periods``,
+        ``delay_median_periods``, ``delay_p90_periods`` (roll periods after the doubling), ``exposure_h`` (h),
+        ``false_alarms``, ``false_alarms_per_h``, ``false_alarms_per_h_upper95`` (1/h, the 95 % Poisson upper
+        bound), ``tuned_exposure_h`` (h), ``tuned_false_alarms``.
     """
     out = []
     for rate in ev.meta['rates_Hz']:
@@ -157,7 +186,18 @@ def _columns(rows):
     return {k: [r[k] for r in rows] for k in rows[0]}
 
 
-def cmd_parametric_eval(args):
+def cmd_parametric_eval(args: argparse.Namespace) -> None:
+    """Run ``rollyaw parametric-eval``.
+
+    The parametric-roll detector and its baselines on independent truths: detection delay after the roll
+    envelope doubles (roll periods), hit rate within one roll period, false alarms per hour; a table, CSV or
+    JSON on stdout and the figure with ``--plot``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of ``rollyaw parametric-eval`` (see its ``--help``, units there).
+    """
     from ..analysis.parametric_eval import evaluate
     budget.check('parametric-eval', budget.parametric_eval(
         len(args.periods) * len(args.growths) * len(args.seas), args.seeds, args.rates, args.periods,
