@@ -26,13 +26,18 @@ from __future__ import annotations
 
 import math
 import zlib
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import stats
 
 from ..identification.parametric_roll import ParametricRollDetector, ParametricRollOptions
 from ..truth import parametric_truth as pt
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 DEG = math.pi / 180.0
 PERIODS_S = (10.0, 20.0, 32.0)
@@ -55,8 +60,23 @@ def _uniform(rng, lo, hi):
     return float(rng.uniform(lo, hi))
 
 
-def wave_length_for(omega_e, speed, heading):
-    """Wave length (m) of the waves met at ``omega_e`` rad/s at ``speed`` m/s from ahead / astern."""
+def wave_length_for(omega_e: float, speed: float, heading: str) -> float:
+    """Wave length (m) of the waves met at ``omega_e`` rad/s at ``speed`` m/s from ahead / astern.
+
+    Parameters
+    ----------
+    omega_e : float
+        Encounter frequency, rad/s.
+    speed : float
+        Ship speed, m/s.
+    heading : str
+        'head' (waves from ahead) or 'following' (from astern).
+
+    Returns
+    -------
+    float
+        The deep-water wave length 2 pi g / w^2 of the wave frequency w met at ``omega_e``, m.
+    """
     sea = pt.LongitudinalSea(encounter_ratio=1.0, heading=heading, speed_m_per_s=speed)
     w = sea.wave_peak(omega_e)
     return 2.0 * math.pi * pt.G / (w * w)
@@ -82,13 +102,30 @@ def _ship(rng, period, length):
                        c3_per_rad2=_uniform(rng, 2.0, 4.0), length_m=length)
 
 
-def draw_onset(rng, period, growth, sea_kind):
-    """A random parametric-roll onset (a :class:`~rollyaw_ros.truth.parametric_truth.Case`): roll period
-    ``period`` s, nominal growth ``growth`` per period, ``sea_kind`` 'regular' or 'irregular'; drawn: the
+def draw_onset(rng: np.random.Generator, period: float, growth: float, sea_kind: str) -> pt.Case:
+    """A random parametric-roll onset (a :class:`~rollyaw_ros.truth.parametric_truth.Case`).
+
+    Roll period ``period`` s, nominal growth ``growth`` per period, ``sea_kind`` 'regular' or 'irregular'; drawn: the
     damping (zeta 0.03-0.06, q 0.3-0.6 1/rad, c3 2-4 1/rad^2), from ahead (70 %) or astern, the encounter
     ratio 1.9-2.1, speed, the ship's length 0.7-1.3 wave lengths (60-400 m), Hs 1/60-1/30 of the wave length
     (at most 9 m), the beam background (roll 0.75-2 deg standard deviation, peak 0.8-1.8 w0) and the onset's
     kind (GM variation switched on, or a wave group arriving).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The random draws' generator.
+    period : float
+        Natural roll period T0, s.
+    growth : float
+        Nominal growth sigma T0 of the roll envelope per roll period (dimensionless).
+    sea_kind : str
+        'regular' (one wave component) or 'irregular' (narrow-band, 60 components).
+
+    Returns
+    -------
+    Case
+        The ship, its longitudinal and beam seas and the onset at :data:`PRE_PERIODS` T0 (s).
     """
     w0 = 2.0 * math.pi / period
     heading = 'head' if rng.uniform() < 0.7 else 'following'
@@ -100,9 +137,30 @@ def draw_onset(rng, period, growth, sea_kind):
                    name=f'onset T0 {period:g} s, growth {growth:g}, {sea_kind}')
 
 
-def draw_null(rng, family, period):
-    """A random sea without parametric excitation of ``family`` 'beam', 'head' or 'following' (see the
-    module docstring) for a ship of roll period ``period`` s.
+def draw_null(rng: np.random.Generator, family: str, period: float) -> pt.Case:
+    """A random sea without parametric excitation (a :class:`~rollyaw_ros.truth.parametric_truth.Case`).
+
+    Of ``family`` 'beam', 'head' or 'following' (see the module docstring; or 'tuned', met at 1.8-2.2 w0) for
+    a ship of roll period ``period`` s.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The random draws' generator.
+    family : str
+        'beam', 'head', 'following' or 'tuned'.
+    period : float
+        Natural roll period T0, s.
+
+    Returns
+    -------
+    Case
+        The ship and its seas, without an onset.
+
+    Raises
+    ------
+    ValueError
+        For another family.
     """
     w0 = 2.0 * math.pi / period
     if family == 'beam':
@@ -135,19 +193,75 @@ def _stack(records):
     return first.t, cat
 
 
-def simulate_set(cases, duration, rate, rng):
-    """True roll and pitch (S, N) at ``rate`` Hz of one realization of each case (same sample times), and
-    the labels.
+def simulate_set(cases: Sequence[pt.Case], duration: float, rate: float,
+                 rng: np.random.Generator) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """True roll and pitch (S, N) at ``rate`` Hz of one realization of each case, and the labels.
+
+    The same sample times for every case; no measurement noise (:func:`with_noise` adds it).
+
+    Parameters
+    ----------
+    cases : sequence of Case
+        N cases of :mod:`rollyaw_ros.truth.parametric_truth`.
+    duration : float
+        Record length, s.
+    rate : float
+        Sample rate, Hz.
+    rng : numpy.random.Generator
+        The truth's random generator (its waves).
+
+    Returns
+    -------
+    t : numpy.ndarray
+        (S,) sample times, s.
+    labels : dict
+        ``roll_true``, ``pitch_true`` (S, N), rad; per run (N,): ``pre_level_rad`` (rad), ``doubling_s``,
+        ``background_doubling_s`` (s, NaN: never), ``peak_envelope_rad`` (rad).
     """
     recs = [pt.simulate(c, duration, rate, 1, rng, noise_rad=0.0) for c in cases]
     return _stack(recs)
 
 
-def with_noise(true, rng, noise=NOISE_RAD):
+def with_noise(true: np.ndarray, rng: np.random.Generator, noise: float = NOISE_RAD) -> np.ndarray:
+    """The IMU's measurement: ``true`` plus white Gaussian noise of standard deviation ``noise``.
+
+    Parameters
+    ----------
+    true : numpy.ndarray
+        Noise-free angles, rad.
+    rng : numpy.random.Generator
+        The noise's random generator.
+    noise : float
+        Noise standard deviation, rad.
+
+    Returns
+    -------
+    numpy.ndarray
+        The measured angles, rad (the shape of ``true``).
+    """
     return true + noise * rng.standard_normal(true.shape)
 
 
-def decimate(t, arrays, rate_from, rate_to):
+def decimate(t: np.ndarray, arrays: Sequence[np.ndarray], rate_from: float,
+             rate_to: float) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Every k-th sample (k = round(rate_from / rate_to)) of ``t`` and of each array (along its first axis).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (S,) sample times, s.
+    arrays : sequence of numpy.ndarray
+        Records (S, ...) at ``rate_from``.
+    rate_from, rate_to : float
+        The records' rate and the wanted rate, Hz (``rate_to`` divides ``rate_from``).
+
+    Returns
+    -------
+    t : numpy.ndarray
+        The kept times, s.
+    arrays : list of numpy.ndarray
+        The kept samples of each record.
+    """
     step = int(round(rate_from / rate_to))
     return t[::step], [a[::step] for a in arrays]
 
@@ -194,11 +308,34 @@ class _Baselines:
         return values
 
 
-def run_detectors(t, roll, pitch, options=None, baselines=None, calibration=False):
-    """Alarm rising-edge times (s) of the detector and of each baseline on records (S, N): {'detector':
-    [N arrays], name: [N arrays]}; with ``calibration`` also the detector's CUSUM excursion maxima
+def run_detectors(t: np.ndarray, roll: np.ndarray, pitch: np.ndarray, options: ParametricRollOptions | None = None,
+                  baselines: dict[str, float] | None = None, calibration: bool = False) -> dict[str, object]:
+    """Alarm rising-edge times (s) of the detector and of each baseline on records (S, N).
+
+    {'detector': [N arrays], name: [N arrays]}; with ``calibration`` also the detector's CUSUM excursion maxima
     (``'excursions'``) and the baselines' statistics per block (``'statistics'``: name -> (B, N) array, with
     ``'dt_periods'``).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (S,) sample times, s.
+    roll, pitch : numpy.ndarray
+        (S, N) measured roll and pitch, rad, N records run side by side.
+    options : ParametricRollOptions or None
+        The detector's options (None: its defaults).
+    baselines : dict or None
+        {baseline name: threshold} (envelope deg, amplitude ratio, growth per roll period); None:
+        :data:`BASELINES`.
+    calibration : bool
+        Also return the CUSUM excursion maxima and the baselines' statistics.
+
+    Returns
+    -------
+    dict
+        {'detector': list of N arrays of alarm rising-edge times (s), baseline name: the same}; with
+        ``calibration`` also ``'excursions'`` (array) and ``'statistics'`` ({name: (B, N) array,
+        ``'dt_periods'``: block length in roll periods}).
     """
     n = roll.shape[1]
     det = ParametricRollDetector(options, batch=n)
@@ -229,19 +366,64 @@ def run_detectors(t, roll, pitch, options=None, baselines=None, calibration=Fals
     return out
 
 
-def exceedance_maxima(values, dt_periods, base):
-    """Maxima of ``values - base`` over the runs of blocks where it is positive (per column of (B, N))."""
+def exceedance_maxima(values: np.ndarray, dt_periods: object, base: float) -> np.ndarray:
+    """Maxima of ``values - base`` over the runs of blocks where it is positive (per column of (B, N)).
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        (B, N) a baseline's statistic per block (its own unit: deg, ratio or growth per roll period).
+    dt_periods : object
+        Not used (the blocks' lengths in roll periods; the maxima do not depend on them).
+    base : float
+        The level excursions are counted from, in the unit of ``values``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The maxima of every excursion above ``base``, over all columns, in the unit of ``values`` (minus
+        ``base``).
+    """
     from ..identification.parametric_roll import excursion_maxima
     return excursion_maxima(np.maximum(np.asarray(values) - base, 0.0))
 
 
-def calibrate(rates=RATES_HZ, periods=CALIBRATION_PERIODS_S, families=CALIBRATION_FAMILIES, runs=4, seed=1000,
-              mtbfa_h=DESIGN_MTBFA_H, options=None, progress=None):
-    """The false-alarm design on calibration records (other seeds, roll periods and families than
-    :func:`evaluate`'s): per rate, the CUSUM threshold of the detector and the thresholds of the baselines for
-    a mean time between false alarms of ``mtbfa_h`` hours
+def calibrate(rates: Sequence[float] = RATES_HZ, periods: Sequence[float] = CALIBRATION_PERIODS_S,
+              families: Sequence[str] = CALIBRATION_FAMILIES, runs: int = 4, seed: int = 1000,
+              mtbfa_h: float = DESIGN_MTBFA_H, options: ParametricRollOptions | None = None,
+              progress: Callable[[int, int, str], object] | None = None) -> dict[str, object]:
+    """The false-alarm design on calibration records: the thresholds of the detector and the baselines.
+
+    On other seeds, roll periods and families than :func:`evaluate`'s: per rate, the CUSUM threshold of the
+    detector and the thresholds of the baselines for a mean time between false alarms of ``mtbfa_h`` hours
     (:func:`~rollyaw_ros.identification.parametric_roll.design_threshold`); the largest over the rates is the
     design. ``runs`` one-hour records per family and period.
+
+    Parameters
+    ----------
+    rates : sequence of float
+        IMU rates, Hz.
+    periods : sequence of float
+        Natural roll periods of the calibration ships, s.
+    families : sequence of str
+        Families of :func:`draw_null`.
+    runs : int
+        One-hour records per family and period.
+    seed : int
+        Random seed.
+    mtbfa_h : float
+        The design's mean time between false alarms, h.
+    options : ParametricRollOptions or None
+        The detector's options (None: its defaults).
+    progress : callable or None
+        ``progress(step, total, what)`` after every family and period.
+
+    Returns
+    -------
+    dict
+        ``hours`` (h simulated), ``mtbfa_h`` (h), ``rates``: {rate Hz: {'detector' and each baseline: the dict
+        of ``design_threshold`` (a baseline's with its ``base``)}}, ``design``: {name: the largest threshold
+        over the rates} (the CUSUM's, and the baselines' in their units).
     """
     from ..identification.parametric_roll import design_threshold
     options = (options if options is not None else ParametricRollOptions()).validated()
@@ -284,13 +466,47 @@ def calibrate(rates=RATES_HZ, periods=CALIBRATION_PERIODS_S, families=CALIBRATIO
     return result
 
 
-def poisson_upper(count, exposure, level=0.95):
-    """The exact one-sided upper confidence bound of a Poisson rate (count events in ``exposure``)."""
+def poisson_upper(count: int, exposure: float, level: float = 0.95) -> float:
+    """The exact one-sided upper confidence bound of a Poisson rate (count events in ``exposure``).
+
+    Parameters
+    ----------
+    count : int
+        Events seen.
+    exposure : float
+        The time they were seen in, h (or any unit: the bound is per that unit).
+    level : float
+        Confidence level.
+
+    Returns
+    -------
+    float
+        The upper bound of the rate, per unit of ``exposure`` (1/h).
+    """
     return float(stats.chi2.ppf(level, 2 * (count + 1)) / (2.0 * exposure))
 
 
 @dataclass
 class Evaluation:
+    """The result of :func:`evaluate`: rows of the onsets and of the false alarms, delays and the options.
+
+    Attributes
+    ----------
+    onsets : list
+        One dict per (rate, period, growth, sea, detector): ``rate_Hz`` (Hz), ``period_s`` (s),
+        ``growth_per_period``, ``onsets``, ``hits``, ``hit_rate``, delay quantiles (roll periods after the
+        doubling), counts of early, missed and background doublings, ``pre_level_median_deg`` (deg).
+    nulls : list
+        One dict per (rate, family, detector): ``exposure_h`` (h), ``false_alarms``, ``false_alarms_per_h`` and
+        ``false_alarms_per_h_upper95`` (1/h).
+    delays : dict
+        {'<rate> Hz/<detector>': array of the delays after doubling of every counted onset, roll periods (NaN:
+        missed)}.
+    meta : dict
+        The options: runs, ``rates_Hz``, ``periods_s``, growths, seas, ``null_hours_per_family`` (h), families,
+        seed, the detector's threshold, the baselines' thresholds, ``noise_deg`` (deg).
+    """
+
     onsets: list = field(default_factory=list)        # one row per (rate, period, growth, sea, detector)
     nulls: list = field(default_factory=list)         # one row per (rate, family, detector)
     delays: dict = field(default_factory=dict)        # (rate, detector) -> delays after doubling (s / T0)
@@ -317,9 +533,45 @@ def _score_onsets(edges, t_on, doubling, background, period):
     return out
 
 
-def evaluate(runs=10, rates=RATES_HZ, periods=PERIODS_S, growths=GROWTHS, seas=SEAS, null_hours=10.0,
-             families=NULL_FAMILIES, seed=0, options=None, baselines=None, progress=None, vessel=None):
-    """The whole evaluation (module docstring); ``progress(step, total, what)`` is called as it goes."""
+def evaluate(runs: int = 10, rates: Sequence[float] = RATES_HZ, periods: Sequence[float] = PERIODS_S,
+             growths: Sequence[float] = GROWTHS, seas: Sequence[str] = SEAS, null_hours: float = 10.0,
+             families: Sequence[str] = NULL_FAMILIES, seed: int = 0, options: ParametricRollOptions | None = None,
+             baselines: dict[str, float] | None = None, progress: Callable[[int, int, str], object] | None = None,
+             vessel: Vessel | None = None) -> Evaluation:
+    """The whole evaluation (module docstring); ``progress(step, total, what)`` is called as it goes.
+
+    Parameters
+    ----------
+    runs : int
+        Simulated onsets per roll period, growth and sea.
+    rates : sequence of float
+        IMU rates, Hz (each dividing max(10, the highest)).
+    periods : sequence of float
+        Natural roll periods T0 of the onsets and of the seas without parametric excitation, s.
+    growths : sequence of float
+        Nominal growth rates sigma T0 per roll period of the onsets (dimensionless).
+    seas : sequence of str
+        Onset seas: 'regular' and/or 'irregular'.
+    null_hours : float
+        Simulated hours per family of seas without parametric excitation, h.
+    families : sequence of str
+        Those families (:data:`NULL_FAMILIES`).
+    seed : int
+        Random seed.
+    options : ParametricRollOptions or None
+        The detector's options (None: its defaults).
+    baselines : dict or None
+        {baseline name: threshold}; None: :data:`BASELINES`.
+    progress : callable or None
+        ``progress(step, total, what)`` after every onset condition and false-alarm period.
+    vessel : Vessel or None
+        The ship of the ``kf-eval`` family's truth (None: the node's default vessel).
+
+    Returns
+    -------
+    Evaluation
+        The onset and false-alarm rows, the delays (roll periods) and the options.
+    """
     options = (options if options is not None else ParametricRollOptions()).validated()
     baselines = BASELINES if baselines is None else baselines
     ev = Evaluation()
