@@ -47,7 +47,6 @@ EXCEPTIONS = {
 
 # Modules, or module.name, that main added after this branch was cut and that rule 1 skips until they are annotated.
 ADDED_ON_MAIN = {
-    'rollyaw_ros.truth.parametric_truth': 'issue 25, the parametric-roll truth (main cec31cc): not annotated yet',
 }
 # Stale references and missing paths in docstrings of modules main added after this branch was cut.
 STALE_ADDED_ON_MAIN = {

@@ -60,11 +60,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.signal import hilbert
 
 from ..core.errors import InputError
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
+_T = TypeVar('_T')
 
 G = 9.81
 HALF_DEG = math.radians(0.5)
@@ -72,10 +79,27 @@ H_MAX = 0.8              # |Delta GM / GM| saturates smoothly at 0.8 (tanh)
 PRE_PERIODS = 10.0       # the pre-onset level: the RMS roll amplitude over [t_on - 10 T0, t_on)
 
 
-def jonswap(omega, hs, wp, gamma=3.3):
-    """One-sided JONSWAP spectrum (m^2 s/rad) at ``omega`` rad/s for Hs (m) and peak ``wp`` (rad/s), normalized
-    numerically to m0 = Hs^2 / 16 (sigma 0.07 below the peak, 0.09 above). Written here again on purpose: the
-    truth shares no code with the package's spectra.
+def jonswap(omega: ArrayLike, hs: float, wp: float, gamma: float = 3.3) -> np.ndarray:
+    """One-sided JONSWAP spectrum (m^2 s/rad) at ``omega`` rad/s for Hs (m) and peak ``wp`` (rad/s).
+
+    Normalized numerically to m0 = Hs^2 / 16 (sigma 0.07 below the peak, 0.09 above). Written here again on
+    purpose: the truth shares no code with the package's spectra.
+
+    Parameters
+    ----------
+    omega : array_like
+        Wave frequencies, rad/s (0 and below: 0).
+    hs : float
+        Significant wave height, m.
+    wp : float
+        Peak frequency, rad/s.
+    gamma : float
+        Peak enhancement factor (dimensionless).
+
+    Returns
+    -------
+    numpy.ndarray
+        Spectral density at ``omega``, m^2 s/rad (the shape of ``omega``).
     """
     def shape(w):
         w = np.asarray(w, dtype=float)
@@ -91,9 +115,29 @@ def jonswap(omega, hs, wp, gamma=3.3):
 
 @dataclass(frozen=True)
 class RollShip:
-    """The truth's ship: natural roll period ``period_s`` (s, undamped), ``zeta`` (fraction of critical),
-    ``q_per_rad`` = B44q / (I44 + A44) (1/rad), ``c3_per_rad2`` (the restoring C44 (phi + c3 phi^3)) and the
-    waterline length ``length_m`` (m) the waves act along.
+    """The truth's ship: its roll in one degree of freedom and the length the waves act along.
+
+    Natural roll period ``period_s`` (s, undamped), ``zeta`` (fraction of critical), ``q_per_rad`` =
+    B44q / (I44 + A44) (1/rad), ``c3_per_rad2`` (the restoring C44 (phi + c3 phi^3)) and the waterline length
+    ``length_m`` (m) the waves act along.
+
+    Attributes
+    ----------
+    period_s : float
+        Undamped natural roll period T0, s (>= 0.5).
+    zeta : float
+        Linear roll damping, fraction of critical (>= 0).
+    q_per_rad : float
+        Quadratic roll damping B44q / (I44 + A44), 1/rad (>= 0).
+    c3_per_rad2 : float
+        Cubic (hardening) restoring coefficient, 1/rad^2 (>= 0).
+    length_m : float
+        Waterline length, m (>= 1).
+
+    Raises
+    ------
+    InputError
+        On construction, for a field out of those ranges or not finite.
     """
 
     period_s: float = 20.0
@@ -113,14 +157,35 @@ class RollShip:
                 raise InputError(f'{name} must be a finite number >= 0, got {value!r}')
 
     @property
-    def omega0(self):
+    def omega0(self) -> float:
+        """The undamped natural roll frequency 2 pi / ``period_s``, rad/s."""
         return 2.0 * math.pi / self.period_s
 
     @classmethod
-    def from_vessel(cls, vessel, length_m=None, q_per_rad=0.3, c3_per_rad2=2.0, extra_zeta=0.0):
-        """The ship of a :class:`~rollyaw_ros.core.vessel.Vessel` (its data only): w0 the fixed point of
-        w^2 = C44 / (I44 + A44(w)) (clamped to the table), zeta = B44(w0) / (2 sqrt(C44 (I44 + A44))) plus
-        ``extra_zeta``, the vessel's length unless ``length_m`` is given.
+    def from_vessel(cls, vessel: Vessel, length_m: float | None = None, q_per_rad: float = 0.3,
+                    c3_per_rad2: float = 2.0, extra_zeta: float = 0.0) -> RollShip:
+        """The ship of a :class:`~rollyaw_ros.core.vessel.Vessel` (its data only).
+
+        w0 the fixed point of w^2 = C44 / (I44 + A44(w)) (clamped to the table), zeta = B44(w0) / (2 sqrt(C44
+        (I44 + A44))) plus ``extra_zeta``, the vessel's length unless ``length_m`` is given.
+
+        Parameters
+        ----------
+        vessel : Vessel
+            The vessel (C44 N m/rad, I44 kg m^2, its A44 and B44 table, length m).
+        length_m : float or None
+            Waterline length, m; None: the vessel's.
+        q_per_rad : float
+            Quadratic roll damping, 1/rad.
+        c3_per_rad2 : float
+            Cubic restoring coefficient, 1/rad^2.
+        extra_zeta : float
+            Linear damping added to the vessel's radiation damping, fraction of critical.
+
+        Returns
+        -------
+        RollShip
+            The truth's ship.
         """
         lo, hi = vessel.omega_range
         w = math.sqrt(vessel.C44 / vessel.I44)
@@ -136,10 +201,27 @@ class RollShip:
 
 @dataclass(frozen=True)
 class LongitudinalSea:
-    """Long-crested JONSWAP waves from ahead (``heading='head'``) or astern (``'following'``) of significant
-    height ``hs_m`` (m), met at ``speed_m_per_s``, whose peak is met at ``encounter_ratio`` times the ship's
-    w0; ``gamma`` the peak enhancement (the larger, the narrower the band). ``components=1``: a regular wave
-    of height ``hs_m`` met at exactly that frequency (the model basin's case).
+    """Long-crested JONSWAP waves from ahead or astern, their peak met at a multiple of the ship's w0.
+
+    From ahead (``heading='head'``) or astern (``'following'``) of significant height ``hs_m`` (m), met at
+    ``speed_m_per_s``, whose peak is met at ``encounter_ratio`` times the ship's w0; ``gamma`` the peak
+    enhancement (the larger, the narrower the band). ``components=1``: a regular wave of height ``hs_m`` met
+    at exactly that frequency (the model basin's case).
+
+    Attributes
+    ----------
+    hs_m : float
+        Significant wave height (a regular wave's height), m.
+    encounter_ratio : float
+        The peak's encounter frequency over the ship's w0 (dimensionless; 2: principal parametric resonance).
+    heading : str
+        'head' or 'following'.
+    speed_m_per_s : float
+        Ship speed, m/s.
+    gamma : float
+        JONSWAP peak enhancement (dimensionless).
+    components : int
+        Wave components (1: a regular wave).
     """
 
     hs_m: float = 4.0
@@ -149,9 +231,26 @@ class LongitudinalSea:
     gamma: float = 5.0
     components: int = 60
 
-    def wave_peak(self, omega0):
-        """The wave frequency (rad/s) met at ``encounter_ratio * omega0`` (head: w + w^2 U / g; following:
-        w - w^2 U / g on the branch where the waves overtake the ship).
+    def wave_peak(self, omega0: float) -> float:
+        """The wave frequency (rad/s) met at ``encounter_ratio * omega0``.
+
+        Head: w + w^2 U / g; following: w - w^2 U / g on the branch where the waves overtake the ship.
+
+        Parameters
+        ----------
+        omega0 : float
+            The ship's natural roll frequency, rad/s.
+
+        Returns
+        -------
+        float
+            The wave frequency, rad/s (the encounter frequency itself at zero speed).
+
+        Raises
+        ------
+        InputError
+            For a heading other than 'head' or 'following', a non-positive encounter frequency, a negative
+            speed, or following waves too fast to be met at that frequency (above g / 4U).
         """
         we = self.encounter_ratio * omega0
         u = self.speed_m_per_s
@@ -172,8 +271,20 @@ class LongitudinalSea:
 
 @dataclass(frozen=True)
 class BeamSea:
-    """Waves from the side: JONSWAP at ``peak_ratio`` times w0, scaled to a linear roll standard deviation
-    ``roll_std_rad`` (rad).
+    """Waves from the side: JONSWAP at ``peak_ratio`` times w0, scaled to a linear roll standard deviation.
+
+    The standard deviation is ``roll_std_rad`` (rad).
+
+    Attributes
+    ----------
+    roll_std_rad : float
+        The linear roll response's standard deviation, rad.
+    peak_ratio : float
+        The peak frequency over the ship's w0 (dimensionless).
+    gamma : float
+        JONSWAP peak enhancement (dimensionless).
+    components : int
+        Wave components.
     """
 
     roll_std_rad: float = math.radians(1.5)
@@ -184,9 +295,23 @@ class BeamSea:
 
 @dataclass(frozen=True)
 class Onset:
-    """Parametric excitation switched on at ``time_s`` (s) over ``ramp_periods`` natural periods, sized for a
-    nominal growth of ``growth_per_period`` (sigma T0) of the roll envelope; ``kind`` 'gm' or 'group' (see the
-    module docstring).
+    """Parametric excitation switched on at ``time_s`` (s) over ``ramp_periods`` natural periods.
+
+    Sized for a nominal growth of ``growth_per_period`` (sigma T0) of the roll envelope; ``kind`` 'gm' or
+    'group' (see the module docstring).
+
+    Attributes
+    ----------
+    time_s : float
+        Start of the ramp, s.
+    growth_per_period : float
+        Nominal growth rate sigma T0 of the roll envelope per natural period (dimensionless).
+    kind : str
+        'gm' (the GM variation ramps up) or 'group' (the whole longitudinal sea ramps up).
+    ramp_periods : float
+        Length of the raised-cosine ramp, natural periods.
+    pre_fraction : float
+        A 'group' onset's longitudinal sea before it, a fraction of the full sea (dimensionless).
     """
 
     time_s: float
@@ -198,14 +323,29 @@ class Onset:
 
 @dataclass(frozen=True)
 class Case:
-    """One simulated situation: a ship, its longitudinal and beam seas (either may be None) and an optional
-    parametric onset (None: no GM variation at all).
+    """One simulated situation: a ship, its seas and an optional parametric onset.
+
+    A ship, its longitudinal and beam seas (either may be None) and an optional parametric onset (None: no GM
+    variation at all).
+
+    Attributes
+    ----------
+    ship : RollShip
+        The ship.
+    longitudinal : LongitudinalSea or None
+        Waves from ahead or astern (pitch, heave and the GM variation); None: none.
+    beam : BeamSea or None
+        Waves from the side (the direct roll); None: none.
+    onset : Onset or None
+        The parametric excitation's onset; None: no GM variation.
+    name : str
+        A label.
     """
 
     ship: RollShip = field(default_factory=RollShip)
-    longitudinal: LongitudinalSea = None
-    beam: BeamSea = None
-    onset: Onset = None
+    longitudinal: LongitudinalSea | None = None
+    beam: BeamSea | None = None
+    onset: Onset | None = None
     name: str = ''
 
 
@@ -219,6 +359,32 @@ class Record:
     ``background_doubling_s`` (the same for the counterfactual: the same waves without GM variation; a
     doubling the background alone would have made), ``peak_envelope_rad`` (after the onset, or over the
     record). ``info``: the case's derived numbers.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        (S,) sample times, s.
+    roll, pitch : numpy.ndarray
+        (S, N) measured roll and pitch, rad.
+    roll_true, pitch_true : numpy.ndarray
+        (S, N) noise-free roll and pitch, rad.
+    heave_m : numpy.ndarray
+        (S, N) heave, m.
+    gm_variation : numpy.ndarray
+        (S, N) Delta GM / GM (dimensionless).
+    onset_s : float
+        The onset's time, s (NaN: no onset).
+    pre_level_rad : numpy.ndarray
+        (N,) the envelope's pre-onset level, rad.
+    doubling_s : numpy.ndarray
+        (N,) the time the envelope reaches twice it, s (NaN if never or no onset).
+    background_doubling_s : numpy.ndarray
+        (N,) the same for the counterfactual without GM variation, s.
+    peak_envelope_rad : numpy.ndarray
+        (N,) the largest envelope after the onset, or over the record, rad.
+    info : dict
+        The case's derived numbers (``omega0_rad_per_s``, ``period_s``, ``gm_gain_per_m``, ``gm_variation_std``,
+        ``roll_std_rad``, ``pitch_std_rad``, ``wave_peak_rad_per_s``, ``integration_step_s``).
     """
 
     t: np.ndarray
@@ -328,8 +494,21 @@ def _schedule(case, t):
     raise InputError(f"onset kind must be 'gm' or 'group', got {on.kind!r}")
 
 
-def gm_gain(case, waves):
-    """g_h (1/m): the GM variation per m of the 'GM elevation' that gives the onset's nominal growth."""
+def gm_gain(case: Case, waves: _Waves) -> float:
+    """g_h (1/m): the GM variation per m of the 'GM elevation' that gives the onset's nominal growth.
+
+    Parameters
+    ----------
+    case : Case
+        The case (its onset's nominal growth, its ship's damping and its beam sea's roll).
+    waves : _Waves
+        The case's wave components.
+
+    Returns
+    -------
+    float
+        g_h, 1/m (0 without an onset or a longitudinal sea).
+    """
     on, ship = case.onset, case.ship
     if on is None or waves.long is None:
         return 0.0
@@ -340,10 +519,27 @@ def gm_gain(case, waves):
     return h_a / (math.sqrt(2.0) * max(std_eta, 1e-300))
 
 
-def envelope(t, roll, period_s):
-    """(envelope, amplitude) (M, N) rad on a uniform grid ``t`` (M,): the amplitude is |analytic signal| of
-    ``roll`` (M, N) about its mean, the envelope that amplitude averaged over one ``period_s`` (a centred
-    moving average, shorter at the ends).
+def envelope(t: np.ndarray, roll: np.ndarray, period_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """(envelope, amplitude) (M, N) rad on a uniform grid ``t`` (M,).
+
+    The amplitude is |analytic signal| of ``roll`` (M, N) about its mean, the envelope that amplitude averaged
+    over one ``period_s`` (a centred moving average, shorter at the ends).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (M,) uniform sample times, s.
+    roll : numpy.ndarray
+        (M, N) roll, rad.
+    period_s : float
+        The averaging length (the natural roll period), s.
+
+    Returns
+    -------
+    envelope : numpy.ndarray
+        (M, N) the averaged amplitude, rad.
+    amplitude : numpy.ndarray
+        (M, N) the analytic signal's modulus, rad.
     """
     dt = float(t[1] - t[0])
     n = roll.shape[0]
@@ -356,10 +552,33 @@ def envelope(t, roll, period_s):
     return (c[hi] - c[lo]) / (hi - lo)[:, None], amp
 
 
-def labels(t, env, amp, onset_s, period_s):
-    """(pre-onset level (N,), doubling time (N,), peak envelope after the onset (N,)) from the envelope ``env``
-    and the analytic signal's amplitude ``amp`` on ``t``: the level is the RMS of ``amp`` over the
-    ``PRE_PERIODS`` natural periods before the onset (sqrt(2) times the roll's standard deviation there).
+def labels(t: np.ndarray, env: np.ndarray, amp: np.ndarray, onset_s: float | None,
+           period_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(pre-onset level (N,), doubling time (N,), peak envelope after the onset (N,)).
+
+    From the envelope ``env`` and the analytic signal's amplitude ``amp`` on ``t``: the level is the RMS of
+    ``amp`` over the ``PRE_PERIODS`` natural periods before the onset (sqrt(2) times the roll's standard
+    deviation there).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        (M,) sample times, s.
+    env, amp : numpy.ndarray
+        (M, N) envelope and amplitude of :func:`envelope`, rad.
+    onset_s : float or None
+        The onset's time, s; None or NaN: no onset.
+    period_s : float
+        The natural roll period, s.
+
+    Returns
+    -------
+    level : numpy.ndarray
+        (N,) pre-onset level, rad (NaN without an onset).
+    doubling : numpy.ndarray
+        (N,) first time after the onset the envelope reaches twice the level, s (NaN: never, or no onset).
+    peak : numpy.ndarray
+        (N,) largest envelope after the onset (over the record without one), rad.
     """
     if onset_s is None or not math.isfinite(onset_s):
         return np.full(env.shape[1], np.nan), np.full(env.shape[1], np.nan), env.max(axis=0)
@@ -372,11 +591,47 @@ def labels(t, env, amp, onset_s, period_s):
     return level, doubling, env[after].max(axis=0)
 
 
-def simulate(case, duration_s, rate_hz, runs, rng, noise_rad=HALF_DEG, pitch_noise_rad=None, jitter=0.0,
-             dropout=0.0, warmup_periods=20.0):
-    """``runs`` realizations of ``case`` sampled at ``rate_hz`` for ``duration_s`` s (times from 0): see the
-    module docstring. ``jitter`` (a fraction of the sample period, uniform +-) and ``dropout`` (a probability
-    per sample) make the timing irregular (the same sample times for every run).
+def simulate(case: Case, duration_s: float, rate_hz: float, runs: int, rng: np.random.Generator,
+             noise_rad: float = HALF_DEG, pitch_noise_rad: float | None = None, jitter: float = 0.0,
+             dropout: float = 0.0, warmup_periods: float = 20.0) -> Record:
+    """``runs`` realizations of ``case`` sampled at ``rate_hz`` for ``duration_s`` s (times from 0).
+
+    See the module docstring. ``jitter`` (a fraction of the sample period, uniform +-) and ``dropout`` (a
+    probability per sample) make the timing irregular (the same sample times for every run).
+
+    Parameters
+    ----------
+    case : Case
+        The ship, seas and onset.
+    duration_s : float
+        Record length, s (> 0).
+    rate_hz : float
+        IMU sample rate, Hz (> 0).
+    runs : int
+        Realizations (independent wave phases and frequencies).
+    rng : numpy.random.Generator
+        The waves', timing's and noise's random generator.
+    noise_rad : float
+        Roll noise standard deviation, rad.
+    pitch_noise_rad : float or None
+        Pitch noise standard deviation, rad; None: ``noise_rad``.
+    jitter : float
+        Timing jitter, a fraction of the sample period (uniform +-).
+    dropout : float
+        Probability that a sample is dropped.
+    warmup_periods : float
+        Integration before time 0, natural periods (not sampled; in the envelope's Hilbert transform).
+
+    Returns
+    -------
+    Record
+        The IMU record (s, rad) and the truth's labels.
+
+    Raises
+    ------
+    InputError
+        For a non-finite or non-positive duration or rate, a bad onset kind or heading, or a roll beyond
+        1.2 rad (69 deg), where the truth leaves its range.
     """
     ship = case.ship
     w0 = ship.omega0
@@ -465,10 +720,37 @@ def simulate(case, duration_s, rate_hz, runs, rng, noise_rad=HALF_DEG, pitch_noi
                   background_doubling_s=background, peak_envelope_rad=peak, info=info)
 
 
-def pitch_only(sea, length_m, omega0, t, runs, rng, noise_rad=HALF_DEG):
-    """(true pitch, measured pitch) (M, N) rad of a longitudinal ``sea`` met by a ship of ``length_m`` whose
-    roll natural frequency is ``omega0`` (the peak met at ``sea.encounter_ratio * omega0``), at times ``t``:
-    the pitch to go with another truth's roll (e.g. :mod:`.rk4_truth`, which has none).
+def pitch_only(sea: LongitudinalSea, length_m: float, omega0: float, t: ArrayLike, runs: int,
+               rng: np.random.Generator, noise_rad: float = HALF_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """(true pitch, measured pitch) (M, N) rad of a longitudinal ``sea``, to go with another truth's roll.
+
+    Met by a ship of ``length_m`` whose roll natural frequency is ``omega0`` (the peak met at
+    ``sea.encounter_ratio * omega0``), at times ``t``: the pitch to go with another truth's roll (e.g.
+    :mod:`.rk4_truth`, which has none).
+
+    Parameters
+    ----------
+    sea : LongitudinalSea
+        Waves from ahead or astern.
+    length_m : float
+        The ship's waterline length, m.
+    omega0 : float
+        The ship's natural roll frequency, rad/s.
+    t : array_like
+        (M,) sample times, s.
+    runs : int
+        Realizations N.
+    rng : numpy.random.Generator
+        The waves' and noise's random generator.
+    noise_rad : float
+        Pitch noise standard deviation, rad.
+
+    Returns
+    -------
+    true : numpy.ndarray
+        (M, N) noise-free pitch, rad (bow up positive).
+    measured : numpy.ndarray
+        (M, N) with the noise, rad.
     """
     ship = RollShip(period_s=2.0 * math.pi / omega0, length_m=length_m)
     waves = _Waves(Case(ship=ship, longitudinal=sea), runs, rng)
@@ -476,5 +758,19 @@ def pitch_only(sea, length_m, omega0, t, runs, rng, noise_rad=HALF_DEG):
     return true, true + noise_rad * rng.standard_normal(true.shape)
 
 
-def with_changes(obj, **kw):
+def with_changes(obj: _T, **kw: object) -> _T:
+    """A copy of the frozen dataclass ``obj`` with the fields ``kw`` changed (:func:`dataclasses.replace`).
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        A :class:`RollShip`, :class:`LongitudinalSea`, :class:`BeamSea`, :class:`Onset` or :class:`Case`.
+    **kw : object
+        New field values, in the fields' units.
+
+    Returns
+    -------
+    dataclass instance
+        The copy (validated again where the class validates).
+    """
     return replace(obj, **kw)
