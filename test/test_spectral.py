@@ -166,3 +166,19 @@ def test_contradictory_measurements_keep_the_estimate_physical(vessel, hs, tp):
         t = 0.01 * k
         est.measure(t, 0.05 * math.sin(0.6 * t) + SIG * rng.standard_normal(), 0.1)
     assert est.state().roll == pytest.approx(0.05 * math.sin(0.6 * 90.0), abs=0.02)
+
+
+def test_shared_noise_product_form_equals_the_direct_sum():
+    """The (H, K) x (K, H) form of the components' shared forecast noise equals the term-by-term sum of
+    v_k (1 - e^{-2 beta_k min}) e^{-beta_k |lag|} cos(w_k lag), for unsorted horizons with a repeat and zero,
+    and the direct branch (beta t > 300, where e^{beta t} would overflow) is finite and symmetric.
+    """
+    from rollyaw_ros.estimation.spectral_filter import shared_noise
+    rng = np.random.default_rng(4)
+    t = rng.permutation(np.concatenate([[0.0, 7.5, 7.5], rng.uniform(0.0, 60.0, 40)]))
+    beta, w, v = rng.uniform(0.0, 0.4, 12), rng.uniform(0.3, 1.5, 12), rng.uniform(0.0, 1e-3, 12)
+    lag, early = np.abs(np.subtract.outer(t, t))[..., None], np.minimum.outer(t, t)[..., None]
+    direct = ((1.0 - np.exp(-2.0 * early * beta)) * np.exp(-lag * beta) * np.cos(lag * w)) @ v
+    np.testing.assert_allclose(shared_noise(t, beta, w, v), direct, rtol=0, atol=1e-14 * np.abs(direct).max())
+    far = shared_noise(20.0 * t, 3.0 * beta, w, v)
+    assert np.isfinite(far).all() and np.allclose(far, far.T)

@@ -50,12 +50,19 @@ class ForecastSkill:
         self.err_fc = np.zeros(n)
         self.err_zero = np.zeros(n)
         self.count = np.zeros(n)
-        self._kept = deque()                                 # (origin s, grid s (H,), mean rad (H,))
+        self._kept = deque()                                 # (origin s, mean rad (H,)) on self._grid
+        self._grid = None
         self._t = None
 
     def keep(self, t, grid, mean):
-        """Keep the forecast mean (rad) on ``grid`` (s after ``t``) made at ``t`` s, to be scored later."""
-        self._kept.append((float(t), np.asarray(grid, dtype=float), np.array(mean, dtype=float)))
+        """Keep the forecast mean (rad) on ``grid`` (s after ``t``, increasing) made at ``t`` s, to be scored
+        later (a forecast on another grid than the kept ones' replaces them).
+        """
+        grid = np.asarray(grid, dtype=float)
+        if self._grid is None or self._grid.shape != grid.shape or not np.array_equal(self._grid, grid):
+            self._grid = grid.copy()
+            self._kept.clear()
+        self._kept.append((float(t), np.array(mean, dtype=float)))
 
     def score(self, t, roll):
         """Score the kept forecasts against ``roll`` (rad) measured at ``t`` s."""
@@ -69,13 +76,26 @@ class ForecastSkill:
             self.err_zero *= forget
             self.count *= forget
         self._t = t if self._t is None else max(self._t, t)
-        for origin, grid, mean in self._kept:
-            lag = t - origin
-            k = int(round(lag / SKILL_BIN_S)) - 1
-            if 0 <= k < self.bins.size:
-                self.err_fc[k] += (np.interp(lag, grid, mean) - roll) ** 2
-                self.err_zero[k] += roll * roll
-                self.count[k] += 1.0
+        if not self._kept:
+            return
+        grid = self._grid
+        lag = t - np.array([origin for origin, _ in self._kept])
+        k = np.rint(lag / SKILL_BIN_S).astype(int) - 1
+        use = (k >= 0) & (k < self.bins.size) & (lag >= grid[0]) & (lag <= grid[-1])
+        if not use.any():
+            return
+        means = np.stack([mean for (_, mean), u in zip(self._kept, use) if u])
+        lag, k = lag[use], k[use]
+        j = np.clip(np.searchsorted(grid, lag), 1, grid.size - 1) if grid.size > 1 else np.zeros(lag.size, int)
+        if grid.size > 1:                                    # linear between the grid points around the lag
+            f = (lag - grid[j - 1]) / (grid[j] - grid[j - 1])
+            rows = np.arange(lag.size)
+            value = means[rows, j - 1] * (1.0 - f) + means[rows, j] * f
+        else:
+            value = means[:, 0]
+        np.add.at(self.err_fc, k, (value - roll) ** 2)
+        np.add.at(self.err_zero, k, roll * roll)
+        np.add.at(self.count, k, 1.0)
 
     def trustworthy_horizon(self):
         """The longest horizon (s) up to which the forecast beats zero in every bin, NaN before enough data."""

@@ -78,6 +78,24 @@ def _check_sea(sea, vessel, out_of_range):
     return sea
 
 
+def shared_noise(t, beta, w, v):
+    """(H, H): sum_k v_k (1 - e^{-2 beta_k min(t_i, t_j)}) e^{-beta_k |t_i - t_j|} cos(w_k (t_i - t_j)), the
+    components' noise accumulated up to the earlier horizon and carried on (t s, beta 1/s, w rad/s, v rad^2).
+
+    For t_i <= t_j the term is Re v_k e^{a_k t_j} (e^{-a_k t_i} - e^{conj(a_k) t_i}) with a_k = -beta_k + i w_k:
+    one (H, K) x (K, H) product instead of H^2 K exponentials and cosines. Where e^{beta t} could overflow
+    (beta t > 300) the terms are summed directly.
+    """
+    if float(np.max(beta, initial=0.0)) * float(np.max(t, initial=0.0)) < 300.0:
+        a = -beta + 1j * w
+        later = np.exp(np.outer(t, a)) * v
+        up = (later @ (np.exp(-np.outer(t, a)) - np.exp(np.outer(t, np.conj(a)))).T).real   # [later, earlier]
+        return np.where(t[:, None] >= t[None, :], up, up.T)
+    lag = np.abs(np.subtract.outer(t, t))[..., None]
+    early = np.minimum.outer(t, t)[..., None]
+    return ((1.0 - np.exp(-2.0 * early * beta)) * np.exp(-lag * beta) * np.cos(lag * w)) @ v
+
+
 class SpectralFilter(Adaptation, Readout):
     """See the module docstring. ``vessel`` a :class:`~rollyaw_ros.core.vessel.Vessel`; ``sea`` a
     :class:`~rollyaw_ros.core.seastate.RegularWave` (one component at its frequency) or a spectral sea
@@ -439,13 +457,7 @@ class SpectralFilter(Adaptation, Readout):
         g = self.forecast_rows(t)[0][:, 0]            # (H, n) roll rows of Phi(h)
         beta = self._alpha * self._bank.beta
         early = np.minimum.outer(t, t)
-        # the exponentials and cosines on the distinct lags only (H of them on an even grid, not H^2)
-        lags, at = np.unique(np.abs(np.subtract.outer(t, t)), return_inverse=True)
-        rot = (np.exp(-lags[:, None] * beta) * np.cos(lags[:, None] * self._w) * self._v)[at.reshape(early.shape)]
-        i = np.arange(t.size)
-        first = np.where(t[:, None] <= t[None, :], i[:, None], i[None, :])      # the earlier horizon of each pair
-        shared = (rot * (1.0 - np.exp(-2.0 * t[:, None] * beta)[first])).sum(axis=-1)
-        cov = g @ self._P @ g.T + shared + self._config.heel_psd * early
+        cov = g @ self._P @ g.T + shared_noise(t, beta, self._w, self._v) + self._config.heel_psd * early
         return g @ self._x, 0.5 * (cov + cov.T)
 
     def state(self):
