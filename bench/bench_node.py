@@ -9,14 +9,20 @@
   this is the wait for the next tick plus the tick; its baseline is the relay's imu echo plus half the
   update period), the tick -> state delivery (header stamp to receipt, against the relay's latency), and the
   highest IMU rate the node takes without loss (its imu_received count) against the relay's echo count;
-* CPU share of one core at a typical load (IMU 100 Hz, update 20 Hz, sea state 1 Hz), node against relay;
+* CPU share of one core at a typical load (IMU 100 Hz carrying the ship's roll and yaw at the wave, update
+  20 Hz, sea state 1 Hz), rollyaw_node against a BARE NODE (``bench/bare_node.py``: exactly the node's
+  subscriptions and publications, state and a 30-row forecast at 20 Hz, the latched tables, /diagnostics at
+  1 Hz with five statuses of the node's size, no computation), side by side in two windows of the same run
+  after a warm-up that fills the node's IMU sea-state window to ``sea_min_window`` (so its estimator does its
+  full work in the windows);
 * resident memory (VmRSS) of rollyaw_node after 10 min at the lossless rate (with a 50 Hz IMU) against 1 min.
 
-Both nodes are separate processes started the way ``ros2 run`` starts them (the venv's Python); the
+The nodes are separate processes started the way ``ros2 run`` starts them (the venv's Python); the
 measuring node is this process. ``--quick`` shortens everything (memory 20 s vs 5 s) and says so in the rows.
 """
 from __future__ import annotations
 
+import math
 import os
 import struct
 import subprocess
@@ -53,6 +59,11 @@ IMU_RATES = (100, 200, 500, 1000, 2000)
 UPDATE_RATE = 20.0
 VESSEL_MAX_BYTES = 256 * 1024      # the node's default vessel_max_bytes
 RAO_DEPTH = int(os.environ.get('BENCH_RAO_DEPTH', '10'))
+BARE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'bare_node.py')
+SEA_MIN_WINDOW = 300.0             # s: the node's default sea_min_window (the estimator's full work after it)
+CPU_WINDOW = 60.0                  # s: each of the two CPU windows
+CPU_OMEGA = 0.42                   # rad/s: the wave of the CPU rows (a measured frequency jittering about it)
+CPU_AMPLITUDE = 0.5                # m
 
 
 def _rss_kib(pid):
@@ -96,11 +107,13 @@ class Meter:
         self.sub_node = rclpy.create_node('bench_sub', context=context)
         deep = QoSProfile(depth=10000)
         latched = QoSProfile(depth=10000, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.pubs = {'node': self.pub_node.create_publisher(Float64, '/bench_node/wave/frequency', 10),
-                     'relay': self.pub_node.create_publisher(Float64, '/bench_relay/wave/frequency', 10)}
-        self.amp = self.pub_node.create_publisher(Float64, '/bench_node/wave/amplitude', 10)
+        self.pubs = {who: self.pub_node.create_publisher(Float64, f'/bench_{who}/wave/frequency', 10)
+                     for who in ('node', 'relay', 'bare')}
+        self.amps = {who: self.pub_node.create_publisher(Float64, f'/bench_{who}/wave/amplitude', 10)
+                     for who in ('node', 'bare')}
+        self.amp = self.amps['node']
         self.imus = {who: self.pub_node.create_publisher(Imu, f'/bench_{who}/imu', qos_profile_sensor_data)
-                     for who in ('node', 'relay')}
+                     for who in ('node', 'relay', 'bare')}
         self.lock = threading.Lock()
         self.got = {'node': {}, 'relay': {}}
         self.states, self.imu_echo, self.imu_received = [], [], 0
@@ -148,19 +161,20 @@ class Meter:
             self.executor.spin_once(timeout_sec=0.01)
 
     def connected(self):
-        return all(p.get_subscription_count() for p in (*self.pubs.values(), *self.imus.values(), self.amp))
+        return all(p.get_subscription_count() for p in (*self.pubs.values(), *self.imus.values(),
+                                                         *self.amps.values()))
 
     def send(self, who, value):
         self.pubs[who].publish(self.Float64(data=float(value)))
         return time.perf_counter()
 
-    def imu_message(self, k=0, roll=0.0):
+    def imu_message(self, k=0, roll=0.0, yaw=0.1):
         from rollyaw_ros.app.frames import quaternion_from_roll_yaw
         msg = self.Imu()
         msg.header.stamp.nanosec = k % 1_000_000_000
         msg.orientation_covariance[0] = 1e-4
         o = msg.orientation
-        o.x, o.y, o.z, o.w = quaternion_from_roll_yaw(roll, 0.1)
+        o.x, o.y, o.z, o.w = quaternion_from_roll_yaw(roll, yaw)
         return msg
 
     def wait_for(self, who, value, timeout=2.0):
@@ -327,22 +341,88 @@ def _max_imu_rate(meter, who, seconds):
     return best, failed
 
 
-def _cpu_share(meter, pids, seconds):
-    """CPU share (% of one core) of each pid while IMU 100 Hz and sea state 1 Hz go to both nodes."""
-    start = {who: _cpu_s(pid) for who, pid in pids.items()}
+def _ship_motion(omega, amplitude):
+    """(roll(t), yaw(t)) rad of the ship in the regular wave (``omega`` rad/s, ``amplitude`` m) on the node's
+    default vessel at its equivalent damping, with 0.5 deg measurement noise: what a real IMU shows, so that the
+    node's sea-state estimator goes through its whole fit (an IMU without the wave's response is refused early).
+    """
+    from rollyaw_ros.core.damping import equivalent_vessel
+    from rollyaw_ros.core.rao import coupled_rao
+    from rollyaw_ros.core.seastate import RegularWave
+    from rollyaw_ros.io.vessel_file import node_vessel
+    eq, _ = equivalent_vessel(node_vessel(), RegularWave(omega, amplitude))
+    z4, z6 = (complex(z) for z in coupled_rao(eq.coefficients(omega)))
+    rng = np.random.default_rng(26)
+    noise = np.radians(0.5)
+
+    def motion(t):
+        turn = complex(math.cos(omega * t), math.sin(omega * t))
+        return ((amplitude * z4 * turn).imag + noise * rng.standard_normal(),
+                0.1 + (amplitude * z6 * turn).imag + noise * rng.standard_normal())
+    return motion
+
+
+def _cpu_share(meter, pids, warmup, windows, seconds):
+    """CPU share (% of one core) of each pid in ``windows`` consecutive windows of ``seconds`` after ``warmup``
+    s of the same load: IMU 100 Hz (the ship's motion) and the sea state 1 Hz (wave/frequency jittering about
+    CPU_OMEGA, each message a new value as from a wave sensor, and wave/amplitude), the same to every node.
+    Returns [{who: %}] per window.
+    """
+    motion = _ship_motion(CPU_OMEGA, CPU_AMPLITUDE)
+    rng = np.random.default_rng(4)
     t0 = time.perf_counter()
+    marks = [t0 + warmup + i * seconds for i in range(windows + 1)]
+    cpu = []
     k = 0
-    while time.perf_counter() - t0 < seconds:
+    while True:
         _wait_until(t0 + k / 100.0)
+        now = time.perf_counter()
+        if len(cpu) < len(marks) and now >= marks[len(cpu)]:
+            cpu.append(({who: _cpu_s(pid) for who, pid in pids.items()}, now))
+            if len(cpu) == len(marks):
+                break
+        roll, yaw = motion(k / 100.0)
+        msg = meter.imu_message(k, roll, yaw)
         for who in pids:
-            meter.imus[who].publish(meter.imu_message(k, 0.01 * np.sin(0.05 * k)))
+            meter.imus[who].publish(msg)
         if k % 100 == 0:
-            meter.send('node', 0.40 + 0.01 * ((k // 100) % 5))
-            meter.send('relay', 0.40)
-            meter.amp.publish(meter.Float64(data=0.5))
+            omega = CPU_OMEGA * (1.0 + 0.01 * rng.standard_normal())
+            for who in pids:
+                meter.send(who, omega)
+                meter.amps[who].publish(meter.Float64(data=CPU_AMPLITUDE))
         k += 1
-    wall = time.perf_counter() - t0
-    return {who: 100.0 * (_cpu_s(pid) - start[who]) / wall for who, pid in pids.items()}
+    return [{who: 100.0 * (b[who] - a[who]) / (tb - ta) for who in pids}
+            for (a, ta), (b, tb) in zip(cpu[:-1], cpu[1:])]
+
+
+def _same_entities(node, names):
+    """'' when the bare node has exactly rollyaw_node's publications and subscriptions (relative names, types),
+    else what differs. ``names`` {who: (node name, namespace)}.
+    """
+    def entities(name, ns):
+        pubs = node.get_publisher_names_and_types_by_node(name, ns)
+        subs = node.get_subscriber_names_and_types_by_node(name, ns)
+        rel = lambda topic: topic[len(ns):] if topic.startswith(ns + '/') else topic  # noqa: E731
+        skip = {'/rosout', '/parameter_events'}
+        return ({(rel(t), tuple(k)) for t, k in pubs if t not in skip}, {(rel(t), tuple(k)) for t, k in subs
+                                                                        if t not in skip})
+    deadline = time.time() + 20.0
+    got = {}
+    while True:
+        try:
+            got = {who: entities(*names[who]) for who in ('node', 'bare')}
+        except Exception:  # noqa: BLE001 - rclpy's NodeNameNonExistentError: not discovered yet
+            got = {}
+        if (got and got['node'] == got['bare']) or time.time() > deadline:
+            break
+        time.sleep(0.2)
+    if not got:
+        return 'bare node: not found on the graph'
+    if got['node'] == got['bare']:
+        return ''
+    diff = [f'{kind} {sorted(a ^ b)}' for kind, a, b in zip(('publications', 'subscriptions'), got['node'], got['bare'])
+            if a != b]
+    return 'bare node differs from rollyaw_node: ' + '; '.join(diff)
 
 
 def _vessel_load(meter, context, size):
@@ -423,9 +503,10 @@ def _start(env):
             '-p', 'summary_period:=0.0', '-p', f'update_rate:={UPDATE_RATE}',
             '-p', f'qos_overrides./bench_node/rollyaw/rao.publisher.depth:={RAO_DEPTH}',
             *os.environ.get('BENCH_NODE_ARGS', '').split()]                # a development aid
-    return {'node': subprocess.Popen(node, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
-            'relay': subprocess.Popen([sys.executable, '-c', RELAY, '--ros-args', '-r', '__ns:=/bench_relay'],
-                                      env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)}
+    quiet = dict(env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return {'node': subprocess.Popen(node, **quiet),
+            'relay': subprocess.Popen([sys.executable, '-c', RELAY, '--ros-args', '-r', '__ns:=/bench_relay'], **quiet),
+            'bare': subprocess.Popen([sys.executable, BARE, '--ros-args', '-r', '__ns:=/bench_bare'], **quiet)}
 
 
 def rows(quick):
@@ -450,24 +531,31 @@ def rows(quick):
             if time.time() > deadline:
                 raise RuntimeError('bench nodes never connected')
             time.sleep(0.1)
+        out['entities'] = _same_entities(meter.sub_node, {'node': ('rollyaw_node', '/bench_node'),
+                                                          'bare': ('bare_node', '/bench_bare')})
         meter.send('node', 0.5)                      # the node needs a sea state before it runs the filter
         time.sleep(1.0)
         meter.amp.publish(meter.Float64(data=0.5))
         time.sleep(0.5)
         n = 100 if quick else 1000
         if want('latency'):
-            pids = {who: p.pid for who, p in procs.items()}
+            pids = {who: procs[who].pid for who in ('node', 'relay')}
             _latency(meter, n // 10, True, pids)           # warm-up (first calls, caches), not reported
             out['miss'] = _latency(meter, n, True, pids)
             out['hit'] = _latency(meter, n, False, pids)
+        # Before any other IMU input (the latency rows run without IMU, as before): the warm-up is the node's first
+        # continuous IMU record, so its sea-state window holds no gaps from the bursts of the IMU rows.
+        if want('cpu'):
+            warmup = float(os.environ.get('BENCH_CPU_WARMUP', 10.0 if quick else SEA_MIN_WINDOW + 30.0))
+            window = 10.0 if quick else CPU_WINDOW
+            out['cpu'] = (_cpu_share(meter, {who: procs[who].pid for who in ('node', 'bare')}, warmup, 2, window),
+                          warmup, window)
         seconds = 1.0 if quick else 3.0
         if want('rate'):
             out['rate'] = {who: _max_rate(meter, who, seconds) for who in ('node', 'relay')}
         if want('imu'):
             out['imu'] = _imu_latency(meter, n // 2)
             out['imu_rate'] = {who: _max_imu_rate(meter, who, seconds) for who in ('node', 'relay')}
-        if want('cpu'):
-            out['cpu'] = _cpu_share(meter, {who: p.pid for who, p in procs.items()}, 10.0 if quick else 60.0)
         if want('vessel'):
             out['vessel'] = _vessel_load(meter, context, VESSEL_MAX_BYTES - 64)
         if want('memory'):
@@ -523,9 +611,13 @@ def _rows(out, n, seconds, codes):
                         float(ir['relay'][0]), 'Hz', f'ladder {",".join(map(str, IMU_RATES))} Hz, {seconds:g} s '
                         f'each, counted by imu_received; next rung: node {ir["node"][1]}; relay {ir["relay"][1]}'))
     if 'cpu' in out:
-        cpu = out['cpu']
-        rows.append(Row('node CPU share, typical load', cpu['node'], 'bare relay, same inputs', cpu['relay'],
-                        '% of a core', f'IMU 100 Hz, update {UPDATE_RATE:g} Hz, sea state 1 Hz'))
+        windows, warmup, window = out['cpu']
+        for i, cpu in enumerate(windows, 1):
+            rows.append(Row(f'node CPU share, typical load, window {i} of {len(windows)}', cpu['node'],
+                            'bare node (the same topics), same inputs', cpu['bare'], '% of a core',
+                            f'goal ratio <= 1.2; IMU 100 Hz (ship motion), update {UPDATE_RATE:g} Hz, sea state 1 Hz '
+                            f'(a new omega each message); {window:g} s each after {warmup:g} s of the same load; '
+                            f'{out.get("entities") or "same publications and subscriptions"}'))
     if 'vessel' in out:
         before, during, answered, parse, n = out['vessel']
         rows += [
@@ -540,7 +632,7 @@ def _rows(out, n, seconds, codes):
         rows.append(Row('node RSS after the long run', rss_late / 1024, 'node RSS after the short run',
                         rss_early / 1024, 'MiB', f'{mem_rate} Hz distinct omega + 50 Hz imu; {total_s:g} s vs '
                         f'{early_s:g} s; growth {rss_late - rss_early:+d} KiB; relay RSS {relay_rss / 1024:.0f} '
-                        f'MiB; exit codes {codes["node"]}/{codes["relay"]} on SIGINT'))
+                        f'MiB; exit codes {codes["node"]}/{codes["relay"]}/{codes["bare"]} on SIGINT'))
     return rows
 
 
