@@ -83,8 +83,13 @@ class SeaFlow:
             self._requested = None
             self.model.last_error = ''          # a failed spectral sea is no longer the one in question
             if force or self.result is None or self.result.sea != sea:
-                self.result = self.model.regular(sea)
-                return self.result
+                # The result's wave is the input rounded to the model's cache key (1e-9 rad/s, 1e-6 m): a measured
+                # frequency (never such a round number) must be compared there too, or the same wave would be
+                # handed back as new at every tick, rebuilding the filter's bank at the update rate.
+                result = self.model.regular(sea)
+                if force or self.result is None or result.sea != self.result.sea:
+                    self.result = result
+                    return result
         elif force or (sea, self.underway) != self._requested:
             self._requested = (sea, self.underway)
             if force or self.result is None or (self.result.sea, self.result.underway) != self._requested:

@@ -1,0 +1,75 @@
+"""The application core's work per input (issue 26, item 4): what runs at the IMU and update rates, counted, not
+timed (speed is measured in bench/bench_node.py and bench/bench_spectral.py). A measured wave frequency is never a
+round number: held, it must not rebuild the filter at every tick, and the filter must run exactly as on the same
+wave given at the model's rounding.
+"""
+import math
+
+import numpy as np
+
+from rollyaw_ros.app import parameters as P
+from rollyaw_ros.app.rollyaw_core import RollYawCore
+from rollyaw_ros.estimation.spectral_filter import SpectralFilter
+
+OMEGA = 0.4123456789123456          # rad/s, as a wave sensor gives it (more digits than the model's 1e-9 key)
+
+
+def _core():
+    values = P.defaults()
+    reasons, vessel = P.check(values)
+    assert not reasons
+    return RollYawCore(values, vessel, worker='inline')
+
+
+def _run(omega, seconds=20.0, seed=5):
+    """Feed a regular wave ``omega`` rad/s, 0.5 m once a second, IMU 100 Hz, ticks 20 Hz; the states at each tick."""
+    core = _core()
+    rng = np.random.default_rng(seed)
+    states = []
+    for k in range(int(seconds * 100)):
+        t = k / 100.0
+        if k % 100 == 0:
+            core.on_wave('frequency', t, omega)
+            core.on_wave('amplitude', t, 0.5)
+        core.on_imu_angles(t, 0.05 * math.sin(OMEGA * t) + 0.005 * rng.standard_normal(),
+                           0.3 + 0.02 * math.cos(OMEGA * t) + 0.005 * rng.standard_normal())
+        if k % 5 == 0:
+            out = core.tick(t)
+            if out is not None:
+                states.append(np.array([float(v) for v in list(out[0])[:4]]))
+        core.drain()
+    return core, np.array(states)
+
+
+def test_a_held_measured_frequency_does_not_rebuild_the_filter_at_each_tick(monkeypatch):
+    switches = []
+    original = SpectralFilter.set_sea
+    monkeypatch.setattr(SpectralFilter, 'set_sea', lambda self, *a, **k: (switches.append(1), original(self, *a,
+                                                                                                          **k))[1])
+    core, states = _run(OMEGA, seconds=10.0)
+    assert len(states) > 150
+    # The same wave every second: the filter started on it, and no tick since switched its sea (before the fix:
+    # one switch per tick, 20 Hz, each a new bank and the frequency tracking and noise adaptation undone).
+    assert switches == []
+    assert core.runner.estimator.filter.t > 9.0
+
+
+def test_a_measured_frequency_runs_the_filter_as_its_rounded_value():
+    # The model takes the wave at its cache key (1e-9 rad/s): the filter must run the same, sample for sample, on
+    # the raw sensor value and on that key (it did not when each tick re-installed the bank from the raw value).
+    _, raw = _run(OMEGA)
+    _, key = _run(round(OMEGA, 9))
+    assert raw.shape == key.shape and len(raw) > 300
+    assert np.array_equal(raw, key)
+
+
+def test_a_new_frequency_still_switches_the_filter():
+    core = _core()
+    for k, omega in enumerate((OMEGA, OMEGA, OMEGA * 1.01)):
+        core.on_wave('frequency', float(k), omega)
+        core.on_wave('amplitude', float(k), 0.5)
+        core.tick(float(k) + 0.5)
+        if k == 1:
+            held = core.runner.estimator.filter.bank
+    assert core.runner.estimator.filter.bank is not held
+    assert core.runner.estimator.filter.sea.omega == round(OMEGA * 1.01, 9)
