@@ -73,3 +73,32 @@ def test_a_new_frequency_still_switches_the_filter():
             held = core.runner.estimator.filter.bank
     assert core.runner.estimator.filter.bank is not held
     assert core.runner.estimator.filter.sea.omega == round(OMEGA * 1.01, 9)
+
+
+def test_the_equivalent_vessel_reuses_the_interpolants_of_its_unchanged_columns():
+    import dataclasses
+
+    from rollyaw_ros.core.damping import equivalent_vessel
+    from rollyaw_ros.core.seastate import RegularWave
+    from rollyaw_ros.io.vessel_file import node_vessel
+
+    base = node_vessel()
+    w = np.linspace(*base.omega_range, 301)
+    base.coefficients(w)                                  # the base vessel's interpolants are built
+    eq, info = equivalent_vessel(base, RegularWave(0.42, 0.5))
+    assert info.B44_eq > 0
+    got = eq.coefficients(w)
+    shared = eq.interpolants()
+    assert shared['A44'] is base.interpolants()['A44'] and shared['F4_arg'] is base.interpolants()['F4_arg']
+    assert shared['B44_visc'] is not base.interpolants()['B44_visc']       # the replaced column: its own
+    fresh = dataclasses.replace(eq)                        # the same tables, nothing shared: built from scratch
+    assert fresh._interp is None and fresh._interp_shared is None
+    want = fresh.coefficients(w)
+    for name in ('A44', 'A46', 'A66', 'B44', 'B46', 'B66', 'B44_visc', 'F4', 'F6'):
+        assert np.array_equal(getattr(got, name), getattr(want, name)), name
+    np.testing.assert_allclose(got.B44_visc - base.coefficients(w).B44_visc, info.B44_eq, rtol=1e-9)
+    # a vessel with another table column replaced takes nothing of that column
+    other = dataclasses.replace(base, table=dict(base.table, A44=base.table['A44'] * 2.0))
+    other.share_interpolants(base, changed=())
+    assert 'A44' not in other._interp_shared and 'B44' in other._interp_shared
+    np.testing.assert_allclose(other.coefficients(w).A44, 2.0 * base.coefficients(w).A44, rtol=1e-12)

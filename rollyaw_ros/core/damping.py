@@ -211,7 +211,9 @@ def _linearized_vessel(vessel, b44_eq, info):
     kept = tuple(w for w in vessel.warnings if 'damping matrix is indefinite' not in w)
     warn = kept + damping_warnings(vessel.source, vessel.omega, table['B44'] + table['B44_visc'], table['B46'],
                                    table['B66'])
-    return dataclasses.replace(vessel, table=table, viscous=None, linearized=info, warnings=warn)
+    out = dataclasses.replace(vessel, table=table, viscous=None, linearized=info, warnings=warn)
+    out.share_interpolants(vessel, changed=('B44_visc',))
+    return out
 
 
 def _info(kind, sea, b44q, gain, fp, x_lin):

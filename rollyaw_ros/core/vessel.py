@@ -209,6 +209,7 @@ class Vessel:
     # excitation or frequencies) starts without them instead of reusing the old ones.
     _interp: dict = field(default=None, init=False, repr=False, compare=False)
     _heading_interp: dict = field(default=None, init=False, repr=False, compare=False)
+    _interp_shared: dict = field(default=None, init=False, repr=False, compare=False)
 
     @property
     def C44(self):
@@ -242,9 +243,28 @@ class Vessel:
             for name, value in (('F4', self.F4), ('F6', self.F6)):
                 cols[name + '_abs'] = np.abs(value)
                 cols[name + '_arg'] = np.unwrap(np.angle(value))
-            object.__setattr__(self, '_interp', {k: PchipInterpolator(self.omega, v, extrapolate=False)
+            shared = self._interp_shared or {}
+            object.__setattr__(self, '_interp', {k: shared[k] if k in shared else
+                                                 PchipInterpolator(self.omega, v, extrapolate=False)
                                                  for k, v in cols.items()})
         return self._interp
+
+    def share_interpolants(self, other, changed=()):
+        """Take ``other``'s interpolants, already built, of every column but ``changed`` (a vessel derived from
+        ``other`` with only those table columns replaced, e.g. the equivalent linear damping's B44_visc): the
+        same PCHIP on the same arrays, so the same numbers, without rebuilding 12 of them per new sea state
+        (7 ms of the node's 1 Hz filter switch, measured; issue 26). Nothing is shared unless ``other``'s table
+        holds the very same arrays, F4 and F6 included.
+        """
+        theirs = other._interp
+        if theirs is None or self._interp is not None or self.omega is not other.omega:
+            return
+        same = {name for name, value in self.table.items() if value is other.table.get(name)} - set(changed)
+        same |= {f'{name}_{part}' for name in ('F4', 'F6') if getattr(self, name) is getattr(other, name)
+                 for part in ('abs', 'arg')}
+        keep = {k: v for k, v in theirs.items() if k in same}
+        if keep:
+            object.__setattr__(self, '_interp_shared', keep)
 
     def coefficients(self, omega, out_of_range='error'):
         """Coefficients at wave frequencies ``omega`` (rad/s, scalar or array).
