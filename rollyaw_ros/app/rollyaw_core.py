@@ -371,8 +371,10 @@ class RollYawCore:
 
     def encounter_angle(self):
         """Circ.1228's encounter angle alpha (rad) from the filter's heading and wave/direction, or None."""
+        if self.wave_direction is None:            # before the filter's heading: no state read at each tick
+            return None
         heading = self._heading()
-        if self.wave_direction is None or heading is None:
+        if heading is None:
             return None
         return encounter_angle(heading, self.wave_direction)
 

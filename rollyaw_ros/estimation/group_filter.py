@@ -306,7 +306,7 @@ class GroupFilter:
 
     def finite(self):
         """True when the state and its covariance are all finite."""
-        return bool(np.all(np.isfinite(self._kf.x)) and np.all(np.isfinite(self._kf.P)))
+        return bool(np.isfinite(self._kf.x).all() and np.isfinite(self._kf.P).all())
 
     # --------------------------------------------------------------------------------------------- read-only
     @property
