@@ -102,3 +102,34 @@ def test_the_equivalent_vessel_reuses_the_interpolants_of_its_unchanged_columns(
     other.share_interpolants(base, changed=())
     assert 'A44' not in other._interp_shared and 'B44' in other._interp_shared
     np.testing.assert_allclose(other.coefficients(w).A44, 2.0 * base.coefficients(w).A44, rtol=1e-12)
+
+
+def test_the_blockwise_prediction_equals_the_dense_product(monkeypatch):
+    from rollyaw_ros.core.seastate import SpectralSea
+    from rollyaw_ros.estimation import spectral_filter as sf
+    from rollyaw_ros.io.vessel_file import node_vessel
+
+    vessel = node_vessel()
+    runs = {}
+    for dense_max in (10 ** 6, 0):                       # every bank dense, then every bank by 2x2 blocks
+        monkeypatch.setattr(sf, 'DENSE_MAX', dense_max)
+        f = sf.SpectralFilter(vessel, SpectralSea(2.0, 2 * math.pi / 0.42))
+        assert f.x.size == 63
+        rng = np.random.default_rng(11)
+        phi, q, blocks = (a.copy() for a in f._fill_rotations(0.37))     # (the work arrays are reused)
+        p0 = f.P
+        f._propagate(phi, q, blocks)
+        one = f.P
+        f._P = p0
+        out = []
+        for k in range(1500):                            # the filter's own run: adaptation, frequency tracking
+            f.predict(0.01 if k % 7 else 0.05)
+            f.update(0.05 * math.sin(0.42 * k / 100) + 0.005 * rng.standard_normal(), 0.3 + 0.005
+                     * rng.standard_normal())
+            out.append(f.x)
+        runs[dense_max] = (p0, phi, q, one, np.array(out), f.P)
+    p0, phi, q, one, xs, p_end = runs[0]
+    want = phi @ p0 @ phi.T + q                            # Phi P Phi' + Q by the definition
+    np.testing.assert_allclose(one, want, rtol=0, atol=1e-14 * np.abs(want).max())
+    np.testing.assert_allclose(xs, runs[10 ** 6][4], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(p_end, runs[10 ** 6][5], rtol=0, atol=1e-12 * np.abs(p_end).max())

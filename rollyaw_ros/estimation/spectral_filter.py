@@ -61,6 +61,7 @@ FIRST = 3
 BANK_FIELDS = ('components', 'placement_power', 'cell_bandwidth', 'wave_bandwidth', 'free_mode_damping',
                'free_mode_sigma', 'max_roll_std', 'variance_floor', 'frequency_range')
 MAX_ESTIMATE_ROLL_RAD = 0.5 * math.pi  # a roll estimate beyond +/-90 deg: the Estimator resets the filter (counted)
+DENSE_MAX = 40          # states: up to this many the dense Phi P Phi' is cheaper than the 2x2 blocks (measured)
 NO_VESSEL = object()    # set_sea(measured_response, vessel=NO_VESSEL): drop the vessel model, run on the data alone
 
 
@@ -142,7 +143,7 @@ class SpectralFilter(Adaptation, Readout):
         jj = base[:, None, None] + np.arange(4)[None, None, :]
         self._blk_r = np.broadcast_to(ii, (k, 4, 4)).ravel()
         self._blk_c = np.broadcast_to(jj, (k, 4, 4)).ravel()
-        self._transitions = {}                         # dt -> (Phi, Q) until the adaptation moves
+        self._transitions = {}                         # dt -> (Phi, Q, Phi's 2x2 blocks) until the adaptation moves
         self._phi = np.eye(n)                          # in-place work arrays of predict
         self._q = np.zeros((n, n))
         self._phi_idx = np.ravel_multi_index((self._rot_r, self._rot_c), (n, n))
@@ -270,13 +271,47 @@ class SpectralFilter(Adaptation, Readout):
 
     def _fill(self, dt):
         """Phi and Q over dt into the work arrays (in place)."""
+        phi, q, _ = self._fill_rotations(dt)
+        return phi, q
+
+    def _fill_rotations(self, dt):
+        """Phi, Q over dt (the work arrays, in place) and Phi's 2x2 diagonal blocks after the bias ((m, 2, 2), m =
+        (n - 1) / 2: Phi is block diagonal, the state being [b, (h, r), (c_k, s_k), (u_k, v_k)...]).
+        """
         d = np.exp(-self._alpha * self._bank.beta * dt)
         wdt = self._w * dt
         co, si = d * np.cos(wdt), d * np.sin(wdt)
         phi = self._phi
         phi[HEADING, TURN] = dt
         phi.flat[self._phi_idx] = np.concatenate([co, co, -si, -si, si, si, co, co])
-        return phi, self._fill_q(dt, d)
+        blocks = np.empty((1 + 2 * co.size, 2, 2))        # Phi's 2x2 diagonal blocks after the bias: (h, r), then
+        blocks[0] = ((1.0, dt), (0.0, 1.0))                 # each component's (c, s) and (u, v) rotations
+        rot = blocks[1:].reshape(co.size, 2, 2, 2)
+        rot[:, :, 0, 0] = rot[:, :, 1, 1] = co[:, None]
+        rot[:, :, 0, 1] = -si[:, None]
+        rot[:, :, 1, 0] = si[:, None]
+        return phi, self._fill_q(dt, d), blocks
+
+    def _propagate(self, phi, q, blocks):
+        """P <- Phi P Phi' + Q. Phi is block diagonal (the bias, then 2x2 blocks: the heading and turn, each
+        component's two decaying rotations): on more than :data:`DENSE_MAX` states P is multiplied block by block,
+        rows then columns (two batched 2x2 products, O(n^2); the dense product is O(n^3)), else densely (cheaper
+        there). The two differ by rounding only (the dense product adds the same two terms and exact zeros).
+        """
+        p = self._P
+        n = self._n
+        if n <= DENSE_MAX:
+            self._P = phi @ p @ phi.T + q
+            return
+        m = blocks.shape[0]
+        half = np.empty_like(p)                               # Phi P
+        half[BIAS] = p[BIAS]
+        np.matmul(blocks, p[1:].reshape(m, 2, n), out=half[1:].reshape(m, 2, n))
+        out = np.empty_like(p)                                # (Phi (Phi P)')' = Phi P Phi'
+        out[:, BIAS] = half[:, BIAS]
+        np.matmul(blocks, half.T[1:].reshape(m, 2, n), out=out.T[1:].reshape(m, 2, n))
+        out += q
+        self._P = out
 
     def transition(self, dt):
         """(Phi, Q) over dt seconds at the current adaptation (copies)."""
@@ -293,11 +328,11 @@ class SpectralFilter(Adaptation, Readout):
         if cached is None:
             if len(self._transitions) > 8:
                 self._transitions.clear()
-            phi, q = self._fill(dt)
-            cached = self._transitions[dt] = (phi.copy(), q.copy())
-        phi, q = cached
+            phi, q, blocks = self._fill_rotations(dt)
+            cached = self._transitions[dt] = (phi.copy(), q.copy(), blocks)
+        phi, q, blocks = cached
         self._x = phi @ self._x
-        self._P = phi @ self._P @ phi.T + q
+        self._propagate(phi, q, blocks)
         self._t += dt
         self._pending_dt += dt
 
