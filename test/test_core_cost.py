@@ -133,3 +133,24 @@ def test_the_blockwise_prediction_equals_the_dense_product(monkeypatch):
     np.testing.assert_allclose(one, want, rtol=0, atol=1e-14 * np.abs(want).max())
     np.testing.assert_allclose(xs, runs[10 ** 6][4], rtol=0, atol=1e-12)
     np.testing.assert_allclose(p_end, runs[10 ** 6][5], rtol=0, atol=1e-12 * np.abs(p_end).max())
+
+
+def test_the_transfer_model_gives_coupled_rao_bit_for_bit():
+    import dataclasses
+
+    from rollyaw_ros.core.rao import coupled_rao
+    from rollyaw_ros.identification.transfer import TransferModel
+    from rollyaw_ros.io.vessel_file import node_vessel
+
+    vessel = node_vessel()
+    omega = np.linspace(0.3, 0.8, 41)
+    b_ref = 2.0e7
+    offsets, weights = np.arange(-3, 4, dtype=float), np.array([0.05, 0.1, 0.2, 0.3, 0.2, 0.1, 0.05])
+    for model in (TransferModel(vessel, omega, b_ref),
+                  TransferModel(vessel, omega, b_ref, (offsets, weights), 0.004, lambda w: np.exp(-(w - 0.5) ** 2))):
+        for f, zeta in ((1.0, 0.0), (0.83, 0.07), (1.21, -0.02)):
+            c = dataclasses.replace(model.coef, C44=vessel.C44 * f, B44=model.coef.B44 + zeta * b_ref)
+            want = coupled_rao(c)
+            got = model.rao(f, zeta)
+            assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+        assert np.all(np.isfinite(model(0.9, 0.05)))

@@ -31,8 +31,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..core.rao import coupled_rao
-
 HALF_WIDTH_MIN = 0.15       # band half-width floor (fraction of wn): a few bins at light damping
 HALF_WIDTH_MAX = 0.20       # and ceiling: beyond it the equivalent-linear constant-coefficient reading differs
 START_HALF_WIDTH = 0.30     # the first pass, around the starting wn
@@ -91,10 +89,36 @@ class TransferModel:
         # A floor keeps the ratio defined where the sea has (numerically) no energy: there the bins weigh alike.
         self.wave = s + 1e-9 * (float(s.max()) if s.max() > 0 else 1.0)
 
+    def _fixed(self):
+        """The parts of :func:`~rollyaw_ros.core.rao.coupled_rao` that do not depend on (f, zeta_a), computed once
+        with the very operations it performs (so :meth:`__call__` gives its numbers bit for bit): a fit calls the
+        model some 3000 times per estimate (issue 26: the sea-state worker's cost).
+        """
+        c = self.coef
+        w = np.asarray(c.omega, dtype=float)
+        w2 = w * w
+        h12 = (-w2 * c.m46) + 1j * (w * c.B46)
+        h22 = (-w2 * c.m66) + 1j * (w * c.B66)
+        z4 = h22 * c.F4
+        z4 -= h12 * c.F6
+        self._parts = (w, w2 * c.m44, h12 * h12, h22, z4, h12 * c.F4, c.F6)
+        return self._parts
+
+    def rao(self, gm_factor, zeta_added):
+        """(Z4c, Z6c) at C44 x ``gm_factor`` and B44 + ``zeta_added`` B_ref: coupled_rao of those coefficients."""
+        w, w2m44, h12h12, h22, z4_num, h12f4, f6 = getattr(self, '_parts', None) or self._fixed()
+        h11 = (self.vessel.C44 * gm_factor - w2m44) + 1j * (w * (self.coef.B44 + zeta_added * self.b_ref))
+        det = h11 * h22
+        det -= h12h12
+        inv_det = np.reciprocal(det, out=det)
+        z4 = z4_num * inv_det
+        z6 = h11 * f6
+        z6 -= h12f4
+        z6 *= inv_det
+        return z4, z6
+
     def __call__(self, gm_factor, zeta_added):
-        c = dataclasses.replace(self.coef, C44=self.vessel.C44 * gm_factor,
-                                B44=self.coef.B44 + zeta_added * self.b_ref)
-        z4, z6 = coupled_rao(c)
+        z4, z6 = self.rao(gm_factor, zeta_added)
         if self.weights is None:
             return z4 / z6
         num = (z4 * np.conj(z6) * self.wave).reshape(self.shape) @ self.weights
