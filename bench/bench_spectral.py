@@ -1,6 +1,7 @@
-"""Spectral filter (issue 12): predict+update of the larger state (3 + 4 (components + 1) states: 47 with
-the default 10 components of a spectral sea, 11 for a regular wave), against today's 7-state group filter
-step in the same run. Target: <= 100 us per step.
+"""Spectral filter (issue 12): predict+update of the larger state (3 + 4 (components + 1) states: 63 with
+the default 14 components of a spectral sea, 11 for a regular wave), against today's 7-state group filter
+step in the same run. Target: <= 100 us per step. Issue 26: the step with Phi P Phi' by Phi's 2x2 blocks
+against the dense product, same filter, same run.
 """
 import math
 
@@ -8,6 +9,7 @@ import numpy as np
 from run import Row, best_of
 
 from rollyaw_ros.core.seastate import RegularWave, SpectralSea
+from rollyaw_ros.estimation import spectral_filter as sf
 from rollyaw_ros.estimation.group_filter import GroupFilter
 from rollyaw_ros.estimation.spectral_filter import SpectralFilter
 from rollyaw_ros.identification.measured_response import measured_response
@@ -26,6 +28,20 @@ def _stepper(filt, rng, number, dt=0.1):
         filt.predict(dt)
         filt.update(meas[i, 0], 0.3 + meas[i, 1])
     return step
+
+
+def _blocks_against_dense(vessel, number):
+    """Best step time (s) of the default spectral filter with the blockwise prediction and with the dense one."""
+    out = []
+    saved = sf.DENSE_MAX
+    try:
+        for dense_max in (saved, 10 ** 9):
+            sf.DENSE_MAX = dense_max
+            filt = SpectralFilter(vessel, SpectralSea(2.0, 2 * math.pi / 0.75))
+            out.append(best_of(_stepper(filt, np.random.default_rng(0), number), repeat=5, number=number))
+    finally:
+        sf.DENSE_MAX = saved
+    return out
 
 
 def rows(quick):
@@ -53,7 +69,13 @@ def rows(quick):
     t_id = best_of(lambda: measured_response(t10, roll, yaw, t10[-1], 600.0), repeat=5, number=max(2, number // 200))
     measured = SpectralFilter(None, measured_response(t10, roll, yaw, t10[-1], 600.0)[0])
     t_meas = best_of(_stepper(measured, rng, number), repeat=5, number=number)
+    # issue 26: the step at the default bank (14 wave components + the free mode, 63 states) with Phi P Phi' by
+    # its 2x2 blocks (the filter's path above DENSE_MAX states) against the dense product, same filter, same run
+    t_blocks, t_dense = _blocks_against_dense(vessel, number)
     return [
+        Row(f'spectral KF predict+update, {n} states, Phi P Phi\' by 2x2 blocks (issue 26)', t_blocks * 1e6,
+            'the same step with the dense Phi P Phi\'', t_dense * 1e6, 'us',
+            f'default 14 components + free mode; blocks above DENSE_MAX {sf.DENSE_MAX} states'),
         Row('measured_response, 10 min at 10 Hz (Burg spectra + cross)', t_id * 1e6,
             'spectral predict+update', t_spec * 1e6, 'us', 'target well under 0.1 s'),
         Row(f'spectral KF predict+update on a measured response, {measured.x.size} states', t_meas * 1e6,
