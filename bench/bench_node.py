@@ -64,6 +64,7 @@ SEA_MIN_WINDOW = 300.0             # s: the node's default sea_min_window (the e
 CPU_WINDOW = 60.0                  # s: each of the two CPU windows
 CPU_OMEGA = 0.42                   # rad/s: the wave of the CPU rows (a measured frequency jittering about it)
 CPU_AMPLITUDE = 0.5                # m
+LATENCY_AMPLITUDE = 0.5            # m: the partner of each omega of the latency rows (the value the node holds)
 
 
 def _rss_kib(pid):
@@ -230,6 +231,8 @@ def _idle_cpu(pids, seconds):
 
 def _latency(meter, n, distinct, pids):
     """Latency of node and relay, alternating, ``n`` samples each: ({who: (median s, p99 s, samples)},
+    the node's omega followed at once by its amplitude (the node's pair rule applies a changed omega when its
+    partner comes, else after ``sea_pair_timeout``; the relay gets the omega alone), timed from the omega;
     {who: CPU s per message, idle share removed}, (lowest, highest) node/relay median ratio of 5 blocks).
     """
     idle = _idle_cpu(pids, 2.0)
@@ -241,6 +244,8 @@ def _latency(meter, n, distinct, pids):
             if not distinct:
                 meter.reset()
             t0 = meter.send(who, value)
+            if who == 'node':        # the pair rule holds a new omega for its amplitude: the pair, as a sensor sends it
+                meter.amp.publish(meter.Float64(data=LATENCY_AMPLITUDE))
             t1 = meter.wait_for(who, value)
             out[who].append(t1 - t0 if t1 is not None else np.nan)
             time.sleep(0.002)
@@ -580,6 +585,7 @@ def _rows(out, n, seconds, codes):
         us = 1e6
         for label, key, note in (('new omega (cache miss)', 'miss', 'wave/frequency -> rollyaw/rao'),
                                  ('repeated omega (cache hit)', 'hit', 'omega alternating 0.40 / 0.50 rad/s')):
+            note += '; to the node with its amplitude (the pair)'
             stats, cpu, (lo, hi) = out[key]
             node, relay = stats['node'], stats['relay']
             rows += [
