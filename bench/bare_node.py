@@ -8,9 +8,10 @@ never drift apart; the bench also compares both nodes' topics and types on the g
   QoS: best effort, depth 5), each with ``QoSOverridingOptions`` like the node's;
 * publications: ``rollyaw/state`` (Imu) and ``rollyaw/forecast`` (a PointCloud2 table of
   ``forecast_horizon / forecast_step`` = 30 rows) from a 20 Hz timer, the latched tables (``rollyaw/rao`` on
-  every ``wave/frequency`` message, ``rollyaw/resonance`` once at start, the others never, as the node with a
-  regular wave), ``/diagnostics`` at 1 Hz with five statuses of the node's size (:data:`STATUS_SHAPES`), each
-  publisher without rclpy's default event handlers, like the node's outputs.
+  every ``wave/frequency`` message, ``rollyaw/resonance`` and ``rollyaw/parametric_roll`` once at start, the
+  others never, as the node with a regular wave), ``/diagnostics`` at 1 Hz with seven statuses of the node's
+  size (:data:`STATUS_SHAPES`) and ``rollyaw/quiescence`` (101 rows) at 1 Hz, each publisher without rclpy's
+  default event handlers, like the node's outputs.
 
 The callbacks only keep the latest value (the IMU's quaternion, each wave input) and fill the messages from it:
 what any node with these inputs and outputs must do, with nothing of the node's filter, model or diagnostics.
@@ -39,10 +40,12 @@ from rollyaw_ros.ros.topics import OUTPUTS, SENSOR_INPUTS, TABLES, WAVE_INPUTS  
 UPDATE_RATE = 20.0        # Hz: the node's default update_rate
 DIAGNOSTIC_PERIOD = 1.0   # s: the node's default diagnostic_period
 FORECAST_ROWS = 30        # the node's default forecast_horizon 30 s / forecast_step 1 s
-# (kind, message characters, values, characters of all keys, characters of all values) of the node's five
+# (kind, message characters, values, characters of all keys, characters of all values) of the node's seven
 # statuses, measured on rollyaw_node with a regular wave and a 100 Hz IMU (the bench's load).
 STATUS_SHAPES = (('resonance', 50, 11, 187, 65), ('inputs', 263, 45, 1030, 72), ('model', 44, 49, 718, 1202),
-                 ('stability', 67, 13, 184, 39), ('guidance', 69, 1, 17, 3))
+                 ('stability', 67, 13, 184, 39), ('guidance', 69, 1, 17, 3), ('parametric_roll', 52, 10, 133, 49),
+                 ('quiescence', 132, 8, 121, 35))
+QUIESCENCE_ROWS = 101     # window starts 0 ... 50 s on the 0.5 s grid (quiescence_horizon 60 s, window 10 s)
 
 
 def _texts(n, chars, stem):
@@ -67,8 +70,9 @@ class BareNode:
         for key, kind in SENSOR_INPUTS.items():
             node.create_subscription(kind, INPUTS[key], self._sensor(key), qos.copy(qos.IMU),
                                      qos_overriding_options=opts())
-        self.tables = {key: Table(fields, FORECAST_ROWS if key == 'forecast' else 1, 'base_link')
-                       for key, fields in TABLES.items()}
+        rows = {'forecast': FORECAST_ROWS, 'quiescence': QUIESCENCE_ROWS}
+        self.tables = {key: Table(fields, rows.get(key, 1), 'base_link') for key, fields in TABLES.items()}
+        self.quiet = np.zeros((QUIESCENCE_ROWS, len(TABLES['quiescence'])))
         self.forecast = np.zeros((FORECAST_ROWS, len(TABLES['forecast'])))
         self.forecast[:, 0] = np.arange(1, FORECAST_ROWS + 1, dtype=float)
         self.rao = np.zeros((1, len(TABLES['rao'])))
@@ -80,6 +84,7 @@ class BareNode:
                         list(zip(_texts(n, keys, 'key_'), _texts(n, values, '0.1'))))
                        for kind, message, n, keys, values in STATUS_SHAPES]
         self.pubs['resonance'].publish(Bool(data=False))
+        self.pubs['parametric_roll'].publish(Bool(data=False))
         node.create_timer(1.0 / UPDATE_RATE, self._on_update)
         node.create_timer(DIAGNOSTIC_PERIOD, self._on_diagnostics)
 
@@ -118,6 +123,8 @@ class BareNode:
                                        values=[KeyValue(key=k, value=v) for k, v in values])
                       for name, message, values in self.shapes]
         self.pubs['diagnostics'].publish(msg)
+        # the node's quiet windows, every quiescence_period (1 s, as the diagnostics here)
+        self.pubs['quiescence'].publish(self.tables['quiescence'].message(self._stamp(), self.quiet))
 
 
 def main(args=None):
