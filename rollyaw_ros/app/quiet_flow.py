@@ -11,14 +11,13 @@ roll over the next ``quiescence_horizon`` s on a grid of :data:`GRID_STEP_S`
   probability that none does.
 
 :class:`ForecastSkill` estimates, online, the longest horizon at which the forecast still beats the zero
-forecast: each evaluation's forecast mean is kept for ``quiescence_horizon`` s and scored, as time passes,
-against the latest IMU roll at each later evaluation (at the exact lag, grouped in bins of
-:data:`SKILL_BIN_S`); the squared errors
-of the forecast and of zero are averaged with a forgetting time of :data:`SKILL_TIME_S` per bin. The
-trustworthy horizon is the end of the longest run of bins from the first on in which the forecast's mean
+forecast: each evaluation's forecast mean is kept for ``quiescence_horizon`` s and scored at every later
+evaluation against the latest IMU roll (at the exact lag, grouped in bins of :data:`SKILL_BIN_S`); the
+squared errors of the forecast and of zero are averaged with a forgetting time of :data:`SKILL_TIME_S` per
+bin. The trustworthy horizon is the end of the run of bins from the first on in which the forecast's mean
 squared error is below zero's, each with at least :data:`SKILL_MIN_COUNT` scored forecasts (NaN before).
-The IMU roll carries its noise: both errors grow by its variance, which pulls the ratio towards 1 and
-makes the estimate a little short, never long.
+The IMU roll carries its noise: both errors grow by its variance, which pulls their ratio towards 1, so the
+estimate errs short rather than long.
 """
 from __future__ import annotations
 
