@@ -16,8 +16,8 @@ evaluation against the latest IMU roll (at the exact lag, grouped in bins of :da
 squared errors of the forecast and of zero are averaged with a forgetting time of :data:`SKILL_TIME_S` per
 bin. The trustworthy horizon is the end of the run of bins from the first on in which the forecast's mean
 squared error is below zero's, each with at least :data:`SKILL_MIN_COUNT` scored forecasts (NaN before).
-The IMU roll carries its noise: both errors grow by its variance, which pulls their ratio towards 1, so the
-estimate errs short rather than long.
+The IMU roll carries its noise: it adds the same variance to both errors, which does not change which one is
+smaller, only how many scored forecasts it takes to tell.
 """
 from __future__ import annotations
 
