@@ -3,30 +3,59 @@ state's mean and covariance h seconds ahead, for a grid of horizons, cached per 
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .group_state_space import shared_discretize
 
 
 class ForecastOperators:
-    """``ops(horizons) -> (g, qd)`` for the continuous model ``a`` with process-noise PSD diagonal ``q_diag``:
-    ``g[i]`` the ``rows`` of Phi(horizons[i]) (shape (len(rows), n)), ``qd[i]`` Q(horizons[i]) at those rows'
-    diagonal. The forecast mean is ``g @ x`` and its variance ``((g @ P) * g).sum(-1) + qd``.
+    """Cached forecast operators ``ops(horizons) -> (g, qd)`` of a continuous linear Gaussian model.
+
+    For the continuous model ``a`` with process-noise PSD diagonal ``q_diag``: ``g[i]`` the ``rows`` of
+    Phi(horizons[i]) (shape (len(rows), n)), ``qd[i]`` Q(horizons[i]) at those rows' diagonal.
+    The forecast mean is ``g @ x`` and its variance ``((g @ P) * g).sum(-1) + qd``.
 
     A uniform grid h, 2h, ... (optionally starting at 0) uses powers of the one-step transition,
     Phi(kh) = Phi(h)^k, Q(kh) = Phi(h) Q((k-1)h) Phi(h)' + Q(h): exact, and one matrix exponential per grid
     instead of one per horizon. The last ``maxsize`` grids are kept.
+
+    Parameters
+    ----------
+    a : array_like
+        Continuous system matrix, shape (n, n), 1/s (state in its own units, SI).
+    q_diag : array_like
+        Diagonal of the continuous process-noise power spectral density, shape (n,), (state unit)^2/s.
+    rows : sequence of int
+        The state rows the forecast reads (for example roll angle and yaw angle).
+    maxsize : int
+        How many horizon grids to keep cached.
     """
 
-    def __init__(self, a, q_diag, rows, maxsize=4):
+    def __init__(self, a: ArrayLike, q_diag: ArrayLike, rows: Sequence[int], maxsize: int = 4) -> None:
         self._a = np.ascontiguousarray(a, dtype=float)
         self._q = np.asarray(q_diag, dtype=float)
         self._rows = list(rows)
         self._cached = lru_cache(maxsize=maxsize)(self._build)
 
-    def __call__(self, horizons):
+    def __call__(self, horizons: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """The operators at ``horizons``.
+
+        Parameters
+        ----------
+        horizons : array_like
+            Forecast horizons, s, shape (H,); a uniform grid h, 2h, ... (optionally from 0) is the fast path.
+
+        Returns
+        -------
+        g : numpy.ndarray
+            Rows of Phi(h), shape (H, len(rows), n), read-only.
+        qd : numpy.ndarray
+            Q(h) at those rows' diagonal, shape (H, len(rows)), (state unit)^2, read-only.
+        """
         horizons = np.ascontiguousarray(horizons, dtype=float)
         return self._cached(horizons.tobytes())
 

@@ -11,8 +11,10 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.damping import equivalent_vessel
 from ..core.seastate import SpectralSea
@@ -34,6 +36,9 @@ from .result import SeaStateEstimate
 from .stability import verdict
 from .transfer import fit_transfer
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+
 GM_METHODS = ('whittle', 'transfer', 'combined', 'auto')
 # Model-adequacy rules of the GM verdict (gm_doubts; docs/seastate.md, 'When the GM says unknown').
 CONSISTENCY_SIGMAS = 3.0      # Whittle and transfer GM further apart than this x hypot(sigmas): unknown
@@ -47,7 +52,43 @@ GM_SOURCES = {'whittle': 'roll (Whittle fit)', 'transfer': 'roll and yaw (transf
 
 @dataclass(frozen=True)
 class Options:
-    """Analysis options (SI). See :class:`~rollyaw_ros.identification.sea_state_estimator.SeaStateEstimator`."""
+    """Analysis options (SI). See :class:`~rollyaw_ros.identification.sea_state_estimator.SeaStateEstimator`.
+
+    Attributes
+    ----------
+    window : float
+        Length of the analysed window, s.
+    min_window : float
+        Shortest span of IMU data that gives an estimate, s.
+    gm_tolerance : float
+        Relative GM change beyond which the verdict warns, dimensionless (0.10: 10 %).
+    gm_sigmas : float
+        How many sigmas the GM change must be from the tolerance for a decided verdict.
+    segment : float
+        Welch segment length asked for, s.
+    rate_hz : float
+        Resampling rate when the data's own cannot be told, Hz.
+    gamma : float or None
+        JONSWAP peak enhancement held fixed; None: fitted in [1, 7].
+    use_yaw : bool
+        Use the yaw spectrum in the fit (and the transfer GM).
+    cross : bool
+        True: bivariate likelihood with the roll-yaw cross spectrum.
+    max_gap_fraction : float
+        Largest fraction of the window without samples, dimensionless.
+    min_snr : float
+        Smallest roll signal-to-noise ratio in the table band, dimensionless.
+    out_of_table_max : float
+        Largest response energy outside the table as a fraction of that inside, dimensionless.
+    noise_band_factor : float
+        The noise floor is read at omega > this x the table's top frequency, dimensionless.
+    resonance_tp_sigma : float
+        Relative Tp sigma beyond which a wave peak near wn is 'not separable', dimensionless.
+    resonance_band : float
+        |wp - wn| / wn within which a wave peak counts as 'at resonance', dimensionless.
+    gm_method : str
+        One of ``GM_METHODS`` ('whittle', 'transfer', 'combined', 'auto'; docs/seastate.md).
+    """
 
     window: float = 1200.0
     min_window: float = 300.0
@@ -55,7 +96,7 @@ class Options:
     gm_sigmas: float = 2.0
     segment: float = 256.0
     rate_hz: float = 2.0
-    gamma: float = None                  # None: fitted in [1, 7]; a number: held fixed
+    gamma: float | None = None           # None: fitted in [1, 7]; a number: held fixed
     use_yaw: bool = True
     cross: bool = False                  # True: bivariate likelihood with the roll-yaw cross spectrum
     max_gap_fraction: float = 0.2
@@ -118,10 +159,33 @@ def _excess(s, noise, mask, d_omega):
     return float(np.sum(s[mask] - noise) * d_omega)
 
 
-def analyze(vessel, t, roll, yaw, now, opt, count=None):
-    """The estimate of the window (now - opt.window, now] of samples or occupied bins (t s their mean sample
-    times, increasing and possibly irregular; roll rad, yaw rad, NaN = missing; ``count`` IMU samples per bin,
-    None: one each), resampled at the data's own rate (:func:`~.imu_spectra.uniform_record`).
+def analyze(vessel: Vessel, t: np.ndarray, roll: np.ndarray, yaw: np.ndarray, now: float, opt: Options,
+            count: ArrayLike | None = None) -> SeaStateEstimate:
+    """The estimate of the window (now - opt.window, now] of IMU samples or occupied bins.
+
+    The samples or bins (t s their mean sample times, increasing and possibly irregular; roll rad, yaw rad,
+    NaN = missing; ``count`` IMU samples per bin, None: one each) are resampled at the data's own rate
+    (:func:`~.imu_spectra.uniform_record`).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship (its coefficient table, GM and damping).
+    t : numpy.ndarray
+        Sample or bin times, s, increasing, shape (N,).
+    roll, yaw : numpy.ndarray
+        Roll and yaw angles, rad, shape (N,); NaN = missing.
+    now : float
+        End of the window, s.
+    opt : Options
+        The analysis options.
+    count : array_like or None
+        IMU samples per bin, shape (N,); None: one each.
+
+    Returns
+    -------
+    SeaStateEstimate
+        The estimate; ``valid`` False with its ``reason`` when a check of the module docstring fails.
     """
     keep = (t > now - opt.window) & (t <= now)
     t, roll, yaw = t[keep], roll[keep], yaw[keep]

@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from ..core.seastate import MeasuredResponse
@@ -45,9 +46,24 @@ MIN_ROLL_STD = 1e-4        # rad: below this the roll has no variance to place c
 NOISE_BAND = 0.7           # the noise floor is read above this fraction of the Nyquist frequency
 
 
-def burg(x, order):
-    """(a, e): Burg's autoregressive coefficients a (order + 1,), a[0] = 1, x_n + sum a_k x_(n-k) = e_n, and the
-    innovation variance e, of the zero-mean series ``x``.
+def burg(x: ArrayLike, order: int) -> tuple[np.ndarray, float]:
+    """Burg's autoregressive model (a, e) of the zero-mean series ``x``.
+
+    a (order + 1,), a[0] = 1, with x_n + sum a_k x_(n-k) = e_n, and the innovation variance e.
+
+    Parameters
+    ----------
+    x : array_like
+        The zero-mean series, shape (n,), any unit.
+    order : int
+        The model order (fewer when the series is shorter).
+
+    Returns
+    -------
+    a : numpy.ndarray
+        The AR coefficients, shape (order + 1,), a[0] = 1, dimensionless.
+    e : float
+        The innovation variance, units of x^2.
     """
     x = np.asarray(x, dtype=float)
     f, b = x[1:].copy(), x[:-1].copy()
@@ -65,8 +81,25 @@ def burg(x, order):
     return a, e
 
 
-def ar_density(a, e, dt, omega):
-    """One-sided AR spectral density (units of x^2 s/rad) at ``omega`` rad/s for sampling interval ``dt`` s."""
+def ar_density(a: np.ndarray, e: float, dt: float, omega: ArrayLike) -> np.ndarray:
+    """One-sided AR spectral density (units of x^2 s/rad) at ``omega`` rad/s for sampling interval ``dt`` s.
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        AR coefficients, a[0] = 1 (:func:`burg`).
+    e : float
+        Innovation variance, units of x^2.
+    dt : float
+        Sampling interval, s.
+    omega : array_like
+        Frequencies, rad/s.
+
+    Returns
+    -------
+    numpy.ndarray
+        The density at ``omega``, units of x^2 s/rad.
+    """
     z = np.exp(-1j * np.outer(omega, np.arange(a.size)) * dt) @ a
     return e * dt / (math.pi * np.abs(z) ** 2)
 
@@ -125,11 +158,41 @@ def _transfer(roll, yaw, dt, omega):
     return np.interp(omega, freq, h.real) + 1j * np.interp(omega, freq, h.imag)
 
 
-def measured_response(t, roll, yaw, t_end, window_s, min_window_s=60.0, max_gap_fraction=0.2):
-    """(MeasuredResponse | None, reason): the response spectra of the IMU samples in [t_end - window_s, t_end]
-    (module docstring). ``t`` s, ``roll`` and ``yaw`` (ENU roll and heading) rad, NaN = missing; None with a
-    one-line reason when the window cannot give one (too short, too many gaps, an IMU slower than 1 Hz, no roll
-    variance); reason '' on success.
+def measured_response(t: ArrayLike, roll: ArrayLike, yaw: ArrayLike, t_end: float, window_s: float,
+                      min_window_s: float = 60.0,
+                      max_gap_fraction: float = 0.2) -> tuple[MeasuredResponse | None, str]:
+    """The response spectra of the IMU samples in [t_end - window_s, t_end] (module docstring).
+
+    ``t`` s, ``roll`` and ``yaw`` (ENU roll and heading) rad, NaN = missing; None with a one-line reason when the
+    window cannot give one (too short, too many gaps, an IMU slower than 1 Hz, no roll variance); reason '' on
+    success.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times, s, shape (N,), any order and rate.
+    roll, yaw : array_like
+        ENU roll and heading, rad, shape (N,); NaN = missing.
+    t_end : float
+        End of the window, s.
+    window_s : float
+        Length of the window, s.
+    min_window_s : float
+        Shortest span of roll that gives spectra, s.
+    max_gap_fraction : float
+        Largest fraction of the span in intervals longer than 3 median intervals, dimensionless.
+
+    Returns
+    -------
+    response : MeasuredResponse or None
+        The spectra (omega rad/s, densities rad^2 s/rad), None when the window cannot give them.
+    reason : str
+        Why not (one line), '' on success.
+
+    Raises
+    ------
+    InputError
+        When t, roll and yaw differ in length, or t_end, window_s or min_window_s is not a finite number >= 0.
     """
     t = np.asarray(t, dtype=float).ravel()
     roll = np.asarray(roll, dtype=float).ravel()

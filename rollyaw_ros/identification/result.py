@@ -52,6 +52,80 @@ class SeaStateEstimate:
     ``gm_candidates``: {method: (gm_m, gm_sigma_m)} of every GM estimate the window gave ('whittle', 'transfer',
     'combined'; the one of the ``gm_method`` option is ``gm_m``), not a column; ``gm_doubts``: {method: why its
     GM cannot be judged whatever its sigma, or ''} (the model-adequacy rules of docs/seastate.md), not a column.
+
+    Attributes
+    ----------
+    time_s : float
+        Time of the estimate (the window's end), s.
+    valid : bool
+        True when the sea state (hs_m, tp_s, gamma) was estimated.
+    reason : str
+        Why not (one line), '' when valid.
+    window_s : float
+        Span of IMU data in the window, s.
+    samples : int
+        IMU samples in the window.
+    hs_m, hs_sigma_m : float
+        Significant wave height of the fitted JONSWAP and its one sigma, m.
+    tp_s, tp_sigma_s : float
+        Peak period and its one sigma, s.
+    gamma, gamma_sigma : float
+        JONSWAP peak enhancement and its one sigma (NaN when held fixed), dimensionless.
+    hs_in_table_m : float
+        4 sqrt(m0) of the fitted spectrum inside the vessel's frequency table, m.
+    response_peak_omega_rad_per_s, yaw_response_peak_omega_rad_per_s : float
+        Peak of the measured roll (yaw) spectrum inside the table, rad/s.
+    roll_natural_omega_rad_per_s, roll_natural_omega_sigma_rad_per_s : float
+        Roll natural frequency and its one sigma, rad/s.
+    roll_damping_ratio, roll_damping_ratio_sigma : float
+        Total linear-equivalent roll damping at the natural frequency and its one sigma, fraction of critical.
+    roll_damping_extra_ratio : float
+        The part of the roll damping beyond the vessel file's, fraction of critical.
+    gm_m, gm_sigma_m : float
+        Estimated metacentric height and its one sigma, m.
+    gm_file_m : float
+        The vessel file's metacentric height, m.
+    gm_change, gm_change_sigma : float
+        GM / GM_file - 1 and its one sigma, dimensionless.
+    stability : str
+        The GM verdict, 'ok' | 'warn' | 'unknown'.
+    stability_message : str
+        The evidence of the verdict (one line).
+    roll_std_rad : float
+        Standard deviation of the detrended roll, rad.
+    heel_rad : float
+        Mean roll (heel) over the window, rad.
+    roll_noise_std_rad : float
+        Standard deviation of the roll sensor noise from the noise floor, rad.
+    signal_to_noise : float
+        Roll response energy above the noise over the noise's in the table band, dimensionless.
+    out_of_table_fraction : float
+        Response energy just outside the table over that inside, dimensionless.
+    degrees_of_freedom : float
+        Equivalent degrees of freedom of the Welch estimate, dimensionless.
+    segment_s : float
+        Welch segment length, s.
+    fit_evaluations : int
+        Likelihood evaluations of the fit.
+    sample_interval_s : float
+        Interval of the uniform record the window was resampled to, s.
+    missing_time_s : float
+        Time of the window without a roll sample, s.
+    roll_natural_period_s, roll_natural_period_sigma_s : float
+        Roll natural period 2 pi / wn and its one sigma, s.
+    roll_significant_amplitude_rad : float
+        2 sqrt(m0) of the measured roll spectrum less its noise floor (single amplitude), rad.
+    roll_tz_s : float
+        Mean zero-upcrossing period 2 pi sqrt(m0 / m2) of the measured roll, s.
+    spectra : dict or None
+        Arrays for plots (omega in rad/s, measured and model spectra in rad^2 s/rad), not a column.
+    gm_candidates : dict or None
+        {method: (gm_m, gm_sigma_m)} of every GM estimate of the window, m; not a column.
+    gm_doubts : dict or None
+        {method: why its GM cannot be judged, or ''}; not a column.
+    diagnostics : dict or None
+        Fit diagnostics (transfer chi^2 per dof, transfer bins, the Whittle fit's wn in rad/s, whether the sea
+        state was refitted); not a column.
     """
 
     time_s: float = NAN
@@ -99,11 +173,11 @@ class SeaStateEstimate:
     gm_doubts: dict = None
     diagnostics: dict = None
 
-    def columns(self):
+    def columns(self) -> dict[str, float | int | bool | str]:
         """{name_with_unit: value} of every scalar field (the CLI's columns, the node's diagnostic keys)."""
         return {COLUMNS[f.name]: getattr(self, f.name) for f in fields(self) if f.name in COLUMNS}
 
 
-def column_names():
+def column_names() -> list[str]:
     """The names :meth:`SeaStateEstimate.columns` returns, in order."""
     return [COLUMNS[f.name] for f in fields(SeaStateEstimate) if f.name in COLUMNS]

@@ -20,11 +20,42 @@ from __future__ import annotations
 import math
 
 
-def verdict(gm, gm_sigma, gm_file, tolerance=0.10, sigmas=2.0, window_s=math.nan, usable=True, why='',
-            source='roll', doubt=''):
-    """(status, message): status 'ok' | 'warn' | 'unknown', message with the evidence (``source``: what the GM
-    was read from, e.g. 'roll (Whittle fit)' or 'roll and yaw (transfer function)'). ``doubt``: why the
-    estimate cannot be trusted whatever its sigma (a model-adequacy rule, docs/seastate.md): 'unknown'.
+def verdict(gm: float, gm_sigma: float, gm_file: float, tolerance: float = 0.10, sigmas: float = 2.0,
+            window_s: float = math.nan, usable: bool = True, why: str = '', source: str = 'roll',
+            doubt: str = '') -> tuple[str, str]:
+    """The GM verdict (status, message) of one estimate against the vessel file (rules in the module docstring).
+
+    Status 'ok' | 'warn' | 'unknown', message with the evidence (``source``: what the GM was read from, e.g.
+    'roll (Whittle fit)' or 'roll and yaw (transfer function)'). ``doubt``: why the estimate cannot be trusted
+    whatever its sigma (a model-adequacy rule, docs/seastate.md): 'unknown'.
+
+    Parameters
+    ----------
+    gm, gm_sigma : float
+        Estimated metacentric height and its one sigma, m (NaN: not estimated).
+    gm_file : float
+        The vessel file's metacentric height, m.
+    tolerance : float
+        Relative GM change the verdict judges, dimensionless (0.10: 10 %).
+    sigmas : float
+        Confidence half-width k in sigmas.
+    window_s : float
+        Span of data the estimate came from, s (for the message).
+    usable : bool
+        False: no usable estimate ('unknown').
+    why : str
+        Why there is no usable estimate (for the message).
+    source : str
+        What the GM was read from (for the message).
+    doubt : str
+        Why the estimate cannot be judged whatever its sigma, or ''.
+
+    Returns
+    -------
+    status : str
+        'ok' | 'warn' | 'unknown'.
+    message : str
+        The evidence, one line (GM in m, changes in %).
     """
     if not usable or not (math.isfinite(gm) and math.isfinite(gm_sigma) and gm_file > 0):
         return 'unknown', f'GM not estimated ({why or "no usable fit"}); vessel file GM {gm_file:.3g} m'
