@@ -86,19 +86,14 @@ APP_ROS_TODO = (
 # estimation/ and identification/, the same way.
 ESTIMATION_TODO = (
     'rollyaw_ros.estimation.estimator',
-    'rollyaw_ros.estimation.filter_config',
     'rollyaw_ros.estimation.group_filter',
     'rollyaw_ros.estimation.group_state_space',
     'rollyaw_ros.estimation.motion_filter',
     'rollyaw_ros.estimation.spectral_filter',
-    'rollyaw_ros.estimation.spectral_readout',
-    'rollyaw_ros.estimation.waveband',
     'rollyaw_ros.identification.fit',
     'rollyaw_ros.identification.imu_spectra',
     'rollyaw_ros.identification.parametric_roll',
-    'rollyaw_ros.identification.response_model',
     'rollyaw_ros.identification.roll_decay',
-    'rollyaw_ros.identification.sea_state_estimator',
     'rollyaw_ros.identification.transfer',
 )
 

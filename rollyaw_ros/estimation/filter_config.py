@@ -13,14 +13,41 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from ..core.errors import InputError, excerpt
 
+if TYPE_CHECKING:
+    from dataclasses import Field
+    from typing import TypeVar
 
-def setting(default, unit, doc, lo=None, hi=None, lo_open=False, hi_open=False):
-    """A configuration field: ``default``, ``unit``, ``doc``, bounds ``lo`` / ``hi`` (None: unbounded;
-    ``*_open``: the bound itself is excluded). An ``int`` default makes it a whole-number field.
+    _Config = TypeVar('_Config', bound='FilterConfigBase')
+
+
+def setting(default: float, unit: str, doc: str, lo: float | None = None, hi: float | None = None,
+            lo_open: bool = False, hi_open: bool = False) -> Any:
+    """A configuration field with its unit, meaning and bounds in its metadata.
+
+    ``default``, ``unit``, ``doc``, bounds ``lo`` / ``hi`` (None: unbounded; ``*_open``: the bound itself is
+    excluded). An ``int`` default makes it a whole-number field.
+
+    Parameters
+    ----------
+    default : float or int
+        The default value, in ``unit``; an ``int`` makes a whole-number field.
+    unit : str
+        The unit ('rad', 's', 'rad^2/s^3', ...; '-' dimensionless).
+    doc : str
+        What the field means (the docs table).
+    lo, hi : float or None
+        Bounds, in ``unit``; None: unbounded.
+    lo_open, hi_open : bool
+        True: the bound itself is excluded.
+
+    Returns
+    -------
+    dataclasses.Field
+        The field (typed ``Any`` so that it can stand for the default in a dataclass body).
     """
     return field(default=default, metadata=dict(unit=unit, doc=doc, lo=lo, hi=hi, lo_open=lo_open, hi_open=hi_open,
                                                 integer=isinstance(default, int) and not isinstance(default, bool)))
@@ -46,9 +73,30 @@ def _inside(value, meta):
     return not (hi is not None and (value >= hi if meta['hi_open'] else value > hi))
 
 
-def check_setting(owner, f, value):
-    """``value`` of field ``f`` (a dataclass field made by :func:`setting`) of class ``owner`` checked and
-    converted (float, or int for a whole-number field); InputError naming ``owner.field`` otherwise.
+def check_setting(owner: str, f: Field, value: object) -> float | int:
+    """``value`` of field ``f`` of class ``owner`` checked against its bounds and converted.
+
+    ``f`` is a dataclass field made by :func:`setting`; the value becomes a float, or an int for a whole-number
+    field; InputError naming ``owner.field`` otherwise.
+
+    Parameters
+    ----------
+    owner : str
+        The class name, for the message.
+    f : dataclasses.Field
+        A field made by :func:`setting`.
+    value : object
+        The value to check, in the field's unit.
+
+    Returns
+    -------
+    float or int
+        The value converted.
+
+    Raises
+    ------
+    InputError
+        When the value is not a number, not finite, not whole for a whole-number field, or out of its bounds.
     """
     name, meta = f'{owner}.{f.name}', f.metadata
     if isinstance(value, bool):
@@ -68,7 +116,19 @@ def check_setting(owner, f, value):
 
 @dataclass
 class FilterConfigBase:
-    """The settings both filters use: measurement noise, the innovation gate, the mean heading's prior."""
+    """The settings both filters use: measurement noise, the innovation gate, the mean heading's prior.
+
+    Attributes
+    ----------
+    roll_sigma : float
+        Roll measurement noise std, rad; > 0.
+    yaw_sigma : float
+        Heading measurement noise std, rad; > 0.
+    gate_probability : float
+        Innovations with NIS > chi2(k).ppf(p) are rejected (1: no gate), dimensionless; in (0, 1].
+    initial_heading_sigma : float
+        (diffuse) prior std of the mean heading at the first fix, rad; > 0.
+    """
 
     kind: ClassVar[str] = ''
 
@@ -79,7 +139,7 @@ class FilterConfigBase:
     initial_heading_sigma: float = setting(1.0, 'rad', '(diffuse) prior std of the mean heading at the first fix',
                                            lo=0.0, lo_open=True)
 
-    def validated(self):
+    def validated(self: _Config) -> _Config:
         """A copy with every field checked and converted (InputError, a ValueError, naming the field)."""
         out = replace(self)
         for f in fields(self):
@@ -89,7 +149,23 @@ class FilterConfigBase:
 
 @dataclass
 class GroupFilterConfig(FilterConfigBase):
-    """Settings of :class:`~rollyaw_ros.estimation.group_filter.GroupFilter` (the group model, issue 5)."""
+    """Settings of :class:`~rollyaw_ros.estimation.group_filter.GroupFilter` (the group model, issue 5).
+
+    Attributes
+    ----------
+    roll_sigma, yaw_sigma, gate_probability, initial_heading_sigma : float
+        The shared settings of :class:`FilterConfigBase` (rad, dimensionless, rad).
+    roll_accel_psd : float
+        White noise on roll acceleration X4'', rad^2/s^3; >= 0.
+    yaw_accel_psd : float
+        White noise on yaw acceleration X6'', rad^2/s^3; >= 0.
+    wave_psd : float
+        Diffusion of each wave state (slow phase/amplitude drift), m^2/s; >= 0.
+    heading_time_constant : float
+        Low-pass time constant that defines the mean heading, s; > 0.
+    initial_window : float
+        The initial covariance holds the noise response of this window, s; >= 0.
+    """
 
     kind: ClassVar[str] = 'group'
 
@@ -104,7 +180,61 @@ class GroupFilterConfig(FilterConfigBase):
 
 @dataclass
 class SpectralFilterConfig(FilterConfigBase):
-    """Settings of :class:`~rollyaw_ros.estimation.spectral_filter.SpectralFilter` (issue 12)."""
+    """Settings of :class:`~rollyaw_ros.estimation.spectral_filter.SpectralFilter` (issue 12).
+
+    Attributes
+    ----------
+    roll_sigma, yaw_sigma, gate_probability, initial_heading_sigma : float
+        The shared settings of :class:`FilterConfigBase` (rad, dimensionless, rad).
+    components : int
+        Wave components of a spectral sea (a regular wave has one), dimensionless; a whole number in [1, 16].
+    placement_power : float
+        Cells at equal quantiles of (response spectrum)^this, dimensionless; > 0.
+    cell_bandwidth : float
+        Bandwidth of a spectral-sea component / the width of its cell, dimensionless; > 0.
+    wave_bandwidth : float
+        Bandwidth of a regular-wave component (slow phase drift), 1/s; > 0.
+    free_mode_damping : float
+        Bandwidth of the free roll-mode component / its frequency, and the roll damping ratio added to the prior
+        RAO, dimensionless; > 0.
+    free_mode_sigma : float
+        Prior std of the free roll mode, rad; > 0.
+    max_roll_std : float
+        Cap on a component's prior roll std (linear RAO at resonance), rad; > 0.
+    variance_floor : float
+        Lowest variance a component adapts to, rad^2; > 0.
+    heel_psd : float
+        Random walk of the roll bias (static heel), rad^2/s; >= 0.
+    initial_heel_sigma : float
+        Prior std of the heel, rad; > 0.
+    turn_accel_psd : float
+        White noise on the heading acceleration (course changes), rad^2/s^3; >= 0.
+    initial_turn_sigma : float
+        Prior std of the turn rate, rad/s; > 0.
+    yaw_freedom : float
+        Yaw variance of its own, per unit of the RAO-coupled yaw variance, dimensionless; >= 0.
+    adapt_time : float
+        Time constant of the component-variance adaptation (0: off), s; >= 0.
+    nis_time : float
+        Time constant of the innovation-matching noise scales (0: off), s; >= 0.
+    frequency_time : float
+        Time constant of the component-frequency tracking (0: off), s; >= 0.
+    frequency_range : float
+        A regular-wave component tracks within +-this of its frequency (the free mode within twice it); spectral
+        ones within their cell, dimensionless; >= 0.
+    adapt_horizon : float
+        The noise scales calibrate the forecast this far ahead, s; >= 0.
+    adapt_max : float
+        Noise scales stay in [1/adapt_max, adapt_max], dimensionless; >= 1.
+    nis_clip : float
+        Innovations enter the adaptation clipped to this NIS, dimensionless; >= 1.
+    inflate_after : int
+        Gated updates in a row before the covariance is inflated, dimensionless; a whole number in [1, 1000].
+    inflation_factor : float
+        Covariance inflation per further gated update, dimensionless; >= 1.
+    reset_after : int
+        Gated updates in a row that reset the filter (last resort), dimensionless; a whole number in [1, 1e+06].
+    """
 
     kind: ClassVar[str] = 'spectral'
 
@@ -147,14 +277,43 @@ class SpectralFilterConfig(FilterConfigBase):
 CONFIG_TYPES = {c.kind: c for c in (SpectralFilterConfig, GroupFilterConfig)}
 
 
-def config_bounds(config_type):
-    """{field: (unit, bounds text, doc)} of a configuration class, in field order (the docs tables)."""
+def config_bounds(config_type: type[FilterConfigBase]) -> dict[str, tuple[str, str, str]]:
+    """{field: (unit, bounds text, doc)} of a configuration class, in field order (the docs tables).
+
+    Parameters
+    ----------
+    config_type : type
+        A configuration class (:class:`GroupFilterConfig`, :class:`SpectralFilterConfig`).
+
+    Returns
+    -------
+    dict
+        {field name: (unit, bounds as text, meaning)}.
+    """
     return {f.name: (f.metadata['unit'], _bounds_text(f.metadata), f.metadata['doc']) for f in fields(config_type)}
 
 
-def own_config(config, config_type):
-    """``config`` (None: the defaults) validated, if it is a ``config_type``; InputError otherwise (a filter
-    never runs on another filter's settings).
+def own_config(config: FilterConfigBase | None, config_type: type[_Config]) -> _Config:
+    """``config`` (None: the defaults) validated, if it is a ``config_type``; InputError otherwise.
+
+    A filter never runs on another filter's settings.
+
+    Parameters
+    ----------
+    config : FilterConfigBase or None
+        The settings; None: the defaults of ``config_type``.
+    config_type : type
+        The configuration class the filter takes.
+
+    Returns
+    -------
+    FilterConfigBase
+        A validated copy, of type ``config_type``.
+
+    Raises
+    ------
+    InputError
+        When ``config`` is another class, or a field is out of its bounds.
     """
     if config is None:
         config = config_type()

@@ -22,21 +22,49 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.natfreq import natural_frequencies, resonance_frequency
 from ..core.rao import coupled_rao
 from ..core.seastate import MeasuredResponse, TabulatedSpectrum, is_spectral
 from .motion_filter import checked_sea, rao_frequency, wave_amplitude
 
+if TYPE_CHECKING:
+    from ..core.seastate import RegularWave, SpectralSea
+    from ..core.vessel import Vessel
+    from .filter_config import SpectralFilterConfig
+
 YAW_RATIO_MAX = 1.0     # |Z6c / Z4c| used for the coupled yaw prior, capped (a roll RAO zero would blow it up)
 
 
 @dataclass(frozen=True)
 class Bank:
-    """The components: frequency (rad/s), bandwidth (1/s), prior roll variance (rad^2), complex yaw/roll
-    ratio, each an array of the same length; ``free`` the index of the free roll mode.
+    """The components of the spectral filter's wave excitation, each field an array of one length.
+
+    Frequency (rad/s), bandwidth (1/s), prior roll variance (rad^2), complex yaw/roll ratio, each an array of the
+    same length; ``free`` the index of the free roll mode.
+
+    Attributes
+    ----------
+    omega : numpy.ndarray
+        Component frequencies, rad/s, shape (K,).
+    beta : numpy.ndarray
+        Component bandwidths, 1/s.
+    variance : numpy.ndarray
+        Prior roll variance of each component, rad^2.
+    ratio : numpy.ndarray
+        Complex yaw/roll ratio of each component, dimensionless (rad/rad).
+    free : int
+        Index of the free roll mode.
+    kind : str
+        'regular', 'spectral' or 'measured'.
+    lo, hi : numpy.ndarray or None
+        The band, rad/s, the frequency adaptation keeps each component inside.
+    yaw_own : numpy.ndarray or None
+        The yaw's own variance per unit roll variance, dimensionless; None: yaw_freedom |ratio|^2.
     """
 
     omega: np.ndarray
@@ -45,12 +73,13 @@ class Bank:
     ratio: np.ndarray
     free: int
     kind: str                 # 'regular', 'spectral' or 'measured'
-    lo: np.ndarray = None     # rad/s: the frequency adaptation keeps each component inside [lo, hi]
-    hi: np.ndarray = None
-    yaw_own: np.ndarray = None  # the yaw's own variance per unit roll variance (None: yaw_freedom |ratio|^2)
+    lo: np.ndarray | None = None     # rad/s: the frequency adaptation keeps each component inside [lo, hi]
+    hi: np.ndarray | None = None
+    yaw_own: np.ndarray | None = None  # the yaw's own variance per unit roll variance (None: yaw_freedom |ratio|^2)
 
     @property
-    def size(self):
+    def size(self) -> int:
+        """The number of components (the free roll mode included)."""
         return int(self.omega.size)
 
 
@@ -60,8 +89,19 @@ def _ratio(z4, z6):
     return np.where(big, r / np.abs(np.where(big, r, 1.0)) * YAW_RATIO_MAX, r)
 
 
-def natural_frequency(vessel):
-    """The coupled roll natural frequency w = wn(w) (Eq. 31 fixed point), or the table's middle if none."""
+def natural_frequency(vessel: Vessel) -> float:
+    """The coupled roll natural frequency w = wn(w) (Eq. 31 fixed point), or the table's middle if none.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+
+    Returns
+    -------
+    float
+        The natural frequency, rad/s.
+    """
     wn = resonance_frequency(vessel, 'wn')
     if not math.isfinite(wn):
         lo, hi = vessel.omega_range
@@ -69,20 +109,60 @@ def natural_frequency(vessel):
     return wn
 
 
-def damped_rao(vessel, omega, zeta):
-    """(Z4c, Z6c) at ``omega`` with ``zeta`` of critical roll damping added to B44 (clamped to the table):
-    the filter's prior of what the ship does, since the potential-flow B44 alone leaves the roll resonance
+def damped_rao(vessel: Vessel, omega: ArrayLike, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """(Z4c, Z6c) at ``omega`` with ``zeta`` of critical roll damping added to B44 (clamped to the table).
+
+    The filter's prior of what the ship does, since the potential-flow B44 alone leaves the roll resonance
     almost undamped (|Z4c| tens of rad/m on the default vessel) while real ships roll far less.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+    omega : array_like
+        Wave frequencies, rad/s (clamped to the table).
+    zeta : float
+        Added roll damping, fraction of critical.
+
+    Returns
+    -------
+    z4c, z6c : numpy.ndarray
+        Complex roll and yaw RAOs, rad/m, shape of ``omega`` (at least 1-D).
     """
     c = vessel.coefficients(np.atleast_1d(omega), out_of_range='clamp')
     extra = 2.0 * zeta * np.sqrt(c.C44 * c.m44)
     return coupled_rao(replace(c, B44=c.B44 + extra))
 
 
-def build_bank(vessel, config, sea, wn=None):
-    """The component bank of ``sea``: a :class:`~rollyaw_ros.core.seastate.RegularWave` (one component), or a
-    spectral sea (SpectralSea or TabulatedSpectrum) whose components are placed on its response spectrum
-    |Z4c|^2 ``sea.spectrum(omega)`` (module docstring). ``config`` a SpectralFilterConfig.
+def build_bank(vessel: Vessel, config: SpectralFilterConfig,
+               sea: RegularWave | SpectralSea | TabulatedSpectrum | MeasuredResponse,
+               wn: float | None = None) -> Bank:
+    """The component bank of ``sea`` (module docstring).
+
+    A :class:`~rollyaw_ros.core.seastate.RegularWave` (one component), or a spectral sea (SpectralSea or
+    TabulatedSpectrum) whose components are placed on its response spectrum |Z4c|^2 ``sea.spectrum(omega)``, or a
+    :class:`~rollyaw_ros.core.seastate.MeasuredResponse` (:func:`measured_bank`). ``config`` a SpectralFilterConfig.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+    config : SpectralFilterConfig
+        The filter's configuration (components, bandwidths, caps).
+    sea : RegularWave, SpectralSea, TabulatedSpectrum or MeasuredResponse
+        The sea state (SI: m, s, rad/s).
+    wn : float or None
+        Frequency of the free roll mode, rad/s; None: :func:`natural_frequency`.
+
+    Returns
+    -------
+    Bank
+        The components, the free roll mode last.
+
+    Raises
+    ------
+    InputError
+        When ``sea`` is not a sea state (through :func:`~.motion_filter.checked_sea`).
     """
     sea = checked_sea(sea)
     if isinstance(sea, MeasuredResponse):
@@ -149,13 +229,32 @@ def _cell_integral(grid, cum, edges):
     return np.diff(np.interp(edges, grid, cum))
 
 
-def measured_bank(sea, config, vessel=None, wn=None):
-    """The bank of a :class:`~rollyaw_ros.core.seastate.MeasuredResponse`: ``components`` cells at equal quantiles
-    of (measured roll density)^placement_power over the band holding all but ``MEASURED_TAIL`` of the roll variance
-    at each end, each component at its cell's median with the cell's measured roll variance and a bandwidth of
-    ``cell_bandwidth`` times the cell; its yaw/roll ratio the measured cross / roll density at its frequency, its
-    own yaw variance the cell's yaw variance not explained by roll (S_yy - |S_yr|^2 / S_rr); the free roll mode at
-    the vessel's natural frequency ``wn`` (with a vessel) or at the measured roll peak (without).
+def measured_bank(sea: MeasuredResponse, config: SpectralFilterConfig, vessel: Vessel | None = None,
+                  wn: float | None = None) -> Bank:
+    """The bank of a :class:`~rollyaw_ros.core.seastate.MeasuredResponse`.
+
+    ``components`` cells at equal quantiles of (measured roll density)^placement_power over the band holding all but
+    ``MEASURED_TAIL`` of the roll variance at each end, each component at its cell's median with the cell's measured
+    roll variance and a bandwidth of ``cell_bandwidth`` times the cell; its yaw/roll ratio the measured cross / roll
+    density at its frequency, its own yaw variance the cell's yaw variance not explained by roll (S_yy - |S_yr|^2 /
+    S_rr); the free roll mode at the vessel's natural frequency ``wn`` (with a vessel) or at the measured roll peak
+    (without).
+
+    Parameters
+    ----------
+    sea : MeasuredResponse
+        The measured roll and yaw spectra (omega rad/s, densities rad^2 s/rad).
+    config : SpectralFilterConfig
+        The filter's configuration.
+    vessel : Vessel or None
+        The ship, if known.
+    wn : float or None
+        The vessel's roll natural frequency, rad/s (used with a vessel).
+
+    Returns
+    -------
+    Bank
+        The components (kind 'measured'), the free roll mode last.
     """
     grid, dens = sea.omega, sea.roll
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(grid))])

@@ -6,12 +6,18 @@ from __future__ import annotations
 import dataclasses
 import math
 import threading
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 from .analyze import GM_METHODS, Options, analyze
 from .imu_spectra import SampleBins
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from .result import SeaStateEstimate
 
 
 class SeaStateEstimator:
@@ -29,9 +35,28 @@ class SeaStateEstimator:
     (Welch, about 10 to 20 likelihood starts, three L-BFGS-B fits of 4-5 parameters on 30-40 bins x 2
     channels, a sandwich covariance and one stochastic linearization); memory: the window's bins (~2400 x 3
     floats), independent of the IMU rate.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship; its file's GM is the stability reference.
+    window : float
+        Length of the analysed window, s.
+    min_window : float
+        Span of IMU data needed before an estimate is attempted, s.
+    gm_tolerance : float
+        Fractional GM change the verdict judges, in (0, 1).
+    **options
+        The other fields of :class:`~rollyaw_ros.identification.analyze.Options`, SI.
+
+    Raises
+    ------
+    InputError
+        When an option is out of its range (through ``_check``).
     """
 
-    def __init__(self, vessel, window=1200.0, min_window=300.0, gm_tolerance=0.10, **options):
+    def __init__(self, vessel: Vessel, window: float = 1200.0, min_window: float = 300.0,
+                 gm_tolerance: float = 0.10, **options: float | bool | str | None) -> None:
         opt = Options(window=float(window), min_window=float(min_window), gm_tolerance=float(gm_tolerance),
                       **options)
         _check(opt)
@@ -39,21 +64,43 @@ class SeaStateEstimator:
         self._lock = threading.Lock()
         self._bins = SampleBins(opt.rate_hz, opt.window + 2.0 / opt.rate_hz)
 
-    def add(self, t, roll, yaw):
+    def add(self, t: float, roll: float, yaw: float) -> bool:
         """One IMU sample: time ``t`` s, ``roll`` rad, ``yaw`` rad (ENU heading, any wrap; NaN: missing).
-        False when refused (not finite time, or older than the newest bin).
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll : float
+            Roll, rad; NaN: missing.
+        yaw : float
+            ENU heading, rad, any wrap; NaN: missing.
+
+        Returns
+        -------
+        bool
+            False when refused (not finite time, or older than the newest bin).
         """
         with self._lock:
             return self._bins.add(float(t), float(roll), float(yaw))
 
-    def reset(self):
+    def reset(self) -> None:
         """Forget every sample (e.g. after a jump in time)."""
         with self._lock:
             self._bins.clear()
 
-    def estimate(self, now=None):
-        """The :class:`~rollyaw_ros.identification.result.SeaStateEstimate` of the window ending at ``now`` s
-        (default: the newest sample).
+    def estimate(self, now: float | None = None) -> SeaStateEstimate:
+        """The :class:`~rollyaw_ros.identification.result.SeaStateEstimate` of the window ending at ``now`` s.
+
+        Parameters
+        ----------
+        now : float or None
+            End of the window, s; None: the newest sample.
+
+        Returns
+        -------
+        SeaStateEstimate
+            The estimate (``valid`` False with its reason when the window cannot give one).
         """
         with self._lock:
             t, roll, yaw, count = self._bins.occupied()
@@ -77,9 +124,37 @@ def _check(opt):
         raise InputError(f'gamma must be None (fitted) or in [1, 7], got {opt.gamma!r}')
 
 
-def estimate_sea_state(vessel, t, roll, yaw=None, now=None, **options):
-    """Offline: the estimate of the last ``window`` s of arrays ``t`` (s, increasing), ``roll`` (rad), ``yaw``
-    (rad, optional); keyword options as :class:`SeaStateEstimator`.
+def estimate_sea_state(vessel: Vessel, t: ArrayLike, roll: ArrayLike, yaw: ArrayLike | None = None,
+                       now: float | None = None, **options: float | bool | str | None) -> SeaStateEstimate:
+    """Offline: the estimate of the last ``window`` s of arrays of IMU samples.
+
+    Arrays ``t`` (s, increasing), ``roll`` (rad), ``yaw`` (rad, optional); keyword options as
+    :class:`SeaStateEstimator`.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+    t : array_like
+        Sample times, s, increasing, shape (N,).
+    roll : array_like
+        Roll, rad, shape (N,); NaN: missing.
+    yaw : array_like or None
+        ENU heading, rad, shape (N,); None: no yaw.
+    now : float or None
+        End of the window, s; None: the newest sample.
+    **options
+        Keyword options of :class:`SeaStateEstimator` (``window`` s, ``min_window`` s, ...).
+
+    Returns
+    -------
+    SeaStateEstimate
+        The estimate of the window.
+
+    Raises
+    ------
+    InputError
+        When t, roll and yaw are not 1-D arrays of one length, or an option is out of its range.
     """
     est = SeaStateEstimator(vessel, **options)
     t = np.asarray(t, dtype=float)
@@ -92,6 +167,17 @@ def estimate_sea_state(vessel, t, roll, yaw=None, now=None, **options):
     return est.estimate(now)
 
 
-def without_spectra(estimate):
-    """The estimate without its plot arrays (smaller to keep)."""
+def without_spectra(estimate: SeaStateEstimate) -> SeaStateEstimate:
+    """The estimate without its plot arrays (smaller to keep).
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate
+        An estimate.
+
+    Returns
+    -------
+    SeaStateEstimate
+        A copy with ``spectra`` None.
+    """
     return dataclasses.replace(estimate, spectra=None)
