@@ -85,13 +85,10 @@ APP_ROS_TODO = (
 
 # estimation/ and identification/, the same way.
 ESTIMATION_TODO = (
-    'rollyaw_ros.estimation.estimator',
     'rollyaw_ros.estimation.group_filter',
-    'rollyaw_ros.estimation.group_state_space',
-    'rollyaw_ros.estimation.motion_filter',
+    'rollyaw_ros.estimation.motion_filter.MotionFilter',   # only the __init__ typing.Protocol generates is left
     'rollyaw_ros.estimation.spectral_filter',
     'rollyaw_ros.identification.fit',
-    'rollyaw_ros.identification.imu_spectra',
     'rollyaw_ros.identification.parametric_roll',
     'rollyaw_ros.identification.roll_decay',
     'rollyaw_ros.identification.transfer',

@@ -26,13 +26,19 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from filterpy.common import van_loan_discretization
+from numpy.typing import ArrayLike
 from scipy.linalg import solve_sylvester
 from scipy.stats import chi2
 
 from ..core.errors import InputError
+
+if TYPE_CHECKING:
+    from ..core.groups import ReducedModel
+    from .filter_config import GroupFilterConfig
 
 STATE_NAMES = ('roll', 'roll_rate', 'yaw', 'yaw_rate', 'wave_c', 'wave_s', 'heading')
 ROLL, ROLL_RATE, YAW, YAW_RATE, WAVE_C, WAVE_S, HEADING = range(7)
@@ -40,9 +46,27 @@ NX = 7
 _WAVE = slice(WAVE_C, WAVE_S + 1)
 
 
-def continuous_model(model, tau):
-    """The 7x7 continuous system matrix of the filter state for a :class:`~rollyaw_ros.core.groups.ReducedModel`
-    and mean-heading time constant ``tau`` (s). See the module docstring.
+def continuous_model(model: ReducedModel, tau: float) -> np.ndarray:
+    """The 7x7 continuous system matrix of the filter state (module docstring).
+
+    For a :class:`~rollyaw_ros.core.groups.ReducedModel` and mean-heading time constant ``tau`` (s).
+
+    Parameters
+    ----------
+    model : ReducedModel
+        The active group model (SI, at its wave frequency).
+    tau : float
+        Mean-heading time constant, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        The system matrix, shape (7, 7), 1/s (state order ``STATE_NAMES``).
+
+    Raises
+    ------
+    InputError
+        When the group model has a yaw restoring term (a column in X6).
     """
     if np.any(model.A[:, 2] != 0.0):
         raise InputError('the group model has a yaw restoring term (a column in X6); the yaw/mean-heading '
@@ -58,8 +82,19 @@ def continuous_model(model, tau):
     return a
 
 
-def process_psd(config):
-    """Diagonal of the continuous process-noise spectral density (per state, unit^2/s)."""
+def process_psd(config: GroupFilterConfig) -> np.ndarray:
+    """Diagonal of the continuous process-noise spectral density (per state, unit^2/s).
+
+    Parameters
+    ----------
+    config : GroupFilterConfig
+        The filter's settings (``roll_accel_psd``, ``yaw_accel_psd`` rad^2/s^3, ``wave_psd`` m^2/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        The PSD diagonal, shape (7,), (state unit)^2/s.
+    """
     q = np.zeros(NX)
     q[ROLL_RATE] = config.roll_accel_psd
     q[YAW_RATE] = config.yaw_accel_psd
@@ -68,8 +103,21 @@ def process_psd(config):
 
 
 @lru_cache(maxsize=64)
-def gate_threshold(dof, probability):
-    """chi2(dof).ppf(probability), inf for probability 1 (memoized: scipy.stats is slow to set up)."""
+def gate_threshold(dof: int, probability: float) -> float:
+    """chi2(dof).ppf(probability), inf for probability 1 (memoized: scipy.stats is slow to set up).
+
+    Parameters
+    ----------
+    dof : int
+        Degrees of freedom (measurements in the update).
+    probability : float
+        Gate probability, in (0, 1].
+
+    Returns
+    -------
+    float
+        The NIS threshold, dimensionless.
+    """
     return math.inf if probability >= 1.0 else float(chi2(dof).ppf(probability))
 
 
@@ -82,19 +130,50 @@ def _shared_entry(a_bytes, n, q_bytes, dt):
     return entry
 
 
-def shared_discretize(a, q_diag, dt):
-    """:func:`discretize` memoized across filters (read-only arrays), for Monte Carlo runs and restarts."""
+def shared_discretize(a: ArrayLike, q_diag: ArrayLike, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`discretize` memoized across filters (read-only arrays), for Monte Carlo runs and restarts.
+
+    Parameters
+    ----------
+    a : array_like
+        Continuous system matrix, shape (n, n), 1/s.
+    q_diag : array_like
+        Process-noise PSD diagonal, shape (n,), (state unit)^2/s.
+    dt : float
+        Step, s.
+
+    Returns
+    -------
+    phi, q : numpy.ndarray
+        Transition and process-noise covariance over ``dt``, shape (n, n), read-only.
+    """
     a = np.ascontiguousarray(a, dtype=float)
     return _shared_entry(a.tobytes(), a.shape[0], np.ascontiguousarray(q_diag, dtype=float).tobytes(), float(dt))
 
 
-def discretize(a, q_diag, dt):
+def discretize(a: np.ndarray, q_diag: ArrayLike, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """(Phi, Q) of dx = a x dt + dw, E[dw dw'] = diag(q_diag) dt, over dt seconds: exact.
 
     Van Loan's method (``filterpy.common.van_loan_discretization``) on a step short enough that
     ``|a| dt <= 1``; its block exponential holds both e^{a t} and e^{-a t}, which loses every digit for long
     steps of a model with fast decaying modes, so a long step is that short step doubled ``n`` times:
     ``Q(2t) = Phi(t) Q(t) Phi(t)' + Q(t)``, ``Phi(2t) = Phi(t)^2`` (the same exact integral).
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        Continuous system matrix, shape (n, n), 1/s.
+    q_diag : array_like
+        Process-noise PSD diagonal, shape (n,), (state unit)^2/s.
+    dt : float
+        Step, s.
+
+    Returns
+    -------
+    phi : numpy.ndarray
+        Transition matrix over ``dt``, shape (n, n).
+    q : numpy.ndarray
+        Process-noise covariance over ``dt``, shape (n, n), (state unit)^2.
     """
     n = a.shape[0]
     if dt == 0.0:
@@ -109,11 +188,21 @@ def discretize(a, q_diag, dt):
     return phi, 0.5 * (q + q.T)
 
 
-def steady_state_map(a):
+def steady_state_map(a: np.ndarray) -> np.ndarray | None:
     """T (4x2): the periodic forced response of the physical states, x_phys = T [eta_c, eta_s].
 
     Solves A_p T - T W = -A_pw (Sylvester), W the wave rotation. Returns None when the model has an
     eigenvalue at +-i w (an undamped resonance: no periodic solution).
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        The 7x7 continuous system matrix (:func:`continuous_model`), 1/s.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        T, shape (4, 2), rad/m and rad/(s m); None without a periodic solution.
     """
     ap, apw, w = a[:4, :4], a[:4, _WAVE], a[_WAVE, _WAVE]
     try:
@@ -125,17 +214,46 @@ def steady_state_map(a):
     return t
 
 
-def steady_state_rao(model, tau):
-    """Complex RAO (rad/m, per m of wave amplitude) of [X4, X4', y6, X6'] implied by the filter's model:
-    the response to wave elevation Re(e^{i w t}) is Re(Z e^{i w t}).
+def steady_state_rao(model: ReducedModel, tau: float) -> np.ndarray | None:
+    """Complex RAO (rad/m, per m of wave amplitude) of [X4, X4', y6, X6'] implied by the filter's model.
+
+    The response to wave elevation Re(e^{i w t}) is Re(Z e^{i w t}).
+
+    Parameters
+    ----------
+    model : ReducedModel
+        The active group model.
+    tau : float
+        Mean-heading time constant, s.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        Z, shape (4,), rad/m and rad/(s m); None without a periodic solution.
     """
     t = steady_state_map(continuous_model(model, tau))
     return None if t is None else t[:, 0] - 1j * t[:, 1]
 
 
-def initial_covariance(a, config, amplitude):
-    """Prior covariance: random-phase wave (variance D^2/2 per wave state), its periodic forced response,
-    plus the response to process noise over ``config.initial_window`` s, and a diffuse mean heading.
+def initial_covariance(a: np.ndarray, config: GroupFilterConfig, amplitude: float) -> np.ndarray:
+    """The filter's prior covariance of the 7 states.
+
+    Random-phase wave (variance D^2/2 per wave state), its periodic forced response, plus the response to
+    process noise over ``config.initial_window`` s, and a diffuse mean heading.
+
+    Parameters
+    ----------
+    a : numpy.ndarray
+        The 7x7 continuous system matrix, 1/s.
+    config : GroupFilterConfig
+        The filter's settings.
+    amplitude : float
+        Wave amplitude D, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        The covariance, shape (7, 7), in the state units squared (``STATE_NAMES``).
     """
     sigma = 0.5 * amplitude ** 2
     p = np.zeros((NX, NX))

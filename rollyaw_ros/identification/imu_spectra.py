@@ -26,9 +26,11 @@ detrending, Welch, its statistics.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.signal import csd, welch
 from scipy.signal.windows import hann
 
@@ -41,24 +43,48 @@ MIN_RATE_HZ = 0.5         # below it no roll period of 5 s is resolved (Nyquist 
 
 
 class SampleBins:
-    """Running bin means of (roll, yaw) and of the sample times in bins of ``1 / rate_hz`` s, oldest bins
-    dropped beyond ``keep_s`` (not thread-safe: the estimator holds a lock around it). ``rate_hz`` is the
+    """Running bin means of (roll, yaw) and of the sample times in bins of ``1 / rate_hz`` s.
+
+    Oldest bins dropped beyond ``keep_s`` (not thread-safe: the estimator holds a lock around it). ``rate_hz`` is the
     highest rate kept: a faster IMU is averaged (the anti-alias filter), a slower one has one sample per
     occupied bin and :func:`uniform_record` works at its own rate.
+
+    Parameters
+    ----------
+    rate_hz : float
+        Bin rate, Hz (bins of ``1 / rate_hz`` s).
+    keep_s : float
+        How long bins are kept, s.
     """
 
-    def __init__(self, rate_hz, keep_s):
+    def __init__(self, rate_hz: float, keep_s: float) -> None:
         self.rate, self.keep = float(rate_hz), float(keep_s)
         self.clear()
 
-    def clear(self):
+    def clear(self) -> None:
+        """Forget every bin and sample."""
         self.index, self.time, self.roll, self.yaw, self.count = [], [], [], [], []
         self.cur = None                         # [bin, roll_sum, roll_n, yaw_sum, yaw_n, n, t_sum]
         self.last_yaw = math.nan
         self.samples = 0
 
-    def add(self, t, roll, yaw):
-        """Accumulate one sample; False if it was refused (older than the current bin, or not finite t)."""
+    def add(self, t: float, roll: float, yaw: float) -> bool:
+        """Accumulate one sample; False if it was refused (older than the current bin, or not finite t).
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll : float
+            Roll, rad; NaN: missing.
+        yaw : float
+            ENU heading, rad, any wrap (unwrapped here); NaN: missing.
+
+        Returns
+        -------
+        bool
+            True when accumulated.
+        """
         if not math.isfinite(t):
             return False
         k = math.floor(t * self.rate)
@@ -121,7 +147,7 @@ class SampleBins:
             count.append(n)
         return idx, tm, roll, yaw, count
 
-    def snapshot(self):
+    def snapshot(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(t, roll, yaw, samples) arrays of the bins (bin centres, s; NaN where empty; IMU samples per bin)."""
         idx, _, roll, yaw, count = self._lists()
         if not idx:
@@ -136,9 +162,11 @@ class SampleBins:
         n[idx - idx[0]] = count
         return (full + 0.5) / self.rate, r, y, n
 
-    def occupied(self):
-        """(t, roll, yaw, samples) arrays of the occupied bins only: t their mean sample time (s), roll and yaw
-        their sample means (rad; NaN where a bin had no finite value of that channel).
+    def occupied(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(t, roll, yaw, samples) arrays of the occupied bins only.
+
+        t their mean sample time (s), roll and yaw their sample means (rad; NaN where a bin had no finite value
+        of that channel), samples the IMU samples per bin.
         """
         _, tm, roll, yaw, count = self._lists()
         return (np.asarray(tm, dtype=float), np.asarray(roll, dtype=float), np.asarray(yaw, dtype=float),
@@ -147,7 +175,25 @@ class SampleBins:
 
 @dataclass(frozen=True)
 class UniformRecord:
-    """A window resampled onto a uniform grid at the data's own rate (:func:`uniform_record`)."""
+    """A window resampled onto a uniform grid at the data's own rate (:func:`uniform_record`).
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Grid times, s.
+    roll, yaw : numpy.ndarray
+        Roll and yaw on the grid, rad (NaN only when the channel has no sample at all).
+    rate : float
+        The grid's rate, Hz.
+    interval : float
+        The median interval between occupied bins (the data's sample interval), s.
+    per_bin : float
+        IMU samples per occupied bin (median).
+    roll_missing, yaw_missing : float
+        Time of the window without a roll (yaw) sample, gaps only, s.
+    u_spread : tuple
+        (roll, yaw): mean u (1 - u) of the interpolation offsets outside gaps, dimensionless.
+    """
 
     t: np.ndarray                 # grid times, s
     roll: np.ndarray              # rad (NaN only when the channel has no sample at all)
@@ -160,12 +206,26 @@ class UniformRecord:
     u_spread: tuple               # (roll, yaw): mean u (1 - u) of the interpolation offsets outside gaps
 
     @property
-    def span(self):
+    def span(self) -> float:
+        """The record's length, s."""
         return self.t.size / self.rate if self.rate > 0 else 0.0
 
-    def power_gain(self, f_hz, channel=0):
-        """Expected power transfer of the acquisition at ``f_hz`` (module docstring): bin average x
-        interpolation; ``channel`` 0 roll, 1 yaw.
+    def power_gain(self, f_hz: ArrayLike, channel: int = 0) -> np.ndarray:
+        """Expected power transfer of the acquisition at ``f_hz`` (module docstring).
+
+        Bin average x interpolation; ``channel`` 0 roll, 1 yaw.
+
+        Parameters
+        ----------
+        f_hz : array_like
+            Frequencies, Hz.
+        channel : int
+            0 roll, 1 yaw.
+
+        Returns
+        -------
+        numpy.ndarray
+            The power gain at ``f_hz``, dimensionless, at least 1e-6.
         """
         f = np.asarray(f_hz, dtype=float)
         n = max(1, int(round(self.per_bin)))
@@ -200,10 +260,28 @@ def _resample(t, x, grid, interval):
     return out, missing, spread
 
 
-def uniform_record(t, roll, yaw, count, max_rate_hz):
-    """The :class:`UniformRecord` of occupied bins (mean sample times ``t`` s, increasing; ``roll``, ``yaw``
-    rad, NaN = missing; ``count`` samples per bin) at rate min(``max_rate_hz``, 1 / median interval), or None
+def uniform_record(t: ArrayLike, roll: ArrayLike, yaw: ArrayLike, count: ArrayLike | None,
+                   max_rate_hz: float) -> UniformRecord | None:
+    """The :class:`UniformRecord` of occupied bins at rate min(``max_rate_hz``, 1 / median interval).
+
+    Mean sample times ``t`` s, increasing; ``roll``, ``yaw`` rad, NaN = missing; ``count`` samples per bin; None
     when there are fewer than 3 bins.
+
+    Parameters
+    ----------
+    t : array_like
+        Mean sample times of the bins, s, increasing.
+    roll, yaw : array_like
+        Bin means, rad; NaN: missing.
+    count : array_like or None
+        IMU samples per bin; None: one each.
+    max_rate_hz : float
+        Highest grid rate, Hz.
+
+    Returns
+    -------
+    UniformRecord or None
+        The record, None for fewer than 3 bins.
     """
     t = np.asarray(t, dtype=float)
     if t.size < 3:
@@ -218,8 +296,21 @@ def uniform_record(t, roll, yaw, count, max_rate_hz):
     return UniformRecord(grid, r, y, rate, interval, per_bin, r_miss, y_miss, (r_u, y_u))
 
 
-def fill_gaps(x):
-    """``x`` with NaN runs filled linearly (ends held); the fraction that was missing."""
+def fill_gaps(x: ArrayLike) -> tuple[np.ndarray, float]:
+    """``x`` with NaN runs filled linearly (ends held); the fraction that was missing.
+
+    Parameters
+    ----------
+    x : array_like
+        A uniformly sampled series, any unit; NaN: missing.
+
+    Returns
+    -------
+    filled : numpy.ndarray
+        The series with gaps filled, unit of ``x``.
+    missing : float
+        The fraction that was missing, dimensionless.
+    """
     x = np.asarray(x, dtype=float)
     bad = ~np.isfinite(x)
     if not bad.any():
@@ -232,18 +323,57 @@ def fill_gaps(x):
     return out, float(bad.mean())
 
 
-def segment_length(span_s, segment_s, rate_hz, min_segments=3):
-    """Samples per Welch segment: ``segment_s`` or less, so that the window holds at least ``min_segments``
-    half-overlapping segments; an even number.
+def segment_length(span_s: float, segment_s: float, rate_hz: float, min_segments: int = 3) -> int:
+    """Samples per Welch segment: ``segment_s`` or less, an even number.
+
+    Short enough that the window holds at least ``min_segments`` half-overlapping segments.
+
+    Parameters
+    ----------
+    span_s : float
+        Window length, s.
+    segment_s : float
+        Segment length asked for, s.
+    rate_hz : float
+        Sample rate, Hz.
+    min_segments : int
+        Fewest half-overlapping segments in the window.
+
+    Returns
+    -------
+    int
+        Samples per segment (even, at least 16).
     """
     seg = min(float(segment_s), 2.0 * float(span_s) / (min_segments + 1))
     return max(16, 2 * int(seg * rate_hz / 2.0))
 
 
-def welch_spectra(x, rate_hz, nperseg, boxcar=True, gain=None):
-    """(omega rad/s, S rad^2 s/rad) of Welch's estimate of the linearly detrended ``x`` (Hann, 50 % overlap),
-    divided by ``gain(f_hz)`` (the acquisition's power transfer, :meth:`UniformRecord.power_gain`) when given,
+def welch_spectra(x: ArrayLike, rate_hz: float, nperseg: int, boxcar: bool = True,
+                  gain: Callable[[np.ndarray], np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(omega rad/s, S rad^2 s/rad) of Welch's estimate of the linearly detrended ``x`` (Hann, 50 % overlap).
+
+    Divided by ``gain(f_hz)`` (the acquisition's power transfer, :meth:`UniformRecord.power_gain`) when given,
     else by a continuous boxcar bin average's sinc^2 when ``boxcar``.
+
+    Parameters
+    ----------
+    x : array_like
+        The uniform record, rad.
+    rate_hz : float
+        Its sample rate, Hz.
+    nperseg : int
+        Samples per segment.
+    boxcar : bool
+        Divide out a continuous boxcar's sinc^2 (when no ``gain``).
+    gain : callable or None
+        ``gain(f_hz)``, the acquisition's power transfer, dimensionless.
+
+    Returns
+    -------
+    omega : numpy.ndarray
+        Frequencies, rad/s.
+    s : numpy.ndarray
+        One-sided spectral density, rad^2 s/rad.
     """
     f, p = welch(x, fs=rate_hz, window='hann', nperseg=nperseg, noverlap=nperseg // 2, detrend='linear',
                  scaling='density')
@@ -255,10 +385,30 @@ def welch_spectra(x, rate_hz, nperseg, boxcar=True, gain=None):
     return 2.0 * math.pi * f, s
 
 
-def welch_cross(x, y, rate_hz, nperseg, boxcar=True, gain=None):
-    """Welch's cross-spectrum E[X conj(Y)] (rad^2 s/rad, complex; the convention in which a response Re(Z e^{iwt})
-    has X proportional to Z) of the detrended ``x``, ``y``, as :func:`welch_spectra` (``gain(f_hz)``: the
-    geometric mean of the two channels' power transfers).
+def welch_cross(x: ArrayLike, y: ArrayLike, rate_hz: float, nperseg: int, boxcar: bool = True,
+                gain: Callable[[np.ndarray], np.ndarray] | None = None) -> np.ndarray:
+    """Welch's cross-spectrum E[X conj(Y)] (rad^2 s/rad, complex) of the detrended ``x``, ``y``.
+
+    The convention in which a response Re(Z e^{iwt}) has X proportional to Z; as :func:`welch_spectra`
+    (``gain(f_hz)``: the geometric mean of the two channels' power transfers).
+
+    Parameters
+    ----------
+    x, y : array_like
+        The uniform records, rad.
+    rate_hz : float
+        Their sample rate, Hz.
+    nperseg : int
+        Samples per segment.
+    boxcar : bool
+        Divide out a continuous boxcar's sinc^2 (when no ``gain``).
+    gain : callable or None
+        ``gain(f_hz)``, the geometric mean of the two channels' power transfers.
+
+    Returns
+    -------
+    numpy.ndarray
+        The complex cross-spectral density on the frequencies of :func:`welch_spectra`, rad^2 s/rad.
     """
     f, p = csd(x, y, fs=rate_hz, window='hann', nperseg=nperseg, noverlap=nperseg // 2, detrend='linear',
                scaling='density')
@@ -270,9 +420,26 @@ def welch_cross(x, y, rate_hz, nperseg, boxcar=True, gain=None):
     return s
 
 
-def welch_statistics(n_samples, nperseg):
-    """(segments K, equivalent degrees of freedom nu, bin correlations r_1, r_2, ...) of a Hann Welch estimate
-    at 50 % overlap; see the module docstring.
+def welch_statistics(n_samples: int, nperseg: int) -> tuple[int, float, np.ndarray]:
+    """(segments K, equivalent degrees of freedom nu, bin correlations r_1, r_2, ...) of a Hann Welch estimate.
+
+    At 50 % overlap; see the module docstring.
+
+    Parameters
+    ----------
+    n_samples : int
+        Samples in the record.
+    nperseg : int
+        Samples per segment.
+
+    Returns
+    -------
+    k : int
+        Segments.
+    nu : float
+        Equivalent degrees of freedom.
+    r : numpy.ndarray
+        Periodogram correlation at 1 .. KERNEL_HALF_BINS bins apart, dimensionless.
     """
     step = nperseg - nperseg // 2
     k = 1 + (n_samples - nperseg) // step
@@ -293,9 +460,22 @@ def welch_statistics(n_samples, nperseg):
     return int(k), float(nu), r
 
 
-def smoothing_kernel(nperseg):
-    """Offsets (in frequency bins) and weights (summing to 1) of one Hann segment's spectral window over
-    +-KERNEL_HALF_BINS bins, KERNEL_OVERSAMPLE points per bin: E[S_welch(w_k)] = sum_j K_j S(w_k + o_j dw).
+def smoothing_kernel(nperseg: int) -> tuple[np.ndarray, np.ndarray]:
+    """Offsets (in frequency bins) and weights (summing to 1) of one Hann segment's spectral window.
+
+    Over +-KERNEL_HALF_BINS bins, KERNEL_OVERSAMPLE points per bin: E[S_welch(w_k)] = sum_j K_j S(w_k + o_j dw).
+
+    Parameters
+    ----------
+    nperseg : int
+        Samples per segment.
+
+    Returns
+    -------
+    offsets : numpy.ndarray
+        Offsets, frequency bins.
+    weights : numpy.ndarray
+        Weights, summing to 1.
     """
     w = hann(nperseg, sym=False)
     n_fft = nperseg * KERNEL_OVERSAMPLE
