@@ -88,9 +88,6 @@ ESTIMATION_TODO = (
     'rollyaw_ros.estimation.group_filter',
     'rollyaw_ros.estimation.motion_filter.MotionFilter',   # only the __init__ typing.Protocol generates is left
     'rollyaw_ros.estimation.spectral_filter',
-    'rollyaw_ros.identification.fit',
-    'rollyaw_ros.identification.parametric_roll',
-    'rollyaw_ros.identification.roll_decay',
     'rollyaw_ros.identification.transfer',
 )
 

@@ -48,9 +48,11 @@ is how the evaluation runs many realizations at once. SI inside: s, rad, rad/s.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.errors import InputError
 
@@ -70,6 +72,41 @@ class ParametricRollOptions:
     calibrated false-alarm design; ``warn_fraction`` of it is the WARN level. ``min_roll_period_s`` and
     ``max_roll_period_s`` bound the roll periods the detector looks for (pitch periods from half the minimum to
     half the maximum are searched as well: the banks cover [min/2, max]).
+
+    Attributes
+    ----------
+    threshold : float
+        CUSUM alarm threshold, dimensionless (roll periods x log amplitude excess).
+    allowance : float
+        CUSUM allowance subtracted from the score, dimensionless.
+    warn_fraction : float
+        Fraction of the threshold that is the WARN level, in [0, 1].
+    min_roll_period_s, max_roll_period_s : float
+        Bounds of the roll periods looked for, s.
+    bank_size : int
+        Resonators in each of the two banks.
+    bank_q : float
+        Resonator bandwidth over frequency (Q = 1 / (2 bank_q)), dimensionless.
+    relative_bandwidth : float
+        Bandwidth of the analytic roll and pitch filters over w_p / 2, dimensionless.
+    lock_periods : float
+        Averaging time of the phase lock, roll periods.
+    lock_floor : float
+        Phase lock below which the score is 0, dimensionless.
+    ratio_tolerance : float
+        |frequency ratio - 2| with full weight (none at twice it), dimensionless.
+    reference_periods : float
+        Averaging time of the roll reference level, roll periods.
+    warmup_periods : float
+        Warm-up before the detector reports, roll periods.
+    hold_periods : float
+        Shortest alarm hold, roll periods.
+    step_s : float
+        Shortest block of averaged samples, s.
+    max_gap_s : float
+        A gap longer than this restarts the detector, s.
+    initial_roll_period_s : float
+        The roll period assumed before one is measured, s.
     """
 
     threshold: float = 0.40
@@ -90,8 +127,19 @@ class ParametricRollOptions:
     max_gap_s: float = 5.0
     initial_roll_period_s: float = 15.0
 
-    def validated(self):
-        """These options, checked: every number finite and in its range (InputError naming the first bad)."""
+    def validated(self) -> ParametricRollOptions:
+        """These options, checked: every number finite and in its range (InputError naming the first bad).
+
+        Returns
+        -------
+        ParametricRollOptions
+            A copy with ``bank_size`` an int.
+
+        Raises
+        ------
+        InputError
+            When an option is not a finite number in its range, or min_roll_period_s >= max_roll_period_s.
+        """
         limits = {'threshold': (1e-6, 1e6), 'allowance': (0.0, 10.0), 'warn_fraction': (0.0, 1.0),
                   'min_roll_period_s': (0.5, 1000.0), 'max_roll_period_s': (0.5, 1000.0), 'bank_size': (8, 200),
                   'bank_q': (0.01, 1.0),
@@ -113,12 +161,38 @@ class ParametricRollOptions:
 
 @dataclass(frozen=True)
 class ParametricRollState:
-    """What the detector says at one time (SI). ``level`` 'OK', 'WARN' (evidence building: the CUSUM above
-    ``warn_fraction`` of the threshold) or 'ERROR' (the alarm); ``indicator`` the CUSUM statistic over the
-    threshold (the alarm at 1); the evidence: ``frequency_ratio`` (pitch over roll dominant frequency; 2 at
-    parametric resonance), ``phase_lock`` (0..1), ``amplitude_ratio`` (roll amplitude over its reference level),
-    ``growth_rate_per_s`` (of the roll amplitude, 1/s), ``roll_period_s`` (the roll period the detector uses:
-    twice the pitch period when the ratio holds, else the roll's own); ``reason`` one line.
+    """What the detector says at one time (SI).
+
+    ``level`` 'OK', 'WARN' (evidence building: the CUSUM above ``warn_fraction`` of the threshold) or 'ERROR' (the
+    alarm); ``indicator`` the CUSUM statistic over the threshold (the alarm at 1); the evidence: ``frequency_ratio``
+    (pitch over roll dominant frequency; 2 at parametric resonance), ``phase_lock`` (0..1), ``amplitude_ratio`` (roll
+    amplitude over its reference level), ``growth_rate_per_s`` (of the roll amplitude, 1/s), ``roll_period_s`` (the roll
+    period the detector uses: twice the pitch period when the ratio holds, else the roll's own); ``reason`` one line.
+
+    Attributes
+    ----------
+    t : float
+        Time, s.
+    level : str
+        'OK', 'WARN' or 'ERROR'.
+    alarm : bool
+        True while the alarm holds.
+    indicator : float
+        The CUSUM statistic over the threshold (the alarm at 1), dimensionless.
+    frequency_ratio : float
+        Pitch over roll dominant frequency, dimensionless (2 at parametric resonance).
+    phase_lock : float
+        Phase lock of roll^2 with pitch, 0..1.
+    amplitude_ratio : float
+        Roll amplitude over its reference level, dimensionless.
+    growth_rate_per_s : float
+        Growth rate of the roll amplitude, 1/s.
+    roll_period_s : float
+        The roll period the detector uses, s.
+    roll_amplitude_rad, pitch_amplitude_rad : float
+        Roll and pitch amplitudes (twice the analytic signals' moduli), rad.
+    reason : str
+        One line with the evidence.
     """
 
     t: float
@@ -134,7 +208,8 @@ class ParametricRollState:
     pitch_amplitude_rad: float
     reason: str
 
-    def as_dict(self):
+    def as_dict(self) -> dict[str, float | str | bool]:
+        """{field: value} of every field (units in the names, as the attributes)."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
 
@@ -153,12 +228,20 @@ def _decay(dt, tau):
 
 
 class ParametricRollDetector:
-    """The online detector (see the module docstring). ``add(t, roll, pitch)`` per IMU sample (s, rad, rad;
-    non-finite values and times that do not increase are skipped and counted in ``skipped``);
-    ``state(t)`` (scalar mode) or ``snapshot()`` (batch mode) reads it.
+    """The online parametric-roll detector (see the module docstring).
+
+    ``add(t, roll, pitch)`` per IMU sample (s, rad, rad; non-finite values and times that do not increase are skipped
+    and counted in ``skipped``); ``state(t)`` (scalar mode) or ``snapshot()`` (batch mode) reads it.
+
+    Parameters
+    ----------
+    options : ParametricRollOptions or None
+        The settings; None: the defaults.
+    batch : int or None
+        Independent records run at once (batch mode); None: one ship (scalar mode).
     """
 
-    def __init__(self, options=None, batch=None):
+    def __init__(self, options: ParametricRollOptions | None = None, batch: int | None = None) -> None:
         self.options = (options if options is not None else ParametricRollOptions()).validated()
         self.batch = batch
         self.shape = (1,) if batch is None else (int(batch),)
@@ -179,22 +262,22 @@ class ParametricRollDetector:
         self._reset()
 
     @property
-    def alarm(self):
+    def alarm(self) -> bool | np.ndarray:
         """True while the alarm holds (scalar mode: a bool; batch mode: a (batch,) bool array)."""
         return bool(self._alarm[0]) if self.batch is None else self._alarm.copy()
 
     @property
-    def indicator(self):
+    def indicator(self) -> float | np.ndarray:
         """The CUSUM statistic over the threshold (the alarm at 1; a float, or (batch,) in batch mode)."""
         out = self._cusum / self.options.threshold
         return float(out[0]) if self.batch is None else out
 
-    def track_excursions(self):
+    def track_excursions(self) -> ParametricRollDetector:
         """Collect the maxima of the CUSUM's excursions from now on (``excursions``; the calibration's data)."""
         self.excursions = []
         return self
 
-    def open_excursions(self):
+    def open_excursions(self) -> list[float]:
         """Maxima of the excursions still open (the CUSUM above 0 at the end of a record)."""
         return self._excursion[self._excursion > 0].tolist()
 
@@ -237,9 +320,20 @@ class ParametricRollDetector:
         return np.minimum(np.maximum(2.0 * math.pi / w, o.min_roll_period_s), o.max_roll_period_s)
 
     # -- input ------------------------------------------------------------------------------------------------
-    def add(self, t, roll, pitch):
-        """One IMU sample: time ``t`` (s), ``roll`` and ``pitch`` (rad; arrays of shape (batch,) in batch mode;
-        in scalar mode a pitch of None is a missing pitch).
+    def add(self, t: float, roll: float | ArrayLike, pitch: float | ArrayLike | None) -> None:
+        """One IMU sample: time ``t`` (s), ``roll`` and ``pitch`` (rad).
+
+        Arrays of shape (batch,) in batch mode; in scalar mode a pitch of None is a missing pitch. Non-finite
+        values and times that do not increase are skipped and counted in ``skipped``.
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll : float or array_like
+            Roll, rad (shape (batch,) in batch mode).
+        pitch : float, array_like or None
+            Pitch, rad (shape (batch,) in batch mode); None: missing (scalar mode).
         """
         try:
             t = float(t)
@@ -363,9 +457,10 @@ class ParametricRollDetector:
         return self.bank_omega[k] * np.exp(np.minimum(np.maximum(off, -0.5), 0.5) * self._log_step)
 
     # -- output -----------------------------------------------------------------------------------------------
-    def snapshot(self):
-        """The detector's quantities as arrays of shape (batch,) (scalar mode: (1,)): see
-        :class:`ParametricRollState` for their meaning; ``cusum`` and ``score`` besides.
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """The detector's quantities as arrays of shape (batch,) (scalar mode: (1,)).
+
+        See :class:`ParametricRollState` for their meaning and units; ``cusum``, ``score`` and ``ready`` besides.
         """
         o = self.options
         period = self._period
@@ -384,8 +479,24 @@ class ParametricRollDetector:
             'ready': np.full(self.shape, self._t is not None) & (self._age >= o.warmup_periods * period),
         }
 
-    def state(self, t=None):
-        """A :class:`ParametricRollState` (scalar mode) at time ``t`` (default: the last processed sample's)."""
+    def state(self, t: float | None = None) -> ParametricRollState:
+        """A :class:`ParametricRollState` (scalar mode) at time ``t`` (default: the last processed sample's).
+
+        Parameters
+        ----------
+        t : float or None
+            The time reported, s; None: the last processed sample's.
+
+        Returns
+        -------
+        ParametricRollState
+            The level, the alarm and the evidence.
+
+        Raises
+        ------
+        InputError
+            In batch mode (use :meth:`snapshot`).
+        """
         if self.batch is not None:
             raise InputError('state() reads a single-ship detector; use snapshot() in batch mode')
         o = self.options
@@ -409,10 +520,34 @@ class ParametricRollDetector:
             roll_amplitude_rad=s['roll_amplitude_rad'], pitch_amplitude_rad=s['pitch_amplitude_rad'], reason=reason)
 
 
-def run_batch(t, roll, pitch, options=None, every_s=None, on_block=None):
-    """Run a batch detector over records ``roll``, ``pitch`` (S, N) sampled at ``t`` (S,). Returns (alarm
-    rising-edge times: a list of N arrays (s), the final detector); ``on_block(t, detector)`` is called after
-    each sample if given (e.g. to record a trace), at most every ``every_s`` s.
+def run_batch(t: np.ndarray, roll: ArrayLike, pitch: ArrayLike, options: ParametricRollOptions | None = None,
+              every_s: float | None = None,
+              on_block: Callable[[float, ParametricRollDetector], None] | None = None,
+              ) -> tuple[list[np.ndarray], ParametricRollDetector]:
+    """Run a batch detector over records ``roll``, ``pitch`` (S, N) sampled at ``t`` (S,).
+
+    Returns (alarm rising-edge times: a list of N arrays (s), the final detector); ``on_block(t, detector)`` is
+    called after each sample if given (e.g. to record a trace), at most every ``every_s`` s.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times, s, shape (S,).
+    roll, pitch : array_like
+        Records, rad, shape (S, N).
+    options : ParametricRollOptions or None
+        The settings; None: the defaults.
+    every_s : float or None
+        Least time between calls of ``on_block``, s; None: every sample.
+    on_block : callable or None
+        ``on_block(t, detector)``.
+
+    Returns
+    -------
+    edges : list of numpy.ndarray
+        Alarm rising-edge times of each record, s.
+    detector : ParametricRollDetector
+        The final detector.
     """
     roll, pitch = np.asarray(roll, dtype=float), np.asarray(pitch, dtype=float)
     n = roll.shape[1]
@@ -432,15 +567,40 @@ def run_batch(t, roll, pitch, options=None, every_s=None, on_block=None):
     return [np.asarray(e) for e in edges], det
 
 
-def design_threshold(maxima, hours, mtbfa_h, tail_fraction=0.1):
-    """The CUSUM threshold for a mean time between false alarms of ``mtbfa_h`` hours, from the maxima of the
-    CUSUM's excursions (from 0 back to 0) seen in ``hours`` hours of records without parametric excitation.
+def design_threshold(maxima: ArrayLike, hours: float, mtbfa_h: float,
+                     tail_fraction: float = 0.1) -> dict[str, float | int | bool]:
+    """The CUSUM threshold for a mean time between false alarms of ``mtbfa_h`` hours.
+
+    From the maxima of the CUSUM's excursions (from 0 back to 0) seen in ``hours`` hours of records without
+    parametric excitation.
 
     The tail above the ``1 - tail_fraction`` quantile u is fitted by an exponential (maximum likelihood:
     the scale is the mean excess); with r the excursion rate per hour and p_u the fraction above u, the false
     alarm rate at h is r p_u exp(-(h - u) / scale), solved for 1 / mtbfa_h. Returns a dict: ``threshold``,
     ``u``, ``scale``, ``rate_per_h``, ``p_u``, ``n_tail``, and ``extrapolated`` (the threshold is beyond the
     largest maximum seen).
+
+    Parameters
+    ----------
+    maxima : array_like
+        Excursion maxima, dimensionless (at least 20 finite positive ones).
+    hours : float
+        Hours of records they come from, h.
+    mtbfa_h : float
+        Design mean time between false alarms, h.
+    tail_fraction : float
+        Fraction of the maxima in the fitted exponential tail.
+
+    Returns
+    -------
+    dict
+        ``threshold`` (dimensionless), ``u``, ``scale``, ``rate_per_h`` (1/h), ``p_u``, ``n_tail``,
+        ``extrapolated``.
+
+    Raises
+    ------
+    InputError
+        With fewer than 20 maxima, or hours or mtbfa_h not > 0.
     """
     m = np.sort(np.asarray(maxima, dtype=float))
     m = m[np.isfinite(m) & (m > 0)]
@@ -457,9 +617,20 @@ def design_threshold(maxima, hours, mtbfa_h, tail_fraction=0.1):
             'n_tail': int(tail.size), 'extrapolated': bool(h > m[-1])}
 
 
-def excursion_maxima(cusum):
-    """Maxima of the excursions of CUSUM traces ``cusum`` (S, N) (each a run of positive values from 0 back
-    to 0; one still open at the end counts).
+def excursion_maxima(cusum: ArrayLike) -> np.ndarray:
+    """Maxima of the excursions of CUSUM traces ``cusum`` (S, N).
+
+    Each excursion a run of positive values from 0 back to 0; one still open at the end counts.
+
+    Parameters
+    ----------
+    cusum : array_like
+        CUSUM traces, dimensionless, shape (S, N) or (S,).
+
+    Returns
+    -------
+    numpy.ndarray
+        The maxima of every excursion, dimensionless.
     """
     c = np.asarray(cusum, dtype=float)
     if c.ndim == 1:

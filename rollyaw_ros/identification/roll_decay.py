@@ -30,9 +30,11 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy import integrate, optimize, signal
 
 from ..core.errors import InputError
@@ -52,10 +54,24 @@ class DecayError(InputError):
 
 @dataclass(frozen=True)
 class DecayOptions:
-    """Analysis options. ``cutoff`` is the low-pass cutoff in multiples of the roll frequency (0: none);
-    ``min_amplitude_rad`` the smallest extremum used (None: 10 noise standard deviations or 5 % of the release
-    amplitude, the larger); ``skip_peaks`` free extrema dropped after the release; ``record_fit`` runs the
-    whole-record fit.
+    """Options of :func:`analyze_decay`.
+
+    ``cutoff`` is the low-pass cutoff in multiples of the roll frequency (0: none); ``min_amplitude_rad`` the smallest
+    extremum used (None: 10 noise standard deviations or 5 % of the release amplitude, the larger); ``skip_peaks`` free
+    extrema dropped after the release; ``record_fit`` runs the whole-record fit.
+
+    Attributes
+    ----------
+    cutoff : float
+        Low-pass cutoff in multiples of the roll frequency, dimensionless (0: none).
+    min_amplitude_rad : float or None
+        Smallest extremum used, rad; None: 10 noise standard deviations or 5 % of the release amplitude.
+    skip_peaks : int
+        Free extrema dropped after the release.
+    record_fit : bool
+        Run the whole-record fit.
+    max_fit_samples : int
+        At most this many samples enter the whole-record fit (the record is decimated beyond).
     """
 
     cutoff: float = 4.0
@@ -67,7 +83,23 @@ class DecayOptions:
 
 @dataclass
 class DecrementFit:
-    """dphi = a phi_m + b phi_m^2 per half cycle (a dimensionless, b 1/rad), covariance of (a, b)."""
+    """dphi = a phi_m + b phi_m^2 per half cycle (a dimensionless, b 1/rad), covariance of (a, b).
+
+    Attributes
+    ----------
+    a : float
+        Linear decrement coefficient, dimensionless (pi zeta).
+    b : float
+        Quadratic decrement coefficient, 1/rad ((4/3) q).
+    cov : numpy.ndarray
+        Covariance of (a, b), shape (2, 2).
+    phi_m : numpy.ndarray
+        Mean amplitudes of the successive half cycles, rad.
+    dphi : numpy.ndarray
+        Their decrements, rad.
+    dof : int
+        Degrees of freedom of the residual.
+    """
 
     a: float
     b: float
@@ -77,15 +109,28 @@ class DecrementFit:
     dof: int
 
     @property
-    def zeta(self):
+    def zeta(self) -> float:
+        """Linear damping ratio a / pi, fraction of critical."""
         return self.a / HALF_CYCLE_ZETA
 
     @property
-    def q(self):
+    def q(self) -> float:
+        """Quadratic damping B44q / (I44 + A44) = (3/4) b, 1/rad."""
         return self.b / QUADRATIC_B
 
-    def zeta_eq(self, amplitude):
-        """(zeta_eq, sigma) at roll amplitude(s) ``amplitude`` (rad)."""
+    def zeta_eq(self, amplitude: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(zeta_eq, sigma) at roll amplitude(s) ``amplitude`` (rad).
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Roll amplitudes, rad.
+
+        Returns
+        -------
+        zeta_eq, sigma : numpy.ndarray
+            The equivalent linear damping ratio and its one sigma, fraction of critical.
+        """
         amp = np.asarray(amplitude, float)
         value = (self.a + self.b * amp) / math.pi
         var = (self.cov[0, 0] + 2 * amp * self.cov[0, 1] + amp ** 2 * self.cov[1, 1]) / math.pi ** 2
@@ -94,8 +139,29 @@ class DecrementFit:
 
 @dataclass
 class RecordFit:
-    """The equation of motion fitted to the record: parameters (w0 rad/s, zeta, q 1/rad, phi0 rad,
-    dphi0 rad/s, offset rad, drift rad/s) at ``t0`` and their covariance; ``converged`` and a ``message``.
+    """The equation of motion fitted to the record, its parameters and their covariance.
+
+    Parameters (w0 rad/s, zeta, q 1/rad, phi0 rad, dphi0 rad/s, offset rad, drift rad/s) at ``t0`` and their
+    covariance; ``converged`` and a ``message``.
+
+    Attributes
+    ----------
+    params : numpy.ndarray
+        (w0 rad/s, zeta, q 1/rad, phi0 rad, dphi0 rad/s, offset rad, drift rad/s), shape (7,).
+    cov : numpy.ndarray
+        Their covariance, shape (7, 7) (residual correlation inflated).
+    t0 : float
+        The start of the fit, s.
+    rms : float
+        RMS residual, rad.
+    samples : int
+        Samples fitted.
+    correlation : float
+        Lag-one correlation of the residuals, dimensionless.
+    converged : bool
+        True when converged with no parameter at a bound.
+    message : str
+        Why not, '' when converged.
     """
 
     params: np.ndarray
@@ -110,27 +176,55 @@ class RecordFit:
     NAMES = ('omega0', 'zeta', 'q', 'phi0', 'dphi0', 'offset', 'drift')
 
     @property
-    def omega0(self):
+    def omega0(self) -> float:
+        """Undamped natural frequency, rad/s."""
         return float(self.params[0])
 
     @property
-    def zeta(self):
+    def zeta(self) -> float:
+        """Linear damping ratio, fraction of critical."""
         return float(self.params[1])
 
     @property
-    def q(self):
+    def q(self) -> float:
+        """Quadratic damping B44q / (I44 + A44), 1/rad."""
         return float(self.params[2])
 
-    def sigma(self, name):
+    def sigma(self, name: str) -> float:
+        """One sigma of the parameter ``name`` (one of ``NAMES``), in its unit.
+
+        Parameters
+        ----------
+        name : str
+            'omega0', 'zeta', 'q', 'phi0', 'dphi0', 'offset' or 'drift'.
+
+        Returns
+        -------
+        float
+            Its standard deviation (rad/s, -, 1/rad, rad, rad/s, rad, rad/s).
+        """
         i = self.NAMES.index(name)
         return float(math.sqrt(max(self.cov[i, i], 0.0)))
 
     @property
-    def damped_period(self):
+    def damped_period(self) -> float:
+        """Damped natural period 2 pi / (w0 sqrt(1 - zeta^2)), s; NaN for |zeta| >= 1."""
         z = self.zeta
         return 2 * math.pi / (self.omega0 * math.sqrt(1 - z * z)) if abs(z) < 1 else math.nan
 
-    def zeta_eq(self, amplitude):
+    def zeta_eq(self, amplitude: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(zeta_eq, sigma) at roll amplitude(s) ``amplitude`` (rad): zeta + (4 / 3 pi) q amplitude.
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Roll amplitudes, rad.
+
+        Returns
+        -------
+        zeta_eq, sigma : numpy.ndarray
+            The equivalent linear damping ratio and its one sigma, fraction of critical.
+        """
         amp = np.asarray(amplitude, float)
         c = self.cov[1:3, 1:3]
         value = self.zeta + HARMONIC_Q * self.q * amp
@@ -140,8 +234,53 @@ class RecordFit:
 
 @dataclass
 class DecayAnalysis:
-    """Everything :func:`analyze_decay` found; times in s, angles in rad (relative to the equilibrium where
-    said). ``peaks_t``, ``peaks_phi``: the free-decay extrema used (signed, about the equilibrium line).
+    """Everything :func:`analyze_decay` found; times in s, angles in rad.
+
+    Angles relative to the equilibrium where said. ``peaks_t``, ``peaks_phi``: the free-decay extrema used
+    (signed, about the equilibrium line).
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Uniform time grid of the analysis, s.
+    roll : numpy.ndarray
+        The record on it, rad.
+    filtered : numpy.ndarray
+        The low-passed record, rad.
+    offset : tuple
+        (c0 rad, c1 rad/s, t_ref s): the equilibrium c0 + c1 (t - t_ref).
+    release_t : float
+        Time of the release, s.
+    held_release : bool
+        True when the release was the end of a held heel.
+    peaks_t, peaks_phi : numpy.ndarray
+        Times (s) and signed roll about the equilibrium (rad) of the free-decay extrema used.
+    crossings_t : numpy.ndarray
+        Zero-crossing times, s.
+    period_zc, period_zc_std : float
+        Damped period from the zero crossings and the spread of the full periods, s.
+    periods_zc : numpy.ndarray
+        The full periods between zero crossings, s.
+    period_peaks, period_peaks_std : float
+        Damped period from the peak spacing and its spread, s.
+    decrement : DecrementFit
+        The decrement fit.
+    record : RecordFit or None
+        The whole-record fit; None when not run.
+    noise_std : float
+        Standard deviation of the record's noise, rad.
+    min_amplitude : float
+        Smallest extremum used, rad.
+    resampled : bool
+        True when the record was resampled to a uniform grid.
+    max_gap : float
+        Longest gap between samples, s.
+    cutoff_hz : float
+        Low-pass cutoff, Hz.
+    peak_errors : dict
+        {model: relative amplitude errors per peak}, dimensionless.
+    source : str
+        Where the record came from (for reports).
     """
 
     t: np.ndarray                  # uniform time grid of the analysis (s)
@@ -168,21 +307,34 @@ class DecayAnalysis:
     peak_errors: dict = field(default_factory=dict)    # model -> relative amplitude errors per peak
     source: str = ''
 
-    def equilibrium(self, t):
+    def equilibrium(self, t: ArrayLike) -> np.ndarray:
+        """The equilibrium line c0 + c1 (t - t_ref) at ``t``.
+
+        Parameters
+        ----------
+        t : array_like
+            Times, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            The equilibrium roll, rad.
+        """
         c0, c1, tr = self.offset
         return c0 + c1 * (np.asarray(t, float) - tr)
 
     @property
-    def amplitudes(self):
+    def amplitudes(self) -> np.ndarray:
+        """Amplitudes |peaks_phi| of the extrema used, rad."""
         return np.abs(self.peaks_phi)
 
-    def decrement_model(self):
+    def decrement_model(self) -> tuple[float, float, float]:
         """(w0, zeta, q) of the decrement fit, w0 from the zero-crossing period and zeta_eq at the mean amplitude."""
         ze = float(self.decrement.zeta_eq(np.mean(self.amplitudes))[0])
         w0 = 2 * math.pi / self.period_zc / math.sqrt(max(1e-12, 1 - min(ze * ze, 0.99)))
         return w0, self.decrement.zeta, self.decrement.q
 
-    def best(self):
+    def best(self) -> tuple[float, float, float, np.ndarray | None, str]:
         """(w0, zeta, q, cov of (zeta, q) or None, which): the record fit when it converged, else the decrement."""
         if self.record is not None and self.record.converged:
             return self.record.omega0, self.record.zeta, self.record.q, self.record.cov[1:3, 1:3], 'record'
@@ -323,8 +475,24 @@ def _gls(X, y):
     return beta, s2 * np.linalg.inv(A), dof
 
 
-def fit_decrement(amplitudes):
-    """GLS fit of dphi = a phi_m + b phi_m^2 to successive half-cycle amplitudes (rad): a :class:`DecrementFit`."""
+def fit_decrement(amplitudes: ArrayLike) -> DecrementFit:
+    """GLS fit of dphi = a phi_m + b phi_m^2 to successive half-cycle amplitudes (rad): a :class:`DecrementFit`.
+
+    Parameters
+    ----------
+    amplitudes : array_like
+        Successive half-cycle amplitudes, rad.
+
+    Returns
+    -------
+    DecrementFit
+        The fit.
+
+    Raises
+    ------
+    DecayError
+        With fewer than 4 amplitudes (3 decrements).
+    """
     amp = np.asarray(amplitudes, float)
     dphi = amp[:-1] - amp[1:]
     phi_m = 0.5 * (amp[:-1] + amp[1:])
@@ -334,10 +502,33 @@ def fit_decrement(amplitudes):
     return DecrementFit(float(beta[0]), float(beta[1]), cov, phi_m, dphi, dof)
 
 
-def fit_decrement_offset(tk, pk, t_ref, drift=True):
-    """The decrement fit with the equilibrium c0 + c1 (t - t_ref) fitted with it, from the signed extrema
-    ``pk`` at ``tk``: with s_k = sign(p_k - c), |p_k - c_k| - |p_k+1 - c_k+1| = s_k (p_k + p_k+1) - s_k (c_k + c_k+1),
-    linear in (a, b, c0, c1). Returns (:class:`DecrementFit` on the amplitudes about the fitted line, c0, c1).
+def fit_decrement_offset(tk: np.ndarray, pk: np.ndarray, t_ref: float,
+                         drift: bool = True) -> tuple[DecrementFit, float, float]:
+    """The decrement fit with the equilibrium c0 + c1 (t - t_ref) fitted with it.
+
+    From the signed extrema ``pk`` at ``tk``: with s_k = sign(p_k - c), |p_k - c_k| - |p_k+1 - c_k+1| = s_k (p_k +
+    p_k+1) - s_k (c_k + c_k+1), linear in (a, b, c0, c1). Returns (:class:`DecrementFit` on the amplitudes about the
+    fitted line, c0, c1).
+
+    Parameters
+    ----------
+    tk : numpy.ndarray
+        Times of the extrema, s.
+    pk : numpy.ndarray
+        Signed extrema, rad.
+    t_ref : float
+        Reference time of the equilibrium line, s.
+    drift : bool
+        Fit a drift c1 too (with at least 7 extrema).
+
+    Returns
+    -------
+    fit : DecrementFit
+        The decrement fit about the fitted line.
+    c0 : float
+        Equilibrium at ``t_ref``, rad.
+    c1 : float
+        Its drift, rad/s.
     """
     c0, c1 = 0.0, 0.0
     n = pk.size - 1
@@ -379,8 +570,33 @@ def _rhs(y, _t, w0, z, q):
             -w2 * s2 - damp * r2 - av * v, -w2 * s3 - damp * r3, -w2 * s4 - damp * r4]
 
 
-def simulate_model(tt, w0, z, q, phi0, v0, sensitivities=False):
-    """The fitted model's roll (and with ``sensitivities`` its Jacobian (n, 5)) at times ``tt`` from 0."""
+def simulate_model(tt: np.ndarray, w0: float, z: float, q: float, phi0: float, v0: float,
+                   sensitivities: bool = False) -> tuple:
+    """The fitted model's roll (and with ``sensitivities`` its Jacobian (n, 5)) at times ``tt`` from 0.
+
+    Parameters
+    ----------
+    tt : numpy.ndarray
+        Times from the start, s, increasing from 0.
+    w0 : float
+        Undamped natural frequency, rad/s.
+    z : float
+        Linear damping ratio.
+    q : float
+        Quadratic damping, 1/rad.
+    phi0 : float
+        Initial roll, rad.
+    v0 : float
+        Initial roll rate, rad/s.
+    sensitivities : bool
+        Return the Jacobian to (w0, z, q, phi0, v0) too.
+
+    Returns
+    -------
+    tuple
+        (roll rad, ok) or, with ``sensitivities``, (roll, Jacobian (n, 5), ok); ``ok`` False when the
+        integration failed.
+    """
     y0 = np.zeros(12)
     y0[0], y0[1] = phi0, v0
     y0[2 + 3], y0[2 + 5 + 4] = 1.0, 1.0
@@ -395,9 +611,28 @@ def simulate_model(tt, w0, z, q, phi0, v0, sensitivities=False):
     return sol[:, 0], ok
 
 
-def fit_record(t, roll, t0, x0, max_samples=40_000):
-    """Least-squares fit of the equation of motion to ``roll`` (rad) at ``t`` (s) from ``t0``; ``x0``: the
-    start (w0, zeta, q, phi0, dphi0, offset, drift). Returns a :class:`RecordFit`.
+def fit_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, max_samples: int = 40_000) -> RecordFit:
+    """Least-squares fit of the equation of motion to ``roll`` (rad) at ``t`` (s) from ``t0``.
+
+    ``x0``: the start (w0, zeta, q, phi0, dphi0, offset, drift). Returns a :class:`RecordFit`.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times, s.
+    roll : numpy.ndarray
+        Roll, rad; NaN: missing.
+    t0 : float
+        Start of the fit, s.
+    x0 : array_like
+        Start (w0 rad/s, zeta, q 1/rad, phi0 rad, dphi0 rad/s, offset rad, drift rad/s).
+    max_samples : int
+        The record is decimated beyond this many samples.
+
+    Returns
+    -------
+    RecordFit
+        The fit.
     """
     sel = t >= t0
     tt, y = t[sel] - t0, roll[sel]
@@ -461,9 +696,30 @@ def fit_record(t, roll, t0, x0, max_samples=40_000):
     return RecordFit(x, cov, float(t0), rms, int(n), rho, converged and not at_bound, message)
 
 
-def model_peaks(w0, z, q, phi0, v0, times):
-    """|roll| of the model started at (phi0, v0) at t = 0 at its extrema nearest each of ``times`` (s from
-    the start; NaN where it has none within a quarter period).
+def model_peaks(w0: float, z: float, q: float, phi0: float, v0: float, times: ArrayLike) -> np.ndarray:
+    """|roll| of the model started at (phi0, v0) at t = 0 at its extrema nearest each of ``times``.
+
+    ``times`` s from the start; NaN where it has none within a quarter period.
+
+    Parameters
+    ----------
+    w0 : float
+        Undamped natural frequency, rad/s.
+    z : float
+        Linear damping ratio.
+    q : float
+        Quadratic damping, 1/rad.
+    phi0 : float
+        Initial roll, rad.
+    v0 : float
+        Initial roll rate, rad/s.
+    times : array_like
+        Times from the start, s, increasing.
+
+    Returns
+    -------
+    numpy.ndarray
+        The model's |roll| at its extrema nearest ``times``, rad.
     """
     period = 2 * math.pi / w0
     times = np.asarray(times, float)
@@ -488,10 +744,35 @@ def model_peaks(w0, z, q, phi0, v0, times):
 
 # --- the analysis ----------------------------------------------------------------------------------------------
 
-def analyze_decay(t, roll, options=DecayOptions(), source='', progress=None):
-    """Analyse a roll-decay record (times s, roll rad; NaN = missing): a :class:`DecayAnalysis`, or a
-    :class:`DecayError` that says why the record cannot be analysed. ``progress(stage)`` is called before
+def analyze_decay(t: ArrayLike, roll: ArrayLike, options: DecayOptions = DecayOptions(), source: str = '',
+                  progress: Callable[[str], object] | None = None) -> DecayAnalysis:
+    """Analyse a roll-decay record (times s, roll rad; NaN = missing): a :class:`DecayAnalysis`.
+
+    Or a :class:`DecayError` that says why the record cannot be analysed. ``progress(stage)`` is called before
     the whole-record fit, the slow part.
+
+    Parameters
+    ----------
+    t : array_like
+        Times, s, 1-D.
+    roll : array_like
+        Roll, rad, same shape; NaN: missing.
+    options : DecayOptions
+        The analysis options.
+    source : str
+        Where the record came from (kept in the analysis).
+    progress : callable or None
+        ``progress(stage)`` before the whole-record fit.
+
+    Returns
+    -------
+    DecayAnalysis
+        What the analysis found.
+
+    Raises
+    ------
+    DecayError
+        When the record cannot be read as a decay (shapes, too few samples or extrema, gaps, no oscillation).
     """
     t = np.asarray(t, float)
     roll = np.asarray(roll, float)
@@ -622,9 +903,26 @@ def _peak_errors(analysis, w0, z, q, phi0, v0):
 
 # --- reports ---------------------------------------------------------------------------------------------------
 
-def amplitude_rows(analysis, amplitudes_rad, c44=None):
-    """Columns of the report at stated amplitudes (rad): zeta_eq of both fits with sigmas, and with the
-    restoring ``c44`` (N m/rad) the equivalent linear B44 (kg m^2/s).
+def amplitude_rows(analysis: DecayAnalysis, amplitudes_rad: ArrayLike,
+                   c44: float | None = None) -> dict[str, list]:
+    """Columns of the report at stated amplitudes (rad).
+
+    zeta_eq of both fits with sigmas, and with the restoring ``c44`` (N m/rad) the equivalent linear B44
+    (kg m^2/s).
+
+    Parameters
+    ----------
+    analysis : DecayAnalysis
+        The analysis.
+    amplitudes_rad : array_like
+        Roll amplitudes, rad.
+    c44 : float or None
+        Roll restoring, N m/rad; None: no dimensional columns.
+
+    Returns
+    -------
+    dict
+        {column name with its unit: values}.
     """
     amp = np.asarray(amplitudes_rad, float)
     zd, sd = analysis.decrement.zeta_eq(amp)
@@ -647,8 +945,19 @@ def amplitude_rows(analysis, amplitudes_rad, c44=None):
     return {k: list(v) for k, v in cols.items()}
 
 
-def peak_rows(analysis):
-    """Columns of the extrema used: time, signed roll about the equilibrium, and each model's relative error."""
+def peak_rows(analysis: DecayAnalysis) -> dict[str, list]:
+    """Columns of the extrema used: time, signed roll about the equilibrium, and each model's relative error.
+
+    Parameters
+    ----------
+    analysis : DecayAnalysis
+        The analysis.
+
+    Returns
+    -------
+    dict
+        {column name with its unit: values}.
+    """
     cols = {'t_s': analysis.peaks_t, 'roll_rad': analysis.peaks_phi, 'roll_deg': np.degrees(analysis.peaks_phi),
             'amplitude_rad': analysis.amplitudes}
     n = analysis.peaks_t.size
@@ -664,8 +973,21 @@ def _sd(var):
     return math.sqrt(max(float(var), 0.0)) if np.isfinite(var) else math.nan
 
 
-def summary(analysis, c44=None):
-    """The scalar results, keys with their units (SI; ``_sigma`` = 1 sigma)."""
+def summary(analysis: DecayAnalysis, c44: float | None = None) -> dict[str, float | int | bool | str]:
+    """The scalar results, keys with their units (SI; ``_sigma`` = 1 sigma).
+
+    Parameters
+    ----------
+    analysis : DecayAnalysis
+        The analysis.
+    c44 : float or None
+        Roll restoring, N m/rad; None: no dimensional results.
+
+    Returns
+    -------
+    dict
+        {key with its unit: value}.
+    """
     d, r = analysis.decrement, analysis.record
     c0, c1, _ = analysis.offset
     out = {
@@ -708,8 +1030,21 @@ def summary(analysis, c44=None):
     return out
 
 
-def dimensional(analysis, c44):
-    """(I44 + A44 kg m^2, B1 kg m^2/s, B44q N m s^2, w0 rad/s, which fit) with the restoring ``c44`` (N m/rad)."""
+def dimensional(analysis: DecayAnalysis, c44: float) -> tuple[float, float, float, float, str]:
+    """(I44 + A44 kg m^2, B1 kg m^2/s, B44q N m s^2, w0 rad/s, which fit) with the restoring ``c44`` (N m/rad).
+
+    Parameters
+    ----------
+    analysis : DecayAnalysis
+        The analysis.
+    c44 : float
+        Roll restoring, N m/rad.
+
+    Returns
+    -------
+    tuple
+        (I44 + A44 kg m^2, B1 kg m^2/s, B44q N m s^2, w0 rad/s, 'record' or 'decrement').
+    """
     w0, z, q, _, which = analysis.best()
     inertia = c44 / w0 ** 2
     return inertia, 2 * z * w0 * inertia, q * inertia, w0, which
