@@ -85,10 +85,8 @@ APP_ROS_TODO = (
 
 # estimation/ and identification/, the same way.
 ESTIMATION_TODO = (
-    'rollyaw_ros.estimation.group_filter',
     'rollyaw_ros.estimation.motion_filter.MotionFilter',   # only the __init__ typing.Protocol generates is left
-    'rollyaw_ros.estimation.spectral_filter',
-    'rollyaw_ros.identification.transfer',
+    'rollyaw_ros.estimation.spectral_filter',   # only its read-only properties left: lambdas (no annotation, docstring)
 )
 
 ADDED_ON_MAIN.update({m: 'not annotated yet (issue 22 item 5)' for m in APP_ROS_TODO + ESTIMATION_TODO})

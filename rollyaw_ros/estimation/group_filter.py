@@ -8,9 +8,11 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from filterpy.kalman import KalmanFilter
+from numpy.typing import ArrayLike
 
 from ..core.angles import unwrap_near, wrap_angle
 from ..core.errors import InputError
@@ -50,6 +52,11 @@ LOCKOUT = 10    # consecutive gated IMU updates that mean divergence (a consiste
 
 _WAVE = slice(WAVE_C, WAVE_S + 1)        # the two wave states, as group_state_space lays them out
 
+if TYPE_CHECKING:
+    from ..core.groups import ReducedModel
+    from ..core.vessel import Vessel
+    from .motion_filter import Sea
+
 # ------------------------------------------------------------------------------------------ the filter
 
 class GroupFilter:
@@ -62,13 +69,34 @@ class GroupFilter:
     frequency); ``case`` 'A', 'B', 'C' or 'full' (every term), or a numeric ``threshold`` instead; ``config`` a
     :class:`~rollyaw_ros.estimation.filter_config.GroupFilterConfig`. The wave phase is unknown at start (mean
     zero, variance D^2/2 per wave state) unless :meth:`set_wave_phase` is called.
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+    sea : Sea
+        The sea state (RegularWave, SpectralSea or TabulatedSpectrum; SI).
+    case : str or None
+        The coupling case 'A', 'B', 'C' or 'full'.
+    threshold : float or None
+        A numeric coupling threshold instead of ``case``.
+    config : GroupFilterConfig or None
+        The settings; None: the defaults.
+    out_of_range : str
+        What the vessel's coefficient table does outside its frequencies ('error' or 'clamp').
+
+    Raises
+    ------
+    InputError
+        On a bad sea, case, threshold, configuration or a frequency outside the table.
     """
 
     kind = 'group'
     config_type = GroupFilterConfig
     _CACHE_SIZE = 32
 
-    def __init__(self, vessel, sea, case='C', threshold=None, config=None, out_of_range='error'):
+    def __init__(self, vessel: Vessel, sea: Sea, case: str | None = 'C', threshold: float | None = None,
+                 config: GroupFilterConfig | None = None, out_of_range: str = 'error') -> None:
         self._config = own_config(config, GroupFilterConfig)
         if threshold is not None:
             case = None
@@ -95,9 +123,10 @@ class GroupFilter:
         self._r1 = {0: kf.R[:1, :1].copy(), 1: kf.R[1:, 1:].copy()}
         self._gate = {k: gate_threshold(k, self._config.gate_probability) for k in (1, 2)}
 
-    def reset(self):
-        """Restart from the prior of the current sea (random-phase wave, unknown mean heading); the sea, the
-        configuration and the accepted/rejected counts stay. For recovery from divergence.
+    def reset(self) -> None:
+        """Restart from the prior of the current sea (random-phase wave, unknown mean heading).
+
+        The sea, the configuration and the accepted/rejected counts stay. For recovery from divergence.
         """
         self._kf.x = np.zeros((NX, 1))
         self._kf.P = initial_covariance(self._a, self._config, self._amplitude)
@@ -105,9 +134,15 @@ class GroupFilter:
         self._last_nis = math.nan
         self._gated_in_a_row = 0
 
-    def set_config(self, config):
-        """New noise, gate and mean-heading settings (a GroupFilterConfig); the state and covariance carry
-        over. Raises InputError (a ValueError; nothing changed) on a bad value.
+    def set_config(self, config: GroupFilterConfig) -> None:
+        """New noise, gate and mean-heading settings (a GroupFilterConfig).
+
+        The state and covariance carry over. Raises InputError (a ValueError; nothing changed) on a bad value.
+
+        Parameters
+        ----------
+        config : GroupFilterConfig
+            The new settings.
         """
         config = own_config(config, GroupFilterConfig)
         a = self._a
@@ -148,11 +183,29 @@ class GroupFilter:
             lambda dt: shared_discretize(self._a, self._q, dt))    # dt -> (Phi, Q) for the active model
         self._forecast_ops = ForecastOperators(self._a, self._q, (ROLL, YAW))
 
-    def set_sea(self, sea=None, vessel=None, case=None, threshold=None):
-        """Switch the model: a new ``sea`` (RegularWave, SpectralSea or TabulatedSpectrum), ``vessel``, ``case``
-        or ``threshold``; None keeps the current one. The state and covariance carry over: the physical
+    def set_sea(self, sea: Sea | None = None, vessel: Vessel | None = None, case: str | None = None,
+                threshold: float | None = None) -> None:
+        """Switch the model: a new ``sea``, ``vessel``, ``case`` or ``threshold``; None keeps the current one.
+
+        ``sea`` a RegularWave, SpectralSea or TabulatedSpectrum. The state and covariance carry over: the physical
         states and the wave elevation are kept as they are; an amplitude change scales the wave states (and
         their covariance rows and columns) by D_new/D_old. Raises InputError (nothing changed) on a bad value.
+
+        Parameters
+        ----------
+        sea : Sea or None
+            The new sea state; None: unchanged.
+        vessel : Vessel or None
+            The new vessel; None: unchanged.
+        case : str or None
+            The new coupling case; None: unchanged.
+        threshold : float or None
+            The new numeric threshold; None: unchanged.
+
+        Raises
+        ------
+        InputError
+            When both ``case`` and ``threshold`` are given, or on a bad value (nothing changed).
         """
         if case is not None and threshold is not None:
             raise InputError('give a case or a threshold, not both')
@@ -176,9 +229,23 @@ class GroupFilter:
                 p[:, _WAVE] = 0.0
                 p[_WAVE, _WAVE] = 0.5 * new ** 2 * np.eye(2)
 
-    def set_wave_phase(self, phase, sigma=0.0):
-        """Declare the wave known: elevation at the origin now D cos(phase), i.e. [eta_c, eta_s] =
-        D [cos, sin](phase); ``sigma`` (m) the std left on each wave state (0: exactly known).
+    def set_wave_phase(self, phase: float, sigma: float = 0.0) -> None:
+        """Declare the wave known: elevation at the origin now D cos(phase).
+
+        I.e. [eta_c, eta_s] = D [cos, sin](phase); ``sigma`` (m) the std left on each wave state (0: exactly
+        known).
+
+        Parameters
+        ----------
+        phase : float
+            Wave phase at the origin now, rad.
+        sigma : float
+            Standard deviation left on each wave state, m.
+
+        Raises
+        ------
+        InputError
+            When ``phase`` or ``sigma`` is not finite, or ``sigma`` < 0.
         """
         phase, sigma = float(phase), float(sigma)
         if not (math.isfinite(phase) and math.isfinite(sigma)) or sigma < 0:
@@ -191,12 +258,34 @@ class GroupFilter:
         p[_WAVE, _WAVE] = sigma ** 2 * np.eye(2)
 
     # ------------------------------------------------------------------------------------------ propagation
-    def transition(self, dt):
-        """(Phi, Q) of the active model over dt seconds, cached (LRU) per dt."""
+    def transition(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi, Q) of the active model over dt seconds, cached (LRU) per dt.
+
+        Parameters
+        ----------
+        dt : float
+            Step, s.
+
+        Returns
+        -------
+        phi, q : numpy.ndarray
+            Transition and process-noise covariance, shape (7, 7).
+        """
         return self._transition(float(dt))
 
-    def predict(self, dt):
-        """Propagate by dt seconds (>= 0) on the exact discretization of the active model."""
+    def predict(self, dt: float) -> None:
+        """Propagate by dt seconds (>= 0) on the exact discretization of the active model.
+
+        Parameters
+        ----------
+        dt : float
+            Step, s.
+
+        Raises
+        ------
+        InputError
+            When ``dt`` is not finite or negative.
+        """
         dt = float(dt)
         if not math.isfinite(dt) or dt < 0:
             raise InputError(f'dt must be a finite number >= 0 s, got {dt!r}')
@@ -235,19 +324,50 @@ class GroupFilter:
             return self._h1[0], self._r1[0], np.array([[zr]]), float(vr * vr / s_rr), 1, None
         return self._h1[1], self._r1[1], np.array([[zy]]), float(vy * vy / s_yy), 1, ref
 
-    def nis(self, roll, yaw):
+    def nis(self, roll: float | None, yaw: float | None) -> tuple[float, int]:
         """(normalized innovation squared, degrees of freedom) the measurement would have; no side effects.
+
         (nan, 0) when both are missing.
+
+        Parameters
+        ----------
+        roll : float or None
+            Measured roll, rad; None/NaN: missing.
+        yaw : float or None
+            Measured raw heading, rad; None/NaN: missing.
+
+        Returns
+        -------
+        nis : float
+            Normalized innovation squared, dimensionless.
+        dof : int
+            Measurements in it.
         """
         inn = self._innovation(roll, yaw)
         return (math.nan, 0) if inn is None else (inn[3], inn[4])
 
-    def update(self, roll, yaw, gate=True):
-        """Measurement update from roll and yaw (rad). ``yaw`` is the raw heading/yaw angle, wrapped or not;
-        the filter removes the mean heading itself. Either may be None/NaN (that component is skipped).
-        With ``gate`` (default) an innovation beyond the chi-square gate is rejected; ``gate=False`` takes it
-        regardless (re-acquisition after :meth:`reset`). Returns True if accepted, False if gated out (or if
-        both are missing). ``gated_in_a_row`` counts the gated-out updates since the last accepted one.
+    def update(self, roll: float | None, yaw: float | None, gate: bool = True) -> bool:
+        """Measurement update from roll and yaw (rad).
+
+        ``yaw`` is the raw heading/yaw angle, wrapped or not; the filter removes the mean heading itself. Either may be
+        None/NaN (that component is skipped). With ``gate`` (default) an innovation beyond the chi-square gate is
+        rejected; ``gate=False`` takes it regardless (re-acquisition after :meth:`reset`). Returns True if accepted,
+        False if gated out (or if both are missing). ``gated_in_a_row`` counts the gated-out updates since the last
+        accepted one.
+
+        Parameters
+        ----------
+        roll : float or None
+            Measured roll, rad; None/NaN: missing.
+        yaw : float or None
+            Measured raw heading, rad; None/NaN: missing.
+        gate : bool
+            False: take the measurement regardless of the gate.
+
+        Returns
+        -------
+        bool
+            True if accepted.
         """
         inn = self._innovation(roll, yaw)
         if inn is None:
@@ -266,11 +386,24 @@ class GroupFilter:
         return True
 
     # ---------------------------------------------------------------------------------------------- forecast
-    def forecast(self, horizons, full_heading=False):
-        """Mean and variance of roll and yaw about the mean heading ``horizons`` seconds ahead (1-D, finite,
-        >= 0), without measurements and without changing the filter. With ``full_heading`` the yaw is the full
-        heading instead: the mean heading (0 before the first yaw fix) plus the yaw about it, not wrapped, its
-        variance plus the mean heading's.
+    def forecast(self, horizons: ArrayLike, full_heading: bool = False) -> Forecast:
+        """Mean and variance of roll and yaw about the mean heading ``horizons`` seconds ahead.
+
+        Horizons 1-D, finite, >= 0; without measurements and without changing the filter. With ``full_heading`` the yaw
+        is the full heading instead: the mean heading (0 before the first yaw fix) plus the yaw about it, not wrapped,
+        its variance plus the mean heading's.
+
+        Parameters
+        ----------
+        horizons : array_like
+            Horizons, s.
+        full_heading : bool
+            True: the yaw is the full heading.
+
+        Returns
+        -------
+        Forecast
+            Means (rad) and variances (rad^2).
         """
         t = check_horizons(horizons)
         g, qd = self._forecast_ops(t)
@@ -283,16 +416,31 @@ class GroupFilter:
             yaw_var = yaw_var + self.heading_var
         return Forecast(t_s=t, roll_rad=mean[:, 0], roll_var=var[:, 0], yaw_rad=yaw, yaw_var=yaw_var)
 
-    def forecast_covariance(self, horizons):
-        """(mean (H,), cov (H, H)): the joint Gaussian of roll (rad, rad^2) ``horizons`` s ahead, exact for
-        the model (:func:`~rollyaw_ros.estimation.motion_filter.propagated_roll_covariance` on the exact
+    def forecast_covariance(self, horizons: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(mean (H,), cov (H, H)): the joint Gaussian of roll (rad, rad^2) ``horizons`` s ahead.
+
+        Exact for the model (:func:`~rollyaw_ros.estimation.motion_filter.propagated_roll_covariance` on the exact
         discretization :meth:`transition`); its diagonal is :meth:`forecast`'s roll variance.
+
+        Parameters
+        ----------
+        horizons : array_like
+            Horizons, s.
+
+        Returns
+        -------
+        mean : numpy.ndarray
+            Mean roll, rad, shape (H,).
+        cov : numpy.ndarray
+            Joint covariance, rad^2, shape (H, H).
         """
         return propagated_roll_covariance(self._kf.x[:, 0], self._kf.P, self._roll_row, self.transition, horizons)
 
-    def state(self):
-        """The :class:`~rollyaw_ros.estimation.motion_filter.FilterState`: yaw the mean heading (0 before the
-        first yaw fix) plus the yaw about it, wrapped; its variance includes the mean heading's.
+    def state(self) -> FilterState:
+        """The :class:`~rollyaw_ros.estimation.motion_filter.FilterState` of the filter now.
+
+        Yaw the mean heading (0 before the first yaw fix) plus the yaw about it, wrapped; its variance includes
+        the mean heading's.
         """
         x, p = self._kf.x[:, 0], self._kf.P
         heading = self.heading
@@ -304,157 +452,174 @@ class GroupFilter:
                            yaw_rate=float(x[YAW_RATE]), orientation_cov=covariance_rows(orient),
                            rate_cov=covariance_rows(rates))
 
-    def finite(self):
+    def finite(self) -> bool:
         """True when the state and its covariance are all finite."""
         return bool(np.all(np.isfinite(self._kf.x)) and np.all(np.isfinite(self._kf.P)))
 
     # --------------------------------------------------------------------------------------------- read-only
     @property
-    def roll(self):
+    def roll(self) -> float:
+        """Roll estimate, rad."""
         return float(self._kf.x[ROLL, 0])
 
     @property
-    def roll_rate(self):
+    def roll_rate(self) -> float:
+        """Roll rate estimate, rad/s."""
         return float(self._kf.x[ROLL_RATE, 0])
 
     @property
-    def yaw(self):
+    def yaw(self) -> float:
         """Yaw about the mean heading (rad)."""
         return float(self._kf.x[YAW, 0])
 
     @property
-    def yaw_rate(self):
+    def yaw_rate(self) -> float:
+        """Yaw rate estimate, rad/s."""
         return float(self._kf.x[YAW_RATE, 0])
 
     @property
-    def roll_var(self):
+    def roll_var(self) -> float:
+        """Variance of the roll estimate, rad^2."""
         return float(self._kf.P[ROLL, ROLL])
 
     @property
-    def roll_rate_var(self):
+    def roll_rate_var(self) -> float:
+        """Variance of the roll rate estimate, (rad/s)^2."""
         return float(self._kf.P[ROLL_RATE, ROLL_RATE])
 
     @property
-    def yaw_var(self):
+    def yaw_var(self) -> float:
+        """Variance of the yaw about the mean heading, rad^2."""
         return float(self._kf.P[YAW, YAW])
 
     @property
-    def yaw_rate_var(self):
+    def yaw_rate_var(self) -> float:
+        """Variance of the yaw rate estimate, (rad/s)^2."""
         return float(self._kf.P[YAW_RATE, YAW_RATE])
 
     @property
-    def heading(self):
+    def heading(self) -> float:
         """Mean heading (rad, wrapped to [-pi, pi)); NaN before the first yaw measurement."""
         if self._yaw_ref is None:
             return math.nan
         return float(wrap_angle(self._yaw_ref + self._kf.x[HEADING, 0]))
 
     @property
-    def heading_var(self):
+    def heading_var(self) -> float:
+        """Variance of the mean heading, rad^2."""
         return float(self._kf.P[HEADING, HEADING])
 
     @property
-    def yaw_reference(self):
+    def yaw_reference(self) -> float | None:
         """The reference the heading state ``h`` is relative to (rad), None before the first yaw fix."""
         return self._yaw_ref
 
     @property
-    def x(self):
+    def x(self) -> np.ndarray:
         """The state (copy, shape (7,)), order ``STATE_NAMES``."""
         return self._kf.x[:, 0].copy()
 
     @property
-    def P(self):
+    def P(self) -> np.ndarray:
         """The state covariance (copy, 7x7)."""
         return self._kf.P.copy()
 
     @property
-    def model(self):
+    def model(self) -> ReducedModel:
+        """The active group model (:class:`~rollyaw_ros.core.groups.ReducedModel`)."""
         return self._model
 
     @property
-    def config(self):
+    def config(self) -> GroupFilterConfig:
+        """A copy of the filter's configuration."""
         return replace(self._config)
 
     @property
-    def sea(self):
+    def sea(self) -> Sea:
         """The sea state the filter runs on (RegularWave, SpectralSea or TabulatedSpectrum)."""
         return self._sea
 
     @property
-    def accepted(self):
+    def accepted(self) -> int:
+        """IMU updates accepted."""
         return self._accepted
 
     @property
-    def gated_in_a_row(self):
+    def gated_in_a_row(self) -> int:
         """Gated-out updates since the last accepted one (reset by :meth:`reset`)."""
         return self._gated_in_a_row
 
     @property
-    def inflations(self):
+    def inflations(self) -> int:
         """Covariance inflations: none, this filter restarts instead (the Estimator's lock-out policy)."""
         return 0
 
     @property
-    def lockout_after(self):
+    def lockout_after(self) -> int:
         """Gated updates in a row after which the Estimator restarts this filter (:data:`LOCKOUT`)."""
         return LOCKOUT
 
     @property
-    def ungated_after_lockout(self):
+    def ungated_after_lockout(self) -> int:
         """Updates taken without the gate after such a restart, besides the one that caused it."""
         return LOCKOUT - 1
 
     @property
-    def max_roll_estimate(self):
+    def max_roll_estimate(self) -> None:
         """None: no physical-roll reset (the group model's linear RAO at resonance is tens of rad/m)."""
         return None
 
     @property
-    def rejected(self):
+    def rejected(self) -> int:
+        """IMU updates gated out."""
         return self._rejected
 
     @property
-    def last_nis(self):
+    def last_nis(self) -> float:
+        """Normalized innovation squared of the last update, dimensionless."""
         return self._last_nis
 
     @property
-    def omega(self):
+    def omega(self) -> float:
         """The wave frequency of the model (rad/s): the regular wave's, or the clamped spectral peak."""
         return self._omega
 
     @property
-    def amplitude(self):
+    def amplitude(self) -> float:
         """The wave amplitude of the model (m): the regular wave's, or Hs / 2."""
         return self._amplitude
 
     @property
-    def hs(self):
+    def hs(self) -> float | None:
         """Significant wave height of a spectral sea (m), None for a regular wave."""
         return None if isinstance(self._sea, RegularWave) else self._sea.hs
 
     @property
-    def tp(self):
+    def tp(self) -> float | None:
         """Peak period of a spectral sea (s), None for a regular wave."""
         return None if isinstance(self._sea, RegularWave) else self._sea.tp
 
     @property
-    def case(self):
+    def case(self) -> str | None:
+        """The coupling case ('A', 'B', 'C', 'full'), None when a numeric threshold was given."""
         return self._case
 
     @property
-    def threshold(self):
+    def threshold(self) -> float:
+        """The numeric coupling threshold of the active model."""
         return self._threshold
 
     @property
-    def vessel(self):
+    def vessel(self) -> Vessel:
+        """The vessel the model is built on."""
         return self._vessel
 
     @property
-    def t(self):
+    def t(self) -> float:
         """Seconds propagated since construction."""
         return self._t
 
     @property
-    def continuous_matrix(self):
+    def continuous_matrix(self) -> np.ndarray:
+        """A copy of the 7x7 continuous system matrix, 1/s."""
         return self._a.copy()

@@ -34,8 +34,10 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..core.angles import unwrap_near, wrap_angle
 from ..core.errors import InputError
@@ -55,6 +57,10 @@ from .motion_filter import (
 from .spectral_adaptation import Adaptation
 from .spectral_readout import Readout
 from .waveband import build_bank, natural_frequency
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from .motion_filter import Sea
 
 BIAS, HEADING, TURN = 0, 1, 2
 FIRST = 3
@@ -79,7 +85,9 @@ def _check_sea(sea, vessel, out_of_range):
 
 
 class SpectralFilter(Adaptation, Readout):
-    """See the module docstring. ``vessel`` a :class:`~rollyaw_ros.core.vessel.Vessel`; ``sea`` a
+    """The spectral roll-yaw filter (see the module docstring).
+
+    ``vessel`` a :class:`~rollyaw_ros.core.vessel.Vessel`; ``sea`` a
     :class:`~rollyaw_ros.core.seastate.RegularWave` (one component at its frequency) or a spectral sea
     (:class:`~rollyaw_ros.core.seastate.SpectralSea`, :class:`~rollyaw_ros.core.seastate.TabulatedSpectrum`:
     components placed on its own response spectrum, :func:`~rollyaw_ros.estimation.waveband.build_bank`);
@@ -90,12 +98,33 @@ class SpectralFilter(Adaptation, Readout):
     spectra), with ``vessel`` None (no model: components, yaw ratios and the yaw's own part from the measured
     spectra, the free mode at the measured roll peak) or with a vessel (the same, the free mode at the vessel's
     natural frequency); ``set_sea(sea, vessel=NO_VESSEL)`` drops a vessel the data contradict.
+
+    Parameters
+    ----------
+    vessel : Vessel or None
+        The ship; None only with a MeasuredResponse.
+    sea : Sea
+        The sea state (SI).
+    case : str or None
+        The coupling case, kept for the node's reports.
+    threshold : float or None
+        A numeric coupling threshold, kept for the node's reports.
+    config : SpectralFilterConfig or None
+        The settings; None: the defaults.
+    out_of_range : str
+        What the vessel's coefficient table does outside its frequencies ('error' or 'clamp').
+
+    Raises
+    ------
+    InputError
+        On a bad sea, vessel, configuration or a frequency outside the table.
     """
 
     kind = 'spectral'
     config_type = SpectralFilterConfig
 
-    def __init__(self, vessel, sea, case='C', threshold=None, config=None, out_of_range='error'):
+    def __init__(self, vessel: Vessel | None, sea: Sea, case: str | None = 'C', threshold: float | None = None,
+                 config: SpectralFilterConfig | None = None, out_of_range: str = 'error') -> None:
         self._config = own_config(config, SpectralFilterConfig)
         self._out_of_range = out_of_range
         self._vessel = vessel
@@ -176,7 +205,7 @@ class SpectralFilter(Adaptation, Readout):
         """(K, 4, 4) stationary covariance of each component."""
         return self._sigma_flat().reshape(-1, 4, 4)
 
-    def reset(self):
+    def reset(self) -> None:
         """Restart from the prior of the current sea (adapted variances back to their priors)."""
         c = self._config
         self._v = self._v0.copy()
@@ -197,9 +226,15 @@ class SpectralFilter(Adaptation, Readout):
         self._then = None
         self._transitions.clear()
 
-    def set_config(self, config):
-        """New settings (a SpectralFilterConfig); the state carries over (a new bank if a bank field
-        changed, as on a sea switch). Raises InputError (nothing changed) on a bad value.
+    def set_config(self, config: SpectralFilterConfig) -> None:
+        """New settings (a SpectralFilterConfig); the state carries over.
+
+        A new bank if a bank field changed, as on a sea switch. Raises InputError (nothing changed) on a bad value.
+
+        Parameters
+        ----------
+        config : SpectralFilterConfig
+            The new settings.
         """
         config = own_config(config, SpectralFilterConfig)
         old = self._config
@@ -210,14 +245,32 @@ class SpectralFilter(Adaptation, Readout):
         self._r = np.array([config.roll_sigma ** 2, config.yaw_sigma ** 2])
         self._gate = {d: gate_threshold(d, config.gate_probability) for d in (1, 2)}
 
-    def set_sea(self, sea=None, vessel=None, case=None, threshold=None):
-        """New sea state (a RegularWave, SpectralSea or TabulatedSpectrum) and/or vessel, case or threshold
-        (None: unchanged), or a MeasuredResponse (with ``vessel=NO_VESSEL``: without the vessel from now on); the
-        heel, heading and turn carry over, the roll and yaw oscillation carry over component by component (each
-        old component's phasors shared among the new components nearest in frequency, mean and covariance: the
-        roll and yaw estimates and their variances do not move), each component's learned variance kept as a ratio
-        to its prior (a measured bank starts from its measured variances). Raises InputError (nothing changed) on a
-        bad value.
+    def set_sea(self, sea: Sea | None = None, vessel: Vessel | object | None = None, case: str | None = None,
+                threshold: float | None = None) -> None:
+        """New sea state and/or vessel, case or threshold (None: unchanged); the state carries over.
+
+        A RegularWave, SpectralSea or TabulatedSpectrum, or a MeasuredResponse (with ``vessel=NO_VESSEL``: without the
+        vessel from now on); the heel, heading and turn carry over, the roll and yaw oscillation carry over component by
+        component (each old component's phasors shared among the new components nearest in frequency, mean and
+        covariance: the roll and yaw estimates and their variances do not move), each component's learned variance kept
+        as a ratio to its prior (a measured bank starts from its measured variances). Raises InputError (nothing
+        changed) on a bad value.
+
+        Parameters
+        ----------
+        sea : Sea or None
+            The new sea state; None: unchanged.
+        vessel : Vessel, NO_VESSEL or None
+            The new vessel; ``NO_VESSEL``: run without one from now on; None: unchanged.
+        case : str or None
+            The new coupling case; None: unchanged.
+        threshold : float or None
+            The new numeric threshold; None: unchanged.
+
+        Raises
+        ------
+        InputError
+            On a bad value (nothing changed).
         """
         if case is not None and threshold is not None:
             raise InputError('give a case or a threshold, not both')
@@ -278,12 +331,35 @@ class SpectralFilter(Adaptation, Readout):
         phi.flat[self._phi_idx] = np.concatenate([co, co, -si, -si, si, si, co, co])
         return phi, self._fill_q(dt, d)
 
-    def transition(self, dt):
-        """(Phi, Q) over dt seconds at the current adaptation (copies)."""
+    def transition(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """(Phi, Q) over dt seconds at the current adaptation (copies).
+
+        Parameters
+        ----------
+        dt : float
+            Step, s.
+
+        Returns
+        -------
+        phi, q : numpy.ndarray
+            Transition and process-noise covariance, shape (n, n).
+        """
         phi, q = self._fill(float(dt))
         return phi.copy(), q.copy()
 
-    def predict(self, dt):
+    def predict(self, dt: float) -> None:
+        """Propagate by ``dt`` seconds (finite, >= 0), the adaptation included.
+
+        Parameters
+        ----------
+        dt : float
+            Step, s.
+
+        Raises
+        ------
+        InputError
+            When ``dt`` is not finite or negative.
+        """
         dt = float(dt)
         if not math.isfinite(dt) or dt < 0:
             raise InputError(f'dt must be a finite number >= 0 s, got {dt!r}')
@@ -319,7 +395,23 @@ class SpectralFilter(Adaptation, Readout):
             nu.append(unwrap_near(zy - ref, hx[1]) - hx[1])
         return rows, np.array(nu), ref, hx
 
-    def nis(self, roll, yaw):
+    def nis(self, roll: float | None, yaw: float | None) -> tuple[float, int]:
+        """(normalized innovation squared, degrees of freedom) the measurement would have; no side effects.
+
+        Parameters
+        ----------
+        roll : float or None
+            Measured roll, rad; None/NaN: missing.
+        yaw : float or None
+            Measured raw heading, rad; None/NaN: missing.
+
+        Returns
+        -------
+        nis : float
+            Normalized innovation squared, dimensionless (NaN when both are missing).
+        dof : int
+            Measurements in it.
+        """
         rows, nu, _, _ = self._innovation(roll, yaw)
         if not rows:
             return math.nan, 0
@@ -327,9 +419,24 @@ class SpectralFilter(Adaptation, Readout):
         s = h @ self._P @ h.T + np.diag(self._r[rows])
         return float(nu @ np.linalg.solve(s, nu)), len(rows)
 
-    def update(self, roll, yaw, gate=True):
-        """Measurement update (rad; None/NaN = missing). Gated-out updates after ``inflate_after - 1`` in a
-        row inflate the covariance and are tried again. True if accepted.
+    def update(self, roll: float | None, yaw: float | None, gate: bool = True) -> bool:
+        """Measurement update (rad; None/NaN = missing); True if accepted.
+
+        Gated-out updates after ``inflate_after - 1`` in a row inflate the covariance and are tried again.
+
+        Parameters
+        ----------
+        roll : float or None
+            Measured roll, rad; None/NaN: missing.
+        yaw : float or None
+            Measured raw heading, rad; None/NaN: missing.
+        gate : bool
+            False: take the measurement regardless of the gate.
+
+        Returns
+        -------
+        bool
+            True if accepted.
         """
         rows, nu, ref, hx = self._innovation(roll, yaw)
         if not rows:
@@ -386,9 +493,23 @@ class SpectralFilter(Adaptation, Readout):
         return False
 
     # ---------------------------------------------------------------------------------------------- forecast
-    def forecast_rows(self, horizons):
-        """(G, q): G (H, 3, n) the rows of Phi(h) for roll, yaw about the mean heading and the full heading
-        (relative to the reference), q (H, 3) the process-noise variance each accumulates over h.
+    def forecast_rows(self, horizons: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(G, q): the forecast rows of roll, yaw and full heading at ``horizons`` and their noise variances.
+
+        G (H, 3, n) the rows of Phi(h) for roll, yaw about the mean heading and the full heading (relative to the
+        reference), q (H, 3) the process-noise variance each accumulates over h.
+
+        Parameters
+        ----------
+        horizons : array_like
+            Horizons, s.
+
+        Returns
+        -------
+        g : numpy.ndarray
+            Rows of Phi(h), shape (H, 3, n).
+        q : numpy.ndarray
+            Accumulated process-noise variances, rad^2, shape (H, 3).
         """
         t = np.asarray(horizons, dtype=float).reshape(-1)
         b, cfg = self._bank, self._config
@@ -409,10 +530,23 @@ class SpectralFilter(Adaptation, Readout):
         q[:, 2] = q[:, 1] + self._alpha_y * cfg.turn_accel_psd * t ** 3 / 3.0
         return g, q
 
-    def forecast(self, horizons, full_heading=False):
-        """Mean and variance of roll and yaw about the mean heading ``horizons`` s ahead (or, with
-        ``full_heading``, the full heading: reference + h + sum u_k, not wrapped; 0 for the reference before
-        the first yaw fix).
+    def forecast(self, horizons: ArrayLike, full_heading: bool = False) -> Forecast:
+        """Mean and variance of roll and yaw about the mean heading ``horizons`` s ahead.
+
+        Or, with ``full_heading``, the full heading: reference + h + sum u_k, not wrapped; 0 for the reference
+        before the first yaw fix.
+
+        Parameters
+        ----------
+        horizons : array_like
+            Horizons, s.
+        full_heading : bool
+            True: the yaw is the full heading.
+
+        Returns
+        -------
+        Forecast
+            Means (rad) and variances (rad^2).
         """
         t = check_horizons(horizons)
         key = (t.tobytes(), bool(full_heading))
@@ -428,12 +562,25 @@ class SpectralFilter(Adaptation, Readout):
         yaw = mean[:, 1] + (self._yaw_ref or 0.0) if full_heading else mean[:, 1]
         return Forecast(t_s=t, roll_rad=mean[:, 0], roll_var=var[:, 0], yaw_rad=yaw, yaw_var=var[:, 1])
 
-    def forecast_covariance(self, horizons):
-        """(mean (H,), cov (H, H)): the joint Gaussian of roll (rad, rad^2) ``horizons`` s ahead on the
-        filter's model at its current adaptation, in closed form: Cov(roll(h_i), roll(h_j)) = G_i P G_j' +
+    def forecast_covariance(self, horizons: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(mean (H,), cov (H, H)): the joint Gaussian of roll (rad, rad^2) ``horizons`` s ahead.
+
+        On the filter's model at its current adaptation, in closed form: Cov(roll(h_i), roll(h_j)) = G_i P G_j' +
         heel_psd min(h_i, h_j) + sum_k V_k (1 - e^{-2 a beta_k min}) e^{-a beta_k |h_i - h_j|} cos(w_k (h_i - h_j))
         (each component's noise accumulated up to the earlier horizon, carried on by the component's decaying
         rotation; docs/kalman.md). Its diagonal is :meth:`forecast`'s roll variance.
+
+        Parameters
+        ----------
+        horizons : array_like
+            Horizons, s.
+
+        Returns
+        -------
+        mean : numpy.ndarray
+            Mean roll, rad, shape (H,).
+        cov : numpy.ndarray
+            Joint covariance, rad^2, shape (H, H).
         """
         t = check_horizons(horizons)
         g = self.forecast_rows(t)[0][:, 0]            # (H, n) roll rows of Phi(h)
@@ -448,9 +595,11 @@ class SpectralFilter(Adaptation, Readout):
         cov = g @ self._P @ g.T + shared + self._config.heel_psd * early
         return g @ self._x, 0.5 * (cov + cov.T)
 
-    def state(self):
-        """The :class:`~rollyaw_ros.estimation.motion_filter.FilterState`: yaw the full heading (reference +
-        h + sum u_k; the yaw about the mean heading before the first yaw fix), wrapped.
+    def state(self) -> FilterState:
+        """The :class:`~rollyaw_ros.estimation.motion_filter.FilterState` of the filter now.
+
+        Yaw the full heading (reference + h + sum u_k; the yaw about the mean heading before the first yaw fix),
+        wrapped.
         """
         roll, yaw, cov = self.orientation()
         ref = self._yaw_ref
@@ -458,7 +607,7 @@ class SpectralFilter(Adaptation, Readout):
         return FilterState(roll=roll, yaw=wrap_angle(yaw), roll_rate=self.roll_rate, yaw_rate=self.yaw_rate,
                            orientation_cov=covariance_rows(cov), rate_cov=covariance_rows(self.rate_covariance()))
 
-    def finite(self):
+    def finite(self) -> bool:
         """True when the state and its covariance are all finite."""
         return bool(np.all(np.isfinite(self._x)) and np.all(np.isfinite(self._P)))
 

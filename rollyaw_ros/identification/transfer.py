@@ -26,12 +26,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.optimize import least_squares
 
 from ..core.rao import coupled_rao
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from .response_model import NaturalFrequency
 
 HALF_WIDTH_MIN = 0.15       # band half-width floor (fraction of wn): a few bins at light damping
 HALF_WIDTH_MAX = 0.20       # and ceiling: beyond it the equivalent-linear constant-coefficient reading differs
@@ -43,7 +50,27 @@ COHERENCE_MIN = 0.05        # bins with less coherence carry no usable phase (we
 
 @dataclass(frozen=True)
 class TransferFit:
-    """Result of :func:`fit_transfer` (``converged`` False with a ``message`` when it could not fit)."""
+    """Result of :func:`fit_transfer` (``converged`` False with a ``message`` when it could not fit).
+
+    Attributes
+    ----------
+    converged : bool
+        True when the fit converged.
+    message : str
+        Why not, '' when converged.
+    gm_factor, gm_factor_sigma : float
+        The fitted GM over the vessel file's and its one sigma, dimensionless.
+    zeta_added : float
+        The fitted added roll damping, fraction of B_ref.
+    bins : int
+        Frequency bins fitted.
+    omega_lo, omega_hi : float
+        The fitted band, rad/s.
+    chi2_per_dof : float
+        Chi^2 per degree of freedom of the fit, dimensionless.
+    alternative : float
+        The GM factor of another start's fit, as good, that disagrees (or NaN).
+    """
 
     converged: bool
     message: str = ''
@@ -57,8 +84,26 @@ class TransferFit:
     alternative: float = math.nan     # the GM factor of another start's fit, as good, that disagrees (or NaN)
 
 
-def measured_transfer(s_roll, s_yaw, s_cross, noise_yaw):
-    """(R, coh^2): the H1 roll/yaw transfer estimate and the roll-yaw coherence, on the Welch bins."""
+def measured_transfer(s_roll: np.ndarray, s_yaw: np.ndarray, s_cross: np.ndarray,
+                      noise_yaw: float) -> tuple[np.ndarray, np.ndarray]:
+    """(R, coh^2): the H1 roll/yaw transfer estimate and the roll-yaw coherence, on the Welch bins.
+
+    Parameters
+    ----------
+    s_roll, s_yaw : numpy.ndarray
+        Welch spectra of roll and yaw, rad^2 s/rad.
+    s_cross : numpy.ndarray
+        Their complex cross spectrum, rad^2 s/rad.
+    noise_yaw : float
+        The yaw's white noise floor, rad^2 s/rad.
+
+    Returns
+    -------
+    r : numpy.ndarray
+        The complex transfer estimate S_46 / (S_66 - N_6), rad/rad.
+    coh2 : numpy.ndarray
+        The squared coherence, in [0, 1).
+    """
     s66 = np.maximum(s_yaw - noise_yaw, 0.5 * s_yaw)
     coh = np.clip(np.abs(s_cross) ** 2 / np.maximum(s_roll * s_yaw, 1e-300), 0.0, 1.0 - 1e-9)
     return s_cross / np.maximum(s66, 1e-300), coh
@@ -74,9 +119,26 @@ class TransferModel:
     window's width while S_66 does (a sharp resonance, a peaked sea): each bin then leans towards the neighbours
     with more yaw energy, i.e. the resonance is read shifted towards the wave peak (2.6 % in GM on the linear
     truth at Hs 1.5 m, Tp 9 s, GM -20 %; docs/seastate.md).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+    omega : array_like
+        The bins, rad/s.
+    b_ref : float
+        Reference roll damping B_ref, N m s/rad.
+    kernel : tuple of numpy.ndarray or None
+        (offsets in bins, weights) of the Welch segment's spectral window (with ``wave``).
+    d_omega : float or None
+        Bin spacing, rad/s (with ``wave``).
+    wave : callable or None
+        ``wave(omega)``, a wave spectrum (its scale irrelevant); None: the point ratio Z4c / Z6c.
     """
 
-    def __init__(self, vessel, omega, b_ref, kernel=None, d_omega=None, wave=None):
+    def __init__(self, vessel: Vessel, omega: ArrayLike, b_ref: float,
+                 kernel: tuple[np.ndarray, np.ndarray] | None = None, d_omega: float | None = None,
+                 wave: Callable[[np.ndarray], np.ndarray] | None = None) -> None:
         self.vessel, self.b_ref = vessel, float(b_ref)
         omega = np.asarray(omega, dtype=float)
         if wave is None:
@@ -145,14 +207,56 @@ def _fit_band(vessel, omega, meas, coh, nu, r, b_ref, x0, natural, smoothing):
     return best, cov
 
 
-def fit_transfer(vessel, omega, s_roll, s_yaw, s_cross, noise_yaw, nu, r, natural, b_ref, gm_factor0=1.0,
-                 iterations=3, kernel=None, d_omega=None, wave=None, more_starts=()):
-    """The :class:`TransferFit` of the measured Welch spectra (on bins ``omega`` inside the table), starting
-    from ``gm_factor0`` and each of ``more_starts`` (GM factors; the fit of lowest chi^2 per dof is kept, and
+def fit_transfer(vessel: Vessel, omega: np.ndarray, s_roll: np.ndarray, s_yaw: np.ndarray, s_cross: np.ndarray,
+                 noise_yaw: float, nu: float, r: ArrayLike, natural: NaturalFrequency, b_ref: float,
+                 gm_factor0: float = 1.0, iterations: int = 3, kernel: tuple[np.ndarray, np.ndarray] | None = None,
+                 d_omega: float | None = None, wave: Callable[[np.ndarray], np.ndarray] | None = None,
+                 more_starts: Sequence[float] = ()) -> TransferFit:
+    """The :class:`TransferFit` of the measured Welch spectra (on bins ``omega`` inside the table).
+
+    Starting from ``gm_factor0`` and each of ``more_starts`` (GM factors; the fit of lowest chi^2 per dof is kept, and
     ``alternative`` records another acceptable fit whose GM disagrees with it); ``natural`` the vessel's
     :class:`~rollyaw_ros.identification.response_model.NaturalFrequency`.
     ``kernel``, ``d_omega``, ``wave``: the Welch window and a wave spectrum for the smoothed model of
     :class:`TransferModel` (None: the point ratio).
+
+    Parameters
+    ----------
+    vessel : Vessel
+        The ship.
+    omega : numpy.ndarray
+        The Welch bins inside the table, rad/s.
+    s_roll, s_yaw : numpy.ndarray
+        Welch spectra of roll and yaw at the bins, rad^2 s/rad.
+    s_cross : numpy.ndarray
+        Their complex cross spectrum, rad^2 s/rad.
+    noise_yaw : float
+        The yaw's white noise floor, rad^2 s/rad.
+    nu : float
+        Equivalent degrees of freedom of the Welch estimate.
+    r : array_like
+        Periodogram correlation at 1, 2, ... bins apart.
+    natural : NaturalFrequency
+        The vessel's roll natural frequency of a GM factor.
+    b_ref : float
+        Reference roll damping B_ref, N m s/rad.
+    gm_factor0 : float
+        The first starting GM factor, dimensionless.
+    iterations : int
+        Band iterations around the fitted wn.
+    kernel : tuple of numpy.ndarray or None
+        (offsets in bins, weights) of the Welch window.
+    d_omega : float or None
+        Bin spacing, rad/s.
+    wave : callable or None
+        ``wave(omega)``, a wave spectrum, m^2 s/rad; None: the point ratio.
+    more_starts : sequence of float
+        Further starting GM factors.
+
+    Returns
+    -------
+    TransferFit
+        The fit of lowest chi^2 per dof (``converged`` False with a message when none converged).
     """
     smoothing = (kernel, d_omega, wave)
     meas, coh = measured_transfer(s_roll, s_yaw, s_cross, noise_yaw)
