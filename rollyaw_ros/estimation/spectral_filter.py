@@ -85,13 +85,30 @@ def _check_sea(sea, vessel, out_of_range):
     return sea
 
 
-def shared_noise(t, beta, w, v):
-    """(H, H): sum_k v_k (1 - e^{-2 beta_k min(t_i, t_j)}) e^{-beta_k |t_i - t_j|} cos(w_k (t_i - t_j)), the
-    components' noise accumulated up to the earlier horizon and carried on (t s, beta 1/s, w rad/s, v rad^2).
+def shared_noise(t: np.ndarray, beta: np.ndarray, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The wave components' forecast noise shared between horizons.
 
-    For t_i <= t_j the term is Re v_k e^{a_k t_j} (e^{-a_k t_i} - e^{conj(a_k) t_i}) with a_k = -beta_k + i w_k:
-    one (H, K) x (K, H) product instead of H^2 K exponentials and cosines. Where e^{beta t} could overflow
-    (beta t > 300) the terms are summed directly.
+    sum_k v_k (1 - e^{-2 beta_k min(t_i, t_j)}) e^{-beta_k |t_i - t_j|} cos(w_k (t_i - t_j)): each component's
+    noise accumulated up to the earlier horizon and carried on by its decaying rotation. For t_i <= t_j the term
+    is Re v_k e^{a_k t_j} (e^{-a_k t_i} - e^{conj(a_k) t_i}) with a_k = -beta_k + i w_k: one (H, K) x (K, H)
+    product instead of H^2 K exponentials and cosines. Where e^{beta t} could overflow (beta t > 300) the terms
+    are summed directly.
+
+    Parameters
+    ----------
+    t : np.ndarray
+        (H,) horizons, s (any order).
+    beta : np.ndarray
+        (K,) the components' decay rates, 1/s.
+    w : np.ndarray
+        (K,) their frequencies, rad/s.
+    v : np.ndarray
+        (K,) their stationary variances, rad^2.
+
+    Returns
+    -------
+    np.ndarray
+        (H, H) the covariance, rad^2.
     """
     if float(np.max(beta, initial=0.0)) * float(np.max(t, initial=0.0)) < 300.0:
         a = -beta + 1j * w
@@ -659,26 +676,90 @@ class SpectralFilter(Adaptation, Readout):
         return bool(np.isfinite(self._x).all() and np.isfinite(self._P).all())   # the methods: 3x cheaper than np.all
 
     # --------------------------------------------------------------------------------------------- read-only
-    config = property(lambda self: replace(self._config))
-    accepted = property(lambda self: self._accepted)
-    rejected = property(lambda self: self._rejected)
-    last_nis = property(lambda self: self._last_nis)
-    sea = property(lambda self: self._sea, doc='The sea state the filter runs on.')
-    omega = property(lambda self: rao_frequency(self._sea, self._vessel),
-                     doc="The regular wave's frequency, or the spectral peak clamped to the table (rad/s).")
-    amplitude = property(lambda self: wave_amplitude(self._sea), doc="The regular wave's amplitude, or Hs / 2 (m).")
-    hs = property(lambda self: None if isinstance(self._sea, (RegularWave, MeasuredResponse)) else self._sea.hs)
-    tp = property(lambda self: None if isinstance(self._sea, (RegularWave, MeasuredResponse)) else self._sea.tp)
-    gamma = property(lambda self: getattr(self._sea, 'gamma', None))
-    case = property(lambda self: self._case)
-    threshold = property(lambda self: self._threshold)
-    vessel = property(lambda self: self._vessel)
-    t = property(lambda self: self._t)
-    lockout_after = property(lambda self: self._config.reset_after,
-                             doc='Gated updates in a row that make the Estimator reset the filter (reset_after).')
-    ungated_after_lockout = property(lambda self: 0, doc='Updates taken without the gate after such a reset.')
-    max_roll_estimate = property(lambda self: MAX_ESTIMATE_ROLL_RAD,
-                                 doc='A roll estimate beyond this (rad) makes the Estimator reset the filter.')
+    @property
+    def config(self) -> SpectralFilterConfig:
+        """A copy of the filter's configuration."""
+        return replace(self._config)
+
+    @property
+    def accepted(self) -> int:
+        """IMU updates taken."""
+        return self._accepted
+
+    @property
+    def rejected(self) -> int:
+        """IMU updates gated out."""
+        return self._rejected
+
+    @property
+    def last_nis(self) -> float:
+        """The last update's normalized innovation squared, -."""
+        return self._last_nis
+
+    @property
+    def sea(self) -> Sea:
+        """The sea state the filter runs on."""
+        return self._sea
+
+    @property
+    def omega(self) -> float:
+        """The regular wave's frequency, or the spectral peak clamped to the table (rad/s)."""
+        return rao_frequency(self._sea, self._vessel)
+
+    @property
+    def amplitude(self) -> float:
+        """The regular wave's amplitude, or Hs / 2 (m)."""
+        return wave_amplitude(self._sea)
+
+    @property
+    def hs(self) -> float | None:
+        """The spectral sea's significant height (m); None for a regular wave or a measured response."""
+        return None if isinstance(self._sea, (RegularWave, MeasuredResponse)) else self._sea.hs
+
+    @property
+    def tp(self) -> float | None:
+        """The spectral sea's peak period (s); None for a regular wave or a measured response."""
+        return None if isinstance(self._sea, (RegularWave, MeasuredResponse)) else self._sea.tp
+
+    @property
+    def gamma(self) -> float | None:
+        """The sea's JONSWAP peak enhancement, -, or None."""
+        return getattr(self._sea, 'gamma', None)
+
+    @property
+    def case(self) -> str | None:
+        """The group model's term-selection case."""
+        return self._case
+
+    @property
+    def threshold(self) -> float | None:
+        """The group model's classification threshold, -."""
+        return self._threshold
+
+    @property
+    def vessel(self) -> Vessel:
+        """The vessel model the filter runs on."""
+        return self._vessel
+
+    @property
+    def t(self) -> float | None:
+        """The filter's time (s), None before the first step."""
+        return self._t
+
+    @property
+    def lockout_after(self) -> int:
+        """Gated updates in a row that make the Estimator reset the filter (reset_after)."""
+        return self._config.reset_after
+
+    @property
+    def ungated_after_lockout(self) -> int:
+        """Updates taken without the gate after such a reset."""
+        return 0
+
+    @property
+    def max_roll_estimate(self) -> float:
+        """A roll estimate beyond this (rad) makes the Estimator reset the filter."""
+        return MAX_ESTIMATE_ROLL_RAD
 
 
 def _carry(old_w, old_free, new_w, new_free, new_v):
