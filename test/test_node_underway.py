@@ -3,6 +3,7 @@ geometry_msgs/TwistStamped or nav_msgs/Odometry, the waves' direction on wave/di
 input; without them the model status says the ship is taken at rest and beam-on.
 """
 import math
+import time
 
 import numpy as np
 import pytest
@@ -96,12 +97,18 @@ def test_a_following_sea_at_resonant_encounter_raises_synchronous_roll_and_the_a
 
     def feed(until, speed, heading, timeout=60.0):
         msg.twist.linear.x = speed
+        last = [-math.inf]
+
         def step():
-            hs_pub.publish(Float64(data=2.0))
-            tp_pub.publish(Float64(data=6.0))
-            direction.publish(Float64(data=0.0))
-            velocity.publish(msg)
-            rig.probe.publish_imu(0.0, heading)
+            # the inputs at 10 Hz (an IMU's rate, not the spin loop's): publishing at every spin kept the node's
+            # executor thread busy enough to starve the sea-state and guidance workers of the GIL for tens of s
+            if time.monotonic() - last[0] >= 0.1:
+                last[0] = time.monotonic()
+                hs_pub.publish(Float64(data=2.0))
+                tp_pub.publish(Float64(data=6.0))
+                direction.publish(Float64(data=0.0))
+                velocity.publish(msg)
+                rig.probe.publish_imu(0.0, heading)
             return until()
         return rig.until(step, timeout=timeout)
 
