@@ -51,12 +51,9 @@ ADDED_ON_MAIN = {
 }
 # app/ and ros/, brought into rule 1 module by module (issue 22 item 5): each listed module is skipped until annotated.
 APP_ROS_TODO = (
-    'rollyaw_ros.app.frames',
     'rollyaw_ros.app.guidance_flow',
     'rollyaw_ros.app.inputs',
-    'rollyaw_ros.app.log_throttle',
     'rollyaw_ros.app.measured_sea',
-    'rollyaw_ros.app.parameters',
     'rollyaw_ros.app.parametric_watch',
     'rollyaw_ros.app.quiet_flow',
     'rollyaw_ros.app.replay',
@@ -77,8 +74,6 @@ APP_ROS_TODO = (
     'rollyaw_ros.ros.convert',
     'rollyaw_ros.ros.main',
     'rollyaw_ros.ros.node',
-    'rollyaw_ros.ros.parameter_descriptors',
-    'rollyaw_ros.ros.qos',
     'rollyaw_ros.ros.tables',
     'rollyaw_ros.ros.wave_source',
 )

@@ -20,8 +20,19 @@ from ..core.angles import wrap_angle
 CONVENTIONS = ('enu', 'ned')
 
 
-def quaternion_from_roll_yaw(roll, yaw, pitch=0.0):
-    """(x, y, z, w) of the ZYX rotation Rz(yaw) Ry(pitch) Rx(roll), angles in rad."""
+def quaternion_from_roll_yaw(roll: float, yaw: float, pitch: float = 0.0) -> tuple[float, float, float, float]:
+    """(x, y, z, w) of the ZYX rotation Rz(yaw) Ry(pitch) Rx(roll), angles in rad.
+
+    Parameters
+    ----------
+    roll, yaw, pitch : float
+        Euler angles, rad.
+
+    Returns
+    -------
+    tuple of float
+        The unit quaternion (x, y, z, w).
+    """
     cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
     cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
     cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
@@ -31,8 +42,19 @@ def quaternion_from_roll_yaw(roll, yaw, pitch=0.0):
             cr * cp * cy + sr * sp * sy)
 
 
-def roll_pitch_yaw(x, y, z, w):
-    """ZYX Euler angles (roll, pitch, yaw), rad, of a quaternion (normalized here; must not be zero)."""
+def roll_pitch_yaw(x: float, y: float, z: float, w: float) -> tuple[float, float, float]:
+    """ZYX Euler angles (roll, pitch, yaw), rad, of a quaternion (normalized here; must not be zero).
+
+    Parameters
+    ----------
+    x, y, z, w : float
+        Quaternion components (any norm but zero).
+
+    Returns
+    -------
+    tuple of float
+        (roll, pitch, yaw), rad; pitch in [-pi/2, pi/2], roll and yaw in (-pi, pi].
+    """
     n = math.sqrt(x * x + y * y + z * z + w * w)
     x, y, z, w = x / n, y / n, z / n, w / n
     roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
@@ -41,8 +63,21 @@ def roll_pitch_yaw(x, y, z, w):
     return roll, pitch, yaw
 
 
-def to_enu(roll, pitch, yaw, convention):
-    """(roll, pitch, yaw) of the ENU/FLU convention from Euler angles given in ``convention`` ('enu' or 'ned')."""
+def to_enu(roll: float, pitch: float, yaw: float, convention: str) -> tuple[float, float, float]:
+    """(roll, pitch, yaw) of the ENU/FLU convention from Euler angles given in ``convention`` ('enu' or 'ned').
+
+    Parameters
+    ----------
+    roll, pitch, yaw : float
+        Euler angles in ``convention``, rad (yaw: the NED heading, clockwise from north, for 'ned').
+    convention : str
+        'enu' (returned unchanged) or 'ned'.
+
+    Returns
+    -------
+    tuple of float
+        (roll, pitch, yaw) in ENU/FLU, rad; yaw counter-clockwise from east.
+    """
     if convention == 'ned':
         return roll, -pitch, wrap_angle(0.5 * math.pi - yaw)
     return roll, pitch, yaw

@@ -10,17 +10,37 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Hashable
 
 
 class LogThrottle:
-    """``period`` s between lines of one key; ``clock`` the monotonic clock (s)."""
+    """``period`` s between lines of one key; ``clock`` the monotonic clock (s).
 
-    def __init__(self, period=2.0, clock=time.monotonic):
+    Parameters
+    ----------
+    period : float
+        Least time between two lines of one key, s.
+    clock : callable
+        The monotonic clock, returning s.
+    """
+
+    def __init__(self, period: float = 2.0, clock: Callable[[], float] = time.monotonic) -> None:
         self.period, self.clock = float(period), clock
         self._times = {}              # key -> (last line's time, lines suppressed since)
 
-    def due(self, key):
-        """None to suppress the line of ``key`` now, else the suffix to append ('' or the suppressed count)."""
+    def due(self, key: Hashable) -> str | None:
+        """None to suppress the line of ``key`` now, else the suffix to append ('' or the suppressed count).
+
+        Parameters
+        ----------
+        key : hashable
+            What the line is about (a topic, a fault, a level).
+
+        Returns
+        -------
+        str or None
+            None to suppress the line; else '' or " (N more since the last report)".
+        """
         now = self.clock()
         last, skipped = self._times.get(key, (-math.inf, 0))
         if now - last < self.period:

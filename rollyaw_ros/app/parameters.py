@@ -11,7 +11,9 @@ from __future__ import annotations
 import math
 import os
 import re
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, fields, replace
+from typing import TYPE_CHECKING, Any
 
 from ..core.errors import bounded, excerpt
 from ..core.groups import CASE_THRESHOLDS
@@ -23,6 +25,9 @@ from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, package_roots, resol
 from .frames import CONVENTIONS
 from .sea_inputs import SEA_MODES
 from .sea_source import SEA_STATE_SOURCES
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 DEFAULT_VESSEL_MAX_BYTES = 256 * 1024     # a 1000-row table; parsing it takes ~1.6 s at most (docs/node.md)
 
@@ -54,13 +59,33 @@ FILTER_FIELDS = {'roll_accel_noise': ('roll_accel_psd', _square), 'yaw_accel_noi
 
 @dataclass(frozen=True)
 class Spec:
+    """One node parameter: name, default, unit, range or allowed strings, meaning.
+
+    Attributes
+    ----------
+    name : str
+        The ROS parameter name.
+    default : object
+        Its default value (its type is the parameter's type: bool, int, float, str or a list of str).
+    unit : str
+        Its unit ('-' dimensionless, 'file', 'dirs', 's', 'rad', 'Hz', 'm/s', ...).
+    description : str
+        What it does (the ParameterDescriptor's description, without the unit).
+    lo, hi : float or None
+        Inclusive numeric range, in ``unit`` (None: not numeric).
+    choices : tuple of str or None
+        The allowed strings (None: any).
+    read_only : bool
+        Set at start-up only (a params file, --ros-args -p), never at runtime.
+    """
+
     name: str
     default: object
     unit: str
     description: str
-    lo: float = None          # numeric range, inclusive
-    hi: float = None
-    choices: tuple = None     # allowed strings
+    lo: float | None = None          # numeric range, inclusive
+    hi: float | None = None
+    choices: tuple | None = None     # allowed strings
     read_only: bool = False   # set at start-up only (a params file, --ros-args -p), never at runtime
 
 
@@ -226,13 +251,26 @@ BY_NAME = {s.name: s for s in SPECS}
 _FRAME = re.compile(r'^[A-Za-z0-9_][A-Za-z0-9_/.\-]*$')
 
 
-def defaults():
+def defaults() -> dict[str, Any]:
+    """{name: default value} of every parameter (a fresh list for ``vessel_dirs``), in the parameters' units."""
     return {s.name: (list(s.default) if isinstance(s.default, list) else s.default) for s in SPECS}
 
 
-def vessel_directories(entries):
-    """The absolute directories of ``vessel_dirs`` entries: an absolute path as given (``~`` expanded), a
-    relative one under each of the package's roots (:func:`~rollyaw_ros.io.vessel_file.package_roots`).
+def vessel_directories(entries: Iterable[str]) -> list[str]:
+    """The absolute directories of ``vessel_dirs`` entries.
+
+    An absolute path as given (``~`` expanded), a relative one under each of the package's roots
+    (:func:`~rollyaw_ros.io.vessel_file.package_roots`).
+
+    Parameters
+    ----------
+    entries : iterable of str
+        The ``vessel_dirs`` entries (directory paths).
+
+    Returns
+    -------
+    list of str
+        The directories, absolute.
     """
     out = []
     for entry in entries:
@@ -277,13 +315,30 @@ def _check_one(spec, value):
     return None
 
 
-def check(values, changed=None, load=True):
+def check(values: Mapping[str, Any], changed: Iterable[str] | None = None,
+          load: bool = True) -> tuple[list[str], Vessel | None]:
     """Reasons (list of str, empty if valid) why the full parameter set ``values`` is invalid.
 
     ``changed``: names being set now (default: all); only those are checked one by one, the cross-parameter
     rules always. The vessel file is loaded only when 'vessel' is among ``changed`` and ``load`` is true
     (the running node loads it off its executor thread instead, :mod:`.vessel_loader`); the loaded vessel is
     returned so the caller need not load it twice: (reasons, vessel or None).
+
+    Parameters
+    ----------
+    values : mapping
+        {parameter name: value}, every parameter, in its unit (:data:`SPECS`).
+    changed : iterable of str, optional
+        The names being set now (None: all).
+    load : bool
+        Load the vessel file when 'vessel' is among ``changed``.
+
+    Returns
+    -------
+    reasons : list of str
+        One bounded line per fault (empty: valid).
+    vessel : rollyaw_ros.core.vessel.Vessel or None
+        The loaded vessel, when it was loaded.
     """
     changed = set(values) if changed is None else set(changed)
     reasons = []
@@ -328,17 +383,41 @@ def check(values, changed=None, load=True):
     return [bounded(r) for r in reasons], vessel
 
 
-def vessel_dirs_rule(dirs):
-    """The ``allow`` check of :func:`~rollyaw_ros.io.vessel_file.load_vessel` for ``vessel_dirs``: every file a
-    vessel file reads (itself, its coefficient CSV) must lie inside them.
+def vessel_dirs_rule(dirs: Sequence[str]) -> Callable[[str], str | None]:
+    """The ``allow`` check of :func:`~rollyaw_ros.io.vessel_file.load_vessel` for ``vessel_dirs``.
+
+    Every file a vessel file reads (itself, its coefficient CSV) must lie inside them.
+
+    Parameters
+    ----------
+    dirs : sequence of str
+        The ``vessel_dirs`` entries.
+
+    Returns
+    -------
+    callable
+        path -> None when it is inside one of ``dirs``, else the reason (:func:`outside_vessel_dirs`).
     """
     return lambda path: outside_vessel_dirs(path, dirs)
 
 
-def outside_vessel_dirs(value, dirs):
-    """None when the vessel file ``value`` resolves (symbolic links followed) to a path inside one of ``dirs``,
-    else the reason; the file itself is never opened here. A name that resolves nowhere gives the not-found
-    reason of :func:`~rollyaw_ros.io.vessel_file.resolve_vessel_path`.
+def outside_vessel_dirs(value: str, dirs: Sequence[str]) -> str | None:
+    """None when the vessel file ``value`` resolves inside one of ``dirs``, else the reason.
+
+    Symbolic links are followed; the file itself is never opened here. A name that resolves nowhere gives the
+    not-found reason of :func:`~rollyaw_ros.io.vessel_file.resolve_vessel_path`.
+
+    Parameters
+    ----------
+    value : str
+        The ``vessel`` parameter: a path or a bare name.
+    dirs : sequence of str
+        The ``vessel_dirs`` entries.
+
+    Returns
+    -------
+    str or None
+        None when inside, else a bounded reason that names the paths, never the file's content.
     """
     try:
         path = os.path.realpath(resolve_vessel_path(value))
@@ -356,19 +435,57 @@ def outside_vessel_dirs(value, dirs):
             'loads vessel files only from those directories (vessel_dirs is set at start-up)')
 
 
-def forecast_rows(horizon, step):
+def forecast_rows(horizon: float, step: float) -> int:
+    """The number of forecast rows at step, 2 step, ... <= horizon.
+
+    Parameters
+    ----------
+    horizon, step : float
+        Longest forecast offset and the rows' spacing, s (step <= 0: no rows).
+
+    Returns
+    -------
+    int
+        The row count.
+    """
     return int(math.floor(horizon / step + 1e-9)) if step > 0 else 0
 
 
-def case_and_threshold(values):
-    """(case, threshold) for the core: ('C', None) for a lettered case, (None, 0.05) for custom."""
+def case_and_threshold(values: Mapping[str, Any]) -> tuple[str | None, float | None]:
+    """(case, threshold) for the core: ('C', None) for a lettered case, (None, 0.05) for custom.
+
+    Parameters
+    ----------
+    values : mapping
+        The parameter set (``case``, ``threshold``, dimensionless).
+
+    Returns
+    -------
+    tuple
+        (case or None, threshold or None).
+    """
     return (None, float(values['threshold'])) if values['case'] == 'custom' else (values['case'], None)
 
 
-def filter_config(values, kind=None):
-    """The configuration of the filter ``kind`` (default ``values['filter_model']``) from a parameter set: its
-    own class (SpectralFilterConfig or GroupFilterConfig), validated; the parameters that set one of its fields
-    do, every other field keeps the class's default.
+def filter_config(values: Mapping[str, Any],
+                  kind: str | None = None) -> SpectralFilterConfig | GroupFilterConfig:
+    """The configuration of the filter ``kind`` (default ``values['filter_model']``) from a parameter set.
+
+    Its own class (SpectralFilterConfig or GroupFilterConfig), validated; the parameters that set one of its
+    fields do (:data:`FILTER_FIELDS`: noise densities squared to PSDs), every other field keeps the class's
+    default.
+
+    Parameters
+    ----------
+    values : mapping
+        The parameter set, in the parameters' units.
+    kind : str, optional
+        'spectral' or 'group' (None: ``values['filter_model']``).
+
+    Returns
+    -------
+    SpectralFilterConfig or GroupFilterConfig
+        The validated configuration (SI).
     """
     config = config_for(values['filter_model'] if kind is None else kind)
     own = {f.name for f in fields(config)}
@@ -376,10 +493,28 @@ def filter_config(values, kind=None):
                               if field in own}).validated()
 
 
-def load_params(path):
-    """The node's parameter values from a ROS 2 params file (``rollyaw_node: ros__parameters:``, ``/**``, or
-    any single node's block; None: the defaults), defaults for the rest, checked by :func:`check` (the vessel
-    loaded). Returns (values, vessel); InputError with the reason.
+def load_params(path: str | None) -> tuple[dict[str, Any], Vessel | None]:
+    """The node's parameter values from a ROS 2 params file, defaults for the rest, checked.
+
+    The file's ``rollyaw_node: ros__parameters:``, ``/**``, or any single node's block (None: the defaults);
+    checked by :func:`check` (the vessel loaded). Returns (values, vessel); InputError with the reason.
+
+    Parameters
+    ----------
+    path : str or None
+        The params file (None: the defaults).
+
+    Returns
+    -------
+    values : dict
+        {parameter name: value}, in the parameters' units.
+    vessel : rollyaw_ros.core.vessel.Vessel or None
+        The loaded vessel.
+
+    Raises
+    ------
+    InputError
+        Unreadable, not a parameters file, unknown or invalid parameters (one bounded line).
     """
     from ..core.errors import InputError
     from ..io.files import keys_text, read_text_limited

@@ -24,12 +24,12 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 POLICIES = (QoSPolicyKind.HISTORY, QoSPolicyKind.DEPTH, QoSPolicyKind.RELIABILITY, QoSPolicyKind.DURABILITY)
 
 
-def overridable():
+def overridable() -> QoSOverridingOptions:
     """QoSOverridingOptions that expose :data:`POLICIES` as ``qos_overrides.*`` parameters."""
     return QoSOverridingOptions(policy_kinds=POLICIES)
 
 
-def no_default_events():
+def no_default_events() -> PublisherEventCallbacks:
     """Publisher event callbacks without rclpy's default incompatible-QoS / incompatible-type handlers.
 
     The node's outputs use these: a subscriber whose QoS cannot match is warned by its own (subscription
@@ -40,7 +40,18 @@ def no_default_events():
     return PublisherEventCallbacks(use_default_callbacks=False)
 
 
-def copy(profile):
-    """A fresh copy of ``profile`` (rclpy applies overrides to the profile object it is given)."""
+def copy(profile: QoSProfile) -> QoSProfile:
+    """A fresh copy of ``profile`` (rclpy applies overrides to the profile object it is given).
+
+    Parameters
+    ----------
+    profile : rclpy.qos.QoSProfile
+        The profile to copy (history, depth, reliability, durability).
+
+    Returns
+    -------
+    rclpy.qos.QoSProfile
+        A new profile with the same four policies.
+    """
     return QoSProfile(history=profile.history, depth=profile.depth, reliability=profile.reliability,
                       durability=profile.durability)
