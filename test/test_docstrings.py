@@ -51,10 +51,8 @@ ADDED_ON_MAIN = {
 }
 # app/ and ros/, brought into rule 1 module by module (issue 22 item 5): each listed module is skipped until annotated.
 APP_ROS_TODO = (
-    'rollyaw_ros.app.guidance_flow',
     'rollyaw_ros.app.inputs',
     'rollyaw_ros.app.measured_sea',
-    'rollyaw_ros.app.parametric_watch',
     'rollyaw_ros.app.quiet_flow',
     'rollyaw_ros.app.replay',
     'rollyaw_ros.app.reports',
@@ -69,13 +67,9 @@ APP_ROS_TODO = (
     'rollyaw_ros.app.sea_source',
     'rollyaw_ros.app.self_calibration',
     'rollyaw_ros.app.status',
-    'rollyaw_ros.app.vessel_loader',
     'rollyaw_ros.app.workers',
     'rollyaw_ros.ros.convert',
-    'rollyaw_ros.ros.main',
     'rollyaw_ros.ros.node',
-    'rollyaw_ros.ros.tables',
-    'rollyaw_ros.ros.wave_source',
 )
 
 # estimation/ and identification/, the same way.

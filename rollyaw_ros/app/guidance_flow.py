@@ -7,6 +7,8 @@ speed change that clears them (:func:`rollyaw_ros.guidance.polar.nearest_clearin
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -17,17 +19,44 @@ from ..guidance.polar import COLUMNS, nearest_clearing_change, polar_table
 from .levels import OK, STALE, WARN
 from .status import Status
 
+if TYPE_CHECKING:
+    from ..core.seastate import MeasuredResponse, SpectralSea, TabulatedSpectrum
+    from ..core.vessel import Vessel
+    from .workers import ThreadWorker
+
 GUIDANCE_FIELDS = COLUMNS
 
 
-def speed_grid(p):
-    """The table's speeds (kn) of a parameter set (``guidance_max_speed``, ``guidance_speed_step``: m/s)."""
+def speed_grid(p: Mapping[str, Any]) -> np.ndarray:
+    """The table's speeds (kn) of a parameter set (``guidance_max_speed``, ``guidance_speed_step``: m/s).
+
+    Parameters
+    ----------
+    p : mapping
+        The node's parameters (``guidance_max_speed``, ``guidance_speed_step``, m/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        Speeds from 0 to the highest, kn, rounded to 1e-6.
+    """
     top, step = p['guidance_max_speed'] / KNOT, p['guidance_speed_step'] / KNOT
     return np.round(np.arange(0.0, top + 0.5 * step, step), 6)
 
 
-def angle_grid(p):
-    """The table's encounter angles (deg) of a parameter set (``guidance_angle_step``: rad), 0 to < 360."""
+def angle_grid(p: Mapping[str, Any]) -> np.ndarray:
+    """The table's encounter angles (deg) of a parameter set (``guidance_angle_step``: rad), 0 to < 360.
+
+    Parameters
+    ----------
+    p : mapping
+        The node's parameters (``guidance_angle_step``, rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        Encounter angles, deg, rounded to 1e-6.
+    """
     step = math.degrees(p['guidance_angle_step'])
     return np.round(np.arange(0.0, 360.0 - 0.5 * step, step), 6)
 
@@ -38,9 +67,19 @@ def _table(vessel, sea, p):
 
 
 class GuidanceFlow:
-    """The polar table of the current spectral sea and the guidance at the present speed and heading."""
+    """The polar table of the current spectral sea and the guidance at the present speed and heading.
 
-    def __init__(self, p, worker):
+    Parameters
+    ----------
+    p : mapping
+        The node's parameters (``guidance_*``, ``exceedance_duration`` s, ``roll_limit_angle`` rad); read at
+        every call, so a change applies at the next table.
+    worker : callable
+        Thread name -> the worker the tables are computed in (:class:`~.workers.ThreadWorker` or
+        :class:`~.workers.InlineWorker`).
+    """
+
+    def __init__(self, p: Mapping[str, Any], worker: Callable[[str], ThreadWorker]) -> None:
         self.p = p
         self._worker = worker('rollyaw_guidance')
         self.table = None             # the PolarTable of ``self.key`` (None before the first)
@@ -50,10 +89,27 @@ class GuidanceFlow:
         self.computed = 0
         self.last_error = ''
 
-    def update(self, t, sea, vessel):
-        """At a tick: the table of ``sea`` (the sea in use; guidance needs a spectral one) and the model
-        ``vessel`` is submitted when it changed and the period allows; a finished table is taken. True when a
-        new table was taken.
+    def update(self, t: float, sea: RegularWave | SpectralSea | TabulatedSpectrum | MeasuredResponse | None,
+               vessel: Vessel) -> bool:
+        """At a tick: submit the table of a changed sea or model when the period allows; take a finished one.
+
+        The table of ``sea`` (the sea in use; guidance needs a spectral one) and the model ``vessel`` is
+        submitted when it changed and the period allows; a finished table is taken. True when a new table was
+        taken.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        sea : RegularWave, SpectralSea, TabulatedSpectrum, MeasuredResponse or None
+            The sea state in use (no table for a regular wave or None).
+        vessel : rollyaw_ros.core.vessel.Vessel
+            The model in use.
+
+        Returns
+        -------
+        bool
+            True when a new table was taken.
         """
         p = self.p
         new = None
@@ -67,17 +123,49 @@ class GuidanceFlow:
             self._worker.submit(key, _table, vessel, sea, dict(p))
         return new is not None
 
-    def rows(self, wave_direction_deg):
-        """The table as a float64 array (cells x :data:`GUIDANCE_FIELDS`) with ``course_deg`` the compass
-        course of each cell for waves from ``wave_direction_deg`` (compass; NaN when unknown).
+    def rows(self, wave_direction_deg: float) -> np.ndarray:
+        """The table as a float64 array (cells x :data:`GUIDANCE_FIELDS`), with the compass course of each cell.
+
+        ``course_deg`` is the compass course of each cell for waves from ``wave_direction_deg`` (compass; NaN
+        when unknown).
+
+        Parameters
+        ----------
+        wave_direction_deg : float
+            Compass direction the waves come from, deg (NaN: unknown).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (cells, len(GUIDANCE_FIELDS)), in the units the field names say.
         """
         cols = dict(self.table.columns)
         cols['course_deg'] = np.mod(wave_direction_deg - np.asarray(cols['encounter_angle_deg'], dtype=float),
                                     360.0)
         return np.stack([np.asarray(cols[name], dtype=float) for name in GUIDANCE_FIELDS], axis=1)
 
-    def status(self, speed, alpha, sea_in_use, wave_direction_known):
-        """The guidance :class:`~.status.Status` at ``speed`` (m/s) and encounter angle ``alpha`` (rad)."""
+    def status(self, speed: float, alpha: float,
+               sea_in_use: RegularWave | SpectralSea | TabulatedSpectrum | MeasuredResponse | None,
+               wave_direction_known: bool) -> Status:
+        """The guidance :class:`~.status.Status` at ``speed`` (m/s) and encounter angle ``alpha`` (rad).
+
+        Parameters
+        ----------
+        speed : float
+            Speed through the water, m/s.
+        alpha : float
+            Circ.1228 encounter angle, rad (0 head seas).
+        sea_in_use : RegularWave, SpectralSea, TabulatedSpectrum, MeasuredResponse or None
+            The sea state in use.
+        wave_direction_known : bool
+            Whether wave/direction has been received.
+
+        Returns
+        -------
+        Status
+            STALE without a table of this sea, WARN with a Circ.1228 hazard (and the nearest clearing change),
+            else OK; values in kn, deg, s.
+        """
         p = self.p
         values = (('guidance_period_s', p['guidance_period']),)
         if p['guidance_period'] <= 0:
@@ -107,10 +195,12 @@ class GuidanceFlow:
             return Status(WARN, f'Circ.1228 {", ".join(hazards)}: {why}', values)
         return Status(OK, f'no Circ.1228 hazard at {kn:.1f} kn, encounter angle {deg:.0f} deg', values)
 
-    def busy(self):
+    def busy(self) -> bool:
+        """True while a table is being computed."""
         return self._worker.running()
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the worker (a table being computed is abandoned)."""
         self._worker.shutdown()
 
 

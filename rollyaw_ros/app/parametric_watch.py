@@ -9,25 +9,48 @@ topic (the alarm). No pitch (a recording without ``pitch_rad``): the status is S
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from ..identification.parametric_roll import ParametricRollDetector, ParametricRollOptions
 from .levels import ERROR, OK, STALE, WARN
 from .status import Status
 
+if TYPE_CHECKING:
+    from ..identification.parametric_roll import ParametricRollState
+
 LEVELS = {'OK': OK, 'WARN': WARN, 'ERROR': ERROR}
 
 
 class ParametricWatch:
-    """The detector of one ship at the alarm threshold ``threshold`` (the CUSUM's, dimensionless)."""
+    """The detector of one ship at the alarm threshold ``threshold`` (the CUSUM's, dimensionless).
 
-    def __init__(self, threshold):
+    Parameters
+    ----------
+    threshold : float
+        The CUSUM's alarm threshold, dimensionless (the ``parametric_roll_threshold`` parameter).
+    """
+
+    def __init__(self, threshold: float) -> None:
         self.threshold = float(threshold)
         self.detector = ParametricRollDetector(ParametricRollOptions(threshold=self.threshold))
         self.samples = 0              # IMU samples with a pitch given to the detector
         self.last = None              # the detector's state at the last read (ParametricRollState)
 
-    def add(self, t, roll, pitch):
-        """An IMU sample at ``t`` s: roll and pitch (rad); True when the alarm changed."""
+    def add(self, t: float, roll: float, pitch: float) -> bool:
+        """An IMU sample at ``t`` s: roll and pitch (rad); True when the alarm changed.
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll, pitch : float
+            Roll and pitch, rad (a non-finite one: the sample is skipped).
+
+        Returns
+        -------
+        bool
+            True when the alarm changed.
+        """
         if not (math.isfinite(roll) and math.isfinite(pitch)):
             return False
         before = self.alarm
@@ -36,23 +59,45 @@ class ParametricWatch:
         return self.alarm != before
 
     @property
-    def alarm(self):
+    def alarm(self) -> bool:
         """True while the detector's alarm holds (the latched topic's value)."""
         return self.detector.alarm
 
-    def state(self, t=None):
-        """The detector's :class:`~rollyaw_ros.identification.parametric_roll.ParametricRollState` or None."""
+    def state(self, t: float | None = None) -> ParametricRollState | None:
+        """The detector's :class:`~rollyaw_ros.identification.parametric_roll.ParametricRollState` or None.
+
+        Parameters
+        ----------
+        t : float, optional
+            The time of the state, s (None: the last sample's).
+
+        Returns
+        -------
+        ParametricRollState or None
+            None before any sample with a pitch.
+        """
         if not self.samples:
             return None
         self.last = self.detector.state(t)
         return self.last
 
-    def indicator(self):
+    def indicator(self) -> float:
         """The CUSUM statistic over the threshold (the alarm at 1), NaN before any pitch."""
         return self.detector.indicator if self.samples else math.nan
 
-    def status(self, t):
-        """The ``parametric_roll`` :class:`~.status.Status` at ``t`` s."""
+    def status(self, t: float) -> Status:
+        """The ``parametric_roll`` :class:`~.status.Status` at ``t`` s.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        Status
+            STALE before any pitch, else the detector's level and reason with its values (rad, s, 1/s).
+        """
         s = self.state(t)
         if s is None:
             return Status(STALE, 'no IMU pitch yet: parametric-roll detection needs the roll and the pitch',

@@ -13,34 +13,61 @@ from __future__ import annotations
 
 import gc
 import threading
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING
 
 from ..core.errors import bounded, excerpt
 from ..core.vessel import VesselError
 from ..io.vessel_file import load_vessel, resolve_vessel_path
 
+if TYPE_CHECKING:
+    from concurrent.futures import Future
+
+    from ..core.vessel import Vessel
+
 SYNC_WAIT_S = 0.05       # s: longest the node's executor waits for a vessel file before loading goes on behind
 
 
 class Job:
-    """One vessel file being loaded: ``value`` the parameter value, then ``vessel`` or ``error`` (text)."""
+    """One vessel file being loaded: ``value`` the parameter value, then ``vessel`` or ``error`` (text).
 
-    def __init__(self, value, future):
+    Parameters
+    ----------
+    value : str
+        The ``vessel`` parameter value (a path or a bare name).
+    future : concurrent.futures.Future
+        The load in the worker thread; its result is (vessel, None) or (None, reason).
+    """
+
+    def __init__(self, value: str, future: Future) -> None:
         self.value = value
         self._future = future
 
-    def done(self):
+    def done(self) -> bool:
+        """True when the load has finished (loaded or failed)."""
         return self._future.done()
 
-    def wait(self, timeout):
-        """True when loaded (or failed) within ``timeout`` s."""
+    def wait(self, timeout: float) -> bool:
+        """True when loaded (or failed) within ``timeout`` s.
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s.
+
+        Returns
+        -------
+        bool
+            True when finished within it.
+        """
         try:
             self._future.exception(timeout=timeout)
         except TimeoutError:
             return False
         return True
 
-    def result(self):
+    def result(self) -> tuple[Vessel | None, str | None]:
         """(vessel, None) or (None, reason) of a finished job."""
         return self._future.result()
 
@@ -66,14 +93,31 @@ def _load(value, max_bytes, allow):
 class VesselLoader:
     """One worker thread that loads vessel files; :meth:`submit` returns a :class:`Job`."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix='rollyaw_vessel')
         self._lock = threading.Lock()
 
-    def submit(self, value, max_bytes, allow=None):
-        """Load the vessel file ``value`` (at most ``max_bytes``; ``allow`` as for load_vessel) in the thread."""
+    def submit(self, value: str, max_bytes: int, allow: Callable[[str], str | None] | None = None) -> Job:
+        """Load the vessel file ``value`` (at most ``max_bytes``; ``allow`` as for load_vessel) in the thread.
+
+        Parameters
+        ----------
+        value : str
+            The ``vessel`` parameter value (a path or a bare name).
+        max_bytes : int
+            Largest file read, bytes.
+        allow : callable, optional
+            path -> None when it may be read, else the reason
+            (:func:`~rollyaw_ros.app.parameters.vessel_dirs_rule`).
+
+        Returns
+        -------
+        Job
+            The load under way.
+        """
         with self._lock:
             return Job(value, self._pool.submit(_load, value, max_bytes, allow))
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the thread; a load not yet started is cancelled."""
         self._pool.shutdown(wait=False, cancel_futures=True)

@@ -42,6 +42,12 @@ import signal
 import sys
 import threading
 import time
+from collections.abc import Callable, Iterable, Mapping
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from rclpy.node import Node
+    from rclpy.timer import Timer
 
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
 TRACE_ENV = 'ROLLYAW_PHASE_TRACE'
@@ -140,14 +146,22 @@ def _install(early=None):
         signal.pthread_kill(watcher.ident, _STATE.early)
 
 
-def quiet_startup_signals(executable, early=None):
-    """When this process is ``executable`` (not a test or bench importing the module), take SIGINT and
-    SIGTERM from here on (module docstring) and enter the ``imports`` phase.
+def quiet_startup_signals(executable: str, early: Mapping[str, Any] | None = None) -> None:
+    """Take SIGINT and SIGTERM from here on and enter the ``imports`` phase, when this process is ``executable``.
+
+    Not in a test or bench importing the module; how: the module docstring.
 
     ``early``: what the executable's wrapper (setup.py ``direct_script``), whose first statements took both
     signals with a handler that only records them, saw before this module was imported: ``{'inherited':
     {signal: the disposition it replaced}, 'pending': [signals taken]}``; the first pending signal is acted on
     as if it had arrived here.
+
+    Parameters
+    ----------
+    executable : str
+        The executable's name (``rollyaw_node``, ``wave_source``), compared with ``sys.argv[0]``'s base name.
+    early : mapping, optional
+        What the wrapper saw: ``{'inherited': {signal: disposition}, 'pending': [signals]}`` (None: nothing).
     """
     if os.path.basename(sys.argv[0]) != executable or _STATE.watcher is not None:
         return
@@ -164,15 +178,43 @@ def _disposition(handler):
     return 'keyboardinterrupt' if handler is signal.default_int_handler else 'other'
 
 
-def namesakes(fqn, names_and_namespaces):
-    """How many of the graph's ``(name, namespace)`` pairs have the fully qualified name ``fqn``."""
+def namesakes(fqn: str, names_and_namespaces: Iterable[tuple[str, str]]) -> int:
+    """How many of the graph's ``(name, namespace)`` pairs have the fully qualified name ``fqn``.
+
+    Parameters
+    ----------
+    fqn : str
+        A fully qualified node name (``/ns/name``).
+    names_and_namespaces : iterable of (str, str)
+        The graph's nodes, as ``Node.get_node_names_and_namespaces`` gives them.
+
+    Returns
+    -------
+    int
+        The count (1: only the node itself).
+    """
     return sum(1 for name, namespace in names_and_namespaces
                if f'{namespace.rstrip("/")}/{name}' == fqn)
 
 
-def warn_on_namesakes(node, period_s=NAMESAKE_PERIOD_S, checks=NAMESAKE_CHECKS):
-    """Log one WARN if another node with ``node``'s fully qualified name appears on the graph within the
-    first ``period_s * checks`` seconds (a timer on ``node``; returns it).
+def warn_on_namesakes(node: Node, period_s: float = NAMESAKE_PERIOD_S, checks: int = NAMESAKE_CHECKS) -> Timer:
+    """Log one WARN if another node with ``node``'s name appears on the graph soon after start-up.
+
+    Within the first ``period_s * checks`` seconds (a timer on ``node``; returns it).
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        The node whose fully qualified name is watched.
+    period_s : float
+        Period of the graph checks, s.
+    checks : int
+        Number of checks.
+
+    Returns
+    -------
+    rclpy.timer.Timer
+        The timer (it destroys itself after the last check or the warning).
     """
     fqn = node.get_fully_qualified_name()
     left = [checks]
@@ -210,9 +252,28 @@ def _teardown(executor, node, rclpy):
     return failures
 
 
-def run(factory, name, startup_errors=(), args=None):
-    """``rclpy.init(args)``, ``node = factory()``, spin until SIGINT/SIGTERM; returns the process exit code
-    (0; 1 for a bad configuration, whose ``startup_errors`` types are logged as FATAL with their message).
+def run(factory: Callable[[], Node], name: str, startup_errors: tuple[type[BaseException], ...] = (),
+        args: list[str] | None = None) -> int:
+    """``rclpy.init(args)``, ``node = factory()``, spin until SIGINT/SIGTERM; returns the process exit code.
+
+    0; 1 for a bad configuration, whose ``startup_errors`` types are logged as FATAL with their message. The
+    process ends here (``os._exit``) once torn down.
+
+    Parameters
+    ----------
+    factory : callable
+        Makes the node (after ``rclpy.init``).
+    name : str
+        The logger name of a FATAL start-up line and of shutdown failures.
+    startup_errors : tuple of exception types
+        Exceptions of ``factory`` that mean a bad configuration (besides rclpy's ParameterException).
+    args : list of str, optional
+        Arguments for ``rclpy.init`` (None: sys.argv).
+
+    Returns
+    -------
+    int
+        The exit code (not reached in practice: the process exits with it).
     """
     _install()
     import rclpy

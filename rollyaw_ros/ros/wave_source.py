@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+from typing import Any
 
 # The node's matrices are 4x4 to 14x14: BLAS threads gain nothing there and, competing with DDS threads
 # and other nodes for the cores, made each matrix exponential 10x to 100x slower in measurements. Set before
@@ -91,14 +92,42 @@ PARAMETERS = {
 }
 
 
-def triangle(t, period):
-    """0 -> 1 over ``period`` s, back to 0 over the next ``period`` s, repeating."""
+def triangle(t: float, period: float) -> float:
+    """0 -> 1 over ``period`` s, back to 0 over the next ``period`` s, repeating.
+
+    Parameters
+    ----------
+    t : float
+        Time, s.
+    period : float
+        Time of one leg, s.
+
+    Returns
+    -------
+    float
+        The triangle wave at ``t``, in [0, 1].
+    """
     phase = (t / period) % 2.0
     return phase if phase <= 1.0 else 2.0 - phase
 
 
 class WaveSource(Node):
-    def __init__(self, node_name=NODE_NAME, **kwargs):
+    """The demo sea node (module docstring): regular or JONSWAP wave inputs, optionally a simulated IMU.
+
+    Parameters
+    ----------
+    node_name : str
+        The node's name.
+    **kwargs
+        Passed to ``rclpy.node.Node`` (``parameter_overrides``, ``context``, ...).
+
+    Raises
+    ------
+    ValueError
+        When the parameters are inconsistent (the reason; logged as FATAL by :func:`main`).
+    """
+
+    def __init__(self, node_name: str = NODE_NAME, **kwargs: Any) -> None:
         super().__init__(node_name, **kwargs)
         self._p = {}
         for name, (default, text, extra, runtime) in PARAMETERS.items():
@@ -259,8 +288,19 @@ class WaveSource(Node):
                                       f'{math.degrees(x[2]):+.1f} deg' if self._imu_msg is not None else ''))
 
 
-def main(args=None):
-    """Entry point of ``ros2 run rollyaw_ros wave_source [--ros-args ...]``; returns the exit code."""
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run rollyaw_ros wave_source [--ros-args ...]``; returns the exit code.
+
+    Parameters
+    ----------
+    args : list of str, optional
+        Command-line arguments for ``rclpy.init`` (None: sys.argv).
+
+    Returns
+    -------
+    int
+        The process exit code (0; 1 for a bad configuration).
+    """
     return run(WaveSource, NODE_NAME, startup_errors=(ValueError,), args=args)
 
 
