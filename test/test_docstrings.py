@@ -56,8 +56,6 @@ APP_ROS_TODO = (
     'rollyaw_ros.app.quiet_flow',
     'rollyaw_ros.app.replay',
     'rollyaw_ros.app.reports',
-    'rollyaw_ros.app.resonance',
-    'rollyaw_ros.app.response',
     'rollyaw_ros.app.rollyaw_core',
     'rollyaw_ros.app.runner',
     'rollyaw_ros.app.sea_estimate_worker',
@@ -67,7 +65,6 @@ APP_ROS_TODO = (
     'rollyaw_ros.app.sea_source',
     'rollyaw_ros.app.self_calibration',
     'rollyaw_ros.app.status',
-    'rollyaw_ros.app.workers',
     'rollyaw_ros.ros.convert',
     'rollyaw_ros.ros.node',
 )

@@ -11,18 +11,42 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property, lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core.groups import classify, normalize, reduced_model, threshold_of
+
+if TYPE_CHECKING:
+    from ..core.groups import Group, ReducedModel
+    from ..core.vessel import Vessel
 
 OMEGA_DECIMALS = 9          # cache key: omega rounded to 1e-9 rad/s (and evaluated there)
 
 
 @dataclass(frozen=True)
 class Response:
-    """Everything the node reports about one wave frequency (SI: rad/s, rad/m). The reduced model and its
-    group are derived on first use (the diagnostics, at most once per frequency): the RAO is published first.
+    """Everything the node reports about one wave frequency (SI: rad/s, rad/m).
+
+    The reduced model and its group are derived on first use (the diagnostics, at most once per frequency):
+    the RAO is published first.
+
+    Attributes
+    ----------
+    omega : float
+        Wave frequency, rad/s.
+    Z4c, Z6c : complex
+        Coupled roll and yaw RAO (Eqs. 12, 13), rad/m.
+    Z4, Z6 : complex
+        Uncoupled roll and yaw RAO, rad/m.
+    wn, wnR, wnI, wn4 : float
+        Natural frequencies (Eqs. 28, 29, 31, 32), rad/s.
+    rao_row : tuple
+        The RAO row in the order of rollyaw_ros.ros.convert.RAO_FIELDS (rad/s, rad/m, rad).
+    derive : callable or None
+        (omega, extra_b44) -> (ReducedModel, group label), called on first use.
+    extra_b44 : float
+        Equivalent linear roll damping added to the table's B44, kg m^2/s.
     """
 
     omega: float
@@ -43,25 +67,27 @@ class Response:
         return self.derive(self.omega, self.extra_b44)
 
     @property
-    def model(self):
+    def model(self) -> ReducedModel:
         """groups.ReducedModel at omega."""
         return self._model_and_group[0]
 
     @property
-    def group(self):
+    def group(self) -> str:
         """Label of the table group with the same terms ('none' if no table row has them)."""
         return self._model_and_group[1]
 
     @property
-    def terms(self):
+    def terms(self) -> tuple:
+        """The reduced model's terms (``ReducedModel.terms``)."""
         return self.model.terms
 
     @property
-    def stability(self):
+    def stability(self) -> str:
+        """The reduced model's stability verdict (``ReducedModel.stability``)."""
         return self.model.stability
 
     @cached_property
-    def character(self):
+    def character(self) -> tuple[str, ...]:
         """The model's plain-language facts (``ReducedModel.character``), computed once per frequency."""
         return tuple(self.model.character())
 
@@ -115,9 +141,21 @@ class ResponseCache:
 
     Group labels are relative to a set of frequencies; here they are the labels over the vessel's table
     frequencies (classified once), and a frequency's group is the table group with its present terms.
+
+    Parameters
+    ----------
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model.
+    case : str, optional
+        Term-selection case ('A', 'B', 'C', 'full'; None: ``threshold``).
+    threshold : float, optional
+        Classification threshold on the normalized coefficients, dimensionless (with ``case`` None).
+    maxsize : int
+        Frequencies kept in the LRU cache.
     """
 
-    def __init__(self, vessel, case=None, threshold=None, maxsize=256):
+    def __init__(self, vessel: Vessel, case: str | None = None, threshold: float | None = None,
+                 maxsize: int = 256) -> None:
         self.vessel = vessel
         self.case = case
         self.threshold = threshold_of(case, threshold)
@@ -127,12 +165,36 @@ class ResponseCache:
         self.table_labels, self.groups, _ = self._classified(0.0)
         self._scalar = _ScalarPath(vessel)
 
-    def get(self, omega, extra_b44=0.0):
-        """The :class:`Response` at ``omega`` (rad/s, validated: inside the table) with ``extra_b44``."""
+    def get(self, omega: float, extra_b44: float = 0.0) -> Response:
+        """The :class:`Response` at ``omega`` (rad/s, validated: inside the table) with ``extra_b44``.
+
+        Parameters
+        ----------
+        omega : float
+            Wave frequency, rad/s (rounded to 1e-9 rad/s, the cache key).
+        extra_b44 : float
+            Linear roll damping added to B44, kg m^2/s.
+
+        Returns
+        -------
+        Response
+            The cached or computed response.
+        """
         return self._cached(round(float(omega), OMEGA_DECIMALS), float(extra_b44))
 
-    def groups_at(self, extra_b44=0.0):
-        """The table's groups with ``extra_b44`` added to B44 (classified once per value)."""
+    def groups_at(self, extra_b44: float = 0.0) -> tuple[Group, ...]:
+        """The table's groups with ``extra_b44`` added to B44 (classified once per value).
+
+        Parameters
+        ----------
+        extra_b44 : float
+            Linear roll damping added to B44, kg m^2/s.
+
+        Returns
+        -------
+        tuple of Group
+            The groups of :func:`rollyaw_ros.core.groups.classify`.
+        """
         return self._classified(float(extra_b44))[1]
 
     def _coefficients(self, omega, extra):
@@ -144,11 +206,13 @@ class ResponseCache:
         return tuple(labels), tuple(groups), {g.terms: g.label for g in groups}
 
     @property
-    def hits(self):
+    def hits(self) -> int:
+        """Cache hits so far."""
         return self._cached.cache_info().hits
 
     @property
-    def misses(self):
+    def misses(self) -> int:
+        """Cache misses so far."""
         return self._cached.cache_info().misses
 
     def _derive(self, omega, extra=0.0):

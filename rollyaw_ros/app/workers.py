@@ -4,23 +4,41 @@ is the one that matters, polled from the node's timers (:mod:`.sea_model`, :mod:
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable, Hashable
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any
 
 from ..core.errors import bounded
 
 
 class ThreadWorker:
-    """A single worker thread (named ``name``) and the latest job submitted to it."""
+    """A single worker thread (named ``name``) and the latest job submitted to it.
 
-    def __init__(self, name):
+    Parameters
+    ----------
+    name : str
+        The thread's name prefix (started at the first :meth:`submit`).
+    """
+
+    def __init__(self, name: str) -> None:
         self.name = name
         self._pool = None
         self._lock = threading.Lock()
         self._job = None              # (key, future) of the latest submitted job
 
-    def submit(self, key, fn, *args):
-        """Run ``fn(*args)`` as the latest job, keyed ``key``; an earlier job that has not started is cancelled
-        (one that runs finishes unused).
+    def submit(self, key: Hashable, fn: Callable[..., Any], *args: Any) -> None:
+        """Run ``fn(*args)`` as the latest job, keyed ``key``; an earlier job that has not started is cancelled.
+
+        One that runs finishes unused.
+
+        Parameters
+        ----------
+        key : hashable
+            What the job computes (handed back by :meth:`take`).
+        fn : callable
+            The job.
+        *args
+            Its arguments.
         """
         with self._lock:
             if self._pool is None:
@@ -29,15 +47,16 @@ class ThreadWorker:
                 self._job[1].cancel()
             self._job = (key, self._pool.submit(fn, *args))
 
-    def pending(self):
+    def pending(self) -> bool:
         """A job was submitted and its result not taken yet."""
         return self._job is not None
 
-    def running(self):
+    def running(self) -> bool:
+        """True while the latest job is not done."""
         job = self._job
         return job is not None and not job[1].done()
 
-    def take(self):
+    def take(self) -> tuple[Hashable, Any, Exception | None] | None:
         """(key, result, exception) of the latest job once it is done, once; None before."""
         job = self._job
         if job is None or not job[1].done():
@@ -48,10 +67,23 @@ class ThreadWorker:
         except Exception as exc:  # noqa: BLE001 - handed to the caller, who reports it
             return job[0], None, exc
 
-    def collect(self, owner, describe):
-        """The latest job's result once it is done (None before, or on failure), for ``owner``'s ``poll``:
-        a success counts ``owner.computed`` and clears ``owner.last_error``; a failure sets
+    def collect(self, owner: Any, describe: Callable[[Hashable], str]) -> Any:
+        """The latest job's result once it is done (None before, or on failure), for ``owner``'s ``poll``.
+
+        A success counts ``owner.computed`` and clears ``owner.last_error``; a failure sets
         ``owner.last_error`` to a bounded line, ``describe(key)`` first.
+
+        Parameters
+        ----------
+        owner : object
+            Has ``computed`` (int) and ``last_error`` (str) attributes.
+        describe : callable
+            key -> what the job computed, for the failure's line.
+
+        Returns
+        -------
+        object
+            The job's result, or None (not done, or failed).
         """
         got = self.take()
         if got is None:
@@ -64,8 +96,19 @@ class ThreadWorker:
         owner.last_error = ''
         return out
 
-    def wait(self, timeout):
-        """Wait up to ``timeout`` s for the latest job; True when it is done (or there is none)."""
+    def wait(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` s for the latest job; True when it is done (or there is none).
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s.
+
+        Returns
+        -------
+        bool
+            True when done (or no job).
+        """
         job = self._job
         if job is None:
             return True
@@ -75,7 +118,8 @@ class ThreadWorker:
             return False
         return True
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the thread; a job not yet started is cancelled."""
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
 
@@ -108,11 +152,23 @@ class _Done:
 class InlineWorker(ThreadWorker):
     """The same interface, the job computed at once in :meth:`submit` (module docstring)."""
 
-    def submit(self, key, fn, *args):
+    def submit(self, key: Hashable, fn: Callable[..., Any], *args: Any) -> None:
+        """Compute ``fn(*args)`` now as the latest job, keyed ``key`` (an exception is kept for :meth:`take`).
+
+        Parameters
+        ----------
+        key : hashable
+            What the job computes.
+        fn : callable
+            The job.
+        *args
+            Its arguments.
+        """
         with self._lock:
             self._job = (key, _Done(fn, args))
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Forget the latest job."""
         self._job = None
 
 
