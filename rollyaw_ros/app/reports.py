@@ -1,10 +1,14 @@
 """What the node reports: its diagnostics (:func:`statuses`) and its one-line summary (:func:`summary`), read
 from the application core's state (:class:`~rollyaw_ros.app.rollyaw_core.RollYawCore`). Nothing here changes
 that state except the inputs status's "since the last report" counters, which :func:`statuses` clears.
+
+The core is annotated ``Any``: rollyaw_core imports this module, and an import of RollYawCore here, even under
+TYPE_CHECKING, would be an import cycle to the layers contract (.importlinter); the docstrings name its class.
 """
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from . import status as st
 from .inputs import TIMEOUTS
@@ -12,9 +16,23 @@ from .levels import LEVEL_NAMES, OK
 from .sea_model import REST
 
 
-def statuses(core, t):
-    """[(kind, .status.Status)] of the statuses (:data:`.status.STATUS_KINDS`) at ``t`` s; the rejections since
-    the last call are reported once (the inputs status's "since the last report").
+def statuses(core: Any, t: float) -> list[tuple[str, st.Status]]:
+    """[(kind, .status.Status)] of the statuses (:data:`.status.STATUS_KINDS`) at ``t`` s.
+
+    The rejections since the last call are reported once (the inputs status's "since the last report"): this
+    call clears them.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core.
+    t : float
+        The time now, s.
+
+    Returns
+    -------
+    list of (str, Status)
+        One per kind, in :data:`.status.STATUS_KINDS` order.
     """
     p, clock = core.values, core.input_clock
     roles = core.sea.input_roles(t) | underway_roles()
@@ -51,17 +69,33 @@ def statuses(core, t):
 
 
 
-def underway_roles():
-    """{input: (required, used, absence)} of the speed and wave-direction inputs: optional, their absence
-    not a note of the inputs status (the model status says what is assumed: at rest, beam seas).
+def underway_roles() -> dict[str, tuple[bool, bool, str]]:
+    """{input: (required, used, absence)} of the speed and wave-direction inputs.
+
+    Optional, their absence not a note of the inputs status (the model status says what is assumed: at rest,
+    beam seas).
     """
     return {'velocity': (False, True, ''), 'odom': (False, True, ''), 'wave_direction': (False, True, '')}
 
 
 
-def underway_values(core, t):
-    """Model-status values of the ship underway: speed, wave direction, the encounter angle (Circ.1228:
-    0 head sea, 90 deg waves from starboard, 180 following), and what is assumed where an input is missing.
+def underway_values(core: Any, t: float) -> tuple[tuple[str, object], ...]:
+    """Model-status values of the ship underway: speed, wave direction, the encounter angle.
+
+    The encounter angle as Circ.1228 has it (0 head sea, 90 deg waves from starboard, 180 following), and
+    what is assumed where an input is missing.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+    t : float
+        The time now, s.
+
+    Returns
+    -------
+    tuple
+        (key, value) pairs, keys with their unit (m/s, rad, deg).
     """
     out = (('speed_m_per_s', core.speed if core.speed is not None else 0.0),
            ('speed_source', 'measured' if core.speed is not None else 'none: 0 assumed'),
@@ -74,7 +108,19 @@ def underway_values(core, t):
 
 
 
-def guidance_status(core):
+def guidance_status(core: Any) -> st.Status:
+    """The guidance status at the present speed and encounter angle (beam seas when unknown).
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+
+    Returns
+    -------
+    Status
+        :meth:`.guidance_flow.GuidanceFlow.status`'s.
+    """
     alpha = core.encounter_angle()
     speed = core.speed if core.speed is not None else 0.0
     sea = core.result.sea if core.result is not None else None
@@ -82,8 +128,19 @@ def guidance_status(core):
 
 
 
-def motion_values(core):
-    """Model-status values of the data-driven model: which model runs and why."""
+def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
+    """Model-status values of the data-driven model: which model runs and why.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+
+    Returns
+    -------
+    tuple
+        (key, text) pairs.
+    """
     if core.runner.measured:
         in_use = 'measured response (the data-driven model): ' + (core.contradiction or 'no sea state yet')
     elif core.result is not None:
@@ -95,7 +152,21 @@ def motion_values(core):
 
 
 
-def resonance_status(core, t):
+def resonance_status(core: Any, t: float) -> st.Status:
+    """The resonance status of the model in use: the measured response, a spectral sea or a regular wave.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+    t : float
+        The time now, s.
+
+    Returns
+    -------
+    Status
+        The status (rad, deg, rad/s, m/s).
+    """
     p, result, stale = core.values, core.result, core.sea.stale(t, core.input_clock)
     if result is None and core.runner.measured and core.resonance is not None:
         r = core.resonance
@@ -120,8 +191,19 @@ def resonance_status(core, t):
 
 
 
-def vessel_values(core):
-    """Extra model-status values: a vessel file loading behind, the last one that failed."""
+def vessel_values(core: Any) -> tuple[tuple[str, object], ...]:
+    """Extra model-status values: a vessel file loading behind, the last one that failed.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+
+    Returns
+    -------
+    tuple
+        (key, text) pairs (empty when neither).
+    """
     out = ()
     if core.loading is not None:
         out += (('vessel_loading', core.loading.value),)
@@ -131,8 +213,21 @@ def vessel_values(core):
 
 
 
-def summary(core, t):
-    """The one-line INFO summary of the current state."""
+def summary(core: Any, t: float) -> str:
+    """The one-line INFO summary of the current state.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+    t : float
+        The time now, s.
+
+    Returns
+    -------
+    str
+        One line (angles in deg, frequencies in rad/s, amplitude in m).
+    """
     if core.runner.measured and core.resonance is not None:
         f = core.runner.filter
         return (f'data-driven model (no sea state yet): {core.resonance.message}; filtered roll '
@@ -155,8 +250,19 @@ def summary(core, t):
 
 
 
-def calibration_values(core):
-    """Model-status values of the self-calibration."""
+def calibration_values(core: Any) -> tuple[tuple[str, object], ...]:
+    """Model-status values of the self-calibration.
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core (read only).
+
+    Returns
+    -------
+    tuple
+        (key, value) pairs (``model_gm_m`` in m).
+    """
     text = core.calibration.describe() if core.calibration is not None else 'none'
     return (('self_calibration', text), ('self_calibration_note', core.calibration_note),
             ('model_gm_m', core.model.gm))

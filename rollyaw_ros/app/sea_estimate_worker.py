@@ -13,13 +13,19 @@ clock), :meth:`~EstimateWorker.submit` starts ``estimate(t)`` (0.2-1 s) in one w
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..identification import SeaStateEstimator, column_names
 from .levels import OK, STALE, WARN
 from .workers import ThreadWorker
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..identification import SeaStateEstimate
 
 TEXT_COLUMNS = ('reason', 'stability', 'stability_message')
 STABILITY_LEVELS = {'ok': OK, 'warn': WARN, 'unknown': STALE}
@@ -28,13 +34,37 @@ STABILITY_LEVELS = {'ok': OK, 'warn': WARN, 'unknown': STALE}
 ESTIMATE_FIELDS = tuple(n for n in column_names() if n not in TEXT_COLUMNS) + ('stability_level', 'in_use')
 
 
-def estimator_options(p):
-    """SeaStateEstimator keyword arguments of a node parameter set."""
+def estimator_options(p: Mapping[str, Any]) -> dict[str, float]:
+    """SeaStateEstimator keyword arguments of a node parameter set.
+
+    Parameters
+    ----------
+    p : mapping
+        The node's parameters (``sea_window``, ``sea_min_window`` s; ``gm_tolerance``, a fraction).
+
+    Returns
+    -------
+    dict
+        ``window``, ``min_window`` (s), ``gm_tolerance``.
+    """
     return dict(window=p['sea_window'], min_window=p['sea_min_window'], gm_tolerance=p['gm_tolerance'])
 
 
-def estimate_row(estimate, in_use):
-    """The float64 row of :data:`ESTIMATE_FIELDS` of a SeaStateEstimate."""
+def estimate_row(estimate: SeaStateEstimate, in_use: bool) -> np.ndarray:
+    """The float64 row of :data:`ESTIMATE_FIELDS` of a SeaStateEstimate.
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate
+        The estimate.
+    in_use : bool
+        Whether the node's filter runs on it.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (len(ESTIMATE_FIELDS),), in the units the field names say (NaN for a missing value).
+    """
     cols = estimate.columns()
     row = []
     for name in ESTIMATE_FIELDS[:-2]:
@@ -45,9 +75,21 @@ def estimate_row(estimate, in_use):
 
 
 class EstimateWorker:
-    """The estimator of one vessel and window, its schedule and its worker thread (module docstring)."""
+    """The estimator of one vessel and window, its schedule and its worker thread (module docstring).
 
-    def __init__(self, vessel, p, worker=ThreadWorker):
+    Parameters
+    ----------
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The vessel file's vessel.
+    p : mapping
+        The node's parameters (``sea_window``, ``sea_min_window``, ``sea_estimate_period`` s;
+        ``gm_tolerance``).
+    worker : callable
+        Thread name -> the worker (:class:`~.workers.ThreadWorker` or :class:`~.workers.InlineWorker`).
+    """
+
+    def __init__(self, vessel: Vessel, p: Mapping[str, Any],
+                 worker: Callable[[str], ThreadWorker] = ThreadWorker) -> None:
         self.vessel = vessel
         self.estimator = SeaStateEstimator(vessel, **estimator_options(p))
         self.period = float(p['sea_estimate_period'])
@@ -57,21 +99,46 @@ class EstimateWorker:
         self.computed = 0
         self.last_error = ''
 
-    def configure(self, p):
-        """New ``sea_min_window``, ``gm_tolerance``, ``sea_estimate_period`` (the window's samples are kept)."""
+    def configure(self, p: Mapping[str, Any]) -> None:
+        """New ``sea_min_window``, ``gm_tolerance``, ``sea_estimate_period`` (the window's samples are kept).
+
+        Parameters
+        ----------
+        p : mapping
+            The node's parameters (s; ``gm_tolerance`` a fraction).
+        """
         self.estimator.options = replace(self.estimator.options, min_window=float(p['sea_min_window']),
                                          gm_tolerance=float(p['gm_tolerance']))
         period = float(p['sea_estimate_period'])
         if period != self.period:
             self.period, self.next_due = period, None
 
-    def add(self, t, roll, yaw):
-        """One validated IMU sample: node-clock time ``t`` s, ENU roll and heading (rad)."""
+    def add(self, t: float, roll: float, yaw: float) -> None:
+        """One validated IMU sample: node-clock time ``t`` s, ENU roll and heading (rad).
+
+        Parameters
+        ----------
+        t : float
+            Node-clock time, s.
+        roll, yaw : float
+            ENU roll and heading, rad.
+        """
         if self.estimator.add(t, roll, yaw):
             self.samples += 1
 
-    def due(self, t):
-        """True when an estimate is due at ``t`` (every ``period`` s from the first check with samples)."""
+    def due(self, t: float) -> bool:
+        """True when an estimate is due at ``t`` (every ``period`` s from the first check with samples).
+
+        Parameters
+        ----------
+        t : float
+            Node-clock time, s.
+
+        Returns
+        -------
+        bool
+            Whether to :meth:`submit` now.
+        """
         if self.period <= 0 or self.samples == 0:
             return False
         if self.next_due is None or t < self.next_due - self.period:    # first check, or the clock went back
@@ -82,24 +149,48 @@ class EstimateWorker:
     def _scheduled(self, t):
         self.next_due = max(self.next_due + self.period, t) if self.next_due is not None else t + self.period
 
-    def submit(self, t):
-        """Start ``estimate(t)`` in the worker thread; False (nothing started) while one still runs."""
+    def submit(self, t: float) -> bool:
+        """Start ``estimate(t)`` in the worker thread; False (nothing started) while one still runs.
+
+        Parameters
+        ----------
+        t : float
+            Node-clock time of the estimate, s.
+
+        Returns
+        -------
+        bool
+            True when started.
+        """
         if self._worker.running():
             return False
         self._worker.submit(t, self.estimator.estimate, t)
         self._scheduled(t)
         return True
 
-    def busy(self):
+    def busy(self) -> bool:
+        """True while an estimate runs."""
         return self._worker.running()
 
-    def poll(self):
+    def poll(self) -> SeaStateEstimate | None:
         """The finished estimate, once (None while it runs or if none); a failure in :attr:`last_error`."""
         return self._worker.collect(self, lambda t: f'sea-state estimate at t {t:.1f} s')
 
-    def wait(self, timeout):
-        """Wait up to ``timeout`` s for a running estimate; True when none runs."""
+    def wait(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` s for a running estimate; True when none runs.
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s.
+
+        Returns
+        -------
+        bool
+            True when none runs.
+        """
         return self._worker.wait(timeout)
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the worker thread."""
         self._worker.shutdown()

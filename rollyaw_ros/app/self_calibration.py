@@ -21,10 +21,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core.damping import roll_natural_frequency
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..identification.result import SeaStateEstimate
 
 CALIBRATION_FIELDS = ('t_s', 'active', 'gm_file_m', 'gm_m', 'gm_sigma_m', 'gm_factor', 'extra_damping_ratio',
                       'extra_damping_ratio_sigma')
@@ -34,8 +39,23 @@ MAX_EXTRA_SIGMA = 0.02           # of critical: the extra damping's sigma must b
 
 @dataclass(frozen=True)
 class Calibration:
-    """What the model takes from one clear IMU estimate (SI): its window end ``t_s``, the GM with its sigma,
-    the vessel file's GM, the linear roll damping added (fraction of critical at the natural frequency).
+    """What the model takes from one clear IMU estimate (SI).
+
+    Its window end ``t_s``, the GM with its sigma, the vessel file's GM, the linear roll damping added
+    (fraction of critical at the natural frequency).
+
+    Attributes
+    ----------
+    t_s : float
+        The end of the estimate's window, s.
+    gm_m, gm_sigma_m : float
+        The estimated GM and its sigma, m.
+    gm_file_m : float
+        The vessel file's GM, m.
+    extra_damping_ratio : float
+        Linear roll damping added, fraction of critical at the natural frequency (0: none).
+    extra_damping_ratio_sigma : float
+        Its sigma, fraction of critical (NaN when none is added).
     """
 
     t_s: float
@@ -46,11 +66,23 @@ class Calibration:
     extra_damping_ratio_sigma: float = math.nan
 
     @property
-    def gm_factor(self):
+    def gm_factor(self) -> float:
+        """GM / the vessel file's GM, dimensionless."""
         return self.gm_m / self.gm_file_m
 
-    def vessel(self, file_vessel):
-        """The vessel file's vessel with this GM (C44 = m g GM) and the extra linear roll damping."""
+    def vessel(self, file_vessel: Vessel) -> Vessel:
+        """The vessel file's vessel with this GM (C44 = m g GM) and the extra linear roll damping.
+
+        Parameters
+        ----------
+        file_vessel : rollyaw_ros.core.vessel.Vessel
+            The vessel of the vessel file.
+
+        Returns
+        -------
+        rollyaw_ros.core.vessel.Vessel
+            The calibrated vessel (named '... (self-calibrated)').
+        """
         vessel = replace(file_vessel, gm=self.gm_m, name=f'{file_vessel.name} (self-calibrated)')
         if self.extra_damping_ratio > 0:
             wn = roll_natural_frequency(vessel)
@@ -60,21 +92,54 @@ class Calibration:
             vessel = replace(vessel, table=table)
         return vessel
 
-    def describe(self):
+    def describe(self) -> str:
+        """One line: the GM with its sigma, the file's GM, the damping added, the estimate's time."""
         text = f'GM {self.gm_m:.3g} +/- {self.gm_sigma_m:.2g} m (vessel file {self.gm_file_m:.3g} m)'
         if self.extra_damping_ratio > 0:
             text += f', roll damping +{self.extra_damping_ratio:.3g} of critical'
         return text + f' from the IMU estimate of t {self.t_s:.0f} s'
 
-    def row(self, active=True):
-        """The float64 row of :data:`CALIBRATION_FIELDS`."""
+    def row(self, active: bool = True) -> np.ndarray:
+        """The float64 row of :data:`CALIBRATION_FIELDS`.
+
+        Parameters
+        ----------
+        active : bool
+            Whether the model runs this calibration (1.0 or 0.0 in the row).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (8,), in the units the field names say.
+        """
         return np.array([self.t_s, 1.0 if active else 0.0, self.gm_file_m, self.gm_m, self.gm_sigma_m,
                          self.gm_factor, self.extra_damping_ratio, self.extra_damping_ratio_sigma], dtype=float)
 
 
-def evidence(estimate, gm_file, gm_model, max_sigma=0.05, max_change=0.5):
-    """``(Calibration, '')`` when ``estimate`` (a SeaStateEstimate) is clear evidence to adjust a model whose GM is
-    ``gm_model`` (the vessel file's is ``gm_file``; m), else ``(None, reason)`` (module docstring).
+def evidence(estimate: SeaStateEstimate | None, gm_file: float, gm_model: float, max_sigma: float = 0.05,
+             max_change: float = 0.5) -> tuple[Calibration | None, str]:
+    """``(Calibration, '')`` when ``estimate`` is clear evidence to adjust the model, else ``(None, reason)``.
+
+    ``estimate`` (a SeaStateEstimate) against a model whose GM is ``gm_model`` (the vessel file's is
+    ``gm_file``; m); the rule: the module docstring.
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate or None
+        The latest IMU estimate.
+    gm_file, gm_model : float
+        The vessel file's and the model's GM, m.
+    max_sigma : float
+        ``calibration_gm_sigma``: the largest GM sigma, a fraction of the GM.
+    max_change : float
+        ``calibration_max_change``: the largest |GM / gm_file - 1| applied.
+
+    Returns
+    -------
+    calibration : Calibration or None
+        The calibration when the evidence is clear.
+    reason : str
+        Why not ('' when it is).
     """
     if estimate is None or not estimate.valid:
         return None, 'no valid IMU estimate'
@@ -98,6 +163,19 @@ def evidence(estimate, gm_file, gm_model, max_sigma=0.05, max_change=0.5):
                        extra_damping_ratio_sigma=extra_sigma if usable else math.nan), ''
 
 
-def replaces(new, current):
-    """A new calibration replaces the current one when it differs by more than one of its sigmas."""
+def replaces(new: Calibration, current: Calibration | None) -> bool:
+    """A new calibration replaces the current one when it differs by more than one of its sigmas.
+
+    Parameters
+    ----------
+    new : Calibration
+        The new calibration.
+    current : Calibration or None
+        The one in use.
+
+    Returns
+    -------
+    bool
+        True when ``new`` is to be used.
+    """
     return current is None or abs(new.gm_m - current.gm_m) > new.gm_sigma_m

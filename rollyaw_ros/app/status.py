@@ -7,26 +7,59 @@ Each builder returns a :class:`Status` (level, message, key/values); the ROS she
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..core.errors import bounded
 from ..core.groups import TERMS
 from .levels import OK, STALE, WARN
 
+if TYPE_CHECKING:
+    from ..core.groups import Group
+    from ..core.vessel import Vessel
+    from ..estimation.estimator import Estimator
+    from ..identification.result import SeaStateEstimate
+    from .inputs import InputCounters
+    from .resonance import Resonance
+    from .response import Response, ResponseCache
+    from .sea_model import SeaResult
+
 STATUS_KINDS = ('resonance', 'inputs', 'model', 'stability', 'guidance', 'parametric_roll', 'quiescence')
 
 
-def status_name(fully_qualified_name, kind):
-    """Diagnostic status name: the node's fully qualified name without the leading '/', ': ', the kind
-    ('rollyaw_node: resonance' at the root, 'ship1/rollyaw_node: stability' in namespace /ship1).
+def status_name(fully_qualified_name: str, kind: str) -> str:
+    """Diagnostic status name: the node's fully qualified name without the leading '/', ': ', the kind.
+
+    'rollyaw_node: resonance' at the root, 'ship1/rollyaw_node: stability' in namespace /ship1.
+
+    Parameters
+    ----------
+    fully_qualified_name : str
+        The node's fully qualified name ('/ship1/rollyaw_node').
+    kind : str
+        One of :data:`STATUS_KINDS`.
+
+    Returns
+    -------
+    str
+        The status name.
     """
     return f'{fully_qualified_name.lstrip("/")}: {kind}'
 
 
 @dataclass(frozen=True)
 class Status:
-    """One diagnostic status: ``level`` (levels.OK ... STALE), a one-line ``message`` and ``values``, a tuple
-    of (key, value) pairs whose keys carry their unit.
+    """One diagnostic status: ``level`` (levels.OK ... STALE), a one-line ``message`` and ``values``.
+
+    Attributes
+    ----------
+    level : int
+        levels.OK, WARN, ERROR or STALE.
+    message : str
+        One line.
+    values : tuple
+        (key, value) pairs whose keys carry their unit (``_s``, ``_rad``, ``_m``, ...).
     """
 
     level: int
@@ -34,9 +67,23 @@ class Status:
     values: tuple
 
 
-def with_sea_error(status, error):
-    """``status`` (the model status) with the sea model's last failure, if any: at least WARN, saying the
-    sea state was not applied, and the error as ``sea_statistics_error``. The next success clears it.
+def with_sea_error(status: Status, error: str) -> Status:
+    """``status`` (the model status) with the sea model's last failure, if any.
+
+    At least WARN, saying the sea state was not applied, and the error as ``sea_statistics_error``. The next
+    success clears it.
+
+    Parameters
+    ----------
+    status : Status
+        The model status.
+    error : str
+        The sea model's last failure ('' for none).
+
+    Returns
+    -------
+    Status
+        ``status`` itself without an error, else the amended status.
     """
     if not error:
         return status
@@ -44,9 +91,32 @@ def with_sea_error(status, error):
                   status.values + (('sea_statistics_error', error),))     # STALE (3) stays STALE
 
 
-def resonance_status(res, response, amplitude, band, warning_angle, limit_angle, wave_stale):
-    """The resonance status of the current sea (``res`` a :class:`~.resonance.Resonance` or None before the
-    first valid sea state; ``response`` the :class:`~.response.Response` at its frequency).
+def resonance_status(res: Resonance | None, response: Response | None, amplitude: float, band: float,
+                     warning_angle: float, limit_angle: float, wave_stale: bool) -> Status:
+    """The resonance status of the current regular sea.
+
+    ``res`` a :class:`~.resonance.Resonance` or None before the first valid sea state; ``response`` the
+    :class:`~.response.Response` at its frequency.
+
+    Parameters
+    ----------
+    res : Resonance or None
+        The rule's verdict (None: no sea state yet).
+    response : Response or None
+        The response at the wave frequency (rad/s, rad/m).
+    amplitude : float
+        Wave amplitude, m.
+    band : float
+        Resonance band in omega/wn, dimensionless.
+    warning_angle, limit_angle : float
+        The rule's roll angles, rad.
+    wave_stale : bool
+        The wave inputs are stale (the message says so).
+
+    Returns
+    -------
+    Status
+        The status, STALE before a sea state.
     """
     limits = (('resonance_band', band), ('roll_warning_angle_rad', warning_angle),
               ('roll_limit_angle_rad', limit_angle))
@@ -63,8 +133,28 @@ def resonance_status(res, response, amplitude, band, warning_angle, limit_angle,
     return Status(res.level, message, values)
 
 
-def spectral_resonance_status(res, response, result, warning_probability, error_probability, wave_stale):
-    """The resonance status of a spectral sea: ``result`` the :class:`~.sea_model.SeaResult` (statistics)."""
+def spectral_resonance_status(res: Resonance, response: Response, result: SeaResult, warning_probability: float,
+                              error_probability: float, wave_stale: bool) -> Status:
+    """The resonance status of a spectral sea: ``result`` the :class:`~.sea_model.SeaResult` (statistics).
+
+    Parameters
+    ----------
+    res : Resonance
+        The spectral rule's verdict.
+    response : Response
+        The response at the spectral peak (rad/s).
+    result : SeaResult
+        The sea model's result (statistics with unit-suffixed keys, B44_eq kg m^2/s).
+    warning_probability, error_probability : float
+        The rule's exceedance probabilities, dimensionless.
+    wave_stale : bool
+        The spectral inputs are stale (the message says so).
+
+    Returns
+    -------
+    Status
+        The status.
+    """
     st = result.statistics
     values = (('sea', result.sea.describe()), ('significant_height_m', st['hs_m']), ('peak_period_s', st['tp_s']),
               ('gamma', st['gamma']), ('peak_omega_rad_per_s', response.omega), ('wn_rad_per_s', response.wn),
@@ -85,7 +175,25 @@ def spectral_resonance_status(res, response, result, warning_probability, error_
 
 @dataclass(frozen=True)
 class InputState:
-    """What the inputs status needs to know about one input."""
+    """What the inputs status needs to know about one input.
+
+    Attributes
+    ----------
+    topic : str
+        The name shown in messages (as resolved: namespace and remapping applied).
+    age : float
+        Time since the last message, s (inf before the first).
+    timeout : float
+        Silence after which it is stale, s.
+    received : int
+        Messages received.
+    required : bool
+        Never receiving it is a problem (the wave inputs; the IMU when imu_required).
+    used : bool
+        The node uses it (the IMU only when use_imu); an unused input is never a problem.
+    absent : str
+        What never receiving it (not required) means ('': say nothing).
+    """
 
     topic: str           # the name shown in messages (as resolved: namespace and remapping applied)
     age: float           # s since the last message (inf before the first)
@@ -96,13 +204,29 @@ class InputState:
     absent: str = 'model-only estimate'     # what never receiving it (not required) means ('': say nothing)
 
 
-def inputs_status(inputs, counters, use_imu, imu_required=False):
-    """The inputs status: ``inputs`` {name: :class:`InputState`}, ``counters`` the node's
-    :class:`~.inputs.InputCounters`.
+def inputs_status(inputs: Mapping[str, InputState], counters: InputCounters, use_imu: bool,
+                  imu_required: bool = False) -> Status:
+    """The inputs status: ``inputs`` {name: :class:`InputState`}, ``counters`` the node's counters.
+
+    ``counters`` is the node's :class:`~.inputs.InputCounters`.
 
     WARN for a required input never received, a used input received once and now silent past its timeout,
     and for rejections since the last report (with their reasons); otherwise OK, and the message says how the
     IMU is used: fused, not received and not required (a model-only estimate), or not used.
+
+    Parameters
+    ----------
+    inputs : mapping
+        {input name: :class:`InputState`}.
+    counters : InputCounters
+        Rejections (recent and total), internal faults.
+    use_imu, imu_required : bool
+        The parameters of those names.
+
+    Returns
+    -------
+    Status
+        WARN with the problems, else OK (ages in s).
     """
     problems, values, notes = [], [], []
     for name, s in inputs.items():
@@ -127,8 +251,19 @@ def inputs_status(inputs, counters, use_imu, imu_required=False):
     return Status(OK, '; '.join(['all inputs fresh'] + notes), tuple(values))
 
 
-def table_groups_text(groups):
-    """'I: 0.3 rad/s, II: 0.4-0.56 rad/s, ...' for the groups of the vessel's table."""
+def table_groups_text(groups: Iterable[Group]) -> str:
+    """'I: 0.3 rad/s, II: 0.4-0.56 rad/s, ...' for the groups of the vessel's table.
+
+    Parameters
+    ----------
+    groups : iterable of Group
+        The table's groups (label, omega rad/s).
+
+    Returns
+    -------
+    str
+        One line.
+    """
     parts = []
     for g in groups:
         lo, hi = float(g.omega.min()), float(g.omega.max())
@@ -136,10 +271,38 @@ def table_groups_text(groups):
     return ', '.join(parts)
 
 
-def model_status(vessel, case, cache, response, estimator, counters, use_imu, extra=()):
-    """The model status: the vessel and case always; with a sea state (``response`` and ``estimator`` not
-    None) the group model at its frequency, its stability and the filter's figures. WARN for an unstable
-    model, saying what bounds the estimate. The table groups are those at the response's equivalent damping.
+def model_status(vessel: Vessel, case: str | None, cache: ResponseCache, response: Response | None,
+                 estimator: Estimator | None, counters: InputCounters, use_imu: bool,
+                 extra: Sequence[tuple[str, object]] = ()) -> Status:
+    """The model status: the vessel and case always; with a sea state the group model and the filter.
+
+    With a sea state (``response`` and ``estimator`` not None) the group model at its frequency, its stability
+    and the filter's figures. WARN for an unstable model, saying what bounds the estimate. The table groups
+    are those at the response's equivalent damping.
+
+    Parameters
+    ----------
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model in use.
+    case : str or None
+        The term-selection case.
+    cache : ResponseCache
+        The response cache (threshold, groups, hits).
+    response : Response or None
+        The response at the sea's frequency (None: no sea state).
+    estimator : Estimator or None
+        The filter (None: not running).
+    counters : InputCounters
+        IMU updates accepted and gated, recoveries.
+    use_imu : bool
+        The parameter of that name.
+    extra : sequence of (str, object)
+        More key/values, appended after the vessel's.
+
+    Returns
+    -------
+    Status
+        STALE without a sea state, WARN for an unstable model, else OK (rad/s, rad, 1/s, kg m^2/s).
     """
     groups = cache.groups_at(response.extra_b44) if response is not None else cache.groups
     values = (('vessel', vessel.name), ('vessel_file', vessel.source), ('case', case),
@@ -179,7 +342,8 @@ def model_status(vessel, case, cache, response, estimator, counters, use_imu, ex
     return Status(WARN, text, values)
 
 
-def stability_status(estimate, gm_file, tolerance, window, period, use_imu):
+def stability_status(estimate: SeaStateEstimate | None, gm_file: float, tolerance: float, window: float,
+                     period: float, use_imu: bool) -> Status:
     """The stability status: does the GM the roll implies match the vessel file's (issue 13).
 
     ``estimate`` the latest :class:`~rollyaw_ros.identification.SeaStateEstimate` (None before the first);
@@ -187,6 +351,24 @@ def stability_status(estimate, gm_file, tolerance, window, period, use_imu):
     'ok', STALE for 'unknown' (the window cannot tell: too short, too uncertain, no converged fit). STALE, not
     OK (which would claim a check that was not made) and not WARN (a warning that means "cannot tell" for
     hours would teach the crew to ignore this status); the message says why it cannot tell.
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate or None
+        The latest IMU estimate.
+    gm_file : float
+        The vessel file's GM, m.
+    tolerance : float
+        ``gm_tolerance``, a fraction of the GM.
+    window, period : float
+        ``sea_window`` and ``sea_estimate_period``, s.
+    use_imu : bool
+        The parameter of that name.
+
+    Returns
+    -------
+    Status
+        WARN, OK or STALE as above (m, rad/s, s).
     """
     values = (('gm_file_m', gm_file), ('gm_tolerance', tolerance), ('sea_window_s', window),
               ('sea_estimate_period_s', period))
@@ -210,9 +392,25 @@ def stability_status(estimate, gm_file, tolerance, window, period, use_imu):
     return Status(STALE, bounded(f'GM unknown: {estimate.stability_message}'), values)
 
 
-def sea_estimate_values(source_line, estimate, worker_error=''):
-    """Model-status key/values of the IMU sea-state estimate: the source in use, Hs and Tp with sigma,
-    window, validity and reason.
+def sea_estimate_values(source_line: str, estimate: SeaStateEstimate | None,
+                        worker_error: str = '') -> tuple[tuple[str, object], ...]:
+    """Model-status key/values of the IMU sea-state estimate.
+
+    The source in use, Hs and Tp with sigma, window, validity and reason.
+
+    Parameters
+    ----------
+    source_line : str
+        The sea-state source in use, one line.
+    estimate : SeaStateEstimate or None
+        The latest IMU estimate.
+    worker_error : str
+        The estimator worker's last failure ('' for none).
+
+    Returns
+    -------
+    tuple
+        (key, value) pairs, keys with their unit (m, s).
     """
     out = (('sea_state_source', source_line),)
     if estimate is not None:
