@@ -20,11 +20,19 @@ replay, kf-eval)::
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..core.errors import InputError
 from ..identification.measured_response import measured_response
+
+if TYPE_CHECKING:
+    from ..core.seastate import MeasuredResponse
+    from ..core.vessel import Vessel
+    from ..estimation.estimator import Estimator
+    from ..estimation.filter_config import SpectralFilterConfig
 
 WINDOW_S = 600.0        # s of IMU samples the measured response is identified on
 EVERY_S = 30.0          # s between identifications
@@ -32,9 +40,25 @@ MIN_WINDOW_S = 60.0     # s: the first identification
 
 
 class ResponseTracker:
-    """IMU samples over the last ``window_s`` s and the identification schedule (module docstring)."""
+    """IMU samples over the last ``window_s`` s and the identification schedule (module docstring).
 
-    def __init__(self, window_s=WINDOW_S, every_s=EVERY_S, min_window_s=MIN_WINDOW_S):
+    Parameters
+    ----------
+    window_s : float
+        IMU window the response is identified on, s.
+    every_s : float
+        Time between identifications, s.
+    min_window_s : float
+        Samples needed for the first identification, s (<= ``window_s``).
+
+    Raises
+    ------
+    InputError
+        When one is not a finite number > 0, or ``min_window_s`` exceeds ``window_s``.
+    """
+
+    def __init__(self, window_s: float = WINDOW_S, every_s: float = EVERY_S,
+                 min_window_s: float = MIN_WINDOW_S) -> None:
         for name, v in (('window_s', window_s), ('every_s', every_s), ('min_window_s', min_window_s)):
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InputError(f'ResponseTracker: {name} must be a finite number > 0 s, got {v!r}')
@@ -48,8 +72,16 @@ class ResponseTracker:
         self.reason = 'no samples yet'
         self.identifications = 0
 
-    def add(self, t, roll, yaw):
-        """One IMU sample (s, rad, rad; NaN = missing)."""
+    def add(self, t: float, roll: float | None, yaw: float | None) -> None:
+        """One IMU sample (s, rad, rad; NaN = missing).
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s (earlier than the last one: the samples kept are cleared first).
+        roll, yaw : float or None
+            ENU roll and heading, rad (None or NaN: missing).
+        """
         t = float(t)
         if self._t and t < self._t[-1]:          # a clock that went backwards: start again
             self.clear()
@@ -62,22 +94,34 @@ class ResponseTracker:
             del self._t[:self._start], self._r[:self._start], self._y[:self._start]
             self._start = 0
 
-    def clear(self):
+    def clear(self) -> None:
+        """Forget every sample and the schedule."""
         self._t, self._r, self._y = [], [], []
         self._start = 0
         self._next = -math.inf
 
-    def first_time(self):
+    def first_time(self) -> float:
         """Time of the oldest sample kept (s), or NaN."""
         return self._t[self._start] if len(self._t) > self._start else math.nan
 
-    def samples(self):
+    def samples(self) -> list[tuple[float, float, float]]:
         """(t, roll, yaw) of every sample kept, oldest first."""
         return list(zip(self._t[self._start:], self._r[self._start:], self._y[self._start:]))
 
-    def due(self, t):
-        """True when an identification is due at ``t`` (s): the samples span ``min_window_s`` and ``every_s`` has
-        passed since the last successful one.
+    def due(self, t: float) -> bool:
+        """True when an identification is due at ``t`` (s).
+
+        The samples span ``min_window_s`` and ``every_s`` has passed since the last successful one.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether to :meth:`identify` now.
         """
         if len(self._t) <= self._start:
             return False
@@ -87,9 +131,22 @@ class ResponseTracker:
         n = len(self._t) - self._start
         return (self._t[-1] - self._t[self._start]) / (n - 1) if n > 1 else 0.0
 
-    def identify(self, t):
-        """(MeasuredResponse | None, reason) on the samples kept, ending at ``t``; the next one is due ``every_s``
-        later when it succeeds (else at the next sample).
+    def identify(self, t: float) -> tuple[MeasuredResponse | None, str]:
+        """(MeasuredResponse | None, reason) on the samples kept, ending at ``t``.
+
+        The next one is due ``every_s`` later when it succeeds (else at the next sample).
+
+        Parameters
+        ----------
+        t : float
+            The end of the window, s.
+
+        Returns
+        -------
+        response : MeasuredResponse or None
+            The measured response (None when the window cannot give one).
+        reason : str
+            Why not, one line.
         """
         s = slice(self._start, None)
         mr, why = measured_response(np.asarray(self._t[s]), np.asarray(self._r[s]), np.asarray(self._y[s]), t,
@@ -102,13 +159,38 @@ class ResponseTracker:
         return mr, why
 
 
-def run_model_free(t, roll, yaw, config=None, vessel=None, window_s=WINDOW_S, every_s=EVERY_S,
-                   min_window_s=MIN_WINDOW_S, on_sample=None):
-    """Run the spectral filter on the measured response of a record (``t`` s, ``roll``, ``yaw`` rad, one run),
-    from its first sample, with no sea-state input: it starts at the first successful identification (replaying
-    the samples kept) and is re-identified every ``every_s``. ``on_sample(k, estimator)`` is called after sample
-    k once the filter runs (estimator None before). Returns (estimator or None, index of the first sample with a
-    filter, or -1).
+def run_model_free(t: Sequence[float], roll: Sequence[float], yaw: Sequence[float],
+                   config: SpectralFilterConfig | None = None, vessel: Vessel | None = None,
+                   window_s: float = WINDOW_S, every_s: float = EVERY_S, min_window_s: float = MIN_WINDOW_S,
+                   on_sample: Callable[[int, Estimator | None], None] | None = None) -> tuple[Estimator | None, int]:
+    """Run the spectral filter on the measured response of a record, with no sea-state input.
+
+    A record (``t`` s, ``roll``, ``yaw`` rad, one run), from its first sample: the filter starts at the first
+    successful identification (replaying the samples kept) and is re-identified every ``every_s``.
+    ``on_sample(k, estimator)`` is called after sample k once the filter runs (estimator None before). Returns
+    (estimator or None, index of the first sample with a filter, or -1).
+
+    Parameters
+    ----------
+    t : sequence of float
+        Sample times, s.
+    roll, yaw : sequence of float
+        ENU roll and heading, rad (NaN: missing).
+    config : SpectralFilterConfig, optional
+        The filter's configuration (None: the default).
+    vessel : rollyaw_ros.core.vessel.Vessel, optional
+        A vessel model for the filter (None: none, the data-driven model).
+    window_s, every_s, min_window_s : float
+        As for :class:`ResponseTracker`, s.
+    on_sample : callable, optional
+        (k, estimator or None) -> None, after each sample.
+
+    Returns
+    -------
+    estimator : Estimator or None
+        The filter at the end (None: never identified).
+    first : int
+        Index of the first sample with a filter, or -1.
     """
     from ..estimation.estimator import Estimator
     tracker = ResponseTracker(window_s, every_s, min_window_s)

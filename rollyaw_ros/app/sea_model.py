@@ -19,8 +19,10 @@ cancelled, one that runs finishes unused, so a sea state changing at the input r
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,6 +31,11 @@ from ..core.seastate import RegularWave
 from ..core.statistics import response_statistics
 from ..estimation.motion_filter import rao_frequency
 from .workers import ThreadWorker
+
+if TYPE_CHECKING:
+    from ..core.damping import Linearization
+    from ..core.seastate import SpectralSea, TabulatedSpectrum
+    from ..core.vessel import Vessel
 
 AMPLITUDE_DECIMALS = 6      # cache key: D rounded to 1e-6 m (and linearized there)
 REST = (0.0, 0.5 * math.pi)  # (speed m/s, relative heading beta rad): a ship at rest, beam-on to the waves
@@ -45,38 +52,87 @@ SEA_STATISTICS_FIELDS = (
 
 @dataclass(frozen=True)
 class SeaResult:
-    """The model at one sea state: ``sea``; ``omega`` (rad/s) where the RAO is evaluated (the wave's, or
-    the spectral peak clamped to the table); ``vessel`` the equivalent vessel (the filter's model);
-    ``b44_eq`` (kg m^2/s); ``linearization`` the core's record; ``statistics`` {field: value} in the order of
-    :data:`SEA_STATISTICS_FIELDS` (spectral seas only, else None); ``underway`` (speed m/s, relative heading
-    beta rad) the statistics were computed at (``REST``: at rest, beam seas).
+    """The model at one sea state (SI).
+
+    Attributes
+    ----------
+    sea : RegularWave, SpectralSea or TabulatedSpectrum
+        The sea state.
+    omega : float
+        Where the RAO is evaluated, rad/s (the wave's, or the spectral peak clamped to the table).
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The equivalent vessel (the filter's model).
+    b44_eq : float
+        Equivalent linear roll damping, kg m^2/s.
+    linearization : rollyaw_ros.core.damping.Linearization
+        The core's record of the linearization.
+    statistics : dict or None
+        {field: value} in the order of :data:`SEA_STATISTICS_FIELDS`, units as the names say (spectral seas
+        only, else None).
+    underway : tuple or None
+        (speed m/s, relative heading beta rad) the statistics were computed at (``REST``: at rest, beam seas).
     """
 
-    sea: object
+    sea: RegularWave | SpectralSea | TabulatedSpectrum
     omega: float
-    vessel: object
+    vessel: Vessel
     b44_eq: float
-    linearization: object
-    statistics: dict = None
-    underway: tuple = None
+    linearization: Linearization
+    statistics: dict | None = None
+    underway: tuple | None = None
 
     @property
-    def spectral(self):
+    def spectral(self) -> bool:
+        """True for a spectral sea (statistics computed)."""
         return self.statistics is not None
 
 
-def peak_in_table(sea, vessel):
-    """The spectral peak 2 pi / Tp clamped to the vessel's table (rad/s): where the node evaluates the RAO of a
-    spectral sea (the filters' own rule, :func:`rollyaw_ros.estimation.motion_filter.rao_frequency`).
+def peak_in_table(sea: SpectralSea | TabulatedSpectrum, vessel: Vessel) -> float:
+    """The spectral peak 2 pi / Tp clamped to the vessel's table (rad/s).
+
+    Where the node evaluates the RAO of a spectral sea (the filters' own rule,
+    :func:`rollyaw_ros.estimation.motion_filter.rao_frequency`).
+
+    Parameters
+    ----------
+    sea : SpectralSea or TabulatedSpectrum
+        The sea state.
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model.
+
+    Returns
+    -------
+    float
+        The frequency, rad/s.
     """
     return rao_frequency(sea, vessel)
 
 
-def spectral_result(vessel, sea, duration, angle, underway=REST):
-    """:class:`SeaResult` of a spectral sea (the heavy part: stochastic linearization and statistics), the
-    statistics at ``underway`` = (speed m/s, relative heading beta rad): at the encounter frequency; at rest in
-    beam seas exactly the statistics without them. The equivalent vessel (the filter's model) is the one at
-    rest.
+def spectral_result(vessel: Vessel, sea: SpectralSea | TabulatedSpectrum, duration: float, angle: float,
+                    underway: tuple[float, float] = REST) -> SeaResult:
+    """:class:`SeaResult` of a spectral sea (the heavy part: stochastic linearization and statistics).
+
+    The statistics at ``underway`` = (speed m/s, relative heading beta rad): at the encounter frequency; at
+    rest in beam seas exactly the statistics without them. The equivalent vessel (the filter's model) is the
+    one at rest.
+
+    Parameters
+    ----------
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The vessel file's model.
+    sea : SpectralSea or TabulatedSpectrum
+        The sea state.
+    duration : float
+        Duration of the exceedance probability, s.
+    angle : float
+        Roll angle of the exceedance probability, rad (<= 0: none).
+    underway : tuple of float
+        (speed m/s, relative heading beta rad).
+
+    Returns
+    -------
+    SeaResult
+        With statistics.
     """
     eq, info = equivalent_vessel(vessel, sea)
     if sea.m0 > 0:
@@ -96,19 +152,41 @@ def spectral_result(vessel, sea, duration, angle, underway=REST):
 
 
 class SeaModel:
-    """Equivalent damping and statistics per sea state for one vessel; ``duration`` (s) and ``angle`` (rad)
-    of the exceedance probability; ``worker`` the class that runs the spectral results (:mod:`.workers`).
+    """Equivalent damping and statistics per sea state for one vessel.
+
+    Parameters
+    ----------
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model.
+    duration : float
+        Duration of the exceedance probability, s.
+    angle : float
+        Roll angle of the exceedance probability, rad.
+    worker : callable
+        Thread name -> the worker that runs the spectral results (:mod:`.workers`).
     """
 
-    def __init__(self, vessel, duration, angle, worker=ThreadWorker):
+    def __init__(self, vessel: Vessel, duration: float, angle: float,
+                 worker: Callable[[str], ThreadWorker] = ThreadWorker) -> None:
         self.vessel, self.duration, self.angle = vessel, float(duration), float(angle)
         self._regular = lru_cache(maxsize=256)(self._harmonic)
         self._worker = worker('rollyaw_sea')
         self.computed = 0           # spectral results computed (for the model status)
         self.last_error = ''
 
-    def regular(self, wave):
-        """:class:`SeaResult` of a :class:`RegularWave` (cached; fast when repeated)."""
+    def regular(self, wave: RegularWave) -> SeaResult:
+        """:class:`SeaResult` of a :class:`RegularWave` (cached; fast when repeated).
+
+        Parameters
+        ----------
+        wave : RegularWave
+            The wave (omega rad/s rounded to 1e-9, amplitude m rounded to 1e-6).
+
+        Returns
+        -------
+        SeaResult
+            Without statistics.
+        """
         return self._regular(round(wave.omega, OMEGA_DECIMALS), round(wave.amplitude, AMPLITUDE_DECIMALS))
 
     def _harmonic(self, omega, amplitude):
@@ -116,34 +194,66 @@ class SeaModel:
         eq, info = equivalent_vessel(self.vessel, wave)
         return SeaResult(sea=wave, omega=omega, vessel=eq, b44_eq=info.B44_eq, linearization=info)
 
-    def submit(self, sea, underway=REST):
-        """Start the spectral result of ``sea`` at ``underway`` (speed m/s, beta rad) in the worker thread
-        (replaces any earlier request).
+    def submit(self, sea: SpectralSea | TabulatedSpectrum, underway: tuple[float, float] = REST) -> None:
+        """Start the spectral result of ``sea`` at ``underway`` (speed m/s, beta rad) in the worker thread.
+
+        It replaces any earlier request.
+
+        Parameters
+        ----------
+        sea : SpectralSea or TabulatedSpectrum
+            The sea state.
+        underway : tuple of float
+            (speed m/s, relative heading beta rad).
         """
         self._worker.submit(sea, spectral_result, self.vessel, sea, self.duration, self.angle, underway)
 
-    def busy(self):
+    def busy(self) -> bool:
         """A spectral result was submitted and not taken yet."""
         return self._worker.pending()
 
-    def working(self):
+    def working(self) -> bool:
         """A spectral result is still being computed."""
         return self._worker.running()
 
-    def poll(self):
-        """The finished :class:`SeaResult` of the latest submitted sea, once (None while it runs or if none);
-        a failure is kept in :attr:`last_error` (bounded) and gives None.
+    def poll(self) -> SeaResult | None:
+        """The finished :class:`SeaResult` of the latest submitted sea, once (None while it runs or if none).
+
+        A failure is kept in :attr:`last_error` (bounded) and gives None.
         """
         return self._worker.collect(self, lambda sea: sea.describe())
 
-    def wait(self, timeout):
-        """Wait up to ``timeout`` s for the running job (offline replay); True when it is done."""
+    def wait(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` s for the running job (offline replay); True when it is done.
+
+        Parameters
+        ----------
+        timeout : float
+            Longest wait, s.
+
+        Returns
+        -------
+        bool
+            True when done.
+        """
         return self._worker.wait(timeout)
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the worker thread."""
         self._worker.shutdown()
 
 
-def statistics_row(result):
-    """The statistics of a spectral :class:`SeaResult` as a float64 row of :data:`SEA_STATISTICS_FIELDS`."""
+def statistics_row(result: SeaResult) -> np.ndarray:
+    """The statistics of a spectral :class:`SeaResult` as a float64 row of :data:`SEA_STATISTICS_FIELDS`.
+
+    Parameters
+    ----------
+    result : SeaResult
+        A spectral result.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (len(SEA_STATISTICS_FIELDS),), units as the names say.
+    """
     return np.array([result.statistics[name] for name in SEA_STATISTICS_FIELDS], dtype=float)
