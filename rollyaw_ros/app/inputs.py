@@ -19,9 +19,14 @@ Physical bounds (README, topic table):
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING
 
 from ..core.errors import bounded, excerpt
 from .frames import roll_pitch_yaw, to_enu  # noqa: F401 - roll_pitch_yaw re-exported
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 MAX_AMPLITUDE_M = 30.0          # a 60 m wave height: twice the highest wave reliably measured at sea (~26-29 m)
 CALM_AMPLITUDE_M = 1e-6         # m: amplitudes below this are a calm sea (D = 0)
@@ -49,13 +54,39 @@ REJECT_CLASSES = ('frequency_nonfinite', 'frequency_nonpositive', 'frequency_out
 MAX_SPEED_M_S = 30.0            # 58 kn: beyond any displacement ship's speed through the water
 
 
-def is_float(value):
+def is_float(value: object) -> bool:
+    """True for a float or an int that is not a bool (what a Float64 field may hold).
+
+    Parameters
+    ----------
+    value : object
+        A topic value.
+
+    Returns
+    -------
+    bool
+        Whether it is a number to check further.
+    """
     return isinstance(value, float) or (isinstance(value, int) and not isinstance(value, bool))
 
 
-def check_frequency(value, vessel, topic='wave/frequency'):
-    """``(omega, None)`` if ``value`` (rad/s) is a usable wave frequency for ``vessel``, else
-    (None, (class, reason)).
+def check_frequency(value: object, vessel: Vessel,
+                    topic: str = 'wave/frequency') -> tuple[float | None, tuple[str, str] | None]:
+    """``(omega, None)`` if ``value`` (rad/s) is a usable wave frequency for ``vessel``, else (None, (cls, why)).
+
+    Parameters
+    ----------
+    value : object
+        The topic value, rad/s.
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model (its table's frequency range).
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (omega rad/s, None) or (None, (reject class, bounded reason)).
     """
     if not is_float(value) or not math.isfinite(value):
         return None, ('frequency_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
@@ -68,17 +99,48 @@ def check_frequency(value, vessel, topic='wave/frequency'):
     return float(value), None
 
 
-def check_amplitude(value, topic='wave/amplitude'):
-    """``(D, None)`` if ``value`` (m) is a usable wave amplitude (D = 0 below :data:`CALM_AMPLITUDE_M`), else
-    (None, (class, reason)).
+def check_amplitude(value: object, topic: str = 'wave/amplitude') -> tuple[float | None, tuple[str, str] | None]:
+    """``(D, None)`` if ``value`` (m) is a usable wave amplitude, else (None, (class, reason)).
+
+    D = 0 below :data:`CALM_AMPLITUDE_M`.
+
+    Parameters
+    ----------
+    value : object
+        The topic value, m.
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (D m, None) or (None, (reject class, bounded reason)).
     """
     return check_wave_height(value, topic, 'amplitude', MAX_AMPLITUDE_M, CALM_AMPLITUDE_M)
 
 
-def check_wave_height(value, topic, name, maximum, calm):
-    """``(h, None)`` for a usable wave height or amplitude ``value`` (m) in [0, ``maximum``], 0 below ``calm``;
-    else (None, (``name``_nonfinite | _negative | _too_large, reason)). Shared by wave/amplitude and
+def check_wave_height(value: object, topic: str, name: str, maximum: float,
+                      calm: float) -> tuple[float | None, tuple[str, str] | None]:
+    """``(h, None)`` for a usable wave height or amplitude ``value`` (m) in [0, ``maximum``], 0 below ``calm``.
+
+    Else (None, (``name``_nonfinite | _negative | _too_large, reason)). Shared by wave/amplitude and
     wave/significant_height.
+
+    Parameters
+    ----------
+    value : object
+        The topic value, m.
+    topic : str
+        The topic's resolved name, for the reason.
+    name : str
+        The reject classes' prefix ('amplitude', 'significant_height').
+    maximum, calm : float
+        The physical maximum and the calm threshold, m.
+
+    Returns
+    -------
+    tuple
+        (h m, None) or (None, (reject class, bounded reason)).
     """
     if not is_float(value) or not math.isfinite(value):
         return None, (f'{name}_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
@@ -90,9 +152,22 @@ def check_wave_height(value, topic, name, maximum, calm):
     return (0.0 if value < calm else float(value)), None
 
 
-def check_speed(value, topic='velocity'):
-    """``(U, None)`` for a usable speed through the water (m/s, forward positive; astern negative), else
-    (None, (class, reason)): finite and at most :data:`MAX_SPEED_M_S` in magnitude.
+def check_speed(value: object, topic: str = 'velocity') -> tuple[float | None, tuple[str, str] | None]:
+    """``(U, None)`` for a usable speed through the water (m/s, forward positive), else (None, (class, reason)).
+
+    Astern is negative; usable: finite and at most :data:`MAX_SPEED_M_S` in magnitude.
+
+    Parameters
+    ----------
+    value : object
+        The speed, m/s.
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (U m/s, None) or (None, (reject class, bounded reason)).
     """
     if not is_float(value) or not math.isfinite(value):
         return None, ('speed_nonfinite', bounded(f'{topic} speed {excerpt(value)} is not finite'))
@@ -102,10 +177,26 @@ def check_speed(value, topic='velocity'):
     return float(value), None
 
 
-def check_wave_direction(value, convention='enu', topic='wave/direction'):
-    """``(direction, None)``: the direction the waves come FROM as an ENU angle (rad, counter-clockwise from
-    east, like the ship's heading in rollyaw/state), wrapped to (-pi, pi], from ``value`` given in
-    ``convention`` ('enu', or 'compass': rad clockwise from north); else (None, (class, reason)).
+def check_wave_direction(value: object, convention: str = 'enu',
+                         topic: str = 'wave/direction') -> tuple[float | None, tuple[str, str] | None]:
+    """``(direction, None)``: the direction the waves come FROM as an ENU angle, else (None, (class, reason)).
+
+    ENU: rad, counter-clockwise from east, like the ship's heading in rollyaw/state, wrapped to (-pi, pi]; from
+    ``value`` given in ``convention`` ('enu', or 'compass': rad clockwise from north).
+
+    Parameters
+    ----------
+    value : object
+        The direction, rad in ``convention``.
+    convention : str
+        'enu' or 'compass'.
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (direction rad ENU, None) or (None, (reject class, bounded reason)).
     """
     if not is_float(value) or not math.isfinite(value):
         return None, ('wave_direction_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
@@ -113,10 +204,32 @@ def check_wave_direction(value, convention='enu', topic='wave/direction'):
     return math.remainder(float(enu), 2.0 * math.pi), None
 
 
-def check_imu(quaternion, orientation_covariance, convention='enu', topic='imu', with_pitch=False):
-    """``((roll, yaw), None)`` in rad, ENU (REP 103), from an IMU orientation (x, y, z, w) and its 9-element
-    row-major covariance given in ``convention`` ('enu' or 'ned', see :mod:`.frames`), or (None, (class, reason)).
-    With ``with_pitch``, ``((roll, yaw, pitch), None)`` (ENU/FLU pitch: positive bow down).
+def check_imu(quaternion: Sequence[float], orientation_covariance: Sequence[float], convention: str = 'enu',
+              topic: str = 'imu',
+              with_pitch: bool = False) -> tuple[tuple[float, ...] | None, tuple[str, str] | None]:
+    """``((roll, yaw), None)`` in rad, ENU (REP 103), from an IMU orientation, or (None, (class, reason)).
+
+    The orientation (x, y, z, w) and its 9-element row-major covariance given in ``convention`` ('enu' or
+    'ned', see :mod:`.frames`). With ``with_pitch``, ``((roll, yaw, pitch), None)`` (ENU/FLU pitch: positive
+    bow down).
+
+    Parameters
+    ----------
+    quaternion : sequence of float
+        (x, y, z, w).
+    orientation_covariance : sequence of float
+        9 elements, row-major, rad^2 (``[0] = -1``: no orientation).
+    convention : str
+        'enu' or 'ned'.
+    topic : str
+        The topic's resolved name, for the reason.
+    with_pitch : bool
+        Also return the pitch.
+
+    Returns
+    -------
+    tuple
+        ((roll, yaw[, pitch]) rad, None) or (None, (reject class, bounded reason)).
     """
     def bad(cls, why):
         return None, (cls, bounded(f'{topic}: {why}'))
@@ -150,31 +263,76 @@ def check_imu(quaternion, orientation_covariance, convention='enu', topic='imu',
 
 
 class InputClock:
-    """Last receive time (s) of each input; ``age`` is inf before the first message."""
+    """Last receive time (s) of each input; ``age`` is inf before the first message.
 
-    def __init__(self, names):
+    Parameters
+    ----------
+    names : iterable of str
+        The inputs.
+    """
+
+    def __init__(self, names: Iterable[str]) -> None:
         self.last = {n: None for n in names}
         self.count = {n: 0 for n in names}
 
-    def seen(self, name, now):
+    def seen(self, name: str, now: float) -> None:
+        """Record a message of ``name`` at ``now``.
+
+        Parameters
+        ----------
+        name : str
+            The input.
+        now : float
+            Receive time, s.
+        """
         self.last[name] = now
         self.count[name] += 1
 
-    def age(self, name, now):
+    def age(self, name: str, now: float) -> float:
+        """Time since the last message of ``name``, s (inf before the first; never negative).
+
+        Parameters
+        ----------
+        name : str
+            The input.
+        now : float
+            The time now, s.
+
+        Returns
+        -------
+        float
+            The age, s.
+        """
         t = self.last[name]
         return math.inf if t is None else max(0.0, now - t)
 
-    def stale(self, name, now, timeout):
+    def stale(self, name: str, now: float, timeout: float) -> bool:
+        """True when ``name`` is older than ``timeout`` (never received: stale).
+
+        Parameters
+        ----------
+        name : str
+            The input.
+        now, timeout : float
+            The time now and the input's timeout, s.
+
+        Returns
+        -------
+        bool
+            Whether it is stale.
+        """
         return self.age(name, now) > timeout
 
 
 class InputCounters:
-    """The node's tallies: rejected inputs per class (cumulative and since the last report, with the last
-    reason), accepted IMU updates, internal faults and filter recoveries with the last one's description.
-    Every stored text is bounded in length (:func:`~rollyaw_ros.core.errors.bounded`).
+    """The node's tallies: rejected inputs, accepted IMU updates, internal faults and filter recoveries.
+
+    Rejected inputs per class (cumulative and since the last report, with the last reason), accepted IMU
+    updates, internal faults and filter recoveries with the last one's description. Every stored text is
+    bounded in length (:func:`~rollyaw_ros.core.errors.bounded`).
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.rejected = dict.fromkeys(REJECT_CLASSES, 0)
         self.recent = {}                 # class -> (count, last reason) since the last clear_recent()
         self.imu_accepted = 0
@@ -183,23 +341,54 @@ class InputCounters:
         self.recoveries = 0
         self.last_recovery = ''
 
-    def reject(self, cls, reason):
+    def reject(self, cls: str, reason: str) -> None:
+        """Count a rejected input of class ``cls`` (one of :data:`REJECT_CLASSES`) with its reason.
+
+        Parameters
+        ----------
+        reason : str
+            One line (bounded here).
+        """
         self.rejected[cls] += 1
         count, _ = self.recent.get(cls, (0, ''))
         self.recent[cls] = (count + 1, bounded(reason))
 
-    def fault(self, where, exc):
-        """Count an internal fault; returns its one-line description."""
+    def fault(self, where: str, exc: BaseException) -> str:
+        """Count an internal fault; returns its one-line description.
+
+        Parameters
+        ----------
+        where : str
+            The callback or step that failed.
+        exc : BaseException
+            The exception.
+
+        Returns
+        -------
+        str
+            The bounded description.
+        """
         self.faults += 1
         self.last_fault = bounded(f'{where}: {type(exc).__name__}: {exc}')
         return self.last_fault
 
-    def recovered(self, why):
-        """Count a filter recovery (a non-finite or failing filter rebuilt); returns its description."""
+    def recovered(self, why: str) -> str:
+        """Count a filter recovery (a non-finite or failing filter rebuilt); returns its description.
+
+        Parameters
+        ----------
+        why : str
+            What happened.
+
+        Returns
+        -------
+        str
+            The bounded description.
+        """
         self.recoveries += 1
         self.last_recovery = bounded(why)
         return self.last_recovery
 
-    def clear_recent(self):
+    def clear_recent(self) -> None:
         """Start a new reporting period (after the inputs status was published)."""
         self.recent = {}
