@@ -56,8 +56,6 @@ APP_ROS_TODO = (
     'rollyaw_ros.app.rollyaw_core',
     'rollyaw_ros.app.runner',
     'rollyaw_ros.app.sea_flow',
-    'rollyaw_ros.app.sea_inputs',
-    'rollyaw_ros.app.sea_source',
     'rollyaw_ros.ros.node',
 )
 

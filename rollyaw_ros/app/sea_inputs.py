@@ -22,6 +22,8 @@ Every check returns ``(value, None)`` or ``(None, (class, reason))`` like :mod:`
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +31,9 @@ from ..core.errors import bounded, excerpt
 from ..core.response_spectra import tabulated_integral
 from ..core.seastate import MAX_SIGNIFICANT_HEIGHT_M, RegularWave, SpectralSea, TabulatedSpectrum
 from .inputs import SEA_REJECT_CLASSES, check_wave_height, is_float  # noqa: F401 - SEA_REJECT_CLASSES re-exported
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
 
 CALM_SIGNIFICANT_HEIGHT_M = 1e-6  # m: below this the sea is calm (Hs = 0)
 MIN_PEAK_PERIOD_S = 1.0           # s: shorter peaks are ripples, not a sea a ship rolls in
@@ -38,14 +43,45 @@ OMEGA_LABEL, DENSITY_LABEL = 'omega_rad_per_s', 'density_m2_s_per_rad'
 SEA_MODES = ('auto', 'regular', 'spectral')
 
 
-def check_significant_height(value, topic='wave/significant_height'):
-    """``(Hs, None)`` for a usable significant wave height (m; 0 below :data:`CALM_SIGNIFICANT_HEIGHT_M`)."""
+def check_significant_height(value: object,
+                             topic: str = 'wave/significant_height') -> tuple[float | None, tuple[str, str] | None]:
+    """``(Hs, None)`` for a usable significant wave height (m; 0 below :data:`CALM_SIGNIFICANT_HEIGHT_M`).
+
+    Parameters
+    ----------
+    value : object
+        The topic value, m.
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (Hs m, None) or (None, (reject class, bounded reason)).
+    """
     return check_wave_height(value, topic, 'significant_height', MAX_SIGNIFICANT_HEIGHT_M, CALM_SIGNIFICANT_HEIGHT_M)
 
 
-def check_peak_period(value, vessel, topic='wave/peak_period'):
-    """``(Tp, None)`` for a usable peak period (s): in [:data:`MIN_PEAK_PERIOD_S`, :data:`MAX_PEAK_PERIOD_S`]
-    and its peak frequency 2 pi / Tp inside the vessel's table (the sea's most energetic part is modelled).
+def check_peak_period(value: object, vessel: Vessel,
+                      topic: str = 'wave/peak_period') -> tuple[float | None, tuple[str, str] | None]:
+    """``(Tp, None)`` for a usable peak period (s), else (None, (class, reason)).
+
+    Usable: in [:data:`MIN_PEAK_PERIOD_S`, :data:`MAX_PEAK_PERIOD_S`] and its peak frequency 2 pi / Tp inside
+    the vessel's table (the sea's most energetic part is modelled).
+
+    Parameters
+    ----------
+    value : object
+        The topic value, s.
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model (its table's frequency range).
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (Tp s, None) or (None, (reject class, bounded reason)).
     """
     if not is_float(value) or not math.isfinite(value):
         return None, ('peak_period_nonfinite', bounded(f'{topic} {excerpt(value)} is not finite'))
@@ -61,7 +97,8 @@ def check_peak_period(value, vessel, topic='wave/peak_period'):
     return float(value), None
 
 
-def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
+def parse_spectrum(data: Sequence[float], labels: Sequence[str], sizes: Sequence[int], vessel: Vessel,
+                   topic: str = 'wave/spectrum') -> tuple[TabulatedSpectrum | None, tuple[str, str] | None]:
     """``(TabulatedSpectrum, None)`` from a ``wave/spectrum`` Float64MultiArray, or (None, (class, reason)).
 
     Layout: ``data`` = N frequencies (rad/s, strictly increasing, > 0), then N densities (m^2 s/rad, >= 0),
@@ -69,6 +106,22 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
     dimensions labelled :data:`OMEGA_LABEL` and :data:`DENSITY_LABEL`, each of size N. The spectrum must
     carry energy inside the vessel's table (m0 of the part inside it > 0) and its significant height 4 sqrt(m0)
     must not exceed :data:`MAX_SIGNIFICANT_HEIGHT_M`, the bound of ``wave/significant_height``.
+
+    Parameters
+    ----------
+    data : sequence of float
+        N frequencies (rad/s), then N densities (m^2 s/rad).
+    labels, sizes : sequence
+        ``layout.dim``'s labels and sizes (empty, or the two dimensions).
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model (its table's frequency range).
+    topic : str
+        The topic's resolved name, for the reason.
+
+    Returns
+    -------
+    tuple
+        (TabulatedSpectrum, None) or (None, (reject class, bounded reason)).
     """
     def bad(cls, why):
         return None, (cls, bounded(f'{topic}: {why}'))
@@ -108,32 +161,77 @@ def parse_spectrum(data, labels, sizes, vessel, topic='wave/spectrum'):
 SEA_TIMEOUTS = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum')
 
 
-def from_params(values):
-    """The :class:`SeaInputs` of a node parameter set (``sea_mode``, ``gamma``, ``sea_pair_timeout``, the
-    ``*_timeout`` of each sea input).
+def from_params(values: Mapping[str, Any]) -> SeaInputs:
+    """The :class:`SeaInputs` of a node parameter set.
+
+    ``sea_mode``, ``gamma``, ``sea_pair_timeout`` (s), the ``*_timeout`` (s) of each sea input.
+
+    Parameters
+    ----------
+    values : mapping
+        The node's parameters.
+
+    Returns
+    -------
+    SeaInputs
+        The sea inputs, empty.
     """
     return SeaInputs(values['sea_mode'], values['gamma'], values['sea_pair_timeout'],
                      {n: values[f'{n}_timeout'] for n in SEA_TIMEOUTS})
 
 
 class Pair:
-    """Two inputs applied together (see the module docstring): ``values`` the applied ones."""
+    """Two inputs applied together (see the module docstring): ``values`` the applied ones.
 
-    def __init__(self, first, second):
+    Parameters
+    ----------
+    first, second : str
+        The two inputs' names.
+    """
+
+    def __init__(self, first: str, second: str) -> None:
         self.names = (first, second)
         self.values = {first: None, second: None}
         self.pending = {}
         self.since = None          # s: when the oldest pending change arrived
 
-    def partner(self, name):
+    def partner(self, name: str) -> str:
+        """The other input of the pair.
+
+        Parameters
+        ----------
+        name : str
+            One input of the pair.
+
+        Returns
+        -------
+        str
+            The other.
+        """
         return self.names[1] if name == self.names[0] else self.names[0]
 
     @property
-    def complete(self):
+    def complete(self) -> bool:
+        """True when both values are known."""
         return None not in self.values.values()
 
-    def offer(self, name, value, t):
-        """A validated message at time ``t`` (s); True when the applied pair changed."""
+    def offer(self, name: str, value: float, t: float) -> bool:
+        """A validated message at time ``t`` (s); True when the applied pair changed.
+
+        Parameters
+        ----------
+        name : str
+            The input.
+        value : float
+            Its validated value, in its unit (rad/s, m, s).
+        t : float
+            Receive time, s.
+
+        Returns
+        -------
+        bool
+            True when the applied pair changed.
+        """
         other = self.partner(name)
         if self.values[name] is None or self.values[other] is None:
             changed = self.values[name] != value
@@ -150,8 +248,21 @@ class Pair:
             self.since = None
         return False
 
-    def poll(self, t, timeout):
-        """Apply a change that waited ``timeout`` s for its partner, alone; True when applied."""
+    def poll(self, t: float, timeout: float) -> bool:
+        """Apply a change that waited ``timeout`` s for its partner, alone; True when applied.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        timeout : float
+            The pair timeout, s.
+
+        Returns
+        -------
+        bool
+            True when a change was applied.
+        """
         if self.pending and t - self.since >= timeout:
             return self._apply()
         return False
@@ -168,9 +279,21 @@ class SeaInputs:
 
     ``timeouts`` {name: s} for 'frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum'
     (freshness in ``auto`` mode); ``gamma`` the JONSWAP peak enhancement; ``pair_timeout`` s.
+
+    Parameters
+    ----------
+    mode : str
+        One of :data:`SEA_MODES`.
+    gamma : float
+        JONSWAP peak enhancement, dimensionless.
+    pair_timeout : float
+        How long a change waits for its partner, s.
+    timeouts : mapping, optional
+        {input name: timeout s}.
     """
 
-    def __init__(self, mode='auto', gamma=3.3, pair_timeout=2.0, timeouts=None):
+    def __init__(self, mode: str = 'auto', gamma: float = 3.3, pair_timeout: float = 2.0,
+                 timeouts: Mapping[str, float] | None = None) -> None:
         self.mode, self.gamma, self.pair_timeout = mode, float(gamma), float(pair_timeout)
         self.timeouts = dict(timeouts or {})
         self.regular = Pair('frequency', 'amplitude')
@@ -179,7 +302,21 @@ class SeaInputs:
         self.last = {}                # name -> time (s) of its last accepted message
         self.source = 'topics'        # where the spectral pair came from (set_spectral's source)
 
-    def configure(self, mode=None, gamma=None, pair_timeout=None, timeouts=None):
+    def configure(self, mode: str | None = None, gamma: float | None = None, pair_timeout: float | None = None,
+                  timeouts: Mapping[str, float] | None = None) -> None:
+        """Change the mode, gamma, pair timeout or input timeouts (None: unchanged).
+
+        Parameters
+        ----------
+        mode : str, optional
+            One of :data:`SEA_MODES`.
+        gamma : float, optional
+            JONSWAP peak enhancement.
+        pair_timeout : float, optional
+            s.
+        timeouts : mapping, optional
+            {input name: timeout s}, merged.
+        """
         if mode is not None:
             self.mode = mode
         if gamma is not None:
@@ -189,9 +326,24 @@ class SeaInputs:
         if timeouts:
             self.timeouts.update(timeouts)
 
-    def offer(self, name, value, t):
-        """A validated message ('frequency', 'amplitude', 'significant_height', 'peak_period' or 'spectrum')
-        at ``t`` s; True when an applied value changed.
+    def offer(self, name: str, value: float | TabulatedSpectrum, t: float) -> bool:
+        """A validated message of ``name`` at ``t`` s; True when an applied value changed.
+
+        ``name`` is 'frequency', 'amplitude', 'significant_height', 'peak_period' or 'spectrum'.
+
+        Parameters
+        ----------
+        name : str
+            The input.
+        value : float or TabulatedSpectrum
+            Its validated value (rad/s, m, s; a spectrum for 'spectrum').
+        t : float
+            Receive time, s.
+
+        Returns
+        -------
+        bool
+            True when an applied value changed.
         """
         self.last[name] = t
         if name == 'spectrum':
@@ -205,8 +357,23 @@ class SeaInputs:
             self.source = 'topics'
         return pair.offer(name, value, t)
 
-    def set_spectral(self, t, hs, tp, gamma=None, source='external'):
-        """A JONSWAP sea (Hs m, Tp s, gamma) from another source, applied at once as a pair (fresh at ``t``)."""
+    def set_spectral(self, t: float, hs: float, tp: float, gamma: float | None = None,
+                     source: str = 'external') -> None:
+        """A JONSWAP sea (Hs m, Tp s, gamma) from another source, applied at once as a pair (fresh at ``t``).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        hs : float
+            Significant wave height, m.
+        tp : float
+            Peak period, s.
+        gamma : float, optional
+            JONSWAP peak enhancement (None: unchanged).
+        source : str
+            Where it came from (shown as :attr:`source`).
+        """
         self.spectral.values.update(significant_height=float(hs), peak_period=float(tp))
         self.spectral.pending, self.spectral.since = {}, None
         if gamma is not None:
@@ -214,22 +381,58 @@ class SeaInputs:
         self.last['significant_height'] = self.last['peak_period'] = t
         self.source = source
 
-    def poll(self, t):
-        """Apply pair changes that waited past ``pair_timeout``; True when any was applied."""
+    def poll(self, t: float) -> bool:
+        """Apply pair changes that waited past ``pair_timeout``; True when any was applied.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            True when any was applied.
+        """
         a = self.regular.poll(t, self.pair_timeout)
         b = self.spectral.poll(t, self.pair_timeout)
         return a or b
 
-    def fresh(self, name, t):
+    def fresh(self, name: str, t: float) -> bool:
+        """True when ``name`` was received within its timeout before ``t``.
+
+        Parameters
+        ----------
+        name : str
+            The input.
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether it is fresh.
+        """
         last = self.last.get(name)
         return last is not None and t - last <= self.timeouts.get(name, math.inf)
 
-    def pending(self):
+    def pending(self) -> tuple[str, ...]:
         """Names of changes waiting for their partner."""
         return tuple(self.regular.pending) + tuple(self.spectral.pending)
 
-    def kind(self, t):
-        """'spectral', 'regular' or None: which sea is used at ``t`` under the mode."""
+    def kind(self, t: float) -> str | None:
+        """'spectral', 'regular' or None: which sea is used at ``t`` under the mode.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        str or None
+            The kind of sea in use.
+        """
         spectral_ok = (self.spectrum is not None and (self.mode == 'spectral' or self.fresh('spectrum', t))) or (
             self.spectral.complete and (self.mode == 'spectral' or (self.fresh('significant_height', t)
                                                                     and self.fresh('peak_period', t))))
@@ -239,8 +442,19 @@ class SeaInputs:
             return 'regular'
         return None
 
-    def sea(self, t):
-        """The sea in use at ``t``: a RegularWave, SpectralSea, TabulatedSpectrum, or None."""
+    def sea(self, t: float) -> RegularWave | SpectralSea | TabulatedSpectrum | None:
+        """The sea in use at ``t``: a RegularWave, SpectralSea, TabulatedSpectrum, or None.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        RegularWave, SpectralSea, TabulatedSpectrum or None
+            The sea state (SI).
+        """
         kind = self.kind(t)
         if kind == 'regular':
             v = self.regular.values

@@ -29,16 +29,37 @@ spectral rules then apply unchanged (equivalent damping, statistics, the exceeda
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from .sea_inputs import check_peak_period, check_significant_height
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..identification import SeaStateEstimate
+    from .sea_inputs import SeaInputs
 
 SEA_STATE_SOURCES = ('topics', 'imu', 'auto')
 TOPIC_PAIRS = (('frequency', 'amplitude'), ('significant_height', 'peak_period'), ('spectrum',))
 IMU_SOURCE = 'imu'
 
 
-def usable(estimate, vessel):
-    """(hs, tp, gamma, None) of a valid estimate the node can run on, else (None, None, None, reason)."""
+def usable(estimate: SeaStateEstimate | None,
+           vessel: Vessel) -> tuple[float | None, float | None, float | None, str | None]:
+    """(hs, tp, gamma, None) of a valid estimate the node can run on, else (None, None, None, reason).
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate or None
+        The IMU estimate.
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The model (the Tp check's table range).
+
+    Returns
+    -------
+    tuple
+        (Hs m, Tp s, gamma or None, None), or (None, None, None, reason).
+    """
     if estimate is None:
         return None, None, None, 'no estimate yet'
     if not estimate.valid:
@@ -53,12 +74,27 @@ def usable(estimate, vessel):
 
 
 class SeaSource:
-    """The ``sea_state_source`` rule (module docstring). ``timeouts`` {wave input name: s}; ``sea_mode`` of
-    :class:`~.sea_inputs.SeaInputs`; ``gamma`` the parameter (for the topics' Hs/Tp); ``hold`` s (sea_window)
-    after which a held estimate is reported stale.
+    """The ``sea_state_source`` rule (module docstring).
+
+    ``timeouts`` {wave input name: s}; ``sea_mode`` of :class:`~.sea_inputs.SeaInputs`; ``gamma`` the
+    parameter (for the topics' Hs/Tp); ``hold`` s (sea_window) after which a held estimate is reported stale.
+
+    Parameters
+    ----------
+    source : str
+        One of :data:`SEA_STATE_SOURCES`.
+    timeouts : mapping, optional
+        {wave input name: timeout s}.
+    sea_mode : str
+        The ``sea_mode`` parameter.
+    gamma : float
+        The ``gamma`` parameter, dimensionless.
+    hold : float
+        Age after which a held estimate is stale, s.
     """
 
-    def __init__(self, source='topics', timeouts=None, sea_mode='auto', gamma=3.3, hold=1200.0):
+    def __init__(self, source: str = 'topics', timeouts: Mapping[str, float] | None = None, sea_mode: str = 'auto',
+                 gamma: float = 3.3, hold: float = 1200.0) -> None:
         self.source, self.sea_mode, self.gamma, self.hold = source, sea_mode, float(gamma), float(hold)
         self.timeouts = dict(timeouts or {})
         self.topic_last = {}          # wave input name -> time (s) of its last accepted topic message
@@ -67,7 +103,23 @@ class SeaSource:
         self.latest_reason = 'no estimate yet'
         self.feeding = False          # the estimate was fed into SeaInputs at the last update
 
-    def configure(self, source=None, timeouts=None, sea_mode=None, gamma=None, hold=None):
+    def configure(self, source: str | None = None, timeouts: Mapping[str, float] | None = None,
+                  sea_mode: str | None = None, gamma: float | None = None, hold: float | None = None) -> None:
+        """Change the rule's settings (None: unchanged).
+
+        Parameters
+        ----------
+        source : str, optional
+            One of :data:`SEA_STATE_SOURCES`.
+        timeouts : mapping, optional
+            {wave input name: timeout s}, merged.
+        sea_mode : str, optional
+            The ``sea_mode`` parameter.
+        gamma : float, optional
+            The ``gamma`` parameter.
+        hold : float, optional
+            s.
+        """
         if source is not None:
             self.source = source
         if timeouts:
@@ -80,16 +132,37 @@ class SeaSource:
             self.hold = float(hold)
 
     # ------------------------------------------------------------------------------------------ inputs
-    def takes_topics(self):
+    def takes_topics(self) -> bool:
         """True when wave/* messages go to SeaInputs (not in ``imu``)."""
         return self.source != IMU_SOURCE
 
-    def seen(self, name, t):
-        """A validated wave/* message ``name`` at ``t`` s (called whatever the source)."""
+    def seen(self, name: str, t: float) -> None:
+        """A validated wave/* message ``name`` at ``t`` s (called whatever the source).
+
+        Parameters
+        ----------
+        name : str
+            The wave input.
+        t : float
+            Receive time, s.
+        """
         self.topic_last[name] = t
 
-    def offer(self, estimate, vessel):
-        """A new :class:`~rollyaw_ros.identification.SeaStateEstimate`; True when it is usable (held)."""
+    def offer(self, estimate: SeaStateEstimate, vessel: Vessel) -> bool:
+        """A new :class:`~rollyaw_ros.identification.SeaStateEstimate`; True when it is usable (held).
+
+        Parameters
+        ----------
+        estimate : SeaStateEstimate
+            The estimate.
+        vessel : rollyaw_ros.core.vessel.Vessel
+            The model (:func:`usable`).
+
+        Returns
+        -------
+        bool
+            True when held.
+        """
         self.latest = estimate
         hs, tp, gamma, why = usable(estimate, vessel)
         self.latest_reason = why or ''
@@ -97,7 +170,7 @@ class SeaSource:
             self.held = (hs, tp, gamma, estimate)
         return why is None
 
-    def forget(self):
+    def forget(self) -> None:
         """Drop every estimate (a new estimator: another vessel or window)."""
         self.latest, self.held, self.latest_reason = None, None, 'no estimate yet'
 
@@ -106,27 +179,85 @@ class SeaSource:
         last = self.topic_last.get(name)
         return last is not None and t - last <= self.timeouts.get(name, math.inf)
 
-    def topics_fresh(self, t):
-        """A complete wave/* input the sea mode uses is fresh at ``t``."""
+    def topics_fresh(self, t: float) -> bool:
+        """A complete wave/* input the sea mode uses is fresh at ``t``.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether one is.
+        """
         pairs = {'regular': TOPIC_PAIRS[:1], 'spectral': TOPIC_PAIRS[1:]}.get(self.sea_mode, TOPIC_PAIRS)
         return any(all(self._fresh(n, t) for n in pair) for pair in pairs)
 
-    def in_use(self, t):
-        """'topics' or 'imu': which source the rule selects at ``t`` (the estimate may not exist yet)."""
+    def in_use(self, t: float) -> str:
+        """'topics' or 'imu': which source the rule selects at ``t`` (the estimate may not exist yet).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        str
+            'topics' or 'imu'.
+        """
         if self.source == 'auto':       # (the estimate is a spectral sea: sea_mode regular keeps the topics)
             return 'topics' if self.sea_mode == 'regular' or self.topics_fresh(t) else IMU_SOURCE
         return self.source
 
-    def held_age(self, t):
-        """Seconds since the window end of the held estimate (inf without one)."""
+    def held_age(self, t: float) -> float:
+        """Seconds since the window end of the held estimate (inf without one).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        float
+            The age, s.
+        """
         return math.inf if self.held is None else t - self.held[3].time_s
 
-    def held_stale(self, t):
+    def held_stale(self, t: float) -> bool:
+        """True when the held estimate is older than ``hold`` (or there is none).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether it is stale.
+        """
         return self.held_age(t) > self.hold
 
-    def apply(self, t, inputs):
+    def apply(self, t: float, inputs: SeaInputs) -> bool:
         """Feed the held estimate into ``inputs`` (a SeaInputs) when the rule selects the IMU; True if fed.
+
         When the topics take over again, the ``gamma`` parameter is restored for their Hs/Tp.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        inputs : SeaInputs
+            The node's sea inputs.
+
+        Returns
+        -------
+        bool
+            True when fed.
         """
         feed = self.in_use(t) == IMU_SOURCE and self.held is not None
         if feed:
@@ -137,8 +268,19 @@ class SeaSource:
         self.feeding = feed
         return feed
 
-    def describe(self, t):
-        """One line: the source in use and the estimate's state (for the model status and the log)."""
+    def describe(self, t: float) -> str:
+        """One line: the source in use and the estimate's state (for the model status and the log).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        str
+            The line (m, s).
+        """
         use = self.in_use(t)
         if use == 'topics':
             return f'sea_state_source {self.source}: wave topics'
