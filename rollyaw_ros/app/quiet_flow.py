@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -41,9 +43,15 @@ QUIESCENCE_FIELDS = ('t_offset_s', 'quiescent_probability', 'quiescent_probabili
 
 
 class ForecastSkill:
-    """The online mean squared errors of the forecast and of zero per horizon bin (module docstring)."""
+    """The online mean squared errors of the forecast and of zero per horizon bin (module docstring).
 
-    def __init__(self, horizon):
+    Parameters
+    ----------
+    horizon : float
+        The longest lag scored, s (``quiescence_horizon``).
+    """
+
+    def __init__(self, horizon: float) -> None:
         self.horizon = float(horizon)
         n = int(math.floor(self.horizon / SKILL_BIN_S + 1e-9))
         self.bins = SKILL_BIN_S * np.arange(1, n + 1)       # bin centres, s
@@ -53,12 +61,30 @@ class ForecastSkill:
         self._kept = deque()                                 # (origin s, grid s (H,), mean rad (H,))
         self._t = None
 
-    def keep(self, t, grid, mean):
-        """Keep the forecast mean (rad) on ``grid`` (s after ``t``) made at ``t`` s, to be scored later."""
+    def keep(self, t: float, grid: np.ndarray, mean: np.ndarray) -> None:
+        """Keep the forecast mean (rad) on ``grid`` (s after ``t``) made at ``t`` s, to be scored later.
+
+        Parameters
+        ----------
+        t : float
+            The forecast's origin, s.
+        grid : numpy.ndarray
+            Lags after ``t``, s.
+        mean : numpy.ndarray
+            The forecast roll mean on ``grid``, rad.
+        """
         self._kept.append((float(t), np.asarray(grid, dtype=float), np.array(mean, dtype=float)))
 
-    def score(self, t, roll):
-        """Score the kept forecasts against ``roll`` (rad) measured at ``t`` s."""
+    def score(self, t: float, roll: float) -> None:
+        """Score the kept forecasts against ``roll`` (rad) measured at ``t`` s.
+
+        Parameters
+        ----------
+        t : float
+            Measurement time, s.
+        roll : float
+            Measured roll, rad (not finite: ignored).
+        """
         if not math.isfinite(roll) or not self.bins.size:
             return
         while self._kept and t - self._kept[0][0] > self.horizon + 0.5 * SKILL_BIN_S:
@@ -77,7 +103,7 @@ class ForecastSkill:
                 self.err_zero[k] += roll * roll
                 self.count[k] += 1.0
 
-    def trustworthy_horizon(self):
+    def trustworthy_horizon(self) -> float:
         """The longest horizon (s) up to which the forecast beats zero in every bin, NaN before enough data."""
         ready = self.count >= SKILL_MIN_COUNT
         if not self.bins.size or not ready[0]:
@@ -88,7 +114,7 @@ class ForecastSkill:
         bad = np.flatnonzero(~good)
         return float(self.bins[bad[0] - 1] if bad.size else self.bins[-1])
 
-    def ratios(self):
+    def ratios(self) -> np.ndarray:
         """RMS error of the forecast over zero's per bin (NaN where a bin has too few scored forecasts)."""
         ok = (self.count >= SKILL_MIN_COUNT) & (self.err_zero > 0)
         out = np.full(self.bins.size, math.nan)
@@ -97,13 +123,20 @@ class ForecastSkill:
 
 
 class QuietFlow:
-    """Quiet-window probabilities of the running filter's forecast at the parameters ``p`` (module docstring)."""
+    """Quiet-window probabilities of the running filter's forecast at the parameters ``p`` (module docstring).
 
-    def __init__(self, p):
+    Parameters
+    ----------
+    p : mapping
+        The node's parameters (``quiescence_roll_limit`` rad; ``quiescence_window``, ``quiescence_horizon``,
+        ``quiescence_period`` s), read at every call.
+    """
+
+    def __init__(self, p: Mapping[str, Any]) -> None:
         self.p = p
         self.configure()
 
-    def configure(self):
+    def configure(self) -> None:
         """(Re)start at the current parameter values (the skill's history is kept when the horizon stays)."""
         p = self.p
         self.grid = GRID_STEP_S * np.arange(int(math.floor(p['quiescence_horizon'] / GRID_STEP_S + 1e-9)) + 1)
@@ -115,15 +148,42 @@ class QuietFlow:
         self.evaluations = 0
         self.last_error = ''
 
-    def due(self, t):
-        """True when an evaluation is due at ``t`` s (``quiescence_period`` 0: never)."""
+    def due(self, t: float) -> bool:
+        """True when an evaluation is due at ``t`` s (``quiescence_period`` 0: never).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether to :meth:`update` now.
+        """
         return self.p['quiescence_period'] > 0 and t >= self._next
 
-    def update(self, t, forecast_covariance, measured=None):
-        """Evaluate at ``t`` s from ``forecast_covariance(horizons) -> (mean, cov)`` (the filter's, advanced to
-        ``t``); ``measured`` (time s, roll rad) the latest IMU roll, which scores the kept forecasts first.
-        Returns the table rows (:data:`QUIESCENCE_FIELDS`) or None if the evaluation failed (the reason in
-        ``last_error``).
+    def update(self, t: float, forecast_covariance: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+               measured: tuple[float, float] | None = None) -> np.ndarray | None:
+        """Evaluate at ``t`` s from ``forecast_covariance(horizons) -> (mean, cov)``, the filter's.
+
+        The filter's, advanced to ``t``; ``measured`` (time s, roll rad) the latest IMU roll, which scores the
+        kept forecasts first. Returns the table rows (:data:`QUIESCENCE_FIELDS`) or None if the evaluation
+        failed (the reason in ``last_error``).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        forecast_covariance : callable
+            Horizons (s, shape (H,)) -> (roll mean rad (H,), covariance rad^2 (H, H)).
+        measured : tuple of float, optional
+            (time s, roll rad) of the latest IMU roll.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            Shape (starts, len(QUIESCENCE_FIELDS)), or None on failure.
         """
         p = self.p
         self._next = t + p['quiescence_period']
@@ -143,31 +203,42 @@ class QuietFlow:
         self.last_error = ''
         return self.rows()
 
-    def clear(self):
+    def clear(self) -> None:
         """No forecast to evaluate (the filter stopped): the probabilities are unknown."""
         self.latest = self.latest_t = None
 
     @property
-    def probability(self):
+    def probability(self) -> float:
         """P(|roll| < limit over the next window), NaN without an evaluation."""
         q = self.latest
         return q.p_quiet_now if q is not None else math.nan
 
     @property
-    def wait_s(self):
+    def wait_s(self) -> float:
         """Expected wait (s) until the first quiet window given one starts within the horizon; NaN if none."""
         q = self.latest
         return q.expected_wait_s if q is not None else math.nan
 
-    def rows(self):
+    def rows(self) -> np.ndarray:
         """The table: one row per window start (:data:`QUIESCENCE_FIELDS`; the last three the same in each)."""
         q = self.latest
         n = q.start_s.size
         return np.column_stack([q.start_s, q.probability, q.standard_error, np.full(n, q.expected_wait_s),
                                 np.full(n, q.p_none), np.full(n, self.skill.trustworthy_horizon())])
 
-    def status(self, t):
-        """The ``quiescence`` :class:`~.status.Status` at ``t`` s."""
+    def status(self, t: float) -> Status:
+        """The ``quiescence`` :class:`~.status.Status` at ``t`` s.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        Status
+            STALE when off or without an evaluation, else OK with the probabilities and waits (rad, s).
+        """
         p = self.p
         values = (('roll_limit_rad', p['quiescence_roll_limit']), ('window_s', p['quiescence_window']),
                   ('horizon_s', p['quiescence_horizon']))

@@ -12,11 +12,17 @@ per spectral sea: ``guidance_period`` is set to 0 otherwise); every other decisi
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..core.angles import wrap_angle
 from .rollyaw_core import RollYawCore
+
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..io.recording import Event
 
 # The replay summary's rejection counts, per input: the core's reject classes by their prefix.
 # The decision support (issue 25) after the forecasts: the parametric-roll CUSUM over its threshold (the alarm
@@ -27,10 +33,25 @@ REJECTED = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spec
 
 class Replay:
     """The core over events (module docstring); :attr:`estimates` every IMU sea-state estimate taken, in order.
+
     ``on_tick(t, core)`` is called after each tick (an evaluation's probe); ``guidance`` computes the polar table.
+
+    Parameters
+    ----------
+    values : mapping
+        The node's parameters (:func:`~rollyaw_ros.app.parameters.load_params`), in their units.
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The vessel file's vessel.
+    log : callable, optional
+        (level, text) -> None for the core's log lines.
+    on_tick : callable, optional
+        (t s, core) -> None after each tick.
+    guidance : bool
+        Compute the Circ.1228 polar table (else ``guidance_period`` is set to 0).
     """
 
-    def __init__(self, values, vessel, log=None, on_tick=None, guidance=False):
+    def __init__(self, values: Mapping[str, Any], vessel: Vessel, log: Callable[[str, str], None] | None = None,
+                 on_tick: Callable[[float, RollYawCore], None] | None = None, guidance: bool = False) -> None:
         if not guidance:               # the polar table (7 s of inline work per sea) feeds no replay output
             values = dict(values, guidance_period=0.0)
         self.core = RollYawCore(values, vessel, worker='inline')
@@ -61,12 +82,31 @@ class Replay:
             self._tick(self.next_tick)
             self.next_tick += self.period
 
-    def run(self, events, horizons, every=0.0, after=-math.inf):
-        """Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,
+    def run(self, events: Iterable[Event], horizons: Sequence[float], every: float = 0.0,
+            after: float = -math.inf) -> list[list[float]]:
+        """The rows of the run: the state, the forecasts and the decision support at each usable IMU event.
+
+        Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,
         then the decision support of :data:`WATCH_COLUMNS`, then roll_true, yaw_true) at each usable IMU event
         once the filter runs; yaw is the full heading.
         ``every`` > 0 (s): rows only at the first IMU event at or after each multiple of it, from ``after`` s
         (an evaluation's forecast origins; every event is processed the same either way).
+
+        Parameters
+        ----------
+        events : iterable of Event
+            The recorded events (:mod:`rollyaw_ros.io.recording`), processed in time order.
+        horizons : sequence of float
+            Forecast horizons, s.
+        every : float
+            Row spacing, s (0: a row at every usable IMU event).
+        after : float
+            The first row's earliest time, s.
+
+        Returns
+        -------
+        list of list of float
+            The rows (s, rad; the columns of :func:`columns`, then roll_true, yaw_true rad).
         """
         horizons = np.asarray(horizons, dtype=float)
         core = self.core
@@ -104,32 +144,57 @@ class Replay:
         return out
 
     @property
-    def rejected(self):
+    def rejected(self) -> dict[str, int]:
         """{input: rejected messages} (imu_invalid: bad orientations, out-of-bounds ones included)."""
         counts = self.core.counters.rejected
         out = {name: sum(n for cls, n in counts.items() if cls.startswith(name + '_')) for name in REJECTED[:-1]}
         out['imu_invalid'] = counts['imu_invalid'] + counts['imu_out_of_bounds']
         return out
 
-    def summary(self):
+    def summary(self) -> dict[str, int]:
+        """Counts of the run: IMU updates accepted and gated, inflations, resets, recoveries, rejections."""
         run, c = self.core.runner, self.core.counters
         return {'accepted': c.imu_accepted, 'gated': c.rejected['imu_gated'], 'inflations': run.inflations,
                 'lockout_resets': run.lockouts, 'resets': run.resets, 'recoveries': c.recoveries,
                 **{f'rejected_{k}': v for k, v in self.rejected.items()}}
 
-    def close(self):
+    def close(self) -> None:
+        """Shut the core down (its workers)."""
         self.core.shutdown()
 
 
-def watch_values(core):
-    """The :data:`WATCH_COLUMNS` of the core now: the parametric-roll indicator (NaN without a pitch) and
-    alarm (0/1), the quiet-window probability and expected wait (s) of the last evaluation (NaN before one).
+def watch_values(core: RollYawCore) -> list[float]:
+    """The :data:`WATCH_COLUMNS` of the core now.
+
+    The parametric-roll indicator (NaN without a pitch) and alarm (0/1), the quiet-window probability and
+    expected wait (s) of the last evaluation (NaN before one).
+
+    Parameters
+    ----------
+    core : RollYawCore
+        The application core.
+
+    Returns
+    -------
+    list of float
+        The four values.
     """
     return [core.parametric.indicator(), float(core.parametric.alarm), core.quiet.probability, core.quiet.wait_s]
 
 
-def columns(horizons):
-    """The CSV columns of :meth:`Replay.run`'s rows without the truth (their units in their names)."""
+def columns(horizons: Iterable[float]) -> list[str]:
+    """The CSV columns of :meth:`Replay.run`'s rows without the truth (their units in their names).
+
+    Parameters
+    ----------
+    horizons : iterable of float
+        Forecast horizons, s.
+
+    Returns
+    -------
+    list of str
+        The column names.
+    """
     names = ['t_s', 'roll_rad', 'roll_std_rad', 'yaw_rad', 'yaw_std_rad']
     for h in horizons:
         tag = f'{h:g}'.replace('.', 'p')
@@ -137,9 +202,22 @@ def columns(horizons):
     return names + list(WATCH_COLUMNS)
 
 
-def score(rows, horizons):
-    """RMS errors (rad) of the estimates and of each forecast against the truth columns (forecast made at t
-    scored against the truth at t + H, matched by time to 1 ms); None without truth.
+def score(rows: Sequence[Sequence[float]], horizons: Sequence[float]) -> dict[str, float] | None:
+    """RMS errors (rad) of the estimates and of each forecast against the truth columns; None without truth.
+
+    A forecast made at t is scored against the truth at t + H, matched by time to 1 ms.
+
+    Parameters
+    ----------
+    rows : sequence of sequence of float
+        :meth:`Replay.run`'s rows.
+    horizons : sequence of float
+        Their forecast horizons, s.
+
+    Returns
+    -------
+    dict or None
+        {name_rms_rad: RMS error, rad}; None when the rows have no truth.
     """
     a = np.array(rows, dtype=float)
     if a.size == 0 or np.all(np.isnan(a[:, -2])):
