@@ -10,12 +10,24 @@ therefore applied even when the step that was to apply them failed: the rebuilt 
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..core.errors import InputError
 from ..estimation.estimator import Estimator, config_for
 from ..estimation.motion_filter import checked_sea, rao_frequency, wave_amplitude
 from ..estimation.spectral_filter import NO_VESSEL
+
+if TYPE_CHECKING:
+    from ..core.seastate import MeasuredResponse, RegularWave, SpectralSea, TabulatedSpectrum
+    from ..core.vessel import Vessel
+    from ..estimation.filter_config import GroupFilterConfig, SpectralFilterConfig
+    from ..estimation.group_filter import GroupFilter
+    from ..estimation.motion_filter import FilterState
+    from ..estimation.spectral_filter import SpectralFilter
+    from .inputs import InputCounters
 
 
 def _finite(est):
@@ -29,9 +41,27 @@ class FilterRunner:
     ``model`` is (vessel, case, threshold), ``config`` the configuration of the filter ``kind`` (the
     Estimator's filter, 'spectral' or 'group'; None: its defaults). :attr:`estimator` is None until a sea
     state has been given.
+
+    Parameters
+    ----------
+    counters : InputCounters
+        The node's counters.
+    model : tuple
+        (vessel, case, threshold): the Vessel, the term-selection case (str or None), the threshold (float or
+        None).
+    config : SpectralFilterConfig, GroupFilterConfig or None
+        The configuration of the filter ``kind``.
+    kind : str
+        'spectral' or 'group'.
+
+    Raises
+    ------
+    InputError
+        When ``config`` is not a configuration of the filter ``kind``.
     """
 
-    def __init__(self, counters, model, config, kind='spectral'):
+    def __init__(self, counters: InputCounters, model: tuple[Vessel, str | None, float | None],
+                 config: SpectralFilterConfig | GroupFilterConfig | None, kind: str = 'spectral') -> None:
         self.counters = counters
         self.model = model
         self.kind = kind
@@ -46,21 +76,37 @@ class FilterRunner:
         self.lost_resets = self.lost_lockouts = self.lost_inflations = 0   # of estimators replaced by a recovery
 
     @property
-    def amplitude(self):
+    def amplitude(self) -> float | None:
         """m: the wave amplitude of the sea state (a regular wave's, Hs / 2 of a spectral sea), None before one."""
         return None if self.sea is None else wave_amplitude(self.sea)
 
     @property
-    def config(self):
+    def config(self) -> SpectralFilterConfig | GroupFilterConfig:
         """The configuration of the running filter kind."""
         return self.configs.get(self.kind) or config_for(self.kind)
 
     # ------------------------------------------------------------------------------------------ inputs
-    def set_measured(self, now, response, samples=()):
-        """The data-driven model (issue 23): the spectral filter on a MeasuredResponse, no vessel. Before any
-        filter it starts at the first of ``samples`` ((t, roll, yaw) the response was identified on) and takes
-        them, so its first forecast has seen the whole window; later the filter switches to the new response,
+    def set_measured(self, now: float, response: MeasuredResponse,
+                     samples: Sequence[tuple[float, float, float]] = ()) -> bool:
+        """The data-driven model (issue 23): the spectral filter on a MeasuredResponse, no vessel.
+
+        Before any filter it starts at the first of ``samples`` ((t, roll, yaw) the response was identified on)
+        and takes them, so its first forecast has seen the whole window; later the filter switches to the new response,
         keeping its state. Only while no sea state has been given (a sea state takes over for good).
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        response : MeasuredResponse
+            The measured response.
+        samples : sequence of (float, float, float)
+            (t s, roll rad, yaw rad) the response was identified on.
+
+        Returns
+        -------
+        bool
+            True when this started the filter.
         """
         if self.estimator is not None and not self.measured:
             return False
@@ -76,9 +122,17 @@ class FilterRunner:
         self._pending['vessel'] = NO_VESSEL
         return False
 
-    def back_to_measured(self, now, response):
-        """From the vessel model back to the data-driven one (the vessel file contradicted by the data): the
-        spectral filter switches keeping its state; the group filter is rebuilt as the spectral one.
+    def back_to_measured(self, now: float, response: MeasuredResponse) -> None:
+        """From the vessel model back to the data-driven one (the vessel file contradicted by the data).
+
+        The spectral filter switches keeping its state; the group filter is rebuilt as the spectral one.
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        response : MeasuredResponse
+            The measured response.
         """
         self.sea, self.omega, self.measured = checked_sea(response), None, True
         if self.estimator is not None and self.estimator.kind == 'spectral':
@@ -90,11 +144,27 @@ class FilterRunner:
         self.estimator = Estimator(None, self.sea, *self.model[1:], self.configs.get('spectral')
                                    or config_for('spectral'), now, kind='spectral')
 
-    def set_sea(self, now, sea=None, vessel=None):
-        """A validated sea state (RegularWave, SpectralSea or TabulatedSpectrum); ``vessel`` the model at this
-        sea state (the equivalent vessel, :mod:`.sea_model`). Applied at the next tick. True when this starts
-        the filter (or hands the data-driven one over to the model: the spectral filter keeps its state, the
-        group filter starts from its prior).
+    def set_sea(self, now: float, sea: RegularWave | SpectralSea | TabulatedSpectrum | None = None,
+                vessel: Vessel | None = None) -> bool:
+        """A validated sea state; ``vessel`` the model at this sea state. Applied at the next tick.
+
+        The sea (RegularWave, SpectralSea or TabulatedSpectrum); ``vessel`` the model at this sea state (the
+        equivalent vessel, :mod:`.sea_model`). True when this starts the filter (or hands the data-driven one
+        over to the model: the spectral filter keeps its state, the group filter starts from its prior).
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        sea : RegularWave, SpectralSea or TabulatedSpectrum, optional
+            The sea state (None: unchanged).
+        vessel : rollyaw_ros.core.vessel.Vessel, optional
+            The model at it (None: unchanged).
+
+        Returns
+        -------
+        bool
+            True when this started the filter or handed the data-driven one over.
         """
         if self.measured and sea is not None:
             self.measured = False
@@ -118,61 +188,145 @@ class FilterRunner:
             return True
         return False
 
-    def set_model(self, now, vessel, case, threshold):
-        """A new vessel and/or term selection, applied at once (the filter keeps its state)."""
+    def set_model(self, now: float, vessel: Vessel, case: str | None, threshold: float | None) -> None:
+        """A new vessel and/or term selection, applied at once (the filter keeps its state).
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        vessel : rollyaw_ros.core.vessel.Vessel
+            The model.
+        case : str or None
+            The term-selection case.
+        threshold : float or None
+            The classification threshold (with ``case`` None).
+        """
         self.model = (vessel, case, threshold)
         if self.estimator is not None and not self.measured:
             self._pending.update(vessel=vessel, case=case, threshold=threshold)
             self.tick(now)
 
-    def set_kind(self, now, kind):
-        """Another filter model ('spectral' or 'group'): it starts from its prior at the current sea state."""
+    def set_kind(self, now: float, kind: str) -> None:
+        """Another filter model ('spectral' or 'group'): it starts from its prior at the current sea state.
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        kind : str
+            'spectral' or 'group'.
+        """
         if kind != self.kind:
             self.kind = kind
             if self.estimator is not None and not self.measured:
                 self._rebuild(now)
 
-    def reconfigure(self, config):
-        """New settings of one filter kind (``config.kind``): applied now if that filter runs (state kept),
-        else kept for when it runs (:meth:`set_kind`).
+    def reconfigure(self, config: SpectralFilterConfig | GroupFilterConfig) -> None:
+        """New settings of one filter kind (``config.kind``): applied now if that filter runs (state kept).
+
+        Else kept for when it runs (:meth:`set_kind`).
+
+        Parameters
+        ----------
+        config : SpectralFilterConfig or GroupFilterConfig
+            The configuration.
         """
         self.configs[config.kind] = config
         if self.estimator is not None and config.kind == self.kind:
             self._guard(lambda: self.estimator.reconfigure(config), self.estimator.t, 'reconfigure')
 
-    def measure(self, now, roll, yaw):
-        """IMU roll and heading (rad, validated): True accepted, False gated, None not used (no filter yet or
-        the update failed and the filter was rebuilt).
+    def measure(self, now: float, roll: float, yaw: float) -> bool | None:
+        """IMU roll and heading (rad, validated): True accepted, False gated, None not used.
+
+        None: no filter yet, or the update failed and the filter was rebuilt.
+
+        Parameters
+        ----------
+        now : float
+            Sample time, s.
+        roll, yaw : float
+            ENU roll and heading, rad.
+
+        Returns
+        -------
+        bool or None
+            True accepted, False gated, None not used.
         """
         if self.estimator is None:
             return None
         return self._guard(lambda: self.estimator.measure(now, roll, yaw), now, 'imu update')
 
     # ------------------------------------------------------------------------------------------ ticks
-    def tick(self, now):
-        """Apply pending changes, predict to ``now`` (s); the filter is finite afterwards."""
+    def tick(self, now: float) -> None:
+        """Apply pending changes, predict to ``now`` (s); the filter is finite afterwards.
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        """
         if self.estimator is None:
             return
         self._guard(lambda: self._step(now), now, 'prediction')
 
-    def state(self, now):
-        """``Estimator.state()``, finite (rebuilt first if it would not be)."""
+    def state(self, now: float) -> FilterState:
+        """``Estimator.state()``, finite (rebuilt first if it would not be).
+
+        Parameters
+        ----------
+        now : float
+            The time now, s (of a recovery).
+
+        Returns
+        -------
+        FilterState
+            The filter's state (rad, rad/s; covariances rad^2, rad^2/s^2).
+        """
         out = self._guard(self.estimator.state, now, 'state')
         if out is None or not all(np.isfinite(np.asarray(v, dtype=float)).all() for v in out):
             self._recover(now, 'non-finite state output')
             out = self.estimator.state()
         return out
 
-    def forecast(self, now, step, rows):
-        """``Estimator.forecast`` with finite rows (rebuilt first if they would not be)."""
+    def forecast(self, now: float, step: float, rows: int) -> tuple[np.ndarray, ...]:
+        """``Estimator.forecast`` with finite rows (rebuilt first if they would not be).
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        step : float
+            Row spacing, s.
+        rows : int
+            Number of rows.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (roll, roll_var, yaw, yaw_var): rad, rad^2.
+        """
         out = self._guard(lambda: self.estimator.forecast(step, rows), now, 'forecast')
         if out is None or not all(np.isfinite(v).all() for v in out):
             self._recover(now, 'non-finite forecast')
             out = self.estimator.forecast(step, rows)
         return out
 
-    def forecast_at(self, now, horizons):
-        """``Estimator.forecast_at`` (yaw the full heading) with finite values (rebuilt first if they would not be)."""
+    def forecast_at(self, now: float, horizons: np.ndarray) -> tuple[np.ndarray, ...]:
+        """``Estimator.forecast_at`` (yaw the full heading) with finite values (rebuilt first if they would not be).
+
+        Parameters
+        ----------
+        now : float
+            The time now, s.
+        horizons : numpy.ndarray
+            Horizons, s.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (roll, roll_var, yaw, yaw_var): rad, rad^2.
+        """
         out = self._guard(lambda: self.estimator.forecast_at(horizons), now, 'forecast')
         if out is None or not all(np.isfinite(v).all() for v in out):
             self._recover(now, 'non-finite forecast')
@@ -217,26 +371,31 @@ class FilterRunner:
 
     # ------------------------------------------------------------------------------------------ read-only
     @property
-    def filter(self):
+    def filter(self) -> SpectralFilter | GroupFilter:
+        """The running filter."""
         return self.estimator.filter
 
     @property
-    def lockout_after(self):
+    def lockout_after(self) -> int:
         """Gated IMU updates in a row that restart the running filter from its prior."""
         return self.estimator.lockout_after
 
     @property
-    def last_nis(self):
+    def last_nis(self) -> float:
+        """The last IMU update's normalized innovation squared, dimensionless."""
         return self.estimator.last_nis
 
     @property
-    def resets(self):
+    def resets(self) -> int:
+        """Filter resets, over every estimator of the run."""
         return self.lost_resets + (self.estimator.resets if self.estimator else 0)
 
     @property
-    def inflations(self):
+    def inflations(self) -> int:
+        """Covariance inflations, over every estimator of the run."""
         return self.lost_inflations + (self.estimator.inflations if self.estimator else 0)
 
     @property
-    def lockouts(self):
+    def lockouts(self) -> int:
+        """Lock-out restarts, over every estimator of the run."""
         return self.lost_lockouts + (self.estimator.lockouts if self.estimator else 0)
