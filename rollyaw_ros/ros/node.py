@@ -10,6 +10,8 @@ from __future__ import annotations
 import functools
 import os
 import sys
+from collections.abc import Callable
+from typing import Any
 
 # The node's matrices are 4x4 to 14x14: BLAS threads gain nothing there and, competing with DDS threads
 # and other nodes for the cores, made each matrix exponential 10x to 100x slower in measurements. Set before
@@ -24,6 +26,7 @@ from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.timer import Timer  # noqa: E402 - annotations (already loaded by rclpy.node)
 from std_msgs.msg import Bool  # noqa: E402
 
 from ..app import parameters as P  # noqa: E402
@@ -43,7 +46,7 @@ class ConfigError(RuntimeError):
     """The node's startup parameters are invalid (the message gives every reason)."""
 
 
-def guarded(where):
+def guarded(where: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Decorator for a callback: any exception is counted and logged as an internal fault in ``where``
     instead of reaching the executor, which would stop the node.
     """
@@ -63,7 +66,7 @@ def guarded(where):
 class RollYawNode(Node):
     """The rollyaw_node. Keyword arguments go to :class:`rclpy.node.Node` (context, parameter_overrides...)."""
 
-    def __init__(self, node_name=NODE_NAME, **kwargs):
+    def __init__(self, node_name: str = NODE_NAME, **kwargs: Any) -> None:
         super().__init__(node_name, **kwargs)
         values = parameter_descriptors.declare(self)
         reasons, vessel = P.check(values)
@@ -99,12 +102,12 @@ class RollYawNode(Node):
                                                   qos_overriding_options=opts())
         self.topics = {name: sub.topic_name for name, sub in subs.items()}   # resolved (remapped) names
 
-    def now(self):
+    def now(self) -> float:
         """The node's clock in s (sim time with use_sim_time)."""
         return self.get_clock().now().nanoseconds * 1e-9
 
     @property
-    def update_timer(self):
+    def update_timer(self) -> Timer | None:
         """The timer that ticks the core (update_rate), or None."""
         return self._my_timers.get('update_rate')
 
@@ -231,12 +234,13 @@ class RollYawNode(Node):
             self._configure_timers(changed & set(TIMERS))
         self._flush()
 
-    def destroy_node(self):
+    def destroy_node(self) -> None:
+        """Shut the core's workers down, then destroy the node."""
         self.core.shutdown()
         return super().destroy_node()
 
 
-def main(args=None):
+def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run rollyaw_ros rollyaw_node [--ros-args ...]``; returns the exit code."""
     return run(RollYawNode, NODE_NAME, startup_errors=(ConfigError,), args=args)
 
