@@ -53,7 +53,6 @@ ADDED_ON_MAIN = {
 APP_ROS_TODO = (
     'rollyaw_ros.ros.node',     # type hints only: numpydoc would take it past test_replay's 260-line limit
     'rollyaw_ros.app.rollyaw_core',
-    'rollyaw_ros.app.sea_flow',
 )
 
 # estimation/ and identification/, the same way.

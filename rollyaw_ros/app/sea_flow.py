@@ -14,12 +14,22 @@ resonance) is the core's. Every input it is given has passed its check (:mod:`.i
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping, Set
+from typing import TYPE_CHECKING, Any
 
 from ..core.seastate import RegularWave, SpectralSea
 from .sea_estimate_worker import EstimateWorker
 from .sea_inputs import SEA_TIMEOUTS, from_params
 from .sea_model import REST, SeaModel
 from .sea_source import SeaSource
+
+if TYPE_CHECKING:
+    from ..core.seastate import TabulatedSpectrum
+    from ..core.vessel import Vessel
+    from ..identification import SeaStateEstimate
+    from .inputs import InputClock
+    from .sea_model import SeaResult
+    from .workers import ThreadWorker
 
 SEA_PARAMETERS = {'sea_mode', 'gamma', 'sea_pair_timeout', *(f'{n}_timeout' for n in SEA_TIMEOUTS)}
 MODEL_PARAMETERS = {'exceedance_duration', 'roll_limit_angle', 'vessel', 'gamma', 'sea_mode'}  # a new SeaModel
@@ -38,9 +48,19 @@ class SeaFlow:
     ``worker`` is the class that runs heavy work (:mod:`.workers`). :attr:`result` is the
     :class:`~.sea_model.SeaResult` in use (None before the first sea state); ``source.latest`` the latest
     IMU estimate, valid or not (:mod:`.sea_source`).
+
+    Parameters
+    ----------
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The vessel file's vessel.
+    p : mapping
+        The node's parameters, in their units.
+    worker : callable
+        Thread name -> the worker of the heavy work (:class:`~.workers.ThreadWorker` or
+        :class:`~.workers.InlineWorker`).
     """
 
-    def __init__(self, vessel, p, worker):
+    def __init__(self, vessel: Vessel, p: Mapping[str, Any], worker: Callable[[str], ThreadWorker]) -> None:
         self.vessel, self.p, self._worker_class = vessel, p, worker
         self.model_vessel = vessel     # the model at the sea: the vessel file's, or its self-calibration
         self.inputs = from_params(p)
@@ -57,22 +77,59 @@ class SeaFlow:
                         self._worker_class)
 
     # ------------------------------------------------------------------------------------------ inputs
-    def offer(self, name, value, t):
-        """A validated wave input (``name`` one of :data:`~.sea_inputs.SEA_TIMEOUTS`) at ``t`` s; the sea result to
-        use now (a regular wave), or None.
+    def offer(self, name: str, value: float | TabulatedSpectrum, t: float) -> SeaResult | None:
+        """A validated wave input at ``t`` s; the sea result to use now (a regular wave), or None.
+
+        ``name`` one of :data:`~.sea_inputs.SEA_TIMEOUTS`.
+
+        Parameters
+        ----------
+        name : str
+            The wave input.
+        value : float or TabulatedSpectrum
+            Its validated value (rad/s, m, s; a spectrum for 'spectrum').
+        t : float
+            Receive time, s.
+
+        Returns
+        -------
+        SeaResult or None
+            A regular wave's result to use now.
         """
         self.source.seen(name, t)
         if self.source.takes_topics():          # sea_state_source imu: checked and counted, not used
             self.inputs.offer(name, value, t)
         return self.update(t)
 
-    def add_imu(self, t, roll, yaw):
-        """A validated IMU sample (ENU roll and heading, rad) for the sea-state estimator (O(1))."""
+    def add_imu(self, t: float, roll: float, yaw: float) -> None:
+        """A validated IMU sample (ENU roll and heading, rad) for the sea-state estimator (O(1)).
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll, yaw : float
+            ENU roll and heading, rad.
+        """
         self.estimates.add(t, roll, yaw)
 
-    def update(self, t, force=False):
-        """Apply what the sea inputs say at ``t``: a regular wave's result is returned at once (harmonic
-        linearization, cached); a spectral sea goes to the model's worker (its result comes from :meth:`poll`).
+    def update(self, t: float, force: bool = False) -> SeaResult | None:
+        """Apply what the sea inputs say at ``t``: a regular wave's result now, a spectral sea to the worker.
+
+        A regular wave's result is returned at once (harmonic linearization, cached); a spectral sea goes to
+        the model's worker (its result comes from :meth:`poll`).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        force : bool
+            Recompute even when the sea is unchanged.
+
+        Returns
+        -------
+        SeaResult or None
+            A regular wave's result to use now.
         """
         self.source.apply(t, self.inputs)       # the IMU estimate, while sea_state_source selects it
         self.inputs.poll(t)
@@ -91,9 +148,17 @@ class SeaFlow:
                 self.model.submit(sea, self.underway)
         return None
 
-    def set_underway(self, speed, beta):
-        """The ship's speed (m/s) and relative heading beta (rad) the spectral statistics are computed at,
-        quantized (0.25 m/s, 5 deg) so that a wandering heading does not resubmit them at every tick.
+    def set_underway(self, speed: float, beta: float) -> None:
+        """The ship's speed (m/s) and relative heading beta (rad) the spectral statistics are computed at.
+
+        Quantized (0.25 m/s, 5 deg) so that a wandering heading does not resubmit them at every tick.
+
+        Parameters
+        ----------
+        speed : float
+            Speed through the water, m/s.
+        beta : float
+            Relative wave heading, rad.
         """
         if speed <= 0.0 and abs(math.remainder(beta - 0.5 * math.pi, 2 * math.pi)) < 1e-12:
             self.underway = REST
@@ -101,10 +166,26 @@ class SeaFlow:
         step = math.radians(5.0)
         self.underway = (round(max(speed, 0.0) * 4.0) / 4.0, round(beta / step) * step % (2.0 * math.pi))
 
-    def poll(self, t):
-        """At a tick: ``(estimate, results, error)`` -- a finished IMU estimate (or None; the next is started
-        when due), the sea results to use in order (a regular wave the estimate selected, a finished spectral
-        sea), and a model failure not reported before ('' if none).
+    def poll(self, t: float) -> tuple[SeaStateEstimate | None, list[SeaResult], str]:
+        """At a tick: ``(estimate, results, error)`` of the estimator and the model's worker.
+
+        A finished IMU estimate (or None; the next is started when due), the sea results to use in order (a
+        regular wave the estimate selected, a finished spectral sea), and a model failure not reported before
+        ('' if none).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        estimate : SeaStateEstimate or None
+            A finished IMU estimate.
+        results : list of SeaResult
+            The sea results to use, in order.
+        error : str
+            A model failure not reported before ('' if none).
         """
         results = []
         estimate = self.estimates.poll()
@@ -124,16 +205,49 @@ class SeaFlow:
         self._error_reported = error
         return estimate, results, new_error
 
-    def estimate_in_use(self, estimate, t):
-        """True when the filter runs on ``estimate`` (the held one, while the rule selects the IMU)."""
+    def estimate_in_use(self, estimate: SeaStateEstimate, t: float) -> bool:
+        """True when the filter runs on ``estimate`` (the held one, while the rule selects the IMU).
+
+        Parameters
+        ----------
+        estimate : SeaStateEstimate
+            An IMU estimate.
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether it is in use.
+        """
         held = self.source.held
         return self.source.in_use(t) == 'imu' and held is not None and held[3] is estimate
 
     # ------------------------------------------------------------------------------------------ changes
-    def configure(self, changed, p, vessel, t):
-        """Runtime parameter changes ``changed`` (names) at ``t`` s with the new values ``p`` and the active
-        ``vessel``; returns (a sea result to use now, a regular wave after a forced update, or None; whether the
-        IMU estimator restarted).
+    def configure(self, changed: Set[str], p: Mapping[str, Any], vessel: Vessel,
+                  t: float) -> tuple[SeaResult | None, bool]:
+        """Runtime parameter changes ``changed`` (names) at ``t`` s with the new values ``p`` and the vessel.
+
+        ``vessel`` the active one; returns (a sea result to use now, a regular wave after a forced update, or
+        None; whether the IMU estimator restarted).
+
+        Parameters
+        ----------
+        changed : set of str
+            The names of the parameters that changed.
+        p : mapping
+            The new parameter values, in their units.
+        vessel : rollyaw_ros.core.vessel.Vessel
+            The active vessel file's vessel.
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        result : SeaResult or None
+            A regular wave's result to use now.
+        restarted : bool
+            Whether the IMU estimator restarted.
         """
         if vessel is not self.vessel:
             self.model_vessel = vessel
@@ -157,9 +271,22 @@ class SeaFlow:
             result = self.update(t, force=True)
         return result, restarted
 
-    def set_model_vessel(self, vessel, t):
-        """The model at the sea becomes ``vessel`` (a self-calibration of the vessel file's; the IMU estimator
-        keeps the file's vessel); returns a sea result to use now (a regular wave) or None.
+    def set_model_vessel(self, vessel: Vessel, t: float) -> SeaResult | None:
+        """The model at the sea becomes ``vessel``; returns a sea result to use now (a regular wave) or None.
+
+        ``vessel`` is a self-calibration of the vessel file's; the IMU estimator keeps the file's vessel.
+
+        Parameters
+        ----------
+        vessel : rollyaw_ros.core.vessel.Vessel
+            The model.
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        SeaResult or None
+            A regular wave's result to use now.
         """
         self.model_vessel = vessel
         self.model.shutdown()
@@ -167,17 +294,31 @@ class SeaFlow:
         self._requested = None
         return self.update(t, force=True)
 
-    def working(self):
+    def working(self) -> bool:
         """A heavy job (a spectral sea's model, an estimate) is still being computed."""
         return self.model.working() or self.estimates.busy()
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the model's and the estimator's workers."""
         self.model.shutdown()
         self.estimates.shutdown()
 
     # ------------------------------------------------------------------------------------------ reports
-    def stale(self, t, clock):
-        """The inputs of the sea in use are past their timeouts (``clock`` the core's InputClock)."""
+    def stale(self, t: float, clock: InputClock) -> bool:
+        """The inputs of the sea in use are past their timeouts (``clock`` the core's InputClock).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        clock : InputClock
+            The core's input clock.
+
+        Returns
+        -------
+        bool
+            Whether they are stale.
+        """
         p, result = self.p, self.result
         if result is not None and result.spectral:
             if isinstance(result.sea, SpectralSea):
@@ -187,8 +328,19 @@ class SeaFlow:
         return clock.stale('frequency', t, p['frequency_timeout']) or clock.stale('amplitude', t,
                                                                                    p['amplitude_timeout'])
 
-    def input_roles(self, t):
-        """{input: (required, used, what its absence means)} under the sea mode at ``t``."""
+    def input_roles(self, t: float) -> dict[str, tuple[bool, bool, str]]:
+        """{input: (required, used, what its absence means)} under the sea mode at ``t``.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        dict
+            {input name: (required, used, absence text)}.
+        """
         mode, source = self.p['sea_mode'], self.p['sea_state_source']
         topics = source == 'topics' or source == 'auto' and mode == 'regular'   # (auto: the estimate is spectral)
         used = self.source.takes_topics()       # imu: the wave topics are not used; auto: optional
