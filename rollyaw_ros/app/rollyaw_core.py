@@ -24,7 +24,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -61,6 +63,12 @@ from .self_calibration import evidence, replaces
 from .vessel_loader import SYNC_WAIT_S, VesselLoader
 from .workers import WORKERS
 
+if TYPE_CHECKING:
+    from ..core.vessel import Vessel
+    from ..estimation.estimator import Estimator
+    from ..estimation.motion_filter import FilterState
+    from .sea_model import SeaResult
+
 THROTTLE_S = 2.0           # s: a repeated log line (per key) at most this often, with the count suppressed
 FORECAST_FIELDS = ('t_offset_s', 'roll_rad', 'roll_var_rad2', 'yaw_rad', 'yaw_var_rad2')
 MODEL_PARAMETERS = {'vessel', 'case', 'threshold'}
@@ -70,34 +78,73 @@ RESONANCE_PARAMETERS = MODEL_PARAMETERS | {'resonance_band', 'roll_warning_angle
 
 @dataclass(frozen=True)
 class Output:
-    """Something to publish or do: ``topic`` 'rao' (a row of :data:`rollyaw_ros.ros.convert.RAO_FIELDS`),
+    """Something to publish or do (one of the core's outputs, :meth:`RollYawCore.drain`).
+
+    ``topic`` 'rao' (a row of :data:`rollyaw_ros.ros.convert.RAO_FIELDS`),
     'sea_statistics', 'sea_state_estimate' and 'quiescence' (table rows), 'resonance' and 'parametric_roll'
     (bool: the latched alarms), 'log' ((level, text), level 'debug' ... 'error'), 'set_parameter' ((name,
     value): the core asks for a parameter to be set back); ``t`` a stamp of its own in s (the estimate's window
     end, the quiet windows' forecast origin), else None: stamped when published.
+
+    Attributes
+    ----------
+    topic : str
+        What it is (above).
+    value : object
+        Its content (a row in the units of its field names, a bool, (level, text), (name, value)).
+    t : float or None
+        Its own stamp, s (None: stamped when published).
     """
 
     topic: str
     value: object
-    t: float = None
+    t: float | None = None
 
 
-def encounter_angle(heading, wave_from):
-    """Circ.1228's encounter angle alpha in [0, 2 pi) (rad): 0 head sea, pi/2 waves from starboard, pi following,
-    from the ship's ENU heading and the ENU direction the waves come from (the compass rule of
+def encounter_angle(heading: float, wave_from: float) -> float:
+    """Circ.1228's encounter angle alpha in [0, 2 pi) (rad): 0 head sea, pi/2 waves from starboard, pi following.
+
+    From the ship's ENU heading and the ENU direction the waves come from (the compass rule of
     :func:`rollyaw_ros.core.encounter.encounter_angle_from_compass`).
+
+    Parameters
+    ----------
+    heading : float
+        The ship's ENU heading, rad.
+    wave_from : float
+        The ENU direction the waves come from, rad.
+
+    Returns
+    -------
+    float
+        alpha, rad.
     """
     return float(encounter_angle_from_compass(compass_heading_from_enu_yaw(wave_from),
                                               compass_heading_from_enu_yaw(heading)))
 
 
 class RollYawCore:
-    """The node's decision flow for parameter values ``values`` (checked: :func:`.parameters.check`) and the
-    vessel they name. ``worker`` 'thread' (the node) or 'inline' (replay); ``topics`` {input: resolved topic
-    name} for messages; ``monotonic`` the clock of the log throttle.
+    """The node's decision flow for parameter values ``values`` and the vessel they name.
+
+    ``values`` checked (:func:`.parameters.check`). ``worker`` 'thread' (the node) or 'inline' (replay);
+    ``topics`` {input: resolved topic name} for messages; ``monotonic`` the clock of the log throttle.
+
+    Parameters
+    ----------
+    values : mapping
+        The node's parameters, in their units.
+    vessel : rollyaw_ros.core.vessel.Vessel
+        The vessel file's vessel.
+    worker : str
+        'thread' or 'inline' (:data:`.workers.WORKERS`).
+    topics : mapping, optional
+        {input: resolved topic name} (None: the default names).
+    monotonic : callable
+        The log throttle's clock, s.
     """
 
-    def __init__(self, values, vessel, worker='thread', topics=None, monotonic=time.monotonic):
+    def __init__(self, values: Mapping[str, Any], vessel: Vessel, worker: str = 'thread',
+                 topics: Mapping[str, str] | None = None, monotonic: Callable[[], float] = time.monotonic) -> None:
         self.values = dict(values)
         self.vessel, self.vessel_value = vessel, values['vessel']   # the parameter value it came from
         self.topics = dict(INPUTS, **(topics or {}))
@@ -149,7 +196,7 @@ class RollYawCore:
         self._motion_retry = -math.inf
 
     # ------------------------------------------------------------------------------------------ outputs
-    def drain(self):
+    def drain(self) -> list[Output]:
         """The outputs since the last call, in order."""
         out, self._outbox = self._outbox, []
         return out
@@ -176,16 +223,34 @@ class RollYawCore:
         else:
             self._log('warning', f'rejected {reason}; keeping {keeping}', key=cls)
 
-    def fault(self, where, exc):
-        """Count and log an internal fault of the caller's callback ``where`` (never fatal)."""
+    def fault(self, where: str, exc: BaseException) -> None:
+        """Count and log an internal fault of the caller's callback ``where`` (never fatal).
+
+        Parameters
+        ----------
+        where : str
+            The callback.
+        exc : BaseException
+            What it raised.
+        """
         text = self.counters.fault(where, exc)
         self._log('error', f'internal fault in {text}', key=('fault', where))
 
     # ------------------------------------------------------------------------------------------ inputs
-    def on_wave(self, name, t, value):
-        """A ``wave/*`` message at ``t`` s: ``name`` 'frequency' (rad/s), 'amplitude' (m), 'significant_height'
-        (m), 'peak_period' (s) -- each a float -- or 'spectrum', ``(data, layout labels, layout sizes)`` of the
-        Float64MultiArray. Checked, then applied under the pair rule and ``sea_mode``.
+    def on_wave(self, name: str, t: float, value: object) -> None:
+        """A ``wave/*`` message at ``t`` s, checked, then applied under the pair rule and ``sea_mode``.
+
+        ``name`` 'frequency' (rad/s), 'amplitude' (m), 'significant_height' (m), 'peak_period' (s) -- each a
+        float -- or 'spectrum', ``(data, layout labels, layout sizes)`` of the Float64MultiArray.
+
+        Parameters
+        ----------
+        name : str
+            The wave input.
+        t : float
+            Receive time, s.
+        value : object
+            The message's value (above).
         """
         topic = self.topics[name]
         if name == 'spectrum':
@@ -209,8 +274,18 @@ class RollYawCore:
             self._emit('rao', self.response.rao_row)       # the RAO in use, once per frequency message
         return None
 
-    def on_speed(self, name, t, value):
-        """The speed through the water (m/s, forward positive) from ``name`` 'velocity' or 'odom' at ``t`` s."""
+    def on_speed(self, name: str, t: float, value: object) -> None:
+        """The speed through the water (m/s, forward positive) from ``name`` 'velocity' or 'odom' at ``t`` s.
+
+        Parameters
+        ----------
+        name : str
+            'velocity' or 'odom'.
+        t : float
+            Receive time, s.
+        value : object
+            The speed, m/s.
+        """
         speed, bad = check_speed(value, self.topics[name])
         if bad:
             return self._reject(*bad, keeping='the last good speed')
@@ -218,8 +293,16 @@ class RollYawCore:
         self.speed = speed
         return None
 
-    def on_wave_direction(self, t, value):
-        """The direction the waves come from (rad, ``wave_direction_convention``) at ``t`` s."""
+    def on_wave_direction(self, t: float, value: object) -> None:
+        """The direction the waves come from (rad, ``wave_direction_convention``) at ``t`` s.
+
+        Parameters
+        ----------
+        t : float
+            Receive time, s.
+        value : object
+            The direction, rad.
+        """
         direction, bad = check_wave_direction(value, self.values['wave_direction_convention'],
                                               self.topics['wave_direction'])
         if bad:
@@ -228,9 +311,24 @@ class RollYawCore:
         self.wave_direction = direction
         return None
 
-    def on_imu(self, t, orientation, covariance):
-        """An IMU message at ``t`` s: ``orientation`` (x, y, z, w) in ``imu_convention`` and its 9-element
-        ``orientation_covariance``. True accepted by the filter, False gated, None not used.
+    def on_imu(self, t: float, orientation: Sequence[float], covariance: Sequence[float]) -> bool | None:
+        """An IMU message at ``t`` s; True accepted by the filter, False gated, None not used.
+
+        ``orientation`` (x, y, z, w) in ``imu_convention`` and its 9-element ``orientation_covariance``.
+
+        Parameters
+        ----------
+        t : float
+            Receive time, s.
+        orientation : sequence of float
+            The quaternion (x, y, z, w).
+        covariance : sequence of float
+            Its 9-element row-major covariance, rad^2.
+
+        Returns
+        -------
+        bool or None
+            True accepted, False gated, None not used.
         """
         angles, bad = check_imu(orientation, covariance, self.values['imu_convention'], self.topics['imu'],
                                 with_pitch=True)
@@ -239,8 +337,21 @@ class RollYawCore:
             return None
         return self.on_imu_angles(t, *angles)
 
-    def on_imu_angles(self, t, roll, yaw, pitch=math.nan):
-        """A decoded IMU sample at ``t`` s: ENU roll, heading and pitch (rad; NaN: not measured)."""
+    def on_imu_angles(self, t: float, roll: float, yaw: float, pitch: float = math.nan) -> bool | None:
+        """A decoded IMU sample at ``t`` s: ENU roll, heading and pitch (rad; NaN: not measured).
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll, yaw, pitch : float
+            ENU roll, heading and pitch, rad.
+
+        Returns
+        -------
+        bool or None
+            True accepted by the filter, False gated, None not used.
+        """
         self.input_clock.seen('imu', t)
         if math.isfinite(roll):
             self.last_roll = (t, roll)
@@ -273,11 +384,25 @@ class RollYawCore:
         return accepted
 
     # ------------------------------------------------------------------------------------------ ticks
-    def tick(self, t, outputs=True):
-        """The update timer at ``t`` s: take finished work, apply pending changes, predict. Returns None before
-        the first sea state, else ``(state, forecast)``: the filter's ``Estimator.state()`` tuple and the
-        forecast rows (an array of :data:`FORECAST_FIELDS` columns, ``forecast_step`` apart; reused). Without
-        ``outputs`` (the replay, which reads the state at its IMU rows) neither is computed and None returned.
+    def tick(self, t: float, outputs: bool = True) -> tuple[FilterState, np.ndarray] | None:
+        """The update timer at ``t`` s: take finished work, apply pending changes, predict.
+
+        Returns None before the first sea state, else ``(state, forecast)``: the filter's ``Estimator.state()``
+        tuple and the forecast rows (an array of :data:`FORECAST_FIELDS` columns, ``forecast_step`` apart;
+        reused). Without ``outputs`` (the replay, which reads the state at its IMU rows) neither is computed and
+        None returned.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        outputs : bool
+            Compute the state and the forecast rows.
+
+        Returns
+        -------
+        tuple or None
+            (state, forecast rows: rad, rad^2, s), or None.
         """
         self._poll(t)
         run = self.runner
@@ -297,12 +422,36 @@ class RollYawCore:
             buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = run.forecast(t, self.values['forecast_step'], len(buf))
         return state, buf
 
-    def state(self, t):
-        """The filter's state at ``t`` (``Estimator.state()``: roll, full heading, rates, covariances) or None."""
+    def state(self, t: float) -> FilterState | None:
+        """The filter's state at ``t`` (``Estimator.state()``: roll, full heading, rates, covariances) or None.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        FilterState or None
+            rad, rad/s, rad^2, rad^2/s^2; None before the first sea state.
+        """
         return self.runner.state(t) if self.runner.estimator is not None else None
 
-    def forecast_at(self, t, horizons):
-        """(roll, roll_var, yaw, yaw_var) at ``horizons`` s ahead of ``t`` (yaw the full heading) or None."""
+    def forecast_at(self, t: float, horizons: np.ndarray) -> tuple[np.ndarray, ...] | None:
+        """(roll, roll_var, yaw, yaw_var) at ``horizons`` s ahead of ``t`` (yaw the full heading) or None.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        horizons : numpy.ndarray
+            Horizons, s.
+
+        Returns
+        -------
+        tuple of numpy.ndarray or None
+            rad, rad^2; None before the first sea state.
+        """
         return self.runner.forecast_at(t, horizons) if self.runner.estimator is not None else None
 
     def _poll(self, t):
@@ -386,16 +535,17 @@ class RollYawCore:
             return math.nan
         return math.degrees(compass_heading_from_enu_yaw(self.wave_direction))
 
-    def encounter_angle(self):
+    def encounter_angle(self) -> float | None:
         """Circ.1228's encounter angle alpha (rad) from the filter's heading and wave/direction, or None."""
         heading = self._heading()
         if self.wave_direction is None or heading is None:
             return None
         return encounter_angle(heading, self.wave_direction)
 
-    def working(self):
-        """Heavy work still being computed: a worker thread's job not finished, a vessel file still parsing. A
-        test that steps the node's clock waits for this to end before the next tick (:mod:`.workers`).
+    def working(self) -> bool:
+        """Heavy work still being computed: a worker thread's job not finished, a vessel file still parsing.
+
+        A test that steps the node's clock waits for this to end before the next tick (:mod:`.workers`).
         """
         return self.sea.working() or self.guidance.busy() or (self.loading is not None and not self.loading.done())
 
@@ -432,7 +582,7 @@ class RollYawCore:
         return RegularWave(w, roll / z4 if z4 > 0 else sea.amplitude)
 
     @property
-    def result(self):
+    def result(self) -> SeaResult | None:
         """The :class:`~.sea_model.SeaResult` the filter runs on (None before the first sea state)."""
         return self._result_in_use
 
@@ -482,18 +632,41 @@ class RollYawCore:
             self._emit('resonance', flag)
 
     # ------------------------------------------------------------------------------------------ reports
-    def statuses(self, t):
-        """[(kind, .status.Status)] of the statuses at ``t`` s (:func:`.reports.statuses`)."""
+    def statuses(self, t: float) -> list[tuple[str, st.Status]]:
+        """[(kind, .status.Status)] of the statuses at ``t`` s (:func:`.reports.statuses`).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        list of (str, Status)
+            One per kind.
+        """
         return reports.statuses(self, t)
 
-    def summary(self, t):
-        """The one-line INFO summary of the current state (:func:`.reports.summary`)."""
+    def summary(self, t: float) -> str:
+        """The one-line INFO summary of the current state (:func:`.reports.summary`).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        str
+            One line.
+        """
         return reports.summary(self, t)
 
     # ------------------------------------------------------------------------------------------ underway
-    def underway_state(self):
-        """(speed m/s, relative heading beta rad) the model takes: 0 without a speed (and astern, which is not
-        modelled), beam seas (pi/2) without wave/direction.
+    def underway_state(self) -> tuple[float, float]:
+        """(speed m/s, relative heading beta rad) the model takes.
+
+        0 without a speed (and astern, which is not modelled), beam seas (pi/2) without wave/direction.
         """
         alpha = self.encounter_angle()
         speed = self.speed if self.speed is not None and self.speed > 0 else 0.0
@@ -518,10 +691,22 @@ class RollYawCore:
                              f'{est.stability_message}')
 
     # ------------------------------------------------------------------------------------------ parameters
-    def validate(self, changes):
-        """The reason ('' if none) why setting ``changes`` ({name: value}) is refused: the whole new set must be
-        valid. A new vessel file is parsed in the loader thread; one parsed within SYNC_WAIT_S is checked now,
-        a slower one finishes at a later tick (applied, or set back with an Output and reported).
+    def validate(self, changes: Mapping[str, Any]) -> str:
+        """The reason ('' if none) why setting ``changes`` ({name: value}) is refused.
+
+        The whole new set must be valid. A new vessel file is parsed in the loader thread; one parsed within
+        SYNC_WAIT_S is checked now, a slower one finishes at a later tick (applied, or set back with an Output
+        and reported).
+
+        Parameters
+        ----------
+        changes : mapping
+            {parameter name: new value}, in the parameters' units.
+
+        Returns
+        -------
+        str
+            The bounded reason, '' when accepted.
         """
         try:
             changes = {k: v for k, v in changes.items() if k in P.BY_NAME}
@@ -549,8 +734,21 @@ class RollYawCore:
         except Exception as exc:  # noqa: BLE001 - refuse rather than fail: the reason goes back to the caller
             return bounded(f'validation failed: {exc}')
 
-    def apply(self, t, changes):
-        """Make accepted ``changes`` ({name: value}) effective at ``t`` s; returns the names that changed."""
+    def apply(self, t: float, changes: Mapping[str, Any]) -> set[str]:
+        """Make accepted ``changes`` ({name: value}) effective at ``t`` s; returns the names that changed.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        changes : mapping
+            {parameter name: new value} (accepted by :meth:`validate`).
+
+        Returns
+        -------
+        set of str
+            The names among ``changes`` that are node parameters.
+        """
         changed = {k for k in changes if k in P.BY_NAME}
         self.values.update({k: changes[k] for k in changed})
         p = self.values
@@ -615,7 +813,7 @@ class RollYawCore:
         self._update_resonance()
 
     @property
-    def model_vessel(self):
+    def model_vessel(self) -> Vessel:
         """The vessel the model runs on: the vessel file's, or its self-calibration."""
         return self.calibration.vessel(self.vessel) if self.calibration is not None else self.vessel
 
@@ -671,11 +869,12 @@ class RollYawCore:
 
     # ------------------------------------------------------------------------------------------ read-only
     @property
-    def estimator(self):
+    def estimator(self) -> Estimator | None:
         """The running :class:`~rollyaw_ros.estimation.estimator.Estimator` (None before the first sea state)."""
         return self.runner.estimator
 
-    def shutdown(self):
+    def shutdown(self) -> None:
+        """Stop the vessel loader and every worker."""
         self.loader.shutdown()
         self.sea.shutdown()
         self.guidance.shutdown()
