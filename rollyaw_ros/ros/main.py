@@ -42,10 +42,14 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterable, Mapping
-from typing import TYPE_CHECKING, Any
 
+# Not typing.TYPE_CHECKING: importing typing (about 4 ms) would lengthen the start-up before the signals are
+# taken; type checkers read this constant the same way.
+TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from collections.abc import Callable, Iterable, Mapping
+    from typing import Any
+
     from rclpy.node import Node
     from rclpy.timer import Timer
 

@@ -10,8 +10,6 @@ from __future__ import annotations
 import functools
 import os
 import sys
-from collections.abc import Callable
-from typing import Any
 
 # The node's matrices are 4x4 to 14x14: BLAS threads gain nothing there and, competing with DDS threads
 # and other nodes for the cores, made each matrix exponential 10x to 100x slower in measurements. Set before
@@ -21,6 +19,9 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 from .main import quiet_startup_signals, run  # noqa: E402 - light; before the heavy imports below
 
 quiet_startup_signals('rollyaw_node')
+
+from collections.abc import Callable  # noqa: E402 - annotations; after the signals are taken
+from typing import Any  # noqa: E402
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from rcl_interfaces.msg import SetParametersResult  # noqa: E402

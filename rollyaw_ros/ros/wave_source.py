@@ -25,7 +25,6 @@ from __future__ import annotations
 import math
 import os
 import sys
-from typing import Any
 
 # The node's matrices are 4x4 to 14x14: BLAS threads gain nothing there and, competing with DDS threads
 # and other nodes for the cores, made each matrix exponential 10x to 100x slower in measurements. Set before
@@ -35,6 +34,8 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 from .main import quiet_startup_signals, run  # noqa: E402 - light; before the heavy imports below
 
 quiet_startup_signals('wave_source')
+
+from typing import Any  # noqa: E402 - annotations; after the signals are taken
 
 import numpy as np  # noqa: E402
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
