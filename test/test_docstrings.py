@@ -51,36 +51,7 @@ ADDED_ON_MAIN = {
 }
 # app/ and ros/, brought into rule 1 module by module (issue 22 item 5): each listed module is skipped until annotated.
 APP_ROS_TODO = (
-    'rollyaw_ros.app.frames',
-    'rollyaw_ros.app.guidance_flow',
-    'rollyaw_ros.app.inputs',
-    'rollyaw_ros.app.log_throttle',
-    'rollyaw_ros.app.measured_sea',
-    'rollyaw_ros.app.parameters',
-    'rollyaw_ros.app.parametric_watch',
-    'rollyaw_ros.app.quiet_flow',
-    'rollyaw_ros.app.replay',
-    'rollyaw_ros.app.reports',
-    'rollyaw_ros.app.resonance',
-    'rollyaw_ros.app.response',
-    'rollyaw_ros.app.rollyaw_core',
-    'rollyaw_ros.app.runner',
-    'rollyaw_ros.app.sea_estimate_worker',
-    'rollyaw_ros.app.sea_flow',
-    'rollyaw_ros.app.sea_inputs',
-    'rollyaw_ros.app.sea_model',
-    'rollyaw_ros.app.sea_source',
-    'rollyaw_ros.app.self_calibration',
-    'rollyaw_ros.app.status',
-    'rollyaw_ros.app.vessel_loader',
-    'rollyaw_ros.app.workers',
-    'rollyaw_ros.ros.convert',
-    'rollyaw_ros.ros.main',
-    'rollyaw_ros.ros.node',
-    'rollyaw_ros.ros.parameter_descriptors',
-    'rollyaw_ros.ros.qos',
-    'rollyaw_ros.ros.tables',
-    'rollyaw_ros.ros.wave_source',
+    'rollyaw_ros.ros.node',     # type hints only: numpydoc would take it past test_replay's 260-line limit
 )
 
 # estimation/ and identification/, the same way.
