@@ -51,7 +51,6 @@ ADDED_ON_MAIN = {
 }
 # app/ and ros/, brought into rule 1 module by module (issue 22 item 5): each listed module is skipped until annotated.
 APP_ROS_TODO = (
-    'rollyaw_ros.ros.node',     # type hints only: numpydoc would take it past test_replay's 260-line limit
 )
 
 # estimation/ and identification/, the same way.

@@ -3,7 +3,7 @@
 Wiring only: parameters, subscriptions, publishers and timers, each callback one call of
 :class:`~rollyaw_ros.app.rollyaw_core.RollYawCore` (the decisions, the same object ``rollyaw replay`` drives),
 the core's outputs turned into messages (:mod:`rollyaw_ros.ros.convert`). Every callback is guarded
-(:func:`guarded`): an unexpected exception is logged and counted, never fatal.
+(:func:`~rollyaw_ros.ros.callbacks.guarded`): an unexpected exception is logged and counted, never fatal.
 """
 from __future__ import annotations
 
@@ -20,7 +20,6 @@ from .main import quiet_startup_signals, run  # noqa: E402 - light; before the h
 
 quiet_startup_signals('rollyaw_node')
 
-from collections.abc import Callable  # noqa: E402 - annotations; after the signals are taken
 from typing import Any  # noqa: E402
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
@@ -37,6 +36,7 @@ from ..app.status import STATUS_KINDS, status_name  # noqa: E402
 from ..core.errors import bounded  # noqa: E402
 from . import convert as rc  # noqa: E402
 from . import parameter_descriptors, qos  # noqa: E402
+from .callbacks import guarded  # noqa: E402
 from .topics import OUTPUTS, SENSOR_INPUTS, TABLES, WAVE_INPUTS  # noqa: E402
 
 NODE_NAME = 'rollyaw_node'
@@ -47,25 +47,21 @@ class ConfigError(RuntimeError):
     """The node's startup parameters are invalid (the message gives every reason)."""
 
 
-def guarded(where: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
-    """Decorator for a callback: any exception is counted and logged as an internal fault in ``where``
-    instead of reaching the executor, which would stop the node.
-    """
-    def wrap(method):
-        @functools.wraps(method)
-        def callback(self, *args):
-            try:
-                return method(self, *args)
-            except Exception as exc:  # noqa: BLE001 - a callback must never take the node down
-                if self.context.ok():       # not shutting down (a signal: publishers and timers going away)
-                    self.core.fault(where, exc)
-                    self._flush()
-        return callback
-    return wrap
-
-
 class RollYawNode(Node):
-    """The rollyaw_node. Keyword arguments go to :class:`rclpy.node.Node` (context, parameter_overrides...)."""
+    """The rollyaw_node.
+
+    Parameters
+    ----------
+    node_name : str
+        The node's name (default ``rollyaw_node``).
+    **kwargs
+        To :class:`rclpy.node.Node` (context, parameter_overrides, namespace, cli_args ...).
+
+    Raises
+    ------
+    ConfigError
+        Invalid startup parameters, or topics that cannot be created (an invalid ``qos_overrides`` value).
+    """
 
     def __init__(self, node_name: str = NODE_NAME, **kwargs: Any) -> None:
         super().__init__(node_name, **kwargs)
@@ -242,7 +238,18 @@ class RollYawNode(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Entry point of ``ros2 run rollyaw_ros rollyaw_node [--ros-args ...]``; returns the exit code."""
+    """Entry point of ``ros2 run rollyaw_ros rollyaw_node [--ros-args ...]``.
+
+    Parameters
+    ----------
+    args : list of str or None
+        Command-line arguments (default ``sys.argv``).
+
+    Returns
+    -------
+    int
+        The exit code: 0 on a clean stop (a signal included), 1 on a startup error.
+    """
     return run(RollYawNode, NODE_NAME, startup_errors=(ConfigError,), args=args)
 
 
