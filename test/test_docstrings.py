@@ -76,10 +76,6 @@ def _exists(dotted):
 
 # Stale references (rule 2) in the packages out of this change's scope: (module, role, target) -> what exists.
 STALE_OUT_OF_SCOPE = {
-    ('rollyaw_ros.estimation.spectral_adaptation', 'meth', '_inflate'):
-        'Adaptation._inflate, from the module docstring',
-    ('rollyaw_ros.estimation.spectral_adaptation', 'meth', 'reset'):
-        'SpectralFilter.reset (the class using this mixin)',
 }
 
 ROLE = re.compile(r':(func|class|mod|meth|attr|data|exc|obj):`([^`]+)`')
@@ -527,8 +523,6 @@ def test_the_names_the_architecture_doc_quotes_exist():
 # README's layout rows of the packages out of this change's scope that are not true yet: the integrator empties it
 # (main's README already names these modules: after the merge the rows are true and the entries can go).
 LAYOUT_OUT_OF_SCOPE = {
-    'app': 'names calibration.py (now self_calibration.py); measured_sea.py, self_calibration.py not named',
-    'identification': 'measured_response.py not named',
 }
 
 

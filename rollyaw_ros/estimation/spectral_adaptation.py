@@ -8,7 +8,7 @@ A mixin on :class:`~rollyaw_ros.estimation.spectral_filter.SpectralFilter`'s sta
   (min(e^2 / s, nis_clip) - 1), a in [1/adapt_max, adapt_max];
 * component variances V_k: exponential average (``adapt_time``) of the estimated power, the M step of EM;
 * component frequencies: a phase-locked loop on each roll phasor (``frequency_time``) inside its cell;
-* covariance inflation on gate lock-out, each state at most up to its prior variance (:meth:`_inflate`).
+* covariance inflation on gate lock-out, each state at most up to its prior variance (:meth:`Adaptation._inflate`).
 """
 from __future__ import annotations
 
@@ -113,7 +113,9 @@ class Adaptation:
         self._v = np.minimum(np.maximum(v, cfg.variance_floor), cfg.max_roll_std ** 2)
 
     def _prior_diagonal(self):
-        """The variances of the prior (:meth:`reset`) at the current adapted component variances."""
+        """The variances of the prior (:meth:`~rollyaw_ros.estimation.spectral_filter.SpectralFilter.reset`) at
+        the current adapted component variances.
+        """
         c = self._config
         d = np.empty(self._n)
         d[BIAS], d[HEADING], d[TURN] = (c.initial_heel_sigma ** 2, c.initial_heading_sigma ** 2,
