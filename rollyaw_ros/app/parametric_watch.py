@@ -34,7 +34,6 @@ class ParametricWatch:
         self.threshold = float(threshold)
         self.detector = ParametricRollDetector(ParametricRollOptions(threshold=self.threshold))
         self.samples = 0              # IMU samples with a pitch given to the detector
-        self.last = None              # the detector's state at the last read (ParametricRollState)
 
     def add(self, t: float, roll: float, pitch: float) -> bool:
         """An IMU sample at ``t`` s: roll and pitch (rad); True when the alarm changed.
@@ -78,8 +77,7 @@ class ParametricWatch:
         """
         if not self.samples:
             return None
-        self.last = self.detector.state(t)
-        return self.last
+        return self.detector.state(t)
 
     def indicator(self) -> float:
         """The CUSUM statistic over the threshold (the alarm at 1), NaN before any pitch."""

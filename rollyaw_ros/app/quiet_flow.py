@@ -164,7 +164,6 @@ class QuietFlow:
         self.latest = None            # core.quiescence.QuietWindows of the last evaluation
         self.latest_t = None
         self._next = -math.inf
-        self.evaluations = 0
         self.last_error = ''
 
     def due(self, t: float) -> bool:
@@ -218,7 +217,6 @@ class QuietFlow:
             return None
         self.skill.keep(t, self.grid, mean)
         self.latest, self.latest_t = q, t
-        self.evaluations += 1
         self.last_error = ''
         return self.rows()
 
