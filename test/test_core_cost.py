@@ -154,3 +154,27 @@ def test_the_transfer_model_gives_coupled_rao_bit_for_bit():
             got = model.rao(f, zeta)
             assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
         assert np.all(np.isfinite(model(0.9, 0.05)))
+
+
+def test_transfer_model_derivatives_are_the_central_differences():
+    """The transfer fit's analytic Jacobian (TransferModel.derivatives, with respect to log GM factor and the
+    added damping) equals central differences of the model itself, point ratio and window-smoothed.
+    """
+    import math
+
+    from rollyaw_ros.identification.transfer import TransferModel
+    from rollyaw_ros.io.vessel_file import node_vessel
+
+    vessel = node_vessel()
+    omega = np.linspace(0.45, 0.85, 17)
+    offsets, weights = np.arange(-3, 4, dtype=float), np.array([0.05, 0.1, 0.2, 0.3, 0.2, 0.1, 0.05])
+    for model in (TransferModel(vessel, omega, 2.0e7),
+                  TransferModel(vessel, omega, 2.0e7, (offsets, weights), 0.004, lambda w: np.exp(-(w - 0.6) ** 2))):
+        for f, zeta in ((1.0, 0.0), (0.8, 0.07), (1.2, 0.3)):
+            r, d_logf, d_zeta = model.derivatives(f, zeta)
+            np.testing.assert_allclose(r, model(f, zeta), rtol=1e-12)
+            h = 1e-6
+            num_f = (model(f * math.exp(h), zeta) - model(f * math.exp(-h), zeta)) / (2 * h)
+            num_z = (model(f, zeta + h) - model(f, zeta - h)) / (2 * h)
+            assert np.max(np.abs(d_logf - num_f)) <= 1e-6 * np.max(np.abs(num_f))
+            assert np.max(np.abs(d_zeta - num_z)) <= 1e-6 * np.max(np.abs(num_z))

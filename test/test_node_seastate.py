@@ -2,11 +2,11 @@
 
 A 300+ s window is far too slow in real time, so these tests run the node on ROS simulated time
 (``use_sim_time`` and a ``/clock`` publisher here) and publish the IMU roll and heading of an independent truth
-(truth/rk4_truth.py; the paper's vessel, linear damping, JONSWAP Hs 0.4 m, Tp 10 s, 2 Hz: the paper's
-lightly damped roll is 10-15 deg rms already) in lock step with the
+(truth/rk4_truth.py; the paper's vessel, linear damping, JONSWAP Hs 0.4 m, Tp 10 s: the paper's lightly
+damped roll is 10-15 deg rms already), sampled at 1 Hz as ships' motion units commonly are, in lock step with the
 clock: each sample is published once the node's clock shows its time, so the node timestamps it exactly as a
 real-time node would. The node's timers, input ages and the estimator's schedule all run on that clock
-(docs/node.md, *Sea state from the IMU*). Windows: sea_window 600 s, sea_min_window 300 s, an estimate every 30 s.
+(docs/node.md, *Sea state from the IMU*). Windows: sea_window 600 s, sea_min_window 300 s, an estimate every 60 s.
 """
 import math
 
@@ -23,12 +23,13 @@ from rollyaw_ros.ros.convert import level_of, stamp_seconds, table_columns
 from rollyaw_ros.truth.rk4_truth import Scenario, simulate
 
 T0 = 1000.0          # s: the simulated clock's start (not 0: nothing may assume it)
-RATE = 2.0           # Hz of the IMU samples
+RATE = 1.0           # Hz of the IMU samples
 HS = 0.4             # m
-SIM = {'use_sim_time': True, 'sea_window': 600.0, 'sea_min_window': 300.0, 'sea_estimate_period': 30.0,
+SIM = {'use_sim_time': True, 'sea_window': 600.0, 'sea_min_window': 300.0, 'sea_estimate_period': 60.0,
        'update_rate': 10.0, 'diagnostic_period': 1.0,
        'imu_timeout': 3600.0,    # settle() ticks the clock past the last IMU sample as long as the worker needs
-       'guidance_period': 0.0}   # no polar table of the estimated sea (7 s of CPU in a worker thread; not tested here)
+       'guidance_period': 0.0,   # no polar table of the estimated sea (7 s of CPU in a worker thread; not tested here)
+       'quiescence_period': 0.0}  # no quiet-window table (4 s of this test; test_node_decision_support has it)
 
 
 def truth(gm_factor, duration):

@@ -98,6 +98,77 @@ def coupled_rao(coef: Coefficients) -> tuple[np.ndarray, np.ndarray]:
     return z4, z6
 
 
+class ScaledRao:
+    """:func:`coupled_rao` of fixed coefficients with C44 x f and B44 + zeta_a B_ref, for many (f, zeta_a).
+
+    The parts that do not depend on (f, zeta_a) are computed once with the very operations :func:`coupled_rao`
+    performs, so a call gives its numbers bit for bit (test_core_cost): the sea-state fits evaluate the model a few
+    thousand times per estimate.
+
+    Parameters
+    ----------
+    coef : Coefficients
+        Coefficients at the frequencies, SI (their C44 and B44 are replaced).
+    c44 : float
+        The restoring coefficient f multiplies, N m/rad.
+    b_ref : float
+        The damping zeta_a multiplies, N m s/rad.
+    """
+
+    def __init__(self, coef: Coefficients, c44: float, b_ref: float) -> None:
+        self.coef, self.c44, self.b_ref = coef, float(c44), float(b_ref)
+        w = self.omega = np.asarray(coef.omega, dtype=float)
+        w2 = w * w
+        h12 = (-w2 * coef.m46) + 1j * (w * coef.B46)
+        self.w2m44, self.h12h12 = w2 * coef.m44, h12 * h12
+        self.h22 = (-w2 * coef.m66) + 1j * (w * coef.B66)
+        z4 = self.h22 * coef.F4
+        z4 -= h12 * coef.F6
+        self.z4_numerator, self.h12f4, self.f6 = z4, h12 * coef.F4, coef.F6
+
+    def h11(self, gm_factor: float, zeta_added: float) -> np.ndarray:
+        """h11 = f C44 - w^2 m44 + i w (B44 + zeta_a B_ref) on the frequencies, N m/rad, complex.
+
+        Parameters
+        ----------
+        gm_factor : float
+            C44 x this, dimensionless.
+        zeta_added : float
+            B44 + this x B_ref, dimensionless.
+
+        Returns
+        -------
+        numpy.ndarray
+            h11, complex, N m/rad.
+        """
+        return (self.c44 * gm_factor - self.w2m44) + 1j * (self.omega * (self.coef.B44 + zeta_added * self.b_ref))
+
+    def __call__(self, gm_factor: float, zeta_added: float) -> tuple[np.ndarray, np.ndarray]:
+        """(Z4c, Z6c) rad/m, complex, with C44 x ``gm_factor`` and B44 + ``zeta_added`` B_ref.
+
+        Parameters
+        ----------
+        gm_factor : float
+            C44 x this, dimensionless.
+        zeta_added : float
+            B44 + this x B_ref, dimensionless.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (Z4c, Z6c), rad/m: :func:`coupled_rao` of those coefficients, bit for bit.
+        """
+        h11 = self.h11(gm_factor, zeta_added)
+        det = h11 * self.h22
+        det -= self.h12h12
+        inv_det = np.reciprocal(det, out=det)
+        z4 = self.z4_numerator * inv_det
+        z6 = h11 * self.f6
+        z6 -= self.h12f4
+        z6 *= inv_det
+        return z4, z6
+
+
 def coupled_rao_solve(coef: Coefficients) -> tuple[np.ndarray, np.ndarray]:
     """(Z4c, Z6c) by one batched general linear solve of H Z = F (np.linalg.solve): the cross-check.
 

@@ -211,6 +211,7 @@ class WhittleFit:
         self.floors = FLOORS[:len(self.meas)]
         self.nu, self.r = float(nu), np.asarray(r, dtype=float)
         self.evaluations = 0
+        self._rao_key = self._wave_key = None          # the last evaluation's RAOs and wave spectrum (_rao, _wave)
 
     def smooth(self, s: np.ndarray) -> np.ndarray:
         """``s`` on the fine grid smoothed by the segment's spectral window, at the bins.
@@ -247,8 +248,8 @@ class WhittleFit:
             m^2 s/rad, (|Z4c|^2, |Z6c|^2) rad^2/m^2, squared coherence).
         """
         self.evaluations += 1
-        z4, z6 = self.model.rao(p['gm_factor'], p['zeta_added'])
-        s = jonswap_any_gamma(self.model.omega, p['hs'], p['tp'], p['gamma'])
+        z4, z6 = self._rao(p['gm_factor'], p['zeta_added'])
+        s = self._wave(p['hs'], p['tp'], p['gamma'])
         out = [self.smooth((z4.real ** 2 + z4.imag ** 2) * s) + self.noise[0] + p['floor_roll'] * self.peak[0]]
         if len(self.meas) > 1:
             out.append(self.smooth((z6.real ** 2 + z6.imag ** 2) * s) + self.noise[1]
@@ -262,6 +263,22 @@ class WhittleFit:
         coh = np.abs(cross) ** 2 / (out[0] * out[1]) if len(self.meas) > 1 else np.zeros(self.nb)
         c = self.centre
         return out, s[c], (np.abs(z4[c]) ** 2, np.abs(z6[c]) ** 2), np.clip(coh, 0.0, 1.0)
+
+    def _rao(self, gm_factor, zeta_added):
+        """The RAOs of the last (gm_factor, zeta_added) kept: a finite-difference gradient changes one parameter at a
+        time, so most of its evaluations repeat either the RAOs or the wave spectrum (the same numbers, computed once).
+        """
+        key = (gm_factor, zeta_added)
+        if self._rao_key != key:
+            self._rao_key, self._rao_value = key, self.model.rao(gm_factor, zeta_added)
+        return self._rao_value
+
+    def _wave(self, hs, tp, gamma):
+        """The wave spectrum of the last (hs, tp, gamma) kept (see :meth:`_rao`)."""
+        key = (hs, tp, gamma)
+        if self._wave_key != key:
+            self._wave_key, self._wave_value = key, jonswap_any_gamma(self.model.omega, hs, tp, gamma)
+        return self._wave_value
 
     def nll(self, p: dict[str, float]) -> float:
         """The negative log-likelihood (without nu/2 and constants); 1e300 where the model is not finite.

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
 from ..core.damping import roll_natural_frequency
-from ..core.rao import coupled_rao
+from ..core.rao import ScaledRao
 from ..core.wave_spectra import jonswap_shape, shape_integral
 
 if TYPE_CHECKING:
@@ -99,6 +99,7 @@ class ResponseModel:
         self.wn_file = self.natural(1.0)
         m44 = float(vessel.coefficients(np.atleast_1d(self.wn_file), out_of_range='clamp').m44[0])
         self.b_ref = 2.0 * math.sqrt(vessel.C44 * m44)
+        self.scaled = ScaledRao(self.coef, vessel.C44, self.b_ref)   # coupled_rao bit for bit, its fixed parts once
 
     def rao(self, gm_factor: float, zeta_added: float) -> tuple[np.ndarray, np.ndarray]:
         """(Z4c, Z6c) rad/m on the grid with C44 * gm_factor and B44 + zeta_added * B_ref.
@@ -115,9 +116,7 @@ class ResponseModel:
         z4c, z6c : numpy.ndarray
             Complex roll and yaw RAOs on the grid, rad/m.
         """
-        c = dataclasses.replace(self.coef, C44=self.vessel.C44 * gm_factor,
-                                B44=self.coef.B44 + zeta_added * self.b_ref)
-        return coupled_rao(c)
+        return self.scaled(gm_factor, zeta_added)
 
     def spectra(self, p: dict[str, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(S_wave, S_roll, S_yaw) without noise on the grid for parameters ``p`` (a dict of PARAMS).
