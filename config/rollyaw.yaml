@@ -259,6 +259,15 @@
     motion_min_window: 50.0
     motion_period: 30.0
 
+    # The model arbiter (issue 23; docs/any_ship.md, The model arbiter), while the sea state in use is the IMU
+    # estimate (a sea state on the wave topics keeps the vessel model): the model not in use (the data-driven
+    # model beside the vessel model, or the vessel model at its latest sea state beside the data-driven one) runs as a shadow filter on the same IMU samples, and both 5 s roll forecasts are scored
+    # against the IMU, forgotten over motion_arbiter_window s, [0.0, 7200.0] (0: no arbiter); the shadow takes
+    # over when the model in use's RMS error exceeds the shadow's by more than motion_arbiter_margin, a
+    # fraction, [0.0, 1.0] (after 60 scored forecasts since the shadow started).
+    motion_arbiter_window: 300.0
+    motion_arbiter_margin: 0.1
+
     # Guidance to the master (IMO MSC.1/Circ.1228; docs/node.md, Guidance): the polar table of the current
     # spectral sea over speed and encounter angle (rollyaw/guidance), recomputed in a worker thread when the
     # sea or the model changes, at most every guidance_period s; the guidance status gives the hazards at the

@@ -4,6 +4,7 @@ state and a forecast from its first minute, and the model status says which mode
 later takes over without a jump in the estimate.
 """
 import math
+import re
 
 import numpy as np
 import pytest
@@ -81,4 +82,33 @@ def test_a_sea_state_takes_over_without_a_jump(vessel):
                                                                                        err[before].max())
     assert sd[after].max() <= 2.0 * sd[before].max()
     assert rep.core.counters.recoveries == 0
+    rep.close()
+
+
+def test_the_arbiter_keeps_the_data_driven_model_where_it_forecasts_better(vessel):
+    """docs/any_ship.md, *The model arbiter*: a 60 m ship rolling at 8 s given the default 150 m vessel file (8.5 s:
+    close enough that the IMU estimate's GM does not contradict it). The vessel model takes over at the first
+    valid estimate, the data-driven model runs beside it as the shadow, and once it has forecast 5 s ahead
+    better by more than the margin it is in use again, the model status saying why with both scores.
+    """
+    ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
+    tr = _record(ship, 1.0, 540.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
+                  quiescence_period=0.0)
+    seen = []
+    rep = Replay(values, vessel, on_tick=lambda t, core: seen.append(
+        (t, 'data' if core.runner.measured else 'vessel' if core.result is not None else 'none')))
+    rep.run(_imu_events(tr), [5.0])
+    core = rep.core
+    vessel_from = next(t for t, m in seen if m == 'vessel')
+    back = next(t for t, m in seen if t > vessel_from and m == 'data')
+    assert vessel_from == pytest.approx(300.0, abs=2.0)            # the first valid IMU estimate
+    assert back - vessel_from >= 60.0                              # after MIN_SCORED scored forecasts
+    assert all(m == 'data' for t, m in seen if t > back)          # and it stays
+    st = dict(dict(core.statuses(float(tr.t[-1])))['model'].values)
+    assert st['vessel_contradicted'].startswith('the data-driven model forecasts this ship better: 5 s roll')
+    why = st['vessel_contradicted']
+    got = re.search(r'RMS ([0-9.]+) deg in use, ([0-9.]+) deg the data-driven model \((\d+) scored', why)
+    assert float(got[1]) > 1.1 * float(got[2]) and int(got[3]) >= 60, why
+    assert core.arbiter.shadow_model == 'vessel'                  # the vessel model is scored in its turn
     rep.close()

@@ -92,7 +92,12 @@ def test_a_failing_filter_is_rebuilt_counted_and_pending_inputs_applied(rig):
 DEEP = {f'qos_overrides./{name}.subscription.depth': 200 for _, name in TOPICS.values()}
 
 
-@pytest.mark.parametrize('rig', [dict(DEEP, update_rate=20.0)], indirect=True)
+# The guidance worker runs under the fuzz too, on a coarse polar table (3 speeds x 4 angles, not 11 x 24: the
+# default table's 4 s of CPU in a worker thread would only slow the test; test_node_underway checks its advice).
+COARSE_GUIDANCE = dict(guidance_max_speed=4.0, guidance_speed_step=2.0, guidance_angle_step=math.pi / 2)
+
+
+@pytest.mark.parametrize('rig', [dict(DEEP, update_rate=20.0, **COARSE_GUIDANCE)], indirect=True)
 def test_topic_fuzz_ten_thousand_mixed_messages(rig):
     """10,000 mixed valid / invalid messages on the nine input topics over DDS (seeded, every rejection class,
     the issue's amplitude sequences, spectral seas in sea_mode auto): no internal fault, no filter recovery,

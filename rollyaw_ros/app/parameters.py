@@ -189,6 +189,13 @@ SPECS = (
     Spec('motion_min_window', 50.0, 's', 'Data-driven model: the IMU data needed for the first identification '
          '(the first forecast); must be <= motion_window', 20.0, 3600.0),
     Spec('motion_period', 30.0, 's', 'Data-driven model: how often the response is re-identified', 1.0, 3600.0),
+    Spec('motion_arbiter_window', 300.0, 's', 'Model arbiter (issue 23), while the sea state in use is the IMU '
+         'estimate: the model not in use (the data-driven one beside the vessel model, or back) runs as a shadow '
+         'filter on the same IMU samples and both 5 s roll forecasts are scored against the IMU, forgotten over '
+         'this time; 0: no arbiter (the vessel model runs whenever a sea state is in use)', 0.0, 7200.0),
+    Spec('motion_arbiter_margin', 0.10, '-', 'Model arbiter: the shadow takes over when the model in use\'s 5 s '
+         'roll forecast RMS error exceeds the shadow\'s by more than this fraction (after 60 scored forecasts '
+         'since the shadow started)', 0.0, 1.0),
     Spec('guidance_period', 300.0, 's', 'Guidance (IMO MSC.1/Circ.1228): the polar table of the current '
          'spectral sea over speed and encounter angle is recomputed when the sea or the model changes, at most '
          'this often (0: no guidance)', 0.0, 86400.0),

@@ -147,8 +147,9 @@ def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
         in_use = 'vessel model at the sea state'
     else:
         in_use = 'none yet'
+    arbiter = core.arbiter.summary() if core.arbiter is not None else 'off (motion_arbiter_window 0 or no motion_model)'
     return (('model_in_use', in_use), ('motion_model', core.motion_note),
-            ('vessel_contradicted', core.contradiction or 'no'))
+            ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter))
 
 
 

@@ -33,6 +33,7 @@ import numpy as np
 from ..core.encounter import compass_heading_from_enu_yaw, encounter_angle_from_compass
 from ..core.errors import bounded
 from ..core.seastate import RegularWave
+from ..estimation.estimator import Estimator, config_for
 from . import parameters as P
 from . import reports
 from . import status as st
@@ -50,6 +51,8 @@ from .inputs import (
 from .levels import ERROR, LEVEL_NAMES, WARN
 from .log_throttle import LogThrottle
 from .measured_sea import ResponseTracker
+from .model_arbiter import HORIZONS as ARBITER_HORIZONS
+from .model_arbiter import ModelArbiter
 from .parametric_watch import ParametricWatch
 from .quiet_flow import QuietFlow
 from .resonance import encounter_resonance, measured_resonance, resonance, spectral_resonance, underway_wave
@@ -65,7 +68,6 @@ from .workers import WORKERS
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
-    from ..estimation.estimator import Estimator
     from ..estimation.motion_filter import FilterState
     from .sea_model import SeaResult
 
@@ -178,6 +180,8 @@ class RollYawCore:
         self.pitch = None             # rad, ENU/FLU (bow down positive): the latest IMU pitch
         self.calibration = None       # .calibration.Calibration the model runs on (None: the vessel file as is)
         self.contradiction = ''       # why the vessel file is not this ship, as the IMU estimate shows ('' if not)
+        self.arbiter_reason = ''      # why the arbiter keeps the data-driven model ('' if it does not)
+        self._held_result = None      # the vessel model's latest sea result while the data-driven model is in use
         self._new_motion_tracker()
         self.calibration_note = 'no IMU estimate yet'     # why the latest estimate did or did not calibrate
         self._configure_forecast()
@@ -194,6 +198,10 @@ class RollYawCore:
                        if p['motion_model'] == 'auto' else None)
         self.motion_note = 'no IMU data yet' if self.motion is not None else 'motion_model off'
         self._motion_retry = -math.inf
+        self.arbiter = (ModelArbiter(p['motion_arbiter_window'], p['motion_arbiter_margin'])
+                        if self.motion is not None and p['motion_arbiter_window'] > 0 else None)
+        if self.arbiter_reason:                  # the arbiter's verdict goes with it
+            self.arbiter_reason = ''
 
     # ------------------------------------------------------------------------------------------ outputs
     def drain(self) -> list[Output]:
@@ -369,6 +377,8 @@ class RollYawCore:
         accepted = run.measure(t, roll, yaw)
         if accepted is None:
             return None
+        if self.arbiter is not None:
+            self.arbiter.measure(t, roll, yaw)
         if run.inflations > inflations or run.resets > resets:
             self._log('warning', f'filter covariance inflated or reset after IMU updates gated in a row '
                                  f'(inflations {run.inflations}, resets {run.resets})', key='inflation')
@@ -410,6 +420,8 @@ class RollYawCore:
             self.quiet.clear()
             return None
         run.tick(t)
+        if self.arbiter is not None and self.arbiter.due(t):
+            self.arbiter.keep(t, float(run.forecast_at(t, ARBITER_HORIZONS)[0][0]))
         if self.quiet.due(t):
             rows = self.quiet.update(t, run.estimator.forecast_covariance, self.last_roll)
             if rows is not None:
@@ -470,10 +482,12 @@ class RollYawCore:
         self.contradiction = self._vessel_contradicted(t)
         for result in results:
             if self.contradiction and self.motion is not None:
-                continue                  # the vessel model is not this ship: its sea state is not used
+                self._held_result = result    # the vessel model is not this ship: its sea state is not used
+                continue
             self._use_result(t, result)
         if self.contradiction and self.motion is not None and self.result is not None and not self.runner.measured:
             self._back_to_measured(t)
+        self._arbitrate(t)
         if error:                                          # once per failure; the model status keeps it
             self._log('warning', f'sea state not applied: {error}')
         sea = self.result.sea if self.result is not None else None
@@ -486,6 +500,8 @@ class RollYawCore:
         ``calibration_max_change`` (a verdict, not 'unknown'). The data-driven model then stays (or comes back):
         the file's RAO, sea-state estimate and statistics would describe another ship.
         """
+        if self.arbiter_reason:
+            return self.arbiter_reason
         source = self.sea.source
         est = source.latest
         if source.in_use(t) != 'imu' or est is None or not est.valid or est.stability != 'warn':
@@ -500,6 +516,7 @@ class RollYawCore:
         response = self.motion.last if self.motion is not None else None
         if response is None:
             return
+        self._held_result = self._result_in_use
         self._result_in_use = None
         self.sea.result = None
         self.response = None
@@ -508,17 +525,78 @@ class RollYawCore:
         self._log('warning', f'data-driven model again: {self.contradiction}')
         self._update_resonance()
 
+    def _arbitrate(self, t):
+        """The model arbiter (:mod:`.model_arbiter`) while the sea state in use is the IMU estimate (the vessel
+        file's reading of the IMU: the case where the vessel model can be another ship's without the GM rule
+        seeing it; a sea state on the topics keeps the vessel model): keep the shadow of the model not in use, and
+        switch when it forecasts better by the margin. The data-driven model in use because of a GM contradiction
+        gets no vessel shadow: that rule says the vessel file is another ship.
+        """
+        arb, run = self.arbiter, self.runner
+        if arb is None:
+            return
+        if run.estimator is None:
+            arb.stop('no filter yet')
+            return
+        if self.sea.source.in_use(t) != 'imu':
+            if self.arbiter_reason:          # a sea state on the topics: the vessel model takes it (next result)
+                self.arbiter_reason = self.contradiction = ''
+            arb.stop('the sea state is not the IMU estimate: the vessel model runs on it')
+            return
+        config = run.configs.get('spectral') or config_for('spectral')
+        case, threshold = run.model[1:]
+        if not run.measured:
+            response = self.motion.last
+            if response is None:
+                arb.stop('no measured response yet')
+                return
+            if arb.shadow_model != 'data':
+                arb.start(t, 'data', lambda t0: Estimator(None, response, case, threshold, config, t0,
+                                                          kind='spectral'), response, self.motion.samples())
+            arb.follow(response, lambda shadow: shadow.set_sea(response))
+            if arb.shadow_wins():
+                arb.switches += 1
+                self.arbiter_reason = f'the data-driven model forecasts this ship better: {arb.summary()}'
+                self.contradiction = self.arbiter_reason
+                self._back_to_measured(t)
+                arb.stop('switched to the data-driven model')
+            return
+        held = self._held_result if self.arbiter_reason else None
+        if held is None:
+            arb.stop('the data-driven model runs: no vessel model to score' if not self.contradiction
+                     else 'the data-driven model runs: the vessel file is contradicted')
+            return
+        sea = self._filter_sea(held)
+        if arb.shadow_model != 'vessel':
+            arb.start(t, 'vessel', lambda t0: Estimator(held.vessel, sea, case, threshold, config, t0,
+                                                        kind='spectral'), held, self.motion.samples())
+        arb.follow(held, lambda shadow: shadow.set_sea(sea, held.vessel))
+        if arb.shadow_wins():
+            self.arbiter_reason = ''
+            arb.switches += 1
+            self.contradiction = self._vessel_contradicted(t)
+            if not self.contradiction:
+                self._log('info', f'the vessel model again: it forecasts better ({arb.summary()})')
+                self._held_result = None
+                self._use_result(t, held)
+            arb.stop('switched to the vessel model')
+
     def _poll_motion(self, t):
         """The data-driven model: while no sea state is in use, the measured response is identified on the IMU
         window every ``motion_period`` (the first after ``motion_min_window``) and the filter runs on it.
         """
         tracker = self.motion
-        if tracker is None or self.result is not None or t < self._motion_retry or not tracker.due(t):
+        if tracker is None or t < self._motion_retry or not tracker.due(t):
             return
+        if self.result is not None and self.arbiter is None:
+            return                           # the vessel model runs and nothing scores the data-driven one
         response, why = tracker.identify(t)
         if response is None:
             self.motion_note = f'not identified: {why}'
             self._motion_retry = t + 1.0
+            return
+        if self.result is not None:          # identified for the arbiter's shadow (_arbitrate)
+            self.motion_note = f'identified {response.describe()} (the shadow of the vessel model)'
             return
         first = self.runner.estimator is None
         self.runner.set_measured(t, response, tracker.samples() if first else ())
@@ -772,7 +850,8 @@ class RollYawCore:
             self._log('info', 'filter noise/gate settings changed; the filter keeps its state')
         if changed & {'forecast_horizon', 'forecast_step'}:
             self._configure_forecast()
-        if changed & {'motion_model', 'motion_window', 'motion_min_window', 'motion_period'}:
+        if changed & {'motion_model', 'motion_window', 'motion_min_window', 'motion_period', 'motion_arbiter_window',
+                      'motion_arbiter_margin'}:
             self._new_motion_tracker()
         if changed & RESONANCE_PARAMETERS:
             self._update_resonance()

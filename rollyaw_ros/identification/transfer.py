@@ -252,9 +252,10 @@ def levenberg_marquardt(residuals: Callable[[np.ndarray], tuple[np.ndarray, np.n
                         max_iter: int = 200) -> Solution:
     """Bounded least squares of a few parameters: projected Levenberg-Marquardt.
 
-    Marquardt's diagonal scaling, each step projected on the box. For the transfer fit's two parameters it replaces scipy's ``least_squares(method='trf')``, whose
-    per-iteration overhead was most of the fit's cost (issue 22); both end at the same optimum (agreement to
-    1e-6 in GM factor and chi^2 checked on twelve windows when it replaced it; test_seastate's recoveries).
+    Marquardt's diagonal scaling, each step projected on the box. For the transfer fit's two parameters it
+    replaces scipy's ``least_squares(method='trf')``, whose per-iteration overhead was most of the fit's cost
+    (issue 22); both end at the same optimum (agreement to 1e-6 in GM factor and chi^2 checked on twelve windows
+    when it replaced it; test_seastate's recoveries).
 
     Parameters
     ----------

@@ -1,0 +1,231 @@
+"""Which model forecasts this ship better, scored online (issue 23 item 2: a vessel model the data contradict).
+
+While the filter runs and the data-driven model can (``motion_model`` auto, a measured response identified),
+a *shadow* filter runs the other model on the same IMU samples: the data-driven one beside the vessel model,
+or the vessel model (at its latest sea state) beside the data-driven one once the arbiter has put that in use.
+Every :data:`SCORE_EVERY_S` both filters' roll forecasts :data:`HORIZON_S` ahead are kept and scored when the
+IMU roll of that instant arrives (linear between the two samples around it: the same noisy samples for both).
+Their squared errors are averaged with exponential forgetting over ``window`` s.
+
+The rule: the shadow takes over when its RMS error is below the model in use's by more than ``margin``
+(RMS_in_use > (1 + margin) RMS_shadow), once at least :data:`MIN_SCORED` forecasts of both have been scored
+since the shadow started (so also a dwell time after each switch). The shadow takes at most
+:data:`SHADOW_RATE_HZ` IMU samples a second (its cost: a sparser feed can only handicap the shadow, never make it
+win unfairly) and starts warm, on the last :data:`WARM_S` s of the samples the motion tracker keeps. A shadow
+that fails is dropped (the reason in :attr:`ModelArbiter.note`); the filter in use is never touched here.
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from ..estimation.estimator import Estimator
+
+HORIZON_S = 5.0          # s: the forecast horizon scored (the product's headline horizon)
+SCORE_EVERY_S = 1.0      # s between kept forecast pairs
+MIN_SCORED = 60          # scored pairs since the shadow started before it may take over
+SHADOW_RATE_HZ = 10.0    # IMU samples a second the shadow takes at most
+WARM_S = 120.0           # s of the tracker's samples the shadow starts on
+HORIZONS = np.array([HORIZON_S])
+
+
+class ModelArbiter:
+    """The shadow filter of the other model and the online score of both (module docstring).
+
+    Parameters
+    ----------
+    window : float
+        Forgetting time of the scores, s (> 0).
+    margin : float
+        Fraction by which the shadow's RMS error must be lower for it to take over (>= 0).
+    """
+
+    def __init__(self, window: float, margin: float) -> None:
+        self.window, self.margin = float(window), float(margin)
+        self.shadow = None               # Estimator of the model not in use
+        self.shadow_model = None         # 'data' or 'vessel'
+        self.key = None                  # the response or result the shadow runs on
+        self.switches = 0
+        self.note = 'no shadow model yet'
+        self._reset_scores()
+
+    def _reset_scores(self):
+        self._kept = deque()             # (target time s, in-use forecast rad, shadow forecast rad)
+        self._prev = None                # (t, roll) of the last IMU sample
+        self.err = np.zeros(2)           # forgotten sums of squared errors: in use, shadow (rad^2)
+        self.count = 0.0
+        self.scored = 0
+        self._t = None
+        self._next_keep = -math.inf
+        self._last_feed = -math.inf
+
+    # ------------------------------------------------------------------------------------------ the shadow
+    def start(self, now: float, model: str, build: Callable[[float], Estimator], key: object,
+              samples: Sequence[tuple[float, float, float]] = ()) -> None:
+        """A new shadow of ``model`` ('data' or 'vessel'), built by ``build()`` and warmed on ``samples``.
+
+        Parameters
+        ----------
+        now : float
+            The time now, s (the start without samples).
+        model : str
+            'data' (the data-driven model) or 'vessel' (the vessel model at a sea state).
+        build : callable
+            (t0 s) -> Estimator started at ``t0``, the first warm-up sample's time.
+        key : object
+            What the shadow runs on (a response or a sea result; :meth:`follow` compares it).
+        samples : sequence of (float, float, float)
+            (t s, roll rad, yaw rad), oldest first; the last :data:`WARM_S` s are replayed.
+        """
+        self._reset_scores()
+        self.shadow, self.shadow_model, self.key = None, model, key
+        try:
+            warm = [s for s in samples if s[0] >= samples[-1][0] - WARM_S] if samples else []
+            shadow = build(warm[0][0] if warm else now)
+            for t, roll, yaw in warm:
+                self._feed(shadow, t, roll, yaw)
+        except Exception as exc:  # noqa: BLE001 - a failed shadow is dropped, the filter in use runs on
+            self.stop(f'the {model} shadow could not start: {type(exc).__name__}: {exc}'[:200])
+            return
+        self.shadow = shadow
+        self.note = f'scoring the {_name(model)} beside the model in use'
+
+    def follow(self, key: object, apply: Callable[[Estimator], None]) -> None:
+        """The shadow's model moved on (a new response or sea state): ``apply(shadow)``, state and scores kept.
+
+        Parameters
+        ----------
+        key : object
+            The new response or result.
+        apply : callable
+            (shadow Estimator) -> None, e.g. its ``set_sea``.
+        """
+        if self.shadow is None or key is self.key:
+            return
+        self.key = key
+        try:
+            apply(self.shadow)
+        except Exception as exc:  # noqa: BLE001
+            self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+
+    def stop(self, why: str) -> None:
+        """No shadow (``why`` kept as the note).
+
+        Parameters
+        ----------
+        why : str
+            Why there is none, one line.
+        """
+        self.shadow = self.shadow_model = self.key = None
+        self._reset_scores()
+        self.note = why
+
+    def _feed(self, shadow, t, roll, yaw):
+        if t - self._last_feed >= 1.0 / SHADOW_RATE_HZ - 1e-9:
+            shadow.measure(t, roll, yaw)
+            self._last_feed = t
+
+    # ------------------------------------------------------------------------------------------ scores
+    def measure(self, t: float, roll: float, yaw: float) -> None:
+        """One validated IMU sample (s, rad, rad): score the kept forecasts it reaches, feed the shadow.
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll, yaw : float
+            ENU roll and heading, rad (NaN: missing).
+        """
+        if self.shadow is None:
+            return
+        if math.isfinite(roll):
+            prev = self._prev
+            while self._kept and self._kept[0][0] <= t:
+                target, in_use, shadow = self._kept.popleft()
+                if prev is None or target < prev[0] or t - prev[0] > 2.0 * HORIZON_S:
+                    continue                                   # no sample before it, or a gap
+                f = (target - prev[0]) / (t - prev[0]) if t > prev[0] else 1.0
+                self._score(target, prev[1] + f * (roll - prev[1]), in_use, shadow)
+            self._prev = (t, roll)
+        try:
+            self._feed(self.shadow, t, roll, yaw)
+        except Exception as exc:  # noqa: BLE001
+            self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+
+    def _score(self, t, measured, in_use, shadow):
+        if self._t is not None and t > self._t:
+            forget = math.exp(-(t - self._t) / self.window)
+            self.err *= forget
+            self.count *= forget
+        self._t = t if self._t is None else max(self._t, t)
+        self.err += ((in_use - measured) ** 2, (shadow - measured) ** 2)
+        self.count += 1.0
+        self.scored += 1
+
+    def due(self, t: float) -> bool:
+        """True when a forecast pair is to be kept at ``t`` s (a shadow runs, :data:`SCORE_EVERY_S` passed).
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            Whether to call :meth:`keep`.
+        """
+        return self.shadow is not None and t >= self._next_keep
+
+    def keep(self, t: float, in_use: float) -> None:
+        """Keep the model in use's roll forecast ``in_use`` (rad, :data:`HORIZON_S` ahead of ``t``) and the shadow's.
+
+        Parameters
+        ----------
+        t : float
+            The forecast's origin, s.
+        in_use : float
+            The filter in use's roll forecast at t + HORIZON_S, rad.
+        """
+        self._next_keep = t + SCORE_EVERY_S - 1e-9
+        try:
+            self.shadow.advance(t)
+            shadow = float(self.shadow.forecast_at(HORIZONS)[0][0])
+        except Exception as exc:  # noqa: BLE001
+            self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+            return
+        if math.isfinite(in_use) and math.isfinite(shadow):
+            self._kept.append((t + HORIZON_S, float(in_use), shadow))
+
+    def rms(self) -> tuple[float, float]:
+        """(in use, shadow) RMS errors of the forecasts scored, rad (NaN before any)."""
+        if self.count <= 0:
+            return math.nan, math.nan
+        return math.sqrt(self.err[0] / self.count), math.sqrt(self.err[1] / self.count)
+
+    def shadow_wins(self) -> bool:
+        """True when the shadow forecasts better than the model in use by more than ``margin``."""
+        if self.shadow is None or self.scored < MIN_SCORED:
+            return False
+        in_use, shadow = self.rms()
+        return in_use > (1.0 + self.margin) * shadow
+
+    def summary(self) -> str:
+        """One line for the model status: both RMS errors and how many forecasts were scored."""
+        if self.shadow is None:
+            return self.note
+        in_use, shadow = self.rms()
+        if not math.isfinite(in_use):
+            return self.note
+        other = _name(self.shadow_model)
+        return (f'{HORIZON_S:g} s roll forecast RMS {math.degrees(in_use):.2f} deg in use, {math.degrees(shadow):.2f}'
+                f' deg the {other} ({self.scored} scored, forgetting {self.window:g} s; switches {self.switches})')
+
+
+def _name(model):
+    return 'data-driven model' if model == 'data' else 'vessel model'

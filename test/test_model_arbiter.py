@@ -1,0 +1,116 @@
+"""The model arbiter (app/model_arbiter.py): the online score of the model in use and its shadow, the rule, and
+the shadow's cost and failures; on filters that know a signal exactly or with a known error.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from rollyaw_ros.app.model_arbiter import HORIZON_S, MIN_SCORED, SHADOW_RATE_HZ, ModelArbiter
+
+
+def signal(t):
+    return 0.1 * math.sin(0.7 * t) + 0.05 * math.sin(1.3 * t + 0.4)
+
+
+class Oracle:
+    """An Estimator stand-in whose forecast is the signal plus ``bias`` (rad); counts what it was given."""
+
+    def __init__(self, bias=0.0, fail_at=None):
+        self.bias, self.fail_at, self.t, self.fed = bias, fail_at, None, []
+
+    def measure(self, t, roll, yaw):
+        if self.fail_at is not None and t >= self.fail_at:
+            raise FloatingPointError('a broken filter')
+        self.fed.append(t)
+
+    def advance(self, t):
+        self.t = t
+
+    def forecast_at(self, horizons):
+        h = np.asarray(horizons, dtype=float)
+        return (np.array([signal(self.t + x) + self.bias for x in h]), np.ones(h.size), np.zeros(h.size),
+                np.ones(h.size))
+
+
+def run(arb, in_use_bias, t_end, rate=1.0, t0=0.0):
+    """IMU samples of the signal at ``rate`` Hz; every second the model in use forecasts it with a bias."""
+    for k in range(int(round((t_end - t0) * rate)) + 1):
+        t = t0 + k / rate
+        arb.measure(t, signal(t), 0.0)
+        if arb.due(t):
+            arb.keep(t, signal(t + HORIZON_S) + in_use_bias)
+
+
+def test_a_shadow_that_forecasts_better_takes_over_only_after_enough_scored_forecasts():
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    arb.start(0.0, 'data', lambda t0: Oracle(bias=0.001), key='r1')
+    run(arb, 0.02, MIN_SCORED - 10.0)
+    assert arb.scored < MIN_SCORED and not arb.shadow_wins()
+    run(arb, 0.02, 200.0, t0=MIN_SCORED - 9.0)
+    assert arb.scored >= MIN_SCORED and arb.shadow_wins()
+    in_use, shadow = arb.rms()
+    assert in_use == pytest.approx(0.02, rel=1e-6) and shadow == pytest.approx(0.001, rel=1e-6)
+    assert 'in use' in arb.summary() and 'data-driven model' in arb.summary()
+
+
+@pytest.mark.parametrize('shadow_bias, wins', [(0.0095, False), (0.0085, True), (0.02, False)])
+def test_the_margin_decides(shadow_bias, wins):
+    # in use 0.01 rad off; margin 0.10: the shadow must be below 0.01 / 1.1 = 0.00909
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    arb.start(0.0, 'vessel', lambda t0: Oracle(bias=shadow_bias), key='result')
+    run(arb, 0.01, 300.0)
+    assert arb.shadow_wins() is wins
+
+
+def test_one_hz_samples_score_between_them_and_a_fast_imu_feeds_the_shadow_at_most_its_rate():
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    shadow = Oracle(bias=0.0)
+    arb.start(0.0, 'data', lambda t0: shadow, key='r')
+    run(arb, 0.0, 120.0, rate=1.0)
+    # the IMU at 1 Hz, targets 5 s ahead of each origin: the measured roll at the target is interpolated, so a
+    # perfect forecaster's error is that of the linear interpolation of a 0.7 rad/s signal at 1 Hz, small
+    assert arb.scored >= 100 and arb.rms()[1] < 0.01
+    arb2 = ModelArbiter(window=300.0, margin=0.10)
+    fast = Oracle()
+    arb2.start(0.0, 'data', lambda t0: fast, key='r')
+    run(arb2, 0.0, 10.0, rate=100.0)
+    assert len(fast.fed) <= SHADOW_RATE_HZ * 10.0 + 1 and len(fast.fed) >= SHADOW_RATE_HZ * 10.0 - 1
+
+
+def test_the_shadow_warms_up_on_the_last_samples_and_follows_a_new_model_keeping_its_scores():
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    samples = [(float(t), signal(t), 0.0) for t in range(0, 600)]
+    made = []
+    arb.start(600.0, 'data', lambda t0: made.append(t0) or Oracle(), key='r1', samples=samples)
+    assert made == [599.0 - 120.0] and min(arb.shadow.fed) == 479.0       # WARM_S of the tracker's samples
+    run(arb, 0.05, 700.0, t0=600.0)
+    scored = arb.scored
+    moved = []
+    arb.follow('r2', lambda shadow: moved.append(shadow))
+    assert moved == [arb.shadow] and arb.scored == scored and arb.key == 'r2'
+    arb.follow('r2', lambda shadow: moved.append(shadow))                 # the same model: nothing to do
+    assert len(moved) == 1
+
+
+def test_a_failing_shadow_is_dropped_with_its_reason_and_never_raises():
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    arb.start(0.0, 'data', lambda t0: Oracle(fail_at=30.0), key='r')
+    run(arb, 0.0, 60.0)
+    assert arb.shadow is None and 'FloatingPointError' in arb.note and not arb.shadow_wins()
+    arb.start(0.0, 'vessel', lambda t0: 1 / 0, key='x')
+    assert arb.shadow is None and 'could not start' in arb.note
+    assert not arb.due(100.0)
+
+
+def test_scores_are_forgotten_over_the_window():
+    arb = ModelArbiter(window=60.0, margin=0.10)
+    arb.start(0.0, 'data', lambda t0: Oracle(bias=0.005), key='r')
+    run(arb, 0.05, 200.0)              # the model in use bad for 200 s ...
+    assert arb.shadow_wins()
+    for k in range(201, 800):          # ... then perfect: within a few windows it is the better one again
+        arb.measure(float(k), signal(k), 0.0)
+        if arb.due(float(k)):
+            arb.keep(float(k), signal(k + HORIZON_S))
+    in_use, shadow = arb.rms()
+    assert in_use < shadow and not arb.shadow_wins()
