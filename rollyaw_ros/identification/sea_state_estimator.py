@@ -31,9 +31,10 @@ class SeaStateEstimator:
 
     :meth:`add` is O(1) (a bin mean at ``rate_hz``, yaw unwrapped) and takes a lock for microseconds; it can be
     called from the IMU callback while :meth:`estimate` runs in a worker thread: :meth:`estimate` copies the
-    window under the lock and computes outside it. Its cost (2 shared cores, 1200 s window at 2 Hz): 0.2-1 s
+    window under the lock and computes outside it. Its cost (2 shared cores, 1200 s window at 2 Hz): 0.3-0.7 s
     (Welch, about 10 to 20 likelihood starts, three L-BFGS-B fits of 4-5 parameters on 30-40 bins x 2
-    channels, a sandwich covariance and one stochastic linearization); memory: the window's bins (~2400 x 3
+    channels, a sandwich covariance, one stochastic linearization and the transfer fit's bands; 1.8 x less than
+    before issue 22's speed-ups, the same estimates); memory: the window's bins (~2400 x 3
     floats), independent of the IMU rate.
 
     Parameters
