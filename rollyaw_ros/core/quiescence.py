@@ -32,7 +32,6 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.special import ndtri
-from scipy.stats import qmc
 
 from .errors import InputError
 
@@ -161,6 +160,7 @@ def _normal_points(n, samples, seed):
     """(samples, n) standard normal quasi-random points (scrambled Sobol through the normal quantile), kept
     for the next call with the same sizes and seed (a node asks every tick); read-only.
     """
+    from scipy.stats import qmc  # here, not at import: scipy.stats costs the node's start-up 0.3-0.4 s
     u = qmc.Sobol(d=n, scramble=True, seed=seed).random(samples)
     z = ndtri(np.clip(u, 1e-12, 1.0 - 1e-12))
     z.setflags(write=False)

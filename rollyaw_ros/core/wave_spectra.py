@@ -21,7 +21,6 @@ from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.integrate import quad
 
 from .errors import InputError
 
@@ -106,6 +105,7 @@ def shape_integral(gamma: float) -> float:
     gamma = float(gamma)
     if gamma == 1.0:
         return 0.2
+    from scipy.integrate import quad  # here, not at import: scipy.integrate costs the node's start-up ~0.1 s
     f = lambda x: float(jonswap_shape(np.array([x]), gamma)[0])      # noqa: E731
     parts = [quad(f, a, b, limit=200, epsabs=0, epsrel=1e-12)[0]
              for a, b in ((0.0, 0.5), (0.5, 1.0), (1.0, 1.5), (1.5, 3.0))]
@@ -277,6 +277,7 @@ def jonswap_cumulative(omega: ArrayLike, tp: float, gamma: float = 3.3) -> np.nd
         with np.errstate(divide='ignore', over='ignore'):
             out = np.where(x > 0, np.exp(-1.25 / np.where(x > 0, x, 1.0) ** 4), 0.0)
         return out.reshape(np.shape(omega))
+    from scipy.integrate import quad  # here, not at import (as in shape_integral)
     f = lambda s: float(jonswap_shape(np.array([s]), float(gamma))[0])      # noqa: E731
     total = shape_integral(float(gamma))
     out = np.array([0.0 if xi <= 0 else quad(f, 0.0, xi, limit=200, epsabs=0, epsrel=1e-10)[0] / total

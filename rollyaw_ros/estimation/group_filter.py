@@ -11,7 +11,6 @@ from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
-from filterpy.kalman import KalmanFilter
 from numpy.typing import ArrayLike
 
 from ..core.angles import unwrap_near, wrap_angle
@@ -103,6 +102,9 @@ class GroupFilter:
         self._out_of_range = out_of_range
         built = self._build(vessel, sea, case, threshold)
         self._commit(built)
+        # Imported here, not with the module: filterpy.kalman imports scipy.stats (0.3-0.4 s of the node's
+        # start-up, before any sea state asks for a filter).
+        from filterpy.kalman import KalmanFilter
         kf = KalmanFilter(dim_x=NX, dim_z=2)
         kf.H = np.zeros((2, NX))
         kf.H[0, ROLL] = 1.0

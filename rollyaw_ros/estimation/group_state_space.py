@@ -29,10 +29,8 @@ from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
-from filterpy.common import van_loan_discretization
 from numpy.typing import ArrayLike
 from scipy.linalg import solve_sylvester
-from scipy.stats import chi2
 
 from ..core.errors import InputError
 
@@ -118,7 +116,10 @@ def gate_threshold(dof: int, probability: float) -> float:
     float
         The NIS threshold, dimensionless.
     """
-    return math.inf if probability >= 1.0 else float(chi2(dof).ppf(probability))
+    if probability >= 1.0:
+        return math.inf
+    from scipy.stats import chi2  # here, not at import: scipy.stats costs the node's start-up 0.3-0.4 s
+    return float(chi2(dof).ppf(probability))
 
 
 @lru_cache(maxsize=256)
@@ -180,6 +181,7 @@ def discretize(a: np.ndarray, q_diag: ArrayLike, dt: float) -> tuple[np.ndarray,
         return np.eye(n), np.zeros((n, n))
     size = float(np.abs(a).sum(axis=0).max()) * dt
     doublings = max(0, int(math.ceil(math.log2(size)))) if size > 1.0 else 0
+    from filterpy.common import van_loan_discretization  # here: filterpy.common imports scipy.stats
     phi, q = van_loan_discretization(a, np.diag(np.sqrt(q_diag)), dt / 2.0 ** doublings)
     q = 0.5 * (q + q.T)
     for _ in range(doublings):

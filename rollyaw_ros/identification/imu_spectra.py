@@ -31,8 +31,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.signal import csd, welch
-from scipy.signal.windows import hann
 
 KERNEL_HALF_BINS = 2      # the main lobe of the Hann window: 99.95 % of its energy
 KERNEL_OVERSAMPLE = 4     # fine-grid points per frequency bin
@@ -375,6 +373,7 @@ def welch_spectra(x: ArrayLike, rate_hz: float, nperseg: int, boxcar: bool = Tru
     s : numpy.ndarray
         One-sided spectral density, rad^2 s/rad.
     """
+    from scipy.signal import welch  # here, not at import: scipy.signal costs the node's start-up ~0.1 s
     f, p = welch(x, fs=rate_hz, window='hann', nperseg=nperseg, noverlap=nperseg // 2, detrend='linear',
                  scaling='density')
     s = p / (2.0 * math.pi)
@@ -410,6 +409,7 @@ def welch_cross(x: ArrayLike, y: ArrayLike, rate_hz: float, nperseg: int, boxcar
     numpy.ndarray
         The complex cross-spectral density on the frequencies of :func:`welch_spectra`, rad^2 s/rad.
     """
+    from scipy.signal import csd  # here, not at import (as in welch_spectra)
     f, p = csd(x, y, fs=rate_hz, window='hann', nperseg=nperseg, noverlap=nperseg // 2, detrend='linear',
                scaling='density')
     s = np.conj(p) / (2.0 * math.pi)
@@ -443,6 +443,7 @@ def welch_statistics(n_samples: int, nperseg: int) -> tuple[int, float, np.ndarr
     """
     step = nperseg - nperseg // 2
     k = 1 + (n_samples - nperseg) // step
+    from scipy.signal.windows import hann  # here, not at import (as in welch_spectra)
     w = hann(nperseg, sym=False)
     norm = float(np.sum(w * w))
     total = 0.0
@@ -477,6 +478,7 @@ def smoothing_kernel(nperseg: int) -> tuple[np.ndarray, np.ndarray]:
     weights : numpy.ndarray
         Weights, summing to 1.
     """
+    from scipy.signal.windows import hann  # here, not at import (as in welch_spectra)
     w = hann(nperseg, sym=False)
     n_fft = nperseg * KERNEL_OVERSAMPLE
     spec = np.abs(np.fft.fft(w, n_fft)) ** 2
