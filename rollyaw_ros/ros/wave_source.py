@@ -45,12 +45,12 @@ from sensor_msgs.msg import Imu
 from std_msgs.msg import Float64
 
 from ..analysis.model_simulation import MIN_COMPONENTS, IrregularSeaSimulator, SeaSimulator
+from ..app.frames import quaternion_from_roll_yaw
 from ..core.angles import wrap_angle
 from ..core.seastate import SpectralSea
 from ..core.statistics import response_statistics
 from ..core.vessel import VesselError
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
-from .convert import quaternion_from_roll_yaw
 
 NODE_NAME = 'wave_source'
 
