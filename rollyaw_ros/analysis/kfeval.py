@@ -23,7 +23,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.linalg import expm, solve_sylvester
-from scipy.stats import chi2
 
 from ..core.angles import wrap_angle
 from ..core.errors import InputError
@@ -426,6 +425,7 @@ def nees_bounds(runs: int, dof: int, confidence: float = 0.95) -> tuple[float, f
     tuple of float
         (low, high) of the average NEES.
     """
+    from scipy.stats import chi2  # here, not at import: scipy.stats costs every `rollyaw` command ~0.3 s
     lo, hi = chi2(runs * dof).ppf([(1 - confidence) / 2, (1 + confidence) / 2])
     return float(lo / runs), float(hi / runs)
 

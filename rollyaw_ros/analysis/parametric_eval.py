@@ -31,7 +31,6 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy import stats
 
 from ..identification.parametric_roll import ParametricRollDetector, ParametricRollOptions
 from ..truth import parametric_truth as pt
@@ -483,6 +482,7 @@ def poisson_upper(count: int, exposure: float, level: float = 0.95) -> float:
     float
         The upper bound of the rate, per unit of ``exposure`` (1/h).
     """
+    from scipy import stats  # here, not at import: scipy.stats costs every `rollyaw` command ~0.3 s
     return float(stats.chi2.ppf(level, 2 * (count + 1)) / (2.0 * exposure))
 
 

@@ -64,7 +64,6 @@ from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.signal import hilbert
 
 from ..core.errors import InputError
 
@@ -544,6 +543,7 @@ def envelope(t: np.ndarray, roll: np.ndarray, period_s: float) -> tuple[np.ndarr
     dt = float(t[1] - t[0])
     n = roll.shape[0]
     pad = 1 << int(math.ceil(math.log2(2 * n)))      # zero padding: no wrap-around of a growing record's end
+    from scipy.signal import hilbert  # here, not at import: scipy.signal costs every `rollyaw` command
     amp = np.abs(hilbert(roll - roll.mean(axis=0), N=pad, axis=0)[:n])
     half = max(1, int(round(0.5 * period_s / dt)))
     c = np.concatenate([np.zeros((1, amp.shape[1])), np.cumsum(amp, axis=0)])
