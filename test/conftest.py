@@ -3,6 +3,8 @@
 Every DDS participant a test starts (in process, or in a subprocess that inherits this environment) keeps
 discovery on localhost and uses a ROS_DOMAIN_ID that no other concurrent test run on this machine holds:
 the domain is taken by an exclusive lock file, held for the whole run, so parallel runs never hear each other.
+Its participants re-announce themselves every 0.5 s, not 3 s (test/fastdds_discovery.xml): on localhost two
+processes found each other only at such an announcement, which made each multi-process test wait up to 3 s.
 
 One BLAS / OpenMP thread per test process: set here, before anything imports numpy, and inherited by every
 subprocess a test starts (the node, the CLI, colcon). On this 2-core machine a BLAS pool per process, with

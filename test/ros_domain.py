@@ -9,6 +9,8 @@ import random
 import tempfile
 
 DOMAINS = range(1, 102)
+# Fast DDS 2.x (Jazzy's rmw_fastrtps) reads its default profile file from FASTRTPS_DEFAULT_PROFILES_FILE.
+DISCOVERY_PROFILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'fastdds_discovery.xml')
 
 
 def claim_domain():
@@ -30,11 +32,14 @@ def claim_domain():
 
 def isolate(environ=os.environ):
     """Claim a domain and set the discovery variables in ``environ`` (subprocesses inherit them): localhost
-    only, that domain, no static peers. Returns the lock handle (keep it).
+    only, that domain, no static peers, and (unless ``environ`` names one) the Fast DDS participant profile
+    :data:`DISCOVERY_PROFILE`, whose participants re-announce themselves every 0.5 s (why: the file).
+    Returns the lock handle (keep it).
     """
     domain, handle = claim_domain()
     environ['ROS_DOMAIN_ID'] = str(domain)
     environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     environ.pop('ROS_STATIC_PEERS', None)
     environ.pop('ROS_LOCALHOST_ONLY', None)
+    environ.setdefault('FASTRTPS_DEFAULT_PROFILES_FILE', DISCOVERY_PROFILE)
     return handle
