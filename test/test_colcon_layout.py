@@ -35,20 +35,28 @@ def test_installed_cli_runs_from_install_tree(colcon_install):
     install, env = colcon_install
     _, path = ros2run_resolve('rollyaw', env)
     workspace = install.parent  # run from the workspace, as a user would after sourcing
-    proc = subprocess.run([path, 'natfreq', '--format', 'csv'], env=env, cwd=workspace, capture_output=True,
-                          text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-    lines = proc.stdout.strip().splitlines()
+    # The three processes are independent: started together, then each awaited and judged.
+    started = [subprocess.Popen(argv, env=env, cwd=workspace, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+               for argv in ([path, 'natfreq', '--format', 'csv'], [path, 'coefficients', '--format', 'json'],
+                            [sys.executable, '-c', 'import rollyaw_ros; print(rollyaw_ros.__file__)'])]
+    try:
+        (natfreq, natfreq_err), (coefficients, _), (probe, probe_err) = (proc.communicate(timeout=60)
+                                                                         for proc in started)
+    finally:
+        for proc in started:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+    assert started[0].returncode == 0, natfreq_err
+    lines = natfreq.strip().splitlines()
     assert lines[0].startswith('omega_rad_per_s,wn_rad_per_s')
     assert len(lines) == 13  # header + the 12 table frequencies
     # The default vessel comes from the installed share/ directory and the code from the install tree.
-    proc = subprocess.run([path, 'coefficients', '--format', 'json'], env=env, cwd=workspace,
-                          capture_output=True, text=True, timeout=60)
-    vessel_file = json.loads(proc.stdout)['meta']['vessel_file']
+    vessel_file = json.loads(coefficients)['meta']['vessel_file']
     assert vessel_file.startswith(str(install / PACKAGE / 'share' / PACKAGE / 'config')), vessel_file
-    probe = subprocess.run([sys.executable, '-c', 'import rollyaw_ros; print(rollyaw_ros.__file__)'], env=env,
-                           cwd=workspace, capture_output=True, text=True, timeout=60, check=True)
-    assert probe.stdout.strip().startswith(str(install / PACKAGE)), probe.stdout
+    assert started[2].returncode == 0, probe_err
+    assert probe.strip().startswith(str(install / PACKAGE)), probe
 
 
 def test_symlink_install_builds_and_resolves(tmp_path):
