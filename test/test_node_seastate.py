@@ -65,15 +65,16 @@ class SimRig:
         msg.clock.sec, msg.clock.nanosec = int(t), int(round((t - int(t)) * 1e9))
         self.clock.publish(msg)
         assert self.rig.until(lambda: abs(self.node.now() - t) < 1e-6), f'the node clock never reached {t}'
+        count = self.node.core.input_clock.count
+        seen = dict(count)
         if hs is not None:
-            seen = self.node.core.input_clock.count['peak_period']
             self.hs.publish(Float64(data=hs))
             self.tp.publish(Float64(data=tp))
-            self.rig.until(lambda: self.node.core.input_clock.count['peak_period'] > seen, timeout=0.5)
         if roll is not None:
-            seen = self.node.core.input_clock.count['imu']
             self.rig.probe.publish_imu(roll, yaw)
-            self.rig.until(lambda: self.node.core.input_clock.count['imu'] > seen, timeout=0.5)   # best effort
+        # one wait for all of this instant's messages (each its own topic: taken in any order at clock t)
+        self.rig.until(lambda: (hs is None or count['peak_period'] > seen['peak_period'])
+                       and (roll is None or count['imu'] > seen['imu']), timeout=0.5)   # the IMU best effort
 
     def feed(self, run, start, stop, **wave):
         """The truth's samples of [start, stop) s (record time) at T0 + t."""

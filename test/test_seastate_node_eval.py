@@ -18,8 +18,10 @@ def viscous():
 
 
 def test_auto_on_the_imu_estimate_forecasts_within_1p5x_of_the_true_sea(viscous):
-    cfg = replace(NodeEvalConfig(), duration=540.0, score_last=180.0, rate=5.0, seed=21,
-                  params={'sea_estimate_period': 60.0, 'quiescence_period': 0.0})   # no quiet-window table: not scored
+    # Both modes alike, lighter than the node's defaults: estimates at 300, 400 and 500 s (the scored minutes
+    # have two), the IMU and the ticks at 2 Hz, no quiet-window table (not scored).
+    cfg = replace(NodeEvalConfig(), duration=540.0, score_last=180.0, rate=2.0, seed=21,
+                  params={'sea_estimate_period': 100.0, 'quiescence_period': 0.0, 'update_rate': 2.0})
     r = run_case(viscous, cfg, 0, 2.0, 9.0, 0)
     assert r['valid_estimates'] >= 2 and r['first_valid_s'] == pytest.approx(300.0, abs=1.0)
     assert r['tp_est_s'] == pytest.approx(9.0, rel=0.15) and r['hs_est_m'] == pytest.approx(2.0, rel=0.3)

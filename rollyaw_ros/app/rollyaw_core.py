@@ -588,7 +588,7 @@ class RollYawCore:
         tracker = self.motion
         if tracker is None or t < self._motion_retry or not tracker.due(t):
             return
-        if self.result is not None and self.arbiter is None:
+        if self.result is not None and (self.arbiter is None or self.sea.source.in_use(t) != 'imu'):
             return                           # the vessel model runs and nothing scores the data-driven one
         response, why = tracker.identify(t)
         if response is None:

@@ -88,6 +88,20 @@ def jonswap_shape(x: ArrayLike, gamma: float) -> np.ndarray:
     return out
 
 
+def _shape_at(x, gamma):
+    """:func:`jonswap_shape` at one x (a float), for the quadratures below: the same expression in Python
+    floats, 20-30 x cheaper per call than a one-element array (an estimate integrates it ~15,000 times).
+    """
+    if x <= 0.0:
+        return 0.0
+    sigma = SIGMA_LOW if x <= 1.0 else SIGMA_HIGH
+    r = math.exp(-(x - 1.0) ** 2 / (2.0 * sigma ** 2))
+    try:
+        return x ** -5 * math.exp(-1.25 * x ** -4) * gamma ** r
+    except OverflowError:            # x ** -5 beyond a float where the exponential is 0 anyway
+        return 0.0
+
+
 @lru_cache(maxsize=256)
 def shape_integral(gamma: float) -> float:
     """I(gamma) = int_0^inf x^-5 exp(-1.25 x^-4) gamma^r(x) dx (1/5 at gamma = 1), by adaptive quadrature.
@@ -106,7 +120,7 @@ def shape_integral(gamma: float) -> float:
     if gamma == 1.0:
         return 0.2
     from scipy.integrate import quad  # here, not at import: scipy.integrate costs the node's start-up ~0.1 s
-    f = lambda x: float(jonswap_shape(np.array([x]), gamma)[0])      # noqa: E731
+    f = lambda x: _shape_at(x, gamma)      # noqa: E731
     parts = [quad(f, a, b, limit=200, epsabs=0, epsrel=1e-12)[0]
              for a, b in ((0.0, 0.5), (0.5, 1.0), (1.0, 1.5), (1.5, 3.0))]
     parts.append(quad(f, 3.0, np.inf, limit=200, epsabs=0, epsrel=1e-12)[0])
@@ -278,7 +292,7 @@ def jonswap_cumulative(omega: ArrayLike, tp: float, gamma: float = 3.3) -> np.nd
             out = np.where(x > 0, np.exp(-1.25 / np.where(x > 0, x, 1.0) ** 4), 0.0)
         return out.reshape(np.shape(omega))
     from scipy.integrate import quad  # here, not at import (as in shape_integral)
-    f = lambda s: float(jonswap_shape(np.array([s]), float(gamma))[0])      # noqa: E731
+    f = lambda s: _shape_at(s, float(gamma))      # noqa: E731
     total = shape_integral(float(gamma))
     out = np.array([0.0 if xi <= 0 else quad(f, 0.0, xi, limit=200, epsabs=0, epsrel=1e-10)[0] / total
                     for xi in x])
