@@ -61,7 +61,8 @@ def test_the_core_calibrates_to_a_gm_the_vessel_file_does_not_have(vessel):
     rate = 5.0
     tr = simulate(vessel, sc, 480.0, rate, 1, np.random.default_rng(23), math.radians(0.5), math.radians(0.5))
     values = dict(defaults(), vessel='baghfalaki2012_150m.yaml', sea_state_source='topics', sea_min_window=300.0,
-                  sea_estimate_period=60.0, quiescence_period=0.0)        # no quiet-window table: not tested here
+                  sea_estimate_period=60.0, quiescence_period=0.0,        # no quiet-window table: not tested here
+                  update_rate=rate)                                       # ticks at the IMU's rate
     events = []
     for k, t in enumerate(tr.t):
         if k % int(rate) == 0:
