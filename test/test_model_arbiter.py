@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from rollyaw_ros.app.model_arbiter import HORIZON_S, MIN_SCORED, SHADOW_RATE_HZ, ModelArbiter
+from rollyaw_ros.app.model_arbiter import HORIZON_S, MIN_SCORED, RETRY_S, SHADOW_RATE_HZ, ModelArbiter
 
 
 def signal(t):
@@ -98,9 +98,13 @@ def test_a_failing_shadow_is_dropped_with_its_reason_and_never_raises():
     arb.start(0.0, 'data', lambda t0: Oracle(fail_at=30.0), key='r')
     run(arb, 0.0, 60.0)
     assert arb.shadow is None and 'FloatingPointError' in arb.note and not arb.shadow_wins()
-    arb.start(0.0, 'vessel', lambda t0: 1 / 0, key='x')
-    assert arb.shadow is None and 'could not start' in arb.note
-    assert not arb.due(100.0)
+    tries = []
+    arb.start(100.0, 'vessel', lambda t0: tries.append(t0) or 1 / 0, key='x')
+    assert arb.shadow is None and 'could not start' in arb.note and not arb.due(100.0)
+    arb.start(130.0, 'vessel', lambda t0: tries.append(t0) or 1 / 0, key='x')     # not before RETRY_S
+    assert tries == [100.0]
+    arb.start(100.0 + RETRY_S, 'vessel', lambda t0: Oracle(), key='x')
+    assert arb.shadow is not None
 
 
 def test_scores_are_forgotten_over_the_window():

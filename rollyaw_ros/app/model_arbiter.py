@@ -12,7 +12,8 @@ The rule: the shadow takes over when its RMS error is below the model in use's b
 since the shadow started (so also a dwell time after each switch). The shadow takes at most
 :data:`SHADOW_RATE_HZ` IMU samples a second (its cost: a sparser feed can only handicap the shadow, never make it
 win unfairly) and starts warm, on the last :data:`WARM_S` s of the samples the motion tracker keeps. A shadow
-that fails is dropped (the reason in :attr:`ModelArbiter.note`); the filter in use is never touched here.
+that fails is dropped (the reason in :attr:`ModelArbiter.note`; one that cannot start is tried again
+:data:`RETRY_S` later); the filter in use is never touched here.
 """
 from __future__ import annotations
 
@@ -31,6 +32,7 @@ SCORE_EVERY_S = 1.0      # s between kept forecast pairs
 MIN_SCORED = 60          # scored pairs since the shadow started before it may take over
 SHADOW_RATE_HZ = 10.0    # IMU samples a second the shadow takes at most
 WARM_S = 120.0           # s of the tracker's samples the shadow starts on
+RETRY_S = 60.0           # s before a shadow that could not start is tried again
 HORIZONS = np.array([HORIZON_S])
 
 
@@ -52,6 +54,7 @@ class ModelArbiter:
         self.key = None                  # the response or result the shadow runs on
         self.switches = 0
         self.note = 'no shadow model yet'
+        self._retry_at = -math.inf
         self._reset_scores()
 
     def _reset_scores(self):
@@ -82,6 +85,8 @@ class ModelArbiter:
         samples : sequence of (float, float, float)
             (t s, roll rad, yaw rad), oldest first; the last :data:`WARM_S` s are replayed.
         """
+        if now < self._retry_at:
+            return
         self._reset_scores()
         self.shadow, self.shadow_model, self.key = None, model, key
         try:
@@ -91,6 +96,7 @@ class ModelArbiter:
                 self._feed(shadow, t, roll, yaw)
         except Exception as exc:  # noqa: BLE001 - a failed shadow is dropped, the filter in use runs on
             self.stop(f'the {model} shadow could not start: {type(exc).__name__}: {exc}'[:200])
+            self._retry_at = now + RETRY_S
             return
         self.shadow = shadow
         self.note = f'scoring the {_name(model)} beside the model in use'
@@ -121,6 +127,8 @@ class ModelArbiter:
         why : str
             Why there is none, one line.
         """
+        if self.shadow is None and self.shadow_model is None and self.note == why:
+            return                       # already stopped for that reason (the core asks at every tick)
         self.shadow = self.shadow_model = self.key = None
         self._reset_scores()
         self.note = why
