@@ -264,7 +264,8 @@
     # model beside the vessel model, or the vessel model at its latest sea state beside the data-driven one) runs as a shadow filter on the same IMU samples, and both 5 s roll forecasts are scored
     # against the IMU, forgotten over motion_arbiter_window s, [0.0, 7200.0] (0: no arbiter); the shadow takes
     # over when the model in use's RMS error exceeds the shadow's by more than motion_arbiter_margin, a
-    # fraction, [0.0, 1.0] (after 60 scored forecasts since the shadow started).
+    # fraction, [0.0, 1.0] (after 60 scored forecasts since the shadow started, 180 for the vessel
+    # model's). One estimate that no longer contradicts the vessel file hands the vessel model to this rule.
     motion_arbiter_window: 300.0
     motion_arbiter_margin: 0.1
 

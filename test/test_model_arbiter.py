@@ -6,7 +6,14 @@ import math
 import numpy as np
 import pytest
 
-from rollyaw_ros.app.model_arbiter import HORIZON_S, MIN_SCORED, RETRY_S, SHADOW_RATE_HZ, ModelArbiter
+from rollyaw_ros.app.model_arbiter import (
+    HORIZON_S,
+    MIN_SCORED,
+    MIN_SCORED_VESSEL,
+    RETRY_S,
+    SHADOW_RATE_HZ,
+    ModelArbiter,
+)
 
 
 def signal(t):
@@ -52,6 +59,15 @@ def test_a_shadow_that_forecasts_better_takes_over_only_after_enough_scored_fore
     in_use, shadow = arb.rms()
     assert in_use == pytest.approx(0.02, rel=1e-6) and shadow == pytest.approx(0.001, rel=1e-6)
     assert 'in use' in arb.summary() and 'data-driven model' in arb.summary()
+
+
+def test_the_vessel_model_needs_more_scored_forecasts_to_come_back():
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    arb.start(0.0, 'vessel', lambda t0: Oracle(bias=0.001), key='result')
+    run(arb, 0.02, MIN_SCORED + 20.0)
+    assert MIN_SCORED < arb.scored < MIN_SCORED_VESSEL and not arb.shadow_wins()
+    run(arb, 0.02, MIN_SCORED_VESSEL + 20.0, t0=MIN_SCORED + 21.0)
+    assert arb.shadow_wins()
 
 
 @pytest.mark.parametrize('shadow_bias, wins', [(0.0095, False), (0.0085, True), (0.02, False)])

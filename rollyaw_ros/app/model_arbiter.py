@@ -9,7 +9,9 @@ Their squared errors are averaged with exponential forgetting over ``window`` s.
 
 The rule: the shadow takes over when its RMS error is below the model in use's by more than ``margin``
 (RMS_in_use > (1 + margin) RMS_shadow), once at least :data:`MIN_SCORED` forecasts of both have been scored
-since the shadow started (so also a dwell time after each switch). The shadow takes at most
+since the shadow started (so also a dwell time after each switch), :data:`MIN_SCORED_VESSEL` for the vessel
+model's shadow (back to a model the data set aside: 60 correlated forecasts decide a 10 % margin by chance too
+often, which made the models alternate). The shadow takes at most
 :data:`SHADOW_RATE_HZ` IMU samples a second (its cost: a sparser feed can only handicap the shadow, never make it
 win unfairly) and starts warm, on the last :data:`WARM_S` s of the samples the motion tracker keeps. A shadow
 that fails is dropped (the reason in :attr:`ModelArbiter.note`; one that cannot start is tried again
@@ -29,7 +31,8 @@ if TYPE_CHECKING:
 
 HORIZON_S = 5.0          # s: the forecast horizon scored (the product's headline horizon)
 SCORE_EVERY_S = 1.0      # s between kept forecast pairs
-MIN_SCORED = 60          # scored pairs since the shadow started before it may take over
+MIN_SCORED = 60          # scored pairs since the shadow started before the data-driven shadow may take over
+MIN_SCORED_VESSEL = 180  # ... and before the vessel model's: back to a model the data once set aside, more evidence
 SHADOW_RATE_HZ = 10.0    # IMU samples a second the shadow takes at most
 WARM_S = 120.0           # s of the tracker's samples the shadow starts on
 RETRY_S = 60.0           # s before a shadow that could not start is tried again
@@ -218,7 +221,7 @@ class ModelArbiter:
 
     def shadow_wins(self) -> bool:
         """True when the shadow forecasts better than the model in use by more than ``margin``."""
-        if self.shadow is None or self.scored < MIN_SCORED:
+        if self.shadow is None or self.scored < (MIN_SCORED_VESSEL if self.shadow_model == 'vessel' else MIN_SCORED):
             return False
         in_use, shadow = self.rms()
         return in_use > (1.0 + self.margin) * shadow

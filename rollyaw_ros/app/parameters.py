@@ -195,7 +195,7 @@ SPECS = (
          'this time; 0: no arbiter (the vessel model runs whenever a sea state is in use)', 0.0, 7200.0),
     Spec('motion_arbiter_margin', 0.10, '-', 'Model arbiter: the shadow takes over when the model in use\'s 5 s '
          'roll forecast RMS error exceeds the shadow\'s by more than this fraction (after 60 scored forecasts '
-         'since the shadow started)', 0.0, 1.0),
+         'since the shadow started, 180 for the vessel model\'s)', 0.0, 1.0),
     Spec('guidance_period', 300.0, 's', 'Guidance (IMO MSC.1/Circ.1228): the polar table of the current '
          'spectral sea over speed and encounter angle is recomputed when the sea or the model changes, at most '
          'this often (0: no guidance)', 0.0, 86400.0),

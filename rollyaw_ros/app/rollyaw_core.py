@@ -479,7 +479,13 @@ class RollYawCore:
                        t=estimate.time_s)
             self._log_estimate(t, estimate)
             self._calibrate(t, estimate)
-        self.contradiction = self._vessel_contradicted(t)
+        previous, self.contradiction = self.contradiction, self._vessel_contradicted(t)
+        if (previous and not self.contradiction and self.arbiter is not None and self.runner.measured
+                and self.sea.source.in_use(t) == 'imu'):
+            # One estimate no longer contradicting the file does not make it this ship: the vessel model runs as
+            # the arbiter's shadow and comes back when it forecasts better (no flicker between estimates).
+            self.arbiter_reason = self.contradiction = (f'the vessel file was contradicted ({previous}); its model '
+                                                        'runs as the shadow until it forecasts better')
         for result in results:
             if self.contradiction and self.motion is not None:
                 self._held_result = result    # the vessel model is not this ship: its sea state is not used
