@@ -33,7 +33,6 @@ import numpy as np
 from ..core.encounter import compass_heading_from_enu_yaw, encounter_angle_from_compass
 from ..core.errors import bounded
 from ..core.seastate import RegularWave
-from ..estimation.estimator import Estimator, config_for
 from . import parameters as P
 from . import reports
 from . import status as st
@@ -68,6 +67,7 @@ from .workers import WORKERS
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
+    from ..estimation.estimator import Estimator
     from ..estimation.motion_filter import FilterState
     from .sea_model import SeaResult
 
@@ -549,16 +549,14 @@ class RollYawCore:
                 self.arbiter_reason = self.contradiction = ''
             arb.stop('the sea state is not the IMU estimate: the vessel model runs on it')
             return
-        config = run.configs.get('spectral') or config_for('spectral')
-        case, threshold = run.model[1:]
         if not run.measured:
             response = self.motion.last
             if response is None:
                 arb.stop('no measured response yet')
                 return
             if arb.shadow_model != 'data':
-                arb.start(t, 'data', lambda t0: Estimator(None, response, case, threshold, config, t0,
-                                                          kind='spectral'), response, self.motion.samples())
+                arb.start(t, 'data', lambda t0: run.spectral_estimator(None, response, t0), response,
+                          self.motion.samples())
             arb.follow(response, lambda shadow: shadow.set_sea(response))
             if arb.shadow_wins():
                 arb.switches += 1
@@ -574,8 +572,8 @@ class RollYawCore:
             return
         sea = self._filter_sea(held)
         if arb.shadow_model != 'vessel':
-            arb.start(t, 'vessel', lambda t0: Estimator(held.vessel, sea, case, threshold, config, t0,
-                                                        kind='spectral'), held, self.motion.samples())
+            arb.start(t, 'vessel', lambda t0: run.spectral_estimator(held.vessel, sea, t0), held,
+                      self.motion.samples())
         arb.follow(held, lambda shadow: shadow.set_sea(sea, held.vessel))
         if arb.shadow_wins():
             self.arbiter_reason = ''

@@ -141,8 +141,32 @@ class FilterRunner:
             self._guard_build(now)
 
     def _guard_build(self, now):
-        self.estimator = Estimator(None, self.sea, *self.model[1:], self.configs.get('spectral')
-                                   or config_for('spectral'), now, kind='spectral')
+        self.estimator = self.spectral_estimator(None, self.sea, now)
+
+    def spectral_estimator(self, vessel: Vessel | None,
+                           sea: RegularWave | SpectralSea | TabulatedSpectrum | MeasuredResponse,
+                           now: float) -> Estimator:
+        """A new spectral-filter Estimator on ``vessel`` (None: the data-driven model) at ``sea``, started at ``now``.
+
+        With the runner's term selection and spectral configuration: the data-driven filter here, and the model
+        arbiter's shadow filters (:mod:`.model_arbiter`).
+
+        Parameters
+        ----------
+        vessel : rollyaw_ros.core.vessel.Vessel or None
+            The model; None: no vessel (a MeasuredResponse ``sea``).
+        sea : RegularWave, SpectralSea, TabulatedSpectrum or MeasuredResponse
+            The sea state.
+        now : float
+            The start time, s.
+
+        Returns
+        -------
+        Estimator
+            The filter, not attached to the runner.
+        """
+        return Estimator(vessel, sea, *self.model[1:], self.configs.get('spectral') or config_for('spectral'), now,
+                         kind='spectral')
 
     def set_sea(self, now: float, sea: RegularWave | SpectralSea | TabulatedSpectrum | None = None,
                 vessel: Vessel | None = None) -> bool:
