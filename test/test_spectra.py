@@ -114,3 +114,15 @@ def test_sea_states_validate():
     with pytest.raises(ValueError, match='amplitude'):
         RegularWave(0.5, -1.0)
     assert SpectralSea(2.0, 8.0).omega_peak == pytest.approx(2 * math.pi / 8.0)
+
+
+def test_the_quadratures_scalar_shape_is_the_array_shape_bit_for_bit():
+    """core.wave_spectra._shape_at (the float integrand of shape_integral and jonswap_cumulative) is
+    jonswap_shape at one point, to the last bit, on both sides of the peak, far in the tails and at x <= 0.
+    """
+    from rollyaw_ros.core.wave_spectra import _shape_at, jonswap_shape
+    xs = np.concatenate([[-1.0, 0.0, 1e-3, 0.05, 1.0], np.linspace(0.2, 6.0, 97), [50.0, 1e4]])
+    for gamma in (1.0, 1.7, 3.3, 7.0):
+        want = jonswap_shape(xs, gamma)
+        got = np.array([_shape_at(float(x), gamma) for x in xs])
+        assert np.array_equal(got, want), gamma
