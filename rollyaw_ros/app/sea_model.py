@@ -30,7 +30,7 @@ from ..core.damping import equivalent_vessel
 from ..core.seastate import RegularWave
 from ..core.statistics import response_statistics
 from ..estimation.motion_filter import rao_frequency
-from .workers import ThreadWorker
+from .workers import WORKER_DUTY, ThreadWorker
 
 if TYPE_CHECKING:
     from ..core.damping import Linearization
@@ -163,14 +163,15 @@ class SeaModel:
     angle : float
         Roll angle of the exceedance probability, rad.
     worker : callable
-        Thread name -> the worker that runs the spectral results (:mod:`.workers`).
+        (thread name, duty=) -> the worker that runs the spectral results (:mod:`.workers`; duty
+        :data:`~.workers.WORKER_DUTY`).
     """
 
     def __init__(self, vessel: Vessel, duration: float, angle: float,
-                 worker: Callable[[str], ThreadWorker] = ThreadWorker) -> None:
+                 worker: Callable[..., ThreadWorker] = ThreadWorker) -> None:
         self.vessel, self.duration, self.angle = vessel, float(duration), float(angle)
         self._regular = lru_cache(maxsize=256)(self._harmonic)
-        self._worker = worker('rollyaw_sea')
+        self._worker = worker('rollyaw_sea', duty=WORKER_DUTY)   # a flood of seas: app/workers.py
         self.computed = 0           # spectral results computed (for the model status)
         self.last_error = ''
 

@@ -1,14 +1,27 @@
 """One worker thread for the node's heavy computations, off the executor (no ROS): the latest submitted job
 is the one that matters, polled from the node's timers (:mod:`.sea_model`, :mod:`.sea_estimate_worker`).
+
+A worker thread shares the GIL with the executor's thread: one that computes without pause (a flood of new
+sea states, each a new spectral result) halved the rate at which the executor took messages (measured: 6,000
+against 3,000 small messages per second beside back-to-back spectral results). So a job starts no earlier than
+``(1 - duty) / duty`` times the previous job's duration after it ended: a worker made with ``duty``
+:data:`WORKER_DUTY` (the spectral results, which every new spectral sea state starts) computes at most a
+quarter of the time, whatever arrives; a job submitted after a quiet spell starts at once, and a job superseded
+while it waits for its start is skipped. The sea-state estimator's and the guidance workers, started by the
+node's clock (``sea_estimate_period``, ``guidance_period``), keep duty 1 (no wait): their periods bound them,
+and on simulated time their jobs come as fast as the clock runs.
 """
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable, Hashable
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 from ..core.errors import bounded
+
+WORKER_DUTY = 0.25          # the longest fraction of the time a worker thread computes (module docstring)
 
 
 class ThreadWorker:
@@ -18,13 +31,26 @@ class ThreadWorker:
     ----------
     name : str
         The thread's name prefix (started at the first :meth:`submit`).
+    duty : float
+        The longest fraction of the time the thread computes, in (0, 1] (module docstring; 1: no wait).
+
+    Raises
+    ------
+    ValueError
+        For a duty outside (0, 1].
     """
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, duty: float = 1.0) -> None:
+        if not 0.0 < duty <= 1.0:
+            raise ValueError(f'duty must be in (0, 1], got {duty!r}')
         self.name = name
+        self.duty = float(duty)
         self._pool = None
         self._lock = threading.Lock()
         self._job = None              # (key, future) of the latest submitted job
+        self._serial = 0              # of the latest submitted job (a waiting job that is not the latest skips)
+        self._not_before = 0.0        # time.monotonic() before which the next job does not start
+        self._stop = threading.Event()
 
     def submit(self, key: Hashable, fn: Callable[..., Any], *args: Any) -> None:
         """Run ``fn(*args)`` as the latest job, keyed ``key``; an earlier job that has not started is cancelled.
@@ -45,7 +71,20 @@ class ThreadWorker:
                 self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix=self.name)
             if self._job is not None:
                 self._job[1].cancel()
-            self._job = (key, self._pool.submit(fn, *args))
+            self._serial += 1
+            self._job = (key, self._pool.submit(self._paced, self._serial, fn, args))
+
+    def _paced(self, serial, fn, args):
+        """``fn(*args)`` once the duty rule allows; None, without computing, when a newer job came meanwhile."""
+        wait = self._not_before - time.monotonic()
+        if wait > 0 and self._stop.wait(wait) or serial != self._serial:
+            return None                         # shut down, or superseded (its result would go unused)
+        start = time.monotonic()
+        try:
+            return fn(*args)
+        finally:
+            end = time.monotonic()
+            self._not_before = end + (end - start) * (1.0 - self.duty) / self.duty
 
     def pending(self) -> bool:
         """A job was submitted and its result not taken yet."""
@@ -120,6 +159,7 @@ class ThreadWorker:
 
     def shutdown(self) -> None:
         """Stop the thread; a job not yet started is cancelled."""
+        self._stop.set()
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
 
