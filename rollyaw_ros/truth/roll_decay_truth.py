@@ -4,7 +4,9 @@ It shares no code with :mod:`rollyaw_ros.identification.roll_decay`: the roll eq
 the physics and integrated by scipy's ``solve_ivp`` (DOP853, tight tolerances; the analysis uses LSODA with
 sensitivity equations)::
 
-    I phi'' + B1 phi' + B2 |phi'| phi' + C (phi - phi_eq(t)) = M(t)
+    I phi'' + B1 phi' + B2 |phi'| phi' + B3 phi'^3 + C x + C3 x^3 = M(t),   x = phi - phi_eq(t)
+
+(B3 a cubic damping, C3 a cubic restoring: a GZ curve that stiffens, C3 > 0, or softens with heel).
 
 A release is one of: ``'instant'`` (at rest at phi0 at t = 0), ``'ramp'`` (held at phi0 by a heeling moment
 that is removed over ``release_time`` s after ``hold`` s: phi_eq goes smoothly from phi0 to 0) or
@@ -36,12 +38,18 @@ class DecayTruth:
         Quadratic damping B2, N m s^2.
     c44 : float
         Restoring C, N m/rad.
+    b3 : float
+        Cubic damping B3, N m s^3 (per rad^3: the moment B3 phi'^3).
+    c3 : float
+        Cubic restoring C3, N m (per rad^3: the moment C3 phi^3).
     """
 
     inertia: float
     b1: float
     b2: float
     c44: float
+    b3: float = 0.0
+    c3: float = 0.0
 
     @property
     def omega0(self) -> float:
@@ -54,9 +62,9 @@ class DecayTruth:
         return self.b1 / (2.0 * math.sqrt(self.c44 * self.inertia))
 
     @classmethod
-    def from_nondimensional(cls, period_s: float, zeta: float, q_per_rad: float, inertia: float = 1.0
-                            ) -> DecayTruth:
-        """From the undamped period, the linear fraction of critical and q = B2 / I.
+    def from_nondimensional(cls, period_s: float, zeta: float, q_per_rad: float, inertia: float = 1.0,
+                            q3_s_per_rad2: float = 0.0, k3_per_rad2: float = 0.0) -> DecayTruth:
+        """From the undamped period, the linear fraction of critical, q = B2 / I, q3 = B3 / I and k3 = C3 / C.
 
         Parameters
         ----------
@@ -68,6 +76,10 @@ class DecayTruth:
             q = B2 / I, 1/rad.
         inertia : float
             I44 + A44, kg m^2.
+        q3_s_per_rad2 : float
+            q3 = B3 / I, s/rad^2.
+        k3_per_rad2 : float
+            k3 = C3 / C, 1/rad^2.
 
         Returns
         -------
@@ -75,7 +87,8 @@ class DecayTruth:
             The parameters.
         """
         w0 = 2 * math.pi / period_s
-        return cls(inertia, 2 * zeta * w0 * inertia, q_per_rad * inertia, w0 * w0 * inertia)
+        c = w0 * w0 * inertia
+        return cls(inertia, 2 * zeta * w0 * inertia, q_per_rad * inertia, c, q3_s_per_rad2 * inertia, k3_per_rad2 * c)
 
 
 def _smoothstep(x):
@@ -141,7 +154,9 @@ def simulate(truth: DecayTruth, phi0: float, duration: float, dt: float, release
 
     def rhs(t, y):
         phi, v = y
-        acc = (moment(t) - truth.b1 * v - truth.b2 * abs(v) * v - truth.c44 * (phi - eq(t))) / truth.inertia
+        x = phi - eq(t)
+        damping = truth.b1 * v + truth.b2 * abs(v) * v + truth.b3 * v ** 3
+        acc = (moment(t) - damping - truth.c44 * x - truth.c3 * x ** 3) / truth.inertia
         return [v, acc]
 
     n = int(round(duration / dt)) + 1
