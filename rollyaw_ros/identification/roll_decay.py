@@ -42,6 +42,10 @@ from ..core.errors import InputError
 HALF_CYCLE_ZETA = math.pi                 # a = pi zeta (half-cycle decrement)
 QUADRATIC_B = 4.0 / 3.0                   # b = (4/3) q
 HARMONIC_Q = 4.0 / (3.0 * math.pi)        # zeta_eq = zeta + (4 / 3 pi) q phi_a
+CUBIC_C = 3.0 * math.pi / 8.0             # c = (3 pi / 8) q3 w0 (half-cycle decrement of q3 phi'^3)
+HARMONIC_Q3 = 3.0 / 8.0                   # zeta_eq += (3/8) q3 w0 phi_a^2
+BACKBONE_K3 = 3.0 / 8.0                   # w(phi_a) = w0 (1 + (3/8) k3 phi_a^2) (Duffing, first order)
+RESOLVED_SIGMAS = 3.0                     # a cubic term is kept when |value| > 3 sigma (and the BIC drops)
 MIN_PEAKS = 4                             # three decrements: two coefficients and a residual
 MAX_GAP_PERIODS = 0.1                     # a gap longer than this fraction of the period is refused
 PLATEAU_PERIODS = 0.15                    # a release peak flat (within 2 %) this long was a held heel
@@ -70,6 +74,8 @@ class DecayOptions:
         Free extrema dropped after the release.
     record_fit : bool
         Run the whole-record fit.
+    cubic : bool
+        Also fit the cubic model (cubic damping and cubic restoring; kept only where the data resolve them).
     max_fit_samples : int
         At most this many samples enter the whole-record fit (the record is decimated beyond).
     """
@@ -78,6 +84,7 @@ class DecayOptions:
     min_amplitude_rad: float | None = None
     skip_peaks: int = 0
     record_fit: bool = True
+    cubic: bool = True
     max_fit_samples: int = 40_000
 
 
@@ -233,6 +240,263 @@ class RecordFit:
 
 
 @dataclass
+class CubicDecrementFit:
+    """dphi = a phi_m + b phi_m^2 + c phi_m^3 per half cycle (a dimensionless, b 1/rad, c 1/rad^2).
+
+    The decrement curve with a cubic term (Himeno 1981): c = (3 pi / 8) q3 w0 for a cubic damping q3 phi'^3.
+    ``resolved`` when c is more than 3 sigma from zero and the Bayesian information criterion of the GLS fit is
+    lower than the two-term curve's (``delta_bic`` < 0).
+
+    Attributes
+    ----------
+    a : float
+        Linear decrement coefficient, dimensionless.
+    b : float
+        Quadratic decrement coefficient, 1/rad.
+    c : float
+        Cubic decrement coefficient, 1/rad^2.
+    cov : numpy.ndarray
+        Covariance of (a, b, c), shape (3, 3).
+    dof : int
+        Degrees of freedom of the residual.
+    delta_bic : float
+        BIC of this fit minus the two-term curve's, dimensionless (negative: the cubic term is supported).
+    resolved : bool
+        True when the cubic term is resolved (above).
+    """
+
+    a: float
+    b: float
+    c: float
+    cov: np.ndarray
+    dof: int
+    delta_bic: float
+    resolved: bool
+
+    def zeta_eq(self, amplitude: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(zeta_eq, sigma) = (a + b phi_a + c phi_a^2) / pi at roll amplitude(s) ``amplitude`` (rad).
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Roll amplitudes, rad.
+
+        Returns
+        -------
+        zeta_eq, sigma : numpy.ndarray
+            The equivalent linear damping ratio and its one sigma, fraction of critical.
+        """
+        amp = np.asarray(amplitude, float)
+        g = np.stack([np.ones_like(amp), amp, amp ** 2])
+        value = (self.a + self.b * amp + self.c * amp ** 2) / math.pi
+        var = np.einsum('i...,ij,j...->...', g, self.cov, g) / math.pi ** 2
+        return value, np.sqrt(np.maximum(var, 0.0))
+
+
+@dataclass
+class Backbone:
+    """The damped roll frequency against amplitude from the zero crossings: w(phi_a) = w_d (1 + (3/8) k3 phi_a^2).
+
+    Each half period between successive zero crossings gives w = pi / (half period) at the amplitude of the
+    extremum between them (GLS with the tridiagonal covariance: one crossing's error enters two half periods).
+    k3 = C44c / C44 of a restoring C44 (phi + k3 phi^3) (Duffing, first order in k3 phi_a^2).
+
+    Attributes
+    ----------
+    omega_d : float
+        Damped small-amplitude roll frequency, rad/s.
+    k3 : float
+        Cubic restoring C44c / C44, 1/rad^2 (positive: hardening, the period shortens with amplitude).
+    cov : numpy.ndarray
+        Covariance of (omega_d, k3), shape (2, 2).
+    half_periods : int
+        Half periods used.
+    resolved : bool
+        True when k3 is more than 3 sigma from zero.
+    """
+
+    omega_d: float
+    k3: float
+    cov: np.ndarray
+    half_periods: int
+    resolved: bool
+
+    def period(self, amplitude: ArrayLike) -> np.ndarray:
+        """Damped roll period 2 pi / (w_d (1 + (3/8) k3 phi_a^2)) at amplitude(s) ``amplitude`` (rad), s.
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Roll amplitudes, rad.
+
+        Returns
+        -------
+        numpy.ndarray
+            The period, s.
+        """
+        amp = np.asarray(amplitude, float)
+        return 2 * math.pi / (self.omega_d * (1 + BACKBONE_K3 * self.k3 * amp ** 2))
+
+
+@dataclass
+class CubicFit:
+    """The cubic model fitted to the whole record, with an offset and a drift.
+
+    phi'' + 2 zeta w0 phi' + q |phi'| phi' + q3 phi'^3 + w0^2 (phi + k3 phi^3) = 0. ``free`` says which parameters were fitted; a cubic term the data did not resolve is fixed at 0 (``terms``
+    lists those kept, ``message`` those dropped and why).
+
+    Attributes
+    ----------
+    params : numpy.ndarray
+        (w0 rad/s, zeta, q 1/rad, q3 s/rad^2, k3 1/rad^2, phi0 rad, dphi0 rad/s, offset rad, drift rad/s),
+        shape (9,).
+    free : numpy.ndarray
+        Which were fitted, bool, shape (9,).
+    cov : numpy.ndarray
+        Their covariance, shape (9, 9) (residual correlation inflated; zero rows for fixed parameters).
+    t0 : float
+        The start of the fit, s.
+    rms : float
+        RMS residual, rad.
+    samples : int
+        Samples fitted.
+    correlation : float
+        Lag-one correlation of the residuals, dimensionless.
+    converged : bool
+        True when converged with no parameter at a bound.
+    delta_bic : float
+        BIC minus the two-term record fit's, with the samples counted as n (1 - rho) / (1 + rho) (rho the two-term
+        fit's residual correlation), dimensionless; negative: the cubic terms are supported.
+    terms : tuple
+        The cubic terms kept: 'q3' (cubic damping) and/or 'k3' (cubic restoring).
+    message : str
+        What was dropped and why, or why not converged.
+    period_model : float
+        Mean full period between the fitted model's zero crossings over the fitted record, s (NaN: not computed).
+    """
+
+    params: np.ndarray
+    free: np.ndarray
+    cov: np.ndarray
+    t0: float
+    rms: float
+    samples: int
+    correlation: float
+    converged: bool
+    delta_bic: float = math.nan
+    terms: tuple = ()
+    message: str = ''
+    period_model: float = math.nan
+
+    NAMES = ('omega0', 'zeta', 'q', 'q3', 'k3', 'phi0', 'dphi0', 'offset', 'drift')
+
+    def value(self, name: str) -> float:
+        """The parameter ``name`` (one of ``NAMES``), in its unit.
+
+        Parameters
+        ----------
+        name : str
+            'omega0', 'zeta', 'q', 'q3', 'k3', 'phi0', 'dphi0', 'offset' or 'drift'.
+
+        Returns
+        -------
+        float
+            Its value (rad/s, -, 1/rad, s/rad^2, 1/rad^2, rad, rad/s, rad, rad/s).
+        """
+        return float(self.params[self.NAMES.index(name)])
+
+    def sigma(self, name: str) -> float:
+        """One sigma of the parameter ``name`` (one of ``NAMES``), in its unit; 0 when it was not fitted.
+
+        Parameters
+        ----------
+        name : str
+            'omega0', 'zeta', 'q', 'q3', 'k3', 'phi0', 'dphi0', 'offset' or 'drift'.
+
+        Returns
+        -------
+        float
+            Its standard deviation (rad/s, -, 1/rad, s/rad^2, 1/rad^2, rad, rad/s, rad, rad/s).
+        """
+        i = self.NAMES.index(name)
+        return float(math.sqrt(max(self.cov[i, i], 0.0)))
+
+    def resolved(self, name: str) -> bool:
+        """True when the parameter ``name`` was fitted and is more than 3 sigma from zero.
+
+        Parameters
+        ----------
+        name : str
+            One of ``NAMES``.
+
+        Returns
+        -------
+        bool
+            Whether the data resolve it.
+        """
+        i = self.NAMES.index(name)
+        sd = self.sigma(name)
+        return bool(self.free[i]) and math.isfinite(sd) and abs(self.params[i]) > RESOLVED_SIGMAS * sd
+
+    def zeta_eq(self, amplitude: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """(zeta_eq, sigma) at roll amplitude(s) ``amplitude`` (rad): zeta + (4/3pi) q phi_a + (3/8) q3 w0 phi_a^2.
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Roll amplitudes, rad.
+
+        Returns
+        -------
+        zeta_eq, sigma : numpy.ndarray
+            The equivalent linear damping ratio and its one sigma, fraction of critical.
+        """
+        amp = np.asarray(amplitude, float)
+        w0 = self.params[0]
+        g = np.stack([np.ones_like(amp), HARMONIC_Q * amp, HARMONIC_Q3 * w0 * amp ** 2])
+        value = self.params[1] + HARMONIC_Q * self.params[2] * amp + HARMONIC_Q3 * self.params[3] * w0 * amp ** 2
+        var = np.einsum('i...,ij,j...->...', g, self.cov[1:4, 1:4], g)
+        return value, np.sqrt(np.maximum(var, 0.0))
+
+    def period(self, amplitude: ArrayLike) -> np.ndarray:
+        """Damped roll period at amplitude(s) ``amplitude`` (rad), s.
+
+        2 pi / (w0 (1 + (3/8) k3 phi_a^2) sqrt(1 - zeta_eq^2)), first order in k3 phi_a^2.
+
+        Parameters
+        ----------
+        amplitude : array_like
+            Roll amplitudes, rad.
+
+        Returns
+        -------
+        numpy.ndarray
+            The period, s.
+        """
+        amp = np.asarray(amplitude, float)
+        ze = np.minimum(np.abs(self.zeta_eq(amp)[0]), 0.99)
+        return 2 * math.pi / (self.params[0] * (1 + BACKBONE_K3 * self.params[4] * amp ** 2) * np.sqrt(1 - ze ** 2))
+
+    def simulate(self, tt: ArrayLike) -> tuple[np.ndarray, bool]:
+        """The fitted model's roll with its offset and drift at times ``tt`` from ``t0``.
+
+        Parameters
+        ----------
+        tt : array_like
+            Times from ``t0``, s, increasing from 0.
+
+        Returns
+        -------
+        tuple
+            (roll rad, ok); ``ok`` False when the integration failed.
+        """
+        tt = np.asarray(tt, float)
+        p = self.params
+        phi, ok = simulate_cubic(tt, *p[:7])
+        return phi + p[7] + p[8] * tt, ok
+
+
+@dataclass
 class DecayAnalysis:
     """Everything :func:`analyze_decay` found; times in s, angles in rad.
 
@@ -281,6 +545,12 @@ class DecayAnalysis:
         {model: relative amplitude errors per peak}, dimensionless.
     source : str
         Where the record came from (for reports).
+    decrement3 : CubicDecrementFit or None
+        The decrement curve with a cubic term; None when not fitted.
+    backbone : Backbone or None
+        The roll frequency against amplitude from the zero crossings; None when not fitted.
+    record3 : CubicFit or None
+        The cubic model fitted to the whole record; None when not run.
     """
 
     t: np.ndarray                  # uniform time grid of the analysis (s)
@@ -306,6 +576,9 @@ class DecayAnalysis:
     cutoff_hz: float
     peak_errors: dict = field(default_factory=dict)    # model -> relative amplitude errors per peak
     source: str = ''
+    decrement3: CubicDecrementFit | None = None
+    backbone: Backbone | None = None
+    record3: CubicFit | None = None
 
     def equilibrium(self, t: ArrayLike) -> np.ndarray:
         """The equilibrium line c0 + c1 (t - t_ref) at ``t``.
@@ -333,6 +606,24 @@ class DecayAnalysis:
         ze = float(self.decrement.zeta_eq(np.mean(self.amplitudes))[0])
         w0 = 2 * math.pi / self.period_zc / math.sqrt(max(1e-12, 1 - min(ze * ze, 0.99)))
         return w0, self.decrement.zeta, self.decrement.q
+
+    def cubic_decrement_model(self) -> tuple[float, float, float, float, float]:
+        """(w0 rad/s, zeta, q 1/rad, q3 s/rad^2, k3 1/rad^2) of the cubic decrement curve and the backbone.
+
+        The curve's terms where it is resolved (else the two-term curve's, q3 = 0); w0 and k3 from the backbone
+        where k3 is resolved (else w0 from the zero-crossing period, k3 = 0).
+        """
+        w0, z, q = self.decrement_model()
+        q3, k3 = 0.0, 0.0
+        bb = self.backbone
+        if bb is not None and bb.resolved:
+            k3 = bb.k3
+            ze = float(self.decrement.zeta_eq(np.mean(self.amplitudes))[0])
+            w0 = bb.omega_d / math.sqrt(max(1e-12, 1 - min(ze * ze, 0.99)))
+        d3 = self.decrement3
+        if d3 is not None and d3.resolved:
+            z, q, q3 = d3.a / HALF_CYCLE_ZETA, d3.b / QUADRATIC_B, d3.c / (CUBIC_C * w0)
+        return w0, z, q, q3, k3
 
     def best(self) -> tuple[float, float, float, np.ndarray | None, str]:
         """(w0, zeta, q, cov of (zeta, q) or None, which): the record fit when it converged, else the decrement."""
@@ -555,6 +846,98 @@ def fit_decrement_offset(tk: np.ndarray, pk: np.ndarray, t_ref: float,
     return DecrementFit(float(beta[0]), float(beta[1]), cov[:2, :2], phi_m, dphi, dof), c0, c1
 
 
+def _gls_rss(X, y):
+    """:func:`_gls` and the weighted residual sum of squares r' S^-1 r."""
+    n = y.size
+    S = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
+    W = np.linalg.inv(S)
+    A = X.T @ W @ X
+    beta = np.linalg.solve(A, X.T @ W @ y)
+    r = y - X @ beta
+    dof = n - X.shape[1]
+    rss = float(r @ W @ r)
+    s2 = rss / dof if dof > 0 else math.nan
+    return beta, s2 * np.linalg.inv(A), dof, rss
+
+
+def fit_decrement_cubic(amplitudes: ArrayLike) -> CubicDecrementFit:
+    """GLS fit of dphi = a phi_m + b phi_m^2 + c phi_m^3 to successive half-cycle amplitudes (rad).
+
+    With the same tridiagonal noise covariance as :func:`fit_decrement`; ``delta_bic`` compares it with the
+    two-term curve on the same amplitudes, BIC = n ln(RSS_W / n) + k ln n.
+
+    Parameters
+    ----------
+    amplitudes : array_like
+        Successive half-cycle amplitudes, rad.
+
+    Returns
+    -------
+    CubicDecrementFit
+        The fit (``resolved`` when c is above 3 sigma and the BIC drops).
+
+    Raises
+    ------
+    DecayError
+        With fewer than 5 amplitudes (4 decrements).
+    """
+    amp = np.asarray(amplitudes, float)
+    dphi = amp[:-1] - amp[1:]
+    phi_m = 0.5 * (amp[:-1] + amp[1:])
+    n = dphi.size
+    if n < 4:
+        raise DecayError(f'{amp.size} free-decay extrema give {n} decrement(s); the cubic curve needs at least 4')
+    _, _, _, rss2 = _gls_rss(np.column_stack([phi_m, phi_m ** 2]), dphi)
+    beta, cov, dof, rss3 = _gls_rss(np.column_stack([phi_m, phi_m ** 2, phi_m ** 3]), dphi)
+    tiny = 1e-300
+    delta_bic = n * math.log(max(rss3, tiny) / max(rss2, tiny)) + math.log(n)
+    sd = math.sqrt(max(cov[2, 2], 0.0)) if np.isfinite(cov[2, 2]) else math.nan
+    resolved = bool(math.isfinite(sd) and abs(beta[2]) > RESOLVED_SIGMAS * sd and delta_bic < 0)
+    return CubicDecrementFit(float(beta[0]), float(beta[1]), float(beta[2]), cov, dof, float(delta_bic), resolved)
+
+
+def fit_backbone(crossings_t: ArrayLike, peaks_t: ArrayLike, amplitudes: ArrayLike) -> Backbone | None:
+    """The damped roll frequency against amplitude, w = pi / (half period) = w_d (1 + (3/8) k3 phi_a^2).
+
+    Each half period between successive zero crossings (s) that holds exactly one of the extrema (at
+    ``peaks_t`` s, amplitude ``amplitudes`` rad) gives one point; GLS with the tridiagonal covariance.
+
+    Parameters
+    ----------
+    crossings_t : array_like
+        Zero-crossing times, s.
+    peaks_t : array_like
+        Times of the extrema, s.
+    amplitudes : array_like
+        Their amplitudes, rad.
+
+    Returns
+    -------
+    Backbone or None
+        The fit; None with fewer than 5 half periods.
+    """
+    zc = np.asarray(crossings_t, float)
+    pt = np.asarray(peaks_t, float)
+    amp = np.asarray(amplitudes, float)
+    if zc.size < 6:
+        return None
+    j = np.searchsorted(pt, zc)                   # peaks before each crossing
+    one = (j[1:] - j[:-1]) == 1                   # exactly one extremum in the half period
+    k = j[:-1][one]
+    half = np.diff(zc)[one]
+    if half.size < 5:
+        return None
+    w = math.pi / half
+    a2 = amp[k] ** 2
+    beta, cov, _, _ = _gls_rss(np.column_stack([np.ones_like(a2), a2]), w)
+    wd, slope = float(beta[0]), float(beta[1])
+    k3 = slope / (BACKBONE_K3 * wd)
+    g = np.array([[1.0, 0.0], [-slope / (BACKBONE_K3 * wd * wd), 1.0 / (BACKBONE_K3 * wd)]])   # d(wd, k3)/d(beta)
+    c = g @ cov @ g.T
+    sd = math.sqrt(max(c[1, 1], 0.0)) if np.isfinite(c[1, 1]) else math.nan
+    return Backbone(wd, k3, c, int(half.size), bool(math.isfinite(sd) and abs(k3) > RESOLVED_SIGMAS * sd))
+
+
 # --- the whole-record fit --------------------------------------------------------------------------------------
 
 def _rhs(y, _t, w0, z, q):
@@ -696,7 +1079,253 @@ def fit_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, max_sa
     return RecordFit(x, cov, float(t0), rms, int(n), rho, converged and not at_bound, message)
 
 
-def model_peaks(w0: float, z: float, q: float, phi0: float, v0: float, times: ArrayLike) -> np.ndarray:
+# --- the cubic model: cubic damping and a cubic (amplitude-dependent) restoring ------------------------------
+
+def _rhs_cubic(y, _t, w0, z, q, q3, k3):
+    """The equation phi'' = -2 z w0 phi' - q |phi'| phi' - q3 phi'^3 - w0^2 (phi + k3 phi^3) with the sensitivities to
+    (w0, z, q, q3, k3, phi0, v0): y = [phi, v, dphi/dtheta (7), dv/dtheta (7)]. Plain floats, as :func:`_rhs`.
+    """
+    y = y.tolist()
+    phi, v = y[0], y[1]
+    s = y[2:9]
+    r = y[9:16]
+    av = abs(v)
+    w2 = w0 * w0
+    phi3 = phi * phi * phi
+    restoring = phi + k3 * phi3
+    dphi = -w2 * (1.0 + 3.0 * k3 * phi * phi)                 # d(acc)/d(phi)
+    dv = -2 * z * w0 - 2 * q * av - 3 * q3 * v * v             # d(acc)/d(v)
+    direct = (-2 * z * v - 2 * w0 * restoring, -2 * w0 * v, -av * v, -v * v * v, -w2 * phi3, 0.0, 0.0)
+    acc = -2 * z * w0 * v - q * av * v - q3 * v * v * v - w2 * restoring
+    return [v, acc, *r, *[dphi * s[i] + dv * r[i] + direct[i] for i in range(7)]]
+
+
+def simulate_cubic(tt: np.ndarray, w0: float, z: float, q: float, q3: float, k3: float, phi0: float, v0: float,
+                   sensitivities: bool = False) -> tuple:
+    """The cubic model's roll (and with ``sensitivities`` its Jacobian (n, 7)) at times ``tt`` from 0.
+
+    phi'' + 2 zeta w0 phi' + q |phi'| phi' + q3 phi'^3 + w0^2 (phi + k3 phi^3) = 0 (q3 = B44c / (I44 + A44),
+    k3 = C44c / C44).
+
+    Parameters
+    ----------
+    tt : numpy.ndarray
+        Times from the start, s, increasing from 0.
+    w0 : float
+        Undamped small-amplitude natural frequency, rad/s.
+    z : float
+        Linear damping ratio.
+    q : float
+        Quadratic damping, 1/rad.
+    q3 : float
+        Cubic damping B44c / (I44 + A44), s/rad^2.
+    k3 : float
+        Cubic restoring C44c / C44, 1/rad^2 (positive: the period shortens with amplitude).
+    phi0 : float
+        Initial roll, rad.
+    v0 : float
+        Initial roll rate, rad/s.
+    sensitivities : bool
+        Return the Jacobian to (w0, z, q, q3, k3, phi0, v0) too.
+
+    Returns
+    -------
+    tuple
+        (roll rad, ok) or, with ``sensitivities``, (roll, Jacobian (n, 7), ok); ``ok`` False when the
+        integration failed.
+    """
+    y0 = np.zeros(16)
+    y0[0], y0[1] = phi0, v0
+    y0[2 + 5], y0[9 + 6] = 1.0, 1.0
+    scale = max(abs(phi0), abs(v0) / max(w0, 1e-9), 1e-9)
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore')
+        sol, info = integrate.odeint(_rhs_cubic, y0, tt, args=(w0, z, q, q3, k3), rtol=1e-9,
+                                     atol=1e-12 * scale, mxstep=200_000, full_output=True)
+    ok = info.get('message', '') == 'Integration successful.' and np.all(np.isfinite(sol))
+    if sensitivities:
+        return sol[:, 0], sol[:, 2:9], ok
+    return sol[:, 0], ok
+
+
+def fit_cubic_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, free: ArrayLike,
+                     max_samples: int = 40_000) -> CubicFit:
+    """Least-squares fit of the cubic model to ``roll`` (rad) at ``t`` (s) from ``t0``.
+
+    As :func:`fit_record`, with the parameters of :class:`CubicFit`; those not ``free`` stay at ``x0``.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times, s.
+    roll : numpy.ndarray
+        Roll, rad; NaN: missing.
+    t0 : float
+        Start of the fit, s.
+    x0 : array_like
+        Start (w0 rad/s, zeta, q 1/rad, q3 s/rad^2, k3 1/rad^2, phi0 rad, dphi0 rad/s, offset rad, drift rad/s).
+    free : array_like
+        Which of the nine are fitted, bool.
+    max_samples : int
+        The record is decimated beyond this many samples.
+
+    Returns
+    -------
+    CubicFit
+        The fit (``delta_bic`` and ``terms`` not set).
+    """
+    sel = t >= t0
+    tt, y = t[sel] - t0, roll[sel]
+    if tt.size > max_samples:
+        step = int(math.ceil(tt.size / max_samples))
+        tt, y = tt[::step], y[::step]
+    x0 = np.asarray(x0, float)
+    free = np.asarray(free, bool)
+    amp = max(abs(x0[5]), 1e-6)
+    w0 = x0[0]
+    scale = np.array([w0, max(abs(x0[1]), 0.01), max(abs(x0[2]), 0.02 / amp),
+                      max(abs(x0[3]), 0.01 / (HARMONIC_Q3 * w0 * amp * amp)), max(abs(x0[4]), 0.01 / (amp * amp)),
+                      amp, amp * w0, amp, amp / max(tt[-1], 1e-9)])
+    if tt[0] > 0:
+        tt = np.concatenate([[0.0], tt])
+        y = np.concatenate([[math.nan], y])
+    keep = np.isfinite(y)
+    idx = np.nonzero(free)[0]
+    failure = {'flag': False}
+    cache = {}
+
+    def full(u):
+        x = x0.copy()
+        x[idx] = u * scale[idx]
+        return x
+
+    def model(u):
+        key = u.tobytes()
+        if key not in cache:
+            x = full(u)
+            phi, sens, ok = simulate_cubic(tt, *x[:7], sensitivities=True)
+            if not ok:
+                failure['flag'] = True
+            cache.clear()
+            cache[key] = (x, phi, sens)
+        return cache[key]
+
+    def residual(u):
+        x, phi, _ = model(u)
+        r = (phi + x[7] + x[8] * tt - y)[keep]
+        return np.where(np.isfinite(r), r, 1e3 * amp)
+
+    def jacobian(u):
+        _, _, sens = model(u)
+        J = np.column_stack([sens, np.ones_like(tt), tt])[keep][:, idx]
+        return np.where(np.isfinite(J), J, 0.0) * scale[idx]
+
+    lower = (np.array([0.3 * w0, -0.5] + [-np.inf] * 7) / scale)[idx]
+    upper = (np.array([3.0 * w0, 2.0] + [np.inf] * 7) / scale)[idx]
+    u0 = np.clip(x0[idx] / scale[idx], lower + 1e-9, upper - 1e-9)
+    res = optimize.least_squares(residual, u0, jac=jacobian, bounds=(lower, upper), method='trf',
+                                 x_scale=1.0, xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200)
+    x = full(res.x)
+    r = res.fun
+    n, p = r.size, idx.size
+    rms = float(np.sqrt(np.mean(r ** 2)))
+    rho = float(np.corrcoef(r[:-1], r[1:])[0, 1]) if n > 3 and np.std(r) > 0 else 0.0
+    rho = min(max(rho, 0.0), 0.999)
+    J = res.jac / scale[idx]
+    cov = np.zeros((9, 9))
+    try:
+        cov[np.ix_(idx, idx)] = np.linalg.inv(J.T @ J) * float(r @ r) / max(n - p, 1) * (1 + rho) / (1 - rho)
+    except np.linalg.LinAlgError:
+        cov[np.ix_(idx, idx)] = math.nan
+    converged = bool(res.success) and not failure['flag'] and bool(np.all(np.isfinite(x)))
+    at_bound = bool(np.any(np.isclose(res.x, lower)) or np.any(np.isclose(res.x, upper)))
+    message = '' if converged and not at_bound else (
+        'a parameter reached its bound' if at_bound else f'not converged: {res.message}')
+    return CubicFit(x, free, cov, float(t0), rms, int(n), rho, converged and not at_bound, message=message)
+
+
+def fit_cubic_model(t: np.ndarray, roll: np.ndarray, reference: RecordFit, x0: ArrayLike,
+                    max_samples: int = 40_000) -> CubicFit:
+    """The cubic model of the record with only the cubic terms the data resolve.
+
+    Fits both cubic terms (q3, k3) from ``x0``; a term within 3 sigma of zero is fixed at 0 and the rest refitted;
+    the model is kept only if its BIC (samples counted as n (1 - rho) / (1 + rho), rho the two-term fit's residual
+    correlation) is lower than the two-term ``reference`` fit's; otherwise it is the reference with no cubic term.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times, s.
+    roll : numpy.ndarray
+        Roll, rad; NaN: missing.
+    reference : RecordFit
+        The two-term whole-record fit (its start ``t0`` is used).
+    x0 : array_like
+        Start (w0 rad/s, zeta, q 1/rad, q3 s/rad^2, k3 1/rad^2, phi0 rad, dphi0 rad/s, offset rad, drift rad/s).
+    max_samples : int
+        The record is decimated beyond this many samples.
+
+    Returns
+    -------
+    CubicFit
+        The selected model.
+    """
+    rho = min(max(reference.correlation, 0.0), 0.999)
+    n_eff = max(reference.samples * (1 - rho) / (1 + rho), 2.0)
+
+    def bic_delta(fit):
+        k_extra = int(np.count_nonzero(fit.free[3:5]))
+        return n_eff * math.log(max(fit.rms, 1e-300) ** 2 / max(reference.rms, 1e-300) ** 2) + k_extra * math.log(n_eff)
+
+    cubic_names = ('q3', 'k3')
+    free = np.ones(9, bool)
+    notes = []
+    fit = None
+    x0 = np.asarray(x0, float)
+    for attempt in range(3):
+        fit = fit_cubic_record(t, roll, reference.t0, x0, free, max_samples)
+        if not fit.converged and attempt == 0:
+            # once more from the two-term fit's damping and start, with no cubic damping
+            p = reference.params
+            x0 = np.array([x0[0], p[1], p[2], 0.0, x0[4], p[3], p[4], p[5], p[6]])
+            fit = fit_cubic_record(t, roll, reference.t0, x0, free, max_samples)
+        if not fit.converged:
+            break
+        dropped = [nm for nm in cubic_names if free[CubicFit.NAMES.index(nm)] and not fit.resolved(nm)]
+        if not dropped:
+            break
+        for nm in dropped:
+            i = CubicFit.NAMES.index(nm)
+            notes.append(f'{nm} not resolved ({fit.params[i]:.3g} +- {fit.sigma(nm):.2g}): dropped')
+            free[i] = False
+        x0 = np.array(fit.params)
+        x0[3:5] = np.where(free[3:5], x0[3:5], 0.0)
+        if not np.any(free[3:5]):
+            fit = None
+            break
+    if fit is not None and fit.converged:
+        fit.delta_bic = bic_delta(fit)
+        fit.terms = tuple(nm for nm in cubic_names if fit.free[CubicFit.NAMES.index(nm)])
+        if fit.delta_bic < 0:
+            fit.message = '; '.join(notes)
+            return fit
+        notes.append(f'BIC not lower than the two-term fit\'s (delta {fit.delta_bic:.3g}): no cubic term')
+    elif fit is not None:
+        notes.append(fit.message)
+    # the two-term record fit, as a cubic model without its cubic terms
+    p = reference.params
+    params = np.array([p[0], p[1], p[2], 0.0, 0.0, p[3], p[4], p[5], p[6]])
+    keep = np.array([0, 1, 2, 5, 6, 7, 8])
+    cov = np.zeros((9, 9))
+    cov[np.ix_(keep, keep)] = reference.cov
+    free = np.zeros(9, bool)
+    free[keep] = True
+    return CubicFit(params, free, cov, reference.t0, reference.rms, reference.samples, reference.correlation,
+                    reference.converged, 0.0, (), '; '.join(notes))
+
+
+def model_peaks(w0: float, z: float, q: float, phi0: float, v0: float, times: ArrayLike, q3: float = 0.0,
+                k3: float = 0.0) -> np.ndarray:
     """|roll| of the model started at (phi0, v0) at t = 0 at its extrema nearest each of ``times``.
 
     ``times`` s from the start; NaN where it has none within a quarter period.
@@ -715,6 +1344,10 @@ def model_peaks(w0: float, z: float, q: float, phi0: float, v0: float, times: Ar
         Initial roll rate, rad/s.
     times : array_like
         Times from the start, s, increasing.
+    q3 : float
+        Cubic damping, s/rad^2 (the cubic model, :func:`simulate_cubic`).
+    k3 : float
+        Cubic restoring C44c / C44, 1/rad^2.
 
     Returns
     -------
@@ -726,7 +1359,10 @@ def model_peaks(w0: float, z: float, q: float, phi0: float, v0: float, times: Ar
     t_end = float(times[-1]) + 0.5 * period
     n = int(max(64, 200 * t_end / period)) + 1
     tt = np.linspace(0.0, t_end, n)
-    phi, ok = simulate_model(tt, w0, z, q, phi0, v0)
+    if q3 == 0.0 and k3 == 0.0:
+        phi, ok = simulate_model(tt, w0, z, q, phi0, v0)
+    else:
+        phi, ok = simulate_cubic(tt, w0, z, q, q3, k3, phi0, v0)
     out = np.full(times.size, math.nan)
     if not ok:
         return out
@@ -868,6 +1504,14 @@ def analyze_decay(t: ArrayLike, roll: ArrayLike, options: DecayOptions = DecayOp
                              float(min_amp), resampled, max_gap, fc, source=source)
     w0d, zd, qd = analysis.decrement_model()
     analysis.peak_errors['decrement'] = _peak_errors(analysis, w0d, zd, qd, float(peaks_phi[0]), 0.0)
+    cubic = None
+    if options.cubic:
+        if analysis.amplitudes.size >= 5:
+            analysis.decrement3 = fit_decrement_cubic(analysis.amplitudes)
+        analysis.backbone = fit_backbone(zc, peaks_t, analysis.amplitudes)
+        cubic = analysis.cubic_decrement_model()
+        w3, z3, q3, c3, k3 = cubic
+        analysis.peak_errors['decrement3'] = _peak_errors(analysis, w3, z3, q3, float(peaks_phi[0]), 0.0, c3, k3)
     if options.record_fit:
         if progress is not None:
             progress('whole-record fit')
@@ -877,6 +1521,20 @@ def analyze_decay(t: ArrayLike, roll: ArrayLike, options: DecayOptions = DecayOp
         analysis.record = fit
         p = fit.params
         analysis.peak_errors['record'] = _peak_errors(analysis, p[0], p[1], p[2], p[3], p[4])
+        if cubic is not None and fit.converged:
+            if progress is not None:
+                progress('cubic model')
+            w3, z3, q3, c3, k3 = cubic
+            x0 = (w3, z3, q3, c3, k3, p[3], p[4], p[5], p[6])
+            fit3 = fit_cubic_model(t[ok], roll[ok], fit, x0, options.max_fit_samples)
+            analysis.record3 = fit3
+            r = fit3.params
+            tt = np.arange(0.0, float(peaks_t[-1] - peaks_t[0]), min(dt, period_zc / 50))
+            phi3, ok3 = simulate_cubic(tt, *r[:7])
+            z3c = _crossings(tt, phi3)
+            if ok3 and z3c.size >= 3:
+                fit3.period_model = float(np.mean(z3c[2:] - z3c[:-2]))
+            analysis.peak_errors['record3'] = _peak_errors(analysis, r[0], r[1], r[2], r[5], r[6], r[3], r[4])
     return analysis
 
 
@@ -895,9 +1553,9 @@ def _decay_end(amp, start, min_amp, noise):
     return end
 
 
-def _peak_errors(analysis, w0, z, q, phi0, v0):
+def _peak_errors(analysis, w0, z, q, phi0, v0, q3=0.0, k3=0.0):
     measured = analysis.amplitudes
-    model = model_peaks(w0, z, q, phi0, v0, analysis.peaks_t - analysis.peaks_t[0])
+    model = model_peaks(w0, z, q, phi0, v0, analysis.peaks_t - analysis.peaks_t[0], q3, k3)
     return (model - measured) / measured
 
 
@@ -935,6 +1593,19 @@ def amplitude_rows(analysis: DecayAnalysis, amplitudes_rad: ArrayLike,
         zr, sr = rec.zeta_eq(amp) if rec.converged else (np.full(amp.size, math.nan),) * 2
         cols['zeta_eq_record'] = zr
         cols['zeta_eq_record_sigma'] = sr
+    d3 = analysis.decrement3
+    if d3 is not None:
+        zd3, sd3 = d3.zeta_eq(amp)
+        cols['zeta_eq_decrement3'] = zd3
+        cols['zeta_eq_decrement3_sigma'] = sd3
+    if analysis.backbone is not None:
+        cols['period_backbone_s'] = analysis.backbone.period(amp)
+    r3 = analysis.record3
+    if r3 is not None:
+        zr3, sr3 = r3.zeta_eq(amp) if r3.converged else (np.full(amp.size, math.nan),) * 2
+        cols['zeta_eq_record3'] = zr3
+        cols['zeta_eq_record3_sigma'] = sr3
+        cols['period_record3_s'] = r3.period(amp) if r3.converged else np.full(amp.size, math.nan)
     if c44 is not None:
         w0, z, q, cov, which = analysis.best()
         inertia = c44 / w0 ** 2
@@ -1018,6 +1689,7 @@ def summary(analysis: DecayAnalysis, c44: float | None = None) -> dict[str, floa
             'record_rms_deg': math.degrees(r.rms), 'record_residual_correlation': r.correlation,
             'record_peak_error_max': float(np.nanmax(np.abs(analysis.peak_errors['record']))),
         })
+    out.update(_cubic_summary(analysis, c44))
     if c44 is not None:
         w0, z, q, cov, which = analysis.best()
         inertia = c44 / w0 ** 2
@@ -1026,6 +1698,63 @@ def summary(analysis: DecayAnalysis, c44: float | None = None) -> dict[str, floa
             'B44_linear_kg_m2_per_s': 2 * z * w0 * inertia,
             'B44_linear_sigma_kg_m2_per_s': 2 * math.sqrt(max(cov[0, 0], 0)) * w0 * inertia,
             'B44q_N_m_s2': q * inertia, 'B44q_sigma_N_m_s2': math.sqrt(max(cov[1, 1], 0)) * inertia,
+        })
+    return out
+
+
+def _cubic_summary(analysis, c44):
+    """The summary keys of the cubic decrement curve, the backbone and the cubic record model."""
+    out = {}
+    d3, bb, r3 = analysis.decrement3, analysis.backbone, analysis.record3
+    if d3 is not None:
+        w0 = analysis.cubic_decrement_model()[0]
+        out.update({
+            'decrement3_a': d3.a, 'decrement3_a_sigma': _sd(d3.cov[0, 0]),
+            'decrement3_b_per_rad': d3.b, 'decrement3_b_sigma_per_rad': _sd(d3.cov[1, 1]),
+            'decrement3_c_per_rad2': d3.c, 'decrement3_c_sigma_per_rad2': _sd(d3.cov[2, 2]),
+            'decrement3_q3_s_per_rad2': d3.c / (CUBIC_C * w0),
+            'decrement3_delta_bic': d3.delta_bic, 'decrement3_resolved': d3.resolved,
+        })
+    if bb is not None:
+        out.update({
+            'backbone_omega_d_rad_per_s': bb.omega_d, 'backbone_omega_d_sigma_rad_per_s': _sd(bb.cov[0, 0]),
+            'backbone_k3_per_rad2': bb.k3, 'backbone_k3_sigma_per_rad2': _sd(bb.cov[1, 1]),
+            'backbone_resolved': bb.resolved, 'backbone_half_periods': bb.half_periods,
+        })
+    if 'decrement3' in analysis.peak_errors:
+        out['decrement3_peak_error_max'] = float(np.nanmax(np.abs(analysis.peak_errors['decrement3'])))
+    if r3 is None:
+        return out
+
+    def kept(name):
+        return r3.value(name) if name in r3.terms else math.nan
+
+    def kept_sigma(name):
+        return r3.sigma(name) if name in r3.terms else math.nan
+
+    amps = np.linspace(float(analysis.amplitudes.min()), float(analysis.amplitudes.max()), 50)
+    out.update({
+        'record3_converged': r3.converged, 'record3_terms': ','.join(r3.terms) or 'none',
+        'record3_message': r3.message,
+        'record3_omega0_rad_per_s': r3.value('omega0'), 'record3_omega0_sigma_rad_per_s': r3.sigma('omega0'),
+        'record3_natural_period_undamped_s': 2 * math.pi / r3.value('omega0'),
+        'record3_period_model_s': r3.period_model,
+        'record3_period_model_vs_zero_crossing': r3.period_model / analysis.period_zc - 1,
+        'record3_zeta': r3.value('zeta'), 'record3_zeta_sigma': r3.sigma('zeta'),
+        'record3_q_per_rad': r3.value('q'), 'record3_q_sigma_per_rad': r3.sigma('q'),
+        'record3_q3_s_per_rad2': kept('q3'), 'record3_q3_sigma_s_per_rad2': kept_sigma('q3'),
+        'record3_k3_per_rad2': kept('k3'), 'record3_k3_sigma_per_rad2': kept_sigma('k3'),
+        'record3_zeta_eq_min': float(np.min(r3.zeta_eq(amps)[0])),
+        'record3_rms_deg': math.degrees(r3.rms), 'record3_residual_correlation': r3.correlation,
+        'record3_delta_bic': r3.delta_bic,
+        'record3_peak_error_max': float(np.nanmax(np.abs(analysis.peak_errors['record3']))),
+    })
+    if c44 is not None and r3.converged:
+        inertia = c44 / r3.value('omega0') ** 2
+        out.update({
+            'I44_plus_A44_record3_kg_m2': inertia,
+            'B44_cubic_N_m_s3': kept('q3') * inertia, 'B44_cubic_sigma_N_m_s3': kept_sigma('q3') * inertia,
+            'C44_cubic_N_m_per_rad3': kept('k3') * c44, 'C44_cubic_sigma_N_m_per_rad3': kept_sigma('k3') * c44,
         })
     return out
 
