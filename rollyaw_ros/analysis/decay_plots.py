@@ -61,6 +61,12 @@ def plot_decay(analysis: DecayAnalysis, path: str | Path, title: str = '') -> Pa
         if ok:
             ax.plot(tt + t0, np.degrees(phi_r + p[5] + p[6] * tt), color='C4', lw=0.8,
                     label=f'record fit (rms {math.degrees(a.record.rms):.3g} deg)')
+    r3 = a.record3
+    if r3 is not None and r3.converged and r3.terms:
+        phi_3, ok = r3.simulate(tt)
+        if ok:
+            ax.plot(tt + t0, np.degrees(phi_3), color='C5', lw=0.8,
+                    label=f'cubic model {"+".join(r3.terms)} (rms {math.degrees(r3.rms):.3g} deg)')
     ax.set_xlabel('time t (s)')
     ax.set_ylabel('roll (deg)')
     ax.set_title(f'(a) roll decay: T = {a.period_zc:.4g} s from zero crossings')
@@ -77,9 +83,13 @@ def plot_decay(analysis: DecayAnalysis, path: str | Path, title: str = '') -> Pa
         r = a.record
         ax.plot(np.degrees(grid), np.degrees(math.pi * r.zeta * grid + (4.0 / 3.0) * r.q * grid ** 2), color='C4',
                 ls='--', label='record fit')
+    d3 = a.decrement3
+    if d3 is not None and d3.resolved:
+        ax.plot(np.degrees(grid), np.degrees(d3.a * grid + d3.b * grid ** 2 + d3.c * grid ** 3), color='C5',
+                label=f'cubic curve: c = {d3.c:.4g} 1/rad^2')
     ax.set_xlabel('mean amplitude phi_m (deg)')
     ax.set_ylabel('half-cycle decrement (deg)')
-    ax.set_title('(b) decrement curve dphi = a phi_m + b phi_m^2')
+    ax.set_title('(b) decrement curve dphi = a phi_m + b phi_m^2 (+ c phi_m^3 where resolved)')
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
 
@@ -90,6 +100,8 @@ def plot_decay(analysis: DecayAnalysis, path: str | Path, title: str = '') -> Pa
     curves = [('decrement', d.zeta_eq(grid), 'C1')]
     if a.record is not None and a.record.converged:
         curves.append(('record fit', a.record.zeta_eq(grid), 'C4'))
+    if a.record3 is not None and a.record3.converged and a.record3.terms:
+        curves.append(('cubic model', a.record3.zeta_eq(grid), 'C5'))
     for label, (value, sigma), colour in curves:
         ax.plot(np.degrees(grid), np.where(inside, value, np.nan), color=colour, label=label)
         ax.plot(np.degrees(grid), np.where(inside, np.nan, value), color=colour, ls='--', lw=0.8)

@@ -509,22 +509,25 @@ DECAY_ROW_S = 2e-5
 DECAY_FIT_SAMPLE_S = 1e-3
 DECAY_FIT_MAX_SAMPLES = 40_000
 DECAY_ROW_BYTES = 2000.0
+DECAY_CUBIC_FACTOR = 1.5          # the cubic model: one to three more fits, 16 states (KVLCC2: x 1.3 to 2)
 
 
-def decay(n_samples: int) -> Estimate:
+def decay(n_samples: int, cubic: bool = False) -> Estimate:
     """Estimate of ``rollyaw decay`` over a record.
 
     Parameters
     ----------
     n_samples : int
         Samples.
+    cubic : bool
+        With the cubic model's whole-record fits (up to three more, 16-state sensitivities).
 
     Returns
     -------
     Estimate
         Time (s) and peak memory (bytes).
     """
-    fit = min(n_samples, DECAY_FIT_MAX_SAMPLES)
+    fit = min(n_samples, DECAY_FIT_MAX_SAMPLES) * (1.0 + (DECAY_CUBIC_FACTOR if cubic else 0.0))
     return Estimate(n_samples * DECAY_ROW_S + fit * DECAY_FIT_SAMPLE_S, n_samples * DECAY_ROW_BYTES,
                     f'{count_text(n_samples)} samples', 'analyse a shorter record')
 

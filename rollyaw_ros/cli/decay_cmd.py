@@ -4,7 +4,9 @@ The release, the extrema, the damped natural period (zero crossings, peak spacin
 dphi = a phi_m + b phi_m^2 and a whole-record fit of phi'' + 2 zeta w0 phi' + q |phi'| phi' + w0^2 phi = 0,
 the equivalent linear damping ratio at stated amplitudes with 1-sigma uncertainties, dimensional B44 with a
 restoring C44 (``--vessel``, ``--c44`` or ``--gm`` with ``--volume``), a figure and the vessel file's
-``viscous_roll_damping`` block.
+``viscous_roll_damping`` block. Beside that two-term model, the cubic model (cubic damping q3 phi'^3 and a cubic
+restoring w0^2 k3 phi^3: the decrement curve with a cubic term, the period against amplitude, and the whole
+record), each cubic term kept only where the data resolve it (``--no-cubic``: not fitted).
 """
 from __future__ import annotations
 
@@ -75,6 +77,8 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
     p.add_argument('--skip-peaks', type=number(0, 1000, integer=True), default=0, metavar='N',
                    help='free-decay extrema dropped after the release (default 0)')
     p.add_argument('--no-record-fit', action='store_true', help='decrement analysis only (no whole-record fit)')
+    p.add_argument('--no-cubic', action='store_true', help='no cubic model (cubic damping and cubic restoring): '
+                   'the two-term analysis only, about half the time')
     p.add_argument('--no-progress', action='store_true', help='no progress display on stderr')
     p.set_defaults(func=cmd_decay)
 
@@ -141,11 +145,12 @@ def cmd_decay(args: argparse.Namespace) -> None:
     progress = _Progress(not args.no_progress)
     try:
         record = load_decay_csv(args.input)
-        budget.check('decay', budget.decay(record.t.size))
+        budget.check('decay', budget.decay(record.t.size, cubic=not args.no_cubic and not args.no_record_fit))
         progress('extrema, periods and decrement')
         min_amp = None if args.min_amplitude is None else math.radians(args.min_amplitude)
         options = DecayOptions(cutoff=args.cutoff, skip_peaks=int(args.skip_peaks),
-                               record_fit=not args.no_record_fit, min_amplitude_rad=min_amp)
+                               record_fit=not args.no_record_fit, min_amplitude_rad=min_amp,
+                               cubic=not args.no_cubic)
         t = record.t * math.sqrt(args.scale)
         analysis = analyze_decay(t, record.roll, options, source=str(args.input), progress=progress)
         if args.plot:
@@ -165,6 +170,10 @@ def cmd_decay(args: argparse.Namespace) -> None:
     meta = {'input': str(args.input), 'roll_column': record.roll_column, 'samples': int(record.t.size),
             'scale': args.scale, 'decrement': 'half cycle: dphi_n = |phi_n| - |phi_n+1| against phi_m',
             'zeta_eq': 'zeta + (4/(3 pi)) q phi_a = (a + b phi_a) / pi'}
+    if not args.no_cubic:
+        meta['cubic_model'] = ("phi'' + 2 zeta w0 phi' + q |phi'| phi' + q3 phi'^3 + w0^2 (phi + k3 phi^3) = 0; "
+                               'dphi = a phi_m + b phi_m^2 + c phi_m^3, c = (3 pi/8) q3 w0; zeta_eq = zeta + '
+                               '(4/(3 pi)) q phi_a + (3/8) q3 w0 phi_a^2; the viscous block stays two-term')
     amp_cols = amplitude_rows(analysis, amps, c44)
     pk_cols = peak_rows(analysis)
     if args.out_viscous:
