@@ -148,7 +148,7 @@ def test_record_fit_sigmas_cover_the_truth_over_seeds():
     z_est, q_est, z_sig, q_sig = [], [], [], []
     for seed in range(5):
         t, roll, _ = simulate(truth, 12 * DEG, 12 * T, T / 25, noise_std=0.05 * DEG, seed=seed)
-        rec = analyze_decay(t, roll).record
+        rec = analyze_decay(t, roll, DecayOptions(cubic=False)).record
         z_est.append(rec.zeta)
         q_est.append(rec.q)
         z_sig.append(rec.sigma('zeta'))
@@ -224,7 +224,10 @@ def test_cli_formats_plot_and_units(tmp_path):
                 'B44_linear': {'kg': 1, 'm': 2, 's': -1}, 'B44q': {'kg': 1, 'm': 2},
                 'C44': {'kg': 1, 'm': 2, 's': -2, 'rad': -1}, 'I44_plus_A44': {'kg': 1, 'm': 2},
                 'period_zero_crossing': {'s': 1}, 'omega0': {'rad': 1, 's': -1}, 'drift': {'rad': 1, 's': -1},
-                'decrement_b': {'rad': -1}, 'record_q': {'rad': -1}, 'release_t': {'s': 1}}
+                'decrement_b': {'rad': -1}, 'record_q': {'rad': -1}, 'release_t': {'s': 1},
+                'decrement3_c': {'rad': -2}, 'record3_q3': {'s': 1, 'rad': -2}, 'record3_k3': {'rad': -2},
+                'backbone_k3': {'rad': -2}, 'B44_cubic': {'kg': 1, 'm': 2, 's': 1},
+                'C44_cubic': {'kg': 1, 'm': 2, 's': -2, 'rad': -3}, 'period_record3': {'s': 1}}
     names = list(s) + list(doc['peaks'][0]) + list(doc['amplitudes'][0])
     checked = 0
     for name in names:
@@ -233,7 +236,10 @@ def test_cli_formats_plot_and_units(tmp_path):
         if quantity in expected:
             assert dim == expected[quantity], name
             checked += 1
-    assert checked >= 12
+    assert checked >= 20
+    status, out, err = run_cli('decay', '--input', path, '--no-progress', '--no-cubic', '--no-record-fit')
+    assert status == 0, err
+    assert '# decrement_a:' in out and 'decrement3' not in out and 'zeta_eq_record3' not in out
     assert dimension('N_m_s2') == {'kg': 1, 'm': 2}
 
 
@@ -333,3 +339,105 @@ def test_summary_without_record_fit():
     s = summary(a, c44=truth.c44)
     assert a.record is None and s['dimensional_from'] == 'decrement'
     assert s['B44q_N_m_s2'] == pytest.approx(truth.b2, rel=0.06)
+
+
+# the cubic model: (undamped small-amplitude period s, zeta, q 1/rad, q3 = B3/I s/rad^2, k3 = C3/C 1/rad^2,
+# noise deg, release, release deg, cycles, samples per period)
+CUBIC_CASES = {
+    'model-hardening': (2.55, 0.005, 0.05, 0.35, 0.8, 0.01, 'instant', 10.0, 40, 25),
+    'full-scale-softening': (15.0, 0.01, 0.1, 1.5, -0.6, 0.01, 'ramp', 15.0, 30, 30),
+}
+
+
+def _cubic_record(case, seed=1):
+    T, zeta, q, q3, k3, noise, release, phi0, cycles, spp = CUBIC_CASES[case]
+    truth = DecayTruth.from_nondimensional(T, zeta, q, inertia=2.0e9, q3_s_per_rad2=q3, k3_per_rad2=k3)
+    t, measured, true = simulate(truth, phi0 * DEG, cycles * T, T / spp, release=release, hold=1.5 * T,
+                                 release_time=0.2 * T, noise_std=noise * DEG, quantum=0.01 * DEG, seed=seed)
+    return truth, t, measured, true
+
+
+def _truth_extrema(t, x):
+    """Times and |x| of the extrema of a smooth record (parabola through three samples), written here."""
+    i = np.nonzero((np.abs(x[1:-1]) >= np.abs(x[:-2])) & (np.abs(x[1:-1]) > np.abs(x[2:])))[0] + 1
+    ym, y0, yp = np.abs(x[i - 1]), np.abs(x[i]), np.abs(x[i + 1])
+    d = 0.5 * (ym - yp) / (ym - 2 * y0 + yp)
+    return t[i] + d * (t[1] - t[0]), y0 - 0.25 * (ym - yp) * d
+
+
+def _truth_crossings(t, x):
+    i = np.nonzero(np.signbit(x[1:]) != np.signbit(x[:-1]))[0]
+    return t[i] + x[i] / (x[i] - x[i + 1]) * (t[1] - t[0])
+
+
+@pytest.mark.parametrize('case', sorted(CUBIC_CASES))
+def test_synthetic_cubic_decays_recover_cubic_damping_and_restoring(case):
+    """A decay with cubic damping B3 phi'^3 and a cubic restoring C3 phi^3 (stiffening or softening) and noise:
+    the cubic model keeps both terms and recovers q3 = B3/I and k3 = C3/C within 5 %; it reproduces the peaks
+    within 5 % and its period the truth's zero-crossing period within 1 %.
+    """
+    truth, t, roll, true = _cubic_record(case)
+    a = analyze_decay(t, roll)
+    f = a.record3
+    w0 = truth.omega0
+    q_true, q3_true, k3_true = truth.b2 / truth.inertia, truth.b3 / truth.inertia, truth.c3 / truth.c44
+    assert f.converged and f.terms == ('q3', 'k3'), f.message
+    assert f.value('q3') == pytest.approx(q3_true, rel=0.05)
+    assert f.value('k3') == pytest.approx(k3_true, rel=0.05)
+    assert f.value('zeta') == pytest.approx(truth.zeta, rel=0.05)
+    assert f.value('omega0') == pytest.approx(w0, rel=2e-3)
+    assert f.resolved('q3') and f.resolved('k3') and f.delta_bic < 0
+    # the equivalent linear damping by harmonic balance, zeta + (4 / 3 pi) q A + (3/8) q3 w0 A^2, over the range
+    amps = np.linspace(a.amplitudes.min(), a.amplitudes.max(), 20)
+    zeq = truth.zeta + 4 / (3 * math.pi) * q_true * amps + 3 / 8 * q3_true * w0 * amps ** 2
+    assert f.zeta_eq(amps)[0] == pytest.approx(zeq, rel=0.03)
+    # the decrement curve's cubic term, c = (3 pi / 8) q3 w0, and the backbone's k3 (first order: 10 %)
+    assert a.decrement3.resolved and a.backbone.resolved
+    assert a.decrement3.c == pytest.approx(3 * math.pi / 8 * q3_true * w0, rel=0.1)
+    assert a.backbone.k3 == pytest.approx(k3_true, rel=0.1)
+    # peaks within 5 %; the model's period within 1 % of the zero-crossing period and of the truth's own
+    assert np.nanmax(np.abs(a.peak_errors['record3'])) < min(0.05, np.nanmax(np.abs(a.peak_errors['record'])))
+    assert np.count_nonzero(np.isfinite(a.peak_errors['record3'])) == a.peaks_t.size
+    assert f.period_model == pytest.approx(a.period_zc, rel=0.01)
+    zc = _truth_crossings(t, true)
+    zc = zc[(zc >= a.peaks_t[0]) & (zc <= a.peaks_t[-1])]
+    assert a.period_zc == pytest.approx(np.mean(zc[2:] - zc[:-2]), rel=0.01)
+    s = summary(a, c44=truth.c44)
+    assert s['record3_terms'] == 'q3,k3'
+    assert s['B44_cubic_N_m_s3'] == pytest.approx(truth.b3, rel=0.05)
+    assert s['C44_cubic_N_m_per_rad3'] == pytest.approx(truth.c3, rel=0.05)
+    assert s['B44q_N_m_s2'] > 0                              # the vessel block's two-term fit is still written
+
+
+@pytest.mark.parametrize('case', ['model-instant', 'full-scale-ramp'])
+def test_quadratic_decays_keep_no_cubic_term(case):
+    """Linear plus quadratic damping and a linear restoring: the cubic terms are not resolved and are dropped."""
+    _, t, roll = _record(case)
+    a = analyze_decay(t, roll)
+    assert a.record3.terms == () and 'not resolved' in a.record3.message
+    assert not a.decrement3.resolved and not a.backbone.resolved
+    s = summary(a)
+    assert s['record3_terms'] == 'none' and math.isnan(s['record3_q3_s_per_rad2'])
+    assert s['record3_zeta'] == s['record_zeta']
+
+
+def test_cubic_relations_on_the_truths_own_extrema():
+    """No fit: on the truth's own extrema (found here), the half-cycle decrement dphi / (pi phi_m) of a decay with
+    cubic damping is zeta + (4 / 3 pi) q phi_m + (3/8) q3 w0 phi_m^2 within 3 %, and with a cubic restoring the
+    frequency pi / (half period) rises by (3/8) k3 phi_a^2 within 5 % of the rise.
+    """
+    truth = DecayTruth.from_nondimensional(2.0, 0.005, 0.2, q3_s_per_rad2=0.5)
+    t, roll, _ = simulate(truth, 15 * DEG, 60.0, 0.005)
+    _, amp = _truth_extrema(t, roll)
+    dphi, phi_m = amp[:-1] - amp[1:], 0.5 * (amp[:-1] + amp[1:])
+    w0 = truth.omega0
+    assert dphi / (math.pi * phi_m) == pytest.approx(0.005 + 4 / (3 * math.pi) * 0.2 * phi_m
+                                                     + 3 / 8 * 0.5 * w0 * phi_m ** 2, rel=0.03)
+    truth = DecayTruth.from_nondimensional(2.0, 0.002, 0.0, k3_per_rad2=0.8)
+    t, roll, _ = simulate(truth, 15 * DEG, 40.0, 0.005)
+    tk, amp = _truth_extrema(t, roll)
+    zc = _truth_crossings(t, roll)
+    mid = 0.5 * (zc[1:] + zc[:-1])
+    k = np.abs(mid[:, None] - tk[None, :]).argmin(axis=1)
+    rise = math.pi / np.diff(zc) / (w0 * math.sqrt(1 - 0.002 ** 2)) - 1
+    assert rise == pytest.approx(3 / 8 * 0.8 * amp[k] ** 2, rel=0.05)
