@@ -16,12 +16,20 @@ A record of roll after the ship (or its model) is heeled and released in calm wa
   (q = B44q / (I44 + A44)), integrated from the first free extremum with its sensitivity equations (an exact
   Jacobian), least squares on the record with a fitted offset and drift, started from the decrement fit.
 
+* beside that two-term model (the form of the vessel file's viscous block), the cubic model: the decrement curve
+  with a cubic term c phi_m^3, the damped frequency against amplitude from the half periods between zero crossings
+  (the backbone, w = w_d (1 + (3/8) k3 phi_a^2)), and the whole record fitted with a cubic damping q3 phi'^3 and a
+  cubic restoring w0^2 k3 phi^3; each cubic term is kept only when it is more than 3 sigma from zero and the
+  Bayesian information criterion (samples counted as n (1 - rho) / (1 + rho)) drops.
+
 Relations (derived by the energy balance over a half cycle at w ~ w0, and checked on exact decays in the
 tests): the energy lost, pi w B1 phi_m^2 / 2 + (4/3) w^2 B2 phi_m^3, equals C44 phi_m dphi, so for the
 *half-cycle* decrement a = pi zeta and b = (4/3) q. The harmonic (equivalent linear) damping at amplitude
 phi_a, B_eq = B1 + (8 / 3 pi) w phi_a B2, is zeta_eq(phi_a) = zeta + (4 / 3 pi) q phi_a = (a + b phi_a) / pi.
 Dimensional, with the restoring C44 = rho g V GM: I44 + A44 = C44 / w0^2, B1 = 2 zeta w0 (I44 + A44),
-B44q = q (I44 + A44) (N m s^2).
+B44q = q (I44 + A44) (N m s^2). A cubic damping loses (3 pi / 8) w^3 B3 phi_m^4 per half cycle: c = (3 pi / 8) q3 w0
+(q3 = B3 / (I44 + A44), s/rad^2) and zeta_eq gains (3/8) q3 w0 phi_a^2; a restoring C44 (phi + k3 phi^3) (Duffing)
+rolls at w0 (1 + (3/8) k3 phi_a^2) at amplitude phi_a.
 
 SI inside (s, rad); pure numpy/scipy. The analysis refuses, with one line that says why, a record it cannot
 read as a decay (too few extrema, gaps longer than a tenth of a period, no oscillation).
@@ -342,8 +350,9 @@ class Backbone:
 class CubicFit:
     """The cubic model fitted to the whole record, with an offset and a drift.
 
-    phi'' + 2 zeta w0 phi' + q |phi'| phi' + q3 phi'^3 + w0^2 (phi + k3 phi^3) = 0. ``free`` says which parameters were fitted; a cubic term the data did not resolve is fixed at 0 (``terms``
-    lists those kept, ``message`` those dropped and why).
+    phi'' + 2 zeta w0 phi' + q |phi'| phi' + q3 phi'^3 + w0^2 (phi + k3 phi^3) = 0. ``free`` says which parameters
+    were fitted; a cubic term the data did not resolve is fixed at 0 (``terms`` lists those kept, ``message`` those
+    dropped and why).
 
     Attributes
     ----------
