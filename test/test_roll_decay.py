@@ -50,7 +50,8 @@ def _record(case, seed=1, samples_per_period=50, cycles=None):
 @pytest.mark.parametrize('case', sorted(CASES))
 def test_synthetic_decays_recover_linear_and_quadratic_damping(case):
     truth, t, roll = _record(case)
-    a = analyze_decay(t, roll)
+    # the two-term model (the cubic one on these decays: test_quadratic_decays_keep_no_cubic_term)
+    a = analyze_decay(t, roll, DecayOptions(cubic=False))
     w0 = truth.omega0
     q_true = truth.b2 / truth.inertia
     rec = a.record
@@ -79,13 +80,13 @@ def test_synthetic_decays_recover_linear_and_quadratic_damping(case):
 
 def test_release_is_found_after_a_hold_and_after_a_forced_build_up():
     truth, t, roll = _record('model-ramp-drift')
-    a = analyze_decay(t, roll)
+    a = analyze_decay(t, roll, DecayOptions(cubic=False))    # the release only: no cubic model needed
     T = 2 * math.pi / truth.omega0
     assert a.held_release
     assert a.release_t == pytest.approx(1.5 * T, abs=0.3 * T)          # the heel was held 1.5 T, then removed
     assert a.peaks_t[0] > 1.5 * T
     truth, t, roll = _record('model-forced')
-    a = analyze_decay(t, roll)
+    a = analyze_decay(t, roll, DecayOptions(cubic=False))
     T = 2 * math.pi / truth.omega0
     assert not a.held_release
     assert a.release_t >= 3.5 * T                                     # the forcing ran 4 periods

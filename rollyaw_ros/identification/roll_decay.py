@@ -1094,19 +1094,18 @@ def _rhs_cubic(y, _t, w0, z, q, q3, k3):
     """The equation phi'' = -2 z w0 phi' - q |phi'| phi' - q3 phi'^3 - w0^2 (phi + k3 phi^3) with the sensitivities to
     (w0, z, q, q3, k3, phi0, v0): y = [phi, v, dphi/dtheta (7), dv/dtheta (7)]. Plain floats, as :func:`_rhs`.
     """
-    y = y.tolist()
-    phi, v = y[0], y[1]
-    s = y[2:9]
-    r = y[9:16]
+    phi, v, s0, s1, s2, s3, s4, s5, s6, r0, r1, r2, r3, r4, r5, r6 = y.tolist()
     av = abs(v)
     w2 = w0 * w0
     phi3 = phi * phi * phi
     restoring = phi + k3 * phi3
     dphi = -w2 * (1.0 + 3.0 * k3 * phi * phi)                 # d(acc)/d(phi)
     dv = -2 * z * w0 - 2 * q * av - 3 * q3 * v * v             # d(acc)/d(v)
-    direct = (-2 * z * v - 2 * w0 * restoring, -2 * w0 * v, -av * v, -v * v * v, -w2 * phi3, 0.0, 0.0)
     acc = -2 * z * w0 * v - q * av * v - q3 * v * v * v - w2 * restoring
-    return [v, acc, *r, *[dphi * s[i] + dv * r[i] + direct[i] for i in range(7)]]
+    return [v, acc, r0, r1, r2, r3, r4, r5, r6,                # + the direct terms d(acc)/d(w0, z, q, q3, k3)
+            dphi * s0 + dv * r0 + (-2 * z * v - 2 * w0 * restoring), dphi * s1 + dv * r1 + -2 * w0 * v,
+            dphi * s2 + dv * r2 + -av * v, dphi * s3 + dv * r3 + -v * v * v, dphi * s4 + dv * r4 + -w2 * phi3,
+            dphi * s5 + dv * r5 + 0.0, dphi * s6 + dv * r6 + 0.0]
 
 
 def simulate_cubic(tt: np.ndarray, w0: float, z: float, q: float, q3: float, k3: float, phi0: float, v0: float,
