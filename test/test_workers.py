@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from rollyaw_ros.app.workers import WORKER_DUTY, InlineWorker, ThreadWorker
+from rollyaw_ros.app.workers import WORKER_DUTY, InlineWorker, JobCancelled, ThreadWorker
 
 
 def _until(predicate, timeout=5.0):
@@ -88,3 +88,34 @@ def test_shutdown_ends_a_waiting_job_and_a_bad_duty_is_refused():
         with pytest.raises(ValueError):
             ThreadWorker('t_bad', duty=duty)
     assert InlineWorker('t_inline', duty=WORKER_DUTY).duty == WORKER_DUTY      # the same constructor
+
+
+def _steps(worker, n, log):
+    """A long job of ``n`` 5 ms steps with a checkpoint between them."""
+    for k in range(n):
+        worker.checkpoint()
+        _busy(0.005, log, k)
+    return n
+
+
+def test_a_long_job_stops_at_its_next_checkpoint_after_shutdown_or_a_newer_job():
+    w = ThreadWorker('t_cancel')
+    log = []
+    w.submit('long', _steps, w, 2000, log)                       # 10 s if nothing stopped it
+    _until(lambda: len(log) > 3)
+    stopped = time.monotonic()
+    w.shutdown()
+    _until(lambda: not any(t.name.startswith('t_cancel') for t in threading.enumerate()), timeout=1.0)
+    assert time.monotonic() - stopped < 0.2 and len(log) < 100
+    assert isinstance(w._job[1].exception(), JobCancelled)
+    w = ThreadWorker('t_newer')
+    first, second = [], []
+    w.submit('a', _steps, w, 2000, first)
+    _until(lambda: len(first) > 3)
+    w.submit('b', _steps, w, 5, second)                          # the running job's result would go unused
+    _until(lambda: not w.running(), timeout=1.0)
+    assert w.take() == ('b', 5, None) and len(first) < 100
+    w.shutdown()
+    inline = InlineWorker('t_inline')                            # the replay's: computed at once, never cancelled
+    inline.submit('c', _steps, inline, 3, [])
+    assert inline.take() == ('c', 3, None)

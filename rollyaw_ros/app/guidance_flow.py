@@ -61,9 +61,9 @@ def angle_grid(p: Mapping[str, Any]) -> np.ndarray:
     return np.round(np.arange(0.0, 360.0 - 0.5 * step, step), 6)
 
 
-def _table(vessel, sea, p):
+def _table(vessel, sea, p, checkpoint):
     return polar_table(vessel, sea, 0.0, speed_grid(p), angle_grid(p), duration=p['exceedance_duration'],
-                       roll_limit_deg=math.degrees(p['roll_limit_angle']))
+                       roll_limit_deg=math.degrees(p['roll_limit_angle']), progress=checkpoint)
 
 
 class GuidanceFlow:
@@ -120,7 +120,7 @@ class GuidanceFlow:
         key = None if sea is None or isinstance(sea, RegularWave) or p['guidance_period'] <= 0 else (sea, vessel)
         if key is not None and key != self._requested and t >= self._next and not self._worker.running():
             self._requested, self._next = key, t + p['guidance_period']
-            self._worker.submit(key, _table, vessel, sea, dict(p))
+            self._worker.submit(key, _table, vessel, sea, dict(p), self._worker.checkpoint)   # stops at shutdown
         return new is not None
 
     def rows(self, wave_direction_deg: float) -> np.ndarray:

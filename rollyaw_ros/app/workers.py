@@ -10,6 +10,11 @@ quarter of the time, whatever arrives; a job submitted after a quiet spell start
 while it waits for its start is skipped. The sea-state estimator's and the guidance workers, started by the
 node's clock (``sea_estimate_period``, ``guidance_period``), keep duty 1 (no wait): their periods bound them,
 and on simulated time their jobs come as fast as the clock runs.
+
+A long job calls :meth:`ThreadWorker.checkpoint` between its steps (the polar table once per cell): after
+:meth:`ThreadWorker.shutdown`, or once a newer job was submitted, it raises :class:`JobCancelled` there, so a
+node that stops does not wait seconds for a table nobody will read (the interpreter joins the pool's thread at
+exit), and a test's node leaves no computing thread behind for the next test.
 """
 from __future__ import annotations
 
@@ -22,6 +27,10 @@ from typing import Any
 from ..core.errors import bounded
 
 WORKER_DUTY = 0.25          # the longest fraction of the time a worker thread computes (module docstring)
+
+
+class JobCancelled(Exception):
+    """Raised by :meth:`ThreadWorker.checkpoint` inside a job whose result can no longer be used."""
 
 
 class ThreadWorker:
@@ -49,6 +58,7 @@ class ThreadWorker:
         self._lock = threading.Lock()
         self._job = None              # (key, future) of the latest submitted job
         self._serial = 0              # of the latest submitted job (a waiting job that is not the latest skips)
+        self._running = 0             # serial of the job computing now
         self._not_before = 0.0        # time.monotonic() before which the next job does not start
         self._stop = threading.Event()
 
@@ -79,12 +89,26 @@ class ThreadWorker:
         wait = self._not_before - time.monotonic()
         if wait > 0 and self._stop.wait(wait) or serial != self._serial:
             return None                         # shut down, or superseded (its result would go unused)
+        self._running = serial
         start = time.monotonic()
         try:
             return fn(*args)
         finally:
             end = time.monotonic()
             self._not_before = end + (end - start) * (1.0 - self.duty) / self.duty
+
+    def checkpoint(self) -> None:
+        """Between the steps of a long job: raise :class:`JobCancelled` once its result can no longer be used.
+
+        That is after :meth:`shutdown` or when a newer job was submitted; otherwise return at once.
+
+        Raises
+        ------
+        JobCancelled
+            When the job should stop.
+        """
+        if self._stop.is_set() or self._running != self._serial:
+            raise JobCancelled
 
     def pending(self) -> bool:
         """A job was submitted and its result not taken yet."""
