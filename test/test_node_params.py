@@ -153,13 +153,13 @@ def test_declared_with_descriptors_and_ranges(rig):
 def _big_vessel(tmp_path, vessel, rows, name='fine table'):
     """The default vessel's table interpolated onto ``rows`` frequencies: a large, valid vessel file."""
     doc = vessel_to_dict(vessel)
-    cols, old = doc['coefficients']['columns'], doc['coefficients']['rows']
+    old = np.array(doc['coefficients']['rows'], dtype=float)
     omega = np.linspace(0.3, 1.2, rows)
-    doc['coefficients']['rows'] = [[float(w)] + [float(np.interp(w, [r[0] for r in old], [r[i] for r in old]))
-                                                 for i in range(1, len(cols))] for w in omega]
+    table = np.column_stack([omega] + [np.interp(omega, old[:, 0], old[:, i]) for i in range(1, old.shape[1])])
+    doc['coefficients']['rows'] = table.tolist()
     doc['name'] = name
     path = tmp_path / f'fine_{rows}.yaml'
-    path.write_text(yaml.safe_dump(doc))
+    path.write_text(yaml.dump(doc, Dumper=getattr(yaml, 'CSafeDumper', yaml.SafeDumper)))   # libyaml: 10x faster
     return path
 
 
