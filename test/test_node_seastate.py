@@ -82,9 +82,10 @@ class SimRig:
             self.step(T0 + run.t[k], run.roll_meas[k, 0], run.yaw_meas[k, 0], **wave)
 
     def settle(self, predicate, timeout=30.0):
-        """Let the estimator's worker finish (wall time, clock held), then tick the clock until ``predicate``."""
+        """Let the workers finish (the estimator's and the spectral model's; wall time, clock held: a spectral
+        result may wait for its worker's duty, app/workers.py), then tick the clock until ``predicate``."""
         def done():
-            if self.node.core.sea.estimates.busy():
+            if self.node.core.sea.working():
                 return False
             self.step(self.t + 0.1)
             return predicate()
