@@ -6,7 +6,8 @@ persistence, AR(16) and the best linear predictor in the same run.
 
     nice -n 10 .venv/bin/python scripts/knowledge_eval.py --out knowledge_eval.json
 
-prints the Markdown table of docs/any_ship.md; ``--rate``, ``--runs``, ``--duration`` make other runs.
+prints the Markdown table of docs/any_ship.md; ``--rate``, ``--runs``, ``--duration`` make other runs, ``--ships``
+other ships and seas (``--ships 120m-11s:1.2:3``), ``--levels`` fewer knowledge levels (``--levels 'imu only'``).
 """
 import argparse
 import json
@@ -17,7 +18,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from rollyaw_ros.analysis.knowledge_eval import KnowledgeEvalConfig, evaluate, markdown  # noqa: E402
+from rollyaw_ros.analysis.knowledge_eval import LEVELS, KnowledgeEvalConfig, evaluate, markdown  # noqa: E402
 from rollyaw_ros.io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path  # noqa: E402
 
 
@@ -27,10 +28,21 @@ def main():
     p.add_argument('--duration', type=float, default=900.0, help='record length, s')
     p.add_argument('--rate', type=float, default=1.0, help='IMU rate, Hz')
     p.add_argument('--seed', type=int, default=23)
+    p.add_argument('--ships', help="ship:peak_ratio:hs_m,... e.g. 120m-11s:1.2:3 (any <length>m-<period>s, the "
+                                   "default vessel Froude-scaled; default: the ladder's two)")
+    p.add_argument('--levels', help="comma-separated knowledge levels (default all: " + ', '.join(LEVELS) + ')')
     p.add_argument('--out', help='JSON file for every row')
     a = p.parse_args()
     vessel = load_vessel(resolve_vessel_path(NODE_VESSEL_FILE))
     cfg = replace(KnowledgeEvalConfig(), runs=a.runs, duration=a.duration, rate=a.rate, seed=a.seed)
+    if a.ships:
+        cfg = replace(cfg, ships=tuple((k, float(r), float(h)) for k, r, h in
+                                       (item.split(':') for item in a.ships.split(','))))
+    if a.levels:
+        cfg = replace(cfg, levels=tuple(x.strip() for x in a.levels.split(',')))
+        unknown = set(cfg.levels) - set(LEVELS)
+        if unknown:
+            p.error(f'unknown levels {sorted(unknown)}; they are {", ".join(LEVELS)}')
     t0 = time.time()
     rows = evaluate(vessel, cfg, lambda what: print(f'knowledge_eval: {what} ({time.time() - t0:.0f} s)',
                                                     file=sys.stderr, flush=True))

@@ -36,7 +36,7 @@ from ..design.particulars import vessel_from_particulars
 from ..io.recording import Event
 from ..strip.hullform import MainParticulars
 from ..truth.rk4_truth import Scenario, simulate
-from ..truth.ship_variants import variants
+from ..truth.ship_variants import froude_scaled, variants
 from .arpredict import forecasts_at as ar_forecasts_at
 from .blp import leave_one_out
 
@@ -56,7 +56,10 @@ class KnowledgeEvalConfig:
     ----------
     ships : tuple
         ((ship, peak frequency / roll frequency, Hs m), ...): the ship is a key of
-        :func:`~rollyaw_ros.truth.ship_variants.variants` ('60m-8s': its roll period, s, after the dash).
+        :func:`~rollyaw_ros.truth.ship_variants.variants` ('60m-8s': its roll period, s, after the dash) or any
+        '<length>m-<period>s' (the default vessel Froude-scaled to that length and roll period, :func:`ship_for`).
+    levels : tuple
+        The knowledge levels replayed, a subset of :data:`LEVELS` (the baselines are always scored).
     runs : int
         Realizations per ship replayed and scored.
     blp_extra : int
@@ -76,6 +79,7 @@ class KnowledgeEvalConfig:
     """
 
     ships: tuple = (('60m-8s', 1.4, 1.5), ('250m-14s', 1.0, 4.0))   # (ship, peak / roll frequency, Hs m)
+    levels: tuple = LEVELS            # the knowledge levels replayed
     runs: int = 3                     # realizations per ship replayed and scored
     blp_extra: int = 4                # more realizations of the same sea, only to train the BLP
     duration: float = 900.0           # s
@@ -176,17 +180,18 @@ def evaluate_ship(default_vessel: Vessel, ship: Vessel, roll_period: float, peak
     truth = simulate(ship, sc, cfg.duration + horizon, cfg.rate, cfg.runs + cfg.blp_extra, rng,
                      values['roll_sigma'], values['yaw_sigma'])
     t = np.asarray(truth.t, dtype=float)
-    if particulars_vessel is None:
+    if particulars_vessel is None and 'particulars' in cfg.levels:
         main, mass = particulars_of(ship)
         particulars_vessel = vessel_from_particulars(main, **mass).vessel
     models = {'imu only': default_vessel, 'particulars': particulars_vessel, 'vessel file': ship, 'told sea': ship}
     told = (hs, 2.0 * math.pi / sc.omega)
     rows = []
-    per_level = {lvl: [] for lvl in LEVELS}
-    firsts = {lvl: [] for lvl in LEVELS}
-    in_use = {lvl: [] for lvl in LEVELS}
+    levels = [lvl for lvl in LEVELS if lvl in cfg.levels]
+    per_level = {lvl: [] for lvl in levels}
+    firsts = {lvl: [] for lvl in levels}
+    in_use = {lvl: [] for lvl in levels}
     for r in range(cfg.runs):
-        for lvl in LEVELS:
+        for lvl in levels:
             ev = _events(t, truth.roll_meas[:, r], truth.yaw_meas[:, r], truth.roll[:, r], truth.yaw[:, r],
                          told if lvl == 'told sea' else None)
             rep = Replay(dict(values, sea_state_source='topics' if lvl == 'told sea' else values['sea_state_source']),
@@ -214,7 +219,7 @@ def evaluate_ship(default_vessel: Vessel, ship: Vessel, roll_period: float, peak
             'best linear predictor': leave_one_out(truth.roll_meas, cfg.rate, list(HORIZONS), origins)[:, :, :n]}
     common = dict(ship=name, hs_m=hs, tp_s=told[1], imu_rate_hz=cfg.rate, runs=cfg.runs,
                   roll_std_deg=math.degrees(float(np.std(truth.roll[origins]))))
-    for lvl in LEVELS:
+    for lvl in levels:
         rms = {h: math.sqrt(np.nanmean([s[h][0] ** 2 for s in per_level[lvl]])) for h in HORIZONS}
         cov = {h: float(np.nanmean([s[h][1] for s in per_level[lvl]])) for h in HORIZONS}
         rows.append(dict(common, predictor=lvl, rms_5_deg=math.degrees(rms[5.0]), rms_10_deg=math.degrees(rms[10.0]),
@@ -249,9 +254,43 @@ def evaluate(default_vessel: Vessel, cfg: KnowledgeEvalConfig,
     ships = variants(default_vessel)
     rows = []
     for key, ratio, hs in cfg.ships:
-        period = float(key.split('-')[1].rstrip('s'))          # '250m-14s': a 14 s roll
-        rows += evaluate_ship(default_vessel, ships[key], period, ratio, hs, cfg, progress=progress)
+        ship, period = ship_for(default_vessel, key, ships)
+        rows += evaluate_ship(default_vessel, ship, period, ratio, hs, cfg, progress=progress)
     return rows
+
+
+def ship_for(default_vessel: Vessel, key: str, known: dict[str, Vessel] | None = None) -> tuple[Vessel, float]:
+    """The truth's ship of a key '<length>m-<period>s' and its roll period.
+
+    Parameters
+    ----------
+    default_vessel : Vessel
+        The vessel Froude-scaled (the default vessel).
+    key : str
+        '120m-11s': 120 m long, an 11 s uncoupled roll period; a key of ``known`` is taken from it.
+    known : dict or None
+        {key: Vessel} already built (:func:`~rollyaw_ros.truth.ship_variants.variants`).
+
+    Returns
+    -------
+    tuple of (Vessel, float)
+        The ship (SI; ``default_vessel`` Froude-scaled, :func:`~rollyaw_ros.truth.ship_variants.froude_scaled`)
+        and its roll period, s.
+
+    Raises
+    ------
+    ValueError
+        When the key is not '<length>m-<period>s'.
+    """
+    length, _, period = key.partition('-')
+    if not (length.endswith('m') and period.endswith('s')):
+        raise ValueError(f'a ship is <length>m-<period>s, e.g. 120m-11s; got {key!r}')
+    roll_period = float(period[:-1])
+    if known is not None and key in known:
+        return known[key], roll_period
+    lam = float(length[:-1]) / default_vessel.length
+    return (froude_scaled(default_vessel, float(length[:-1]), roll_period,
+                          f'default x {lam:.3g} ({length[:-1]} m), roll {period}'), roll_period)
 
 
 def markdown(rows: list[dict[str, object]]) -> str:
