@@ -290,7 +290,7 @@ def ship_for(default_vessel: Vessel, key: str, known: dict[str, Vessel] | None =
         return known[key], roll_period
     lam = float(length[:-1]) / default_vessel.length
     return (froude_scaled(default_vessel, float(length[:-1]), roll_period,
-                          f'default x {lam:.3g} ({length[:-1]} m), roll {period}'), roll_period)
+                          f'default x {lam:.3g} ({length[:-1]} m), roll {period[:-1]} s'), roll_period)
 
 
 def markdown(rows: list[dict[str, object]]) -> str:
