@@ -83,7 +83,8 @@ class SimRig:
 
     def settle(self, predicate, timeout=30.0):
         """Let the workers finish (the estimator's and the spectral model's; wall time, clock held: a spectral
-        result may wait for its worker's duty, app/workers.py), then tick the clock until ``predicate``."""
+        result may wait for its worker's duty, app/workers.py), then tick the clock until ``predicate``.
+        """
         def done():
             if self.node.core.sea.working():
                 return False
