@@ -129,30 +129,35 @@ def test_rao_and_forecast_are_stamped_and_the_forecast_origin_is_the_state_stamp
 
 # ------------------------------------------------------------------------------------------ 5. NED IMU
 
-def _feed(rig, vessel, convention):
-    """A simulated ship's roll and heading as IMU messages in ``convention``; returns the angles the node's
-    filter was given.
+def _feed(rigs, vessel):
+    """A simulated ship's roll and heading as IMU messages at 20 Hz, in each rig's convention (``rigs``: {rig:
+    'enu' or 'ned'}; both fed in the same loop, each spun half of each 50 ms step); returns the angles each
+    node's filter was given.
     """
-    measured = []
-    run = rig.node.core.runner
-    original = run.measure
+    measured = {rig: [] for rig in rigs}
+    for rig, got in measured.items():
+        run = rig.node.core.runner
+        original = run.measure
 
-    def spy(now, roll, yaw):
-        measured.append((roll, yaw))
-        return original(now, roll, yaw)
-    run.measure = spy
+        def spy(now, roll, yaw, got=got, original=original):
+            got.append((roll, yaw))
+            return original(now, roll, yaw)
+        run.measure = spy
     sim = SeaSimulator(vessel)
     for _ in range(30):
         x = sim.step(0.40, 0.5, 0.05)
         roll, heading = x[0], 0.3 + x[2]                          # ENU yaw
-        if convention == 'ned':                                  # the same attitude as a NED/FRD orientation
-            q = quaternion_from_roll_yaw(roll, 0.5 * math.pi - heading)
-        else:
-            q = quaternion_from_roll_yaw(roll, heading)
-        rig.probe.publish_imu(0.0, 0.0, raw=q)
-        spin_for(rig.executor, 0.05)
-    rig.until(lambda: len(measured) >= 30, timeout=2.0)
-    return np.array(measured)
+        for rig, convention in rigs.items():
+            if convention == 'ned':                              # the same attitude as a NED/FRD orientation
+                q = quaternion_from_roll_yaw(roll, 0.5 * math.pi - heading)
+            else:
+                q = quaternion_from_roll_yaw(roll, heading)
+            rig.probe.publish_imu(0.0, 0.0, raw=q)
+        for rig in rigs:
+            spin_for(rig.executor, 0.025)
+    for rig, got in measured.items():
+        rig.until(lambda got=got: len(got) >= 30, timeout=2.0)
+    return [np.array(got) for got in measured.values()]
 
 
 def test_an_ned_imu_gives_the_same_estimate_as_the_enu_one(ros_context, vessel):
@@ -161,7 +166,7 @@ def test_an_ned_imu_gives_the_same_estimate_as_the_enu_one(ros_context, vessel):
     try:
         for rig in (enu, ned):
             rig.sea(0.40, 0.5)
-        a, b = _feed(enu, vessel, 'enu'), _feed(ned, vessel, 'ned')
+        a, b = _feed({enu: 'enu', ned: 'ned'}, vessel)
         assert len(a) == len(b) >= 25
         np.testing.assert_allclose(a, b, atol=1e-12)              # the same angles reach the filter
         fa, fb = enu.node.core.estimator.filter, ned.node.core.estimator.filter
