@@ -39,7 +39,9 @@ def test_a_1_hz_record_of_an_unknown_ship_forecasts_from_its_first_minute(vessel
     finds a GM far from it (a 250 m ship is not the 150 m one), so the data-driven model stays in use.
     """
     tr = _record(other_ship, 1.0, 480.0, seed=5)
-    values = dict(defaults(), sea_state_source='auto')        # the node's defaults: no wave/* input at all
+    # The node's defaults (no wave/* input at all), but no quiet-window table (40 % of this test's CPU; the
+    # forecast does not use it; test_node_decision_support has it).
+    values = dict(defaults(), sea_state_source='auto', quiescence_period=0.0)
     rep = Replay(values, vessel)
     rows = np.array(rep.run(_imu_events(tr), [5.0]))
     assert rows.shape[0] > 0 and rows[0, 0] - tr.t[0] <= 60.0          # the first forecast row within 60 s
@@ -65,7 +67,9 @@ def test_a_sea_state_takes_over_without_a_jump(vessel):
     before it, well within its sigma.
     """
     tr = _record(vessel, 5.0, 360.0, seed=9, hs=2.0, tp=9.0)
-    values = dict(defaults(), vessel='baghfalaki2012_150m.yaml', sea_state_source='topics', sea_mode='spectral')
+    # no guidance or quiet-window tables (most of the CPU; the hand-over does not use them)
+    values = dict(defaults(), vessel='baghfalaki2012_150m.yaml', sea_state_source='topics', sea_mode='spectral',
+                  guidance_period=0.0, quiescence_period=0.0)
     events = _imu_events(tr)
     handover = 240.0
     events += [Event(handover + 0.01, 'significant_height', 2.0), Event(handover + 0.01, 'peak_period', 9.0)]
