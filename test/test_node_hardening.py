@@ -7,6 +7,7 @@ import time
 import numpy as np
 import pytest
 from fuzz_inputs import TOPICS, fuzz_messages, make_message
+from rclpy.event_handler import PublisherEventCallbacks
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
@@ -113,8 +114,9 @@ def test_topic_fuzz_ten_thousand_mixed_messages(rig):
     def seen():                                  # messages that reached the node's checks
         return sum(node.core.input_clock.count.values()) + sum(c.rejected.values()) - c.rejected['imu_gated']
     deep, best_effort = QoSProfile(depth=200), QoSProfile(depth=200, reliability=ReliabilityPolicy.BEST_EFFORT)
-    pubs = {t: p.node.create_publisher(kind, name, best_effort if t in ('imu', 'velocity', 'odom') else deep)
-            for t, (kind, name) in TOPICS.items()}
+    quiet = PublisherEventCallbacks(use_default_callbacks=False)       # as the probe's subscriptions
+    pubs = {t: p.node.create_publisher(kind, name, best_effort if t in ('imu', 'velocity', 'odom') else deep,
+                                       event_callbacks=quiet) for t, (kind, name) in TOPICS.items()}
     assert rig.until(lambda: all(pub.get_subscription_count() for pub in pubs.values()))
     t0 = time.monotonic()
     start, sent = seen(), 0

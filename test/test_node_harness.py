@@ -10,6 +10,7 @@ from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -58,7 +59,10 @@ class Probe:
         self._sub(DiagnosticArray, '/diagnostics', 'diagnostics', 50)
 
     def _sub(self, kind, topic, key, qos):
-        self.node.create_subscription(kind, topic, lambda m: self.got[key].append((time.monotonic(), m)), qos)
+        # Without rclpy's default incompatible-QoS/type handlers: a test's probe does not need their warning,
+        # and each is one more entity the executor scans per message (test_node_hardening's 10,000 messages).
+        self.node.create_subscription(kind, topic, lambda m: self.got[key].append((time.monotonic(), m)), qos,
+                                      event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False))
 
     def listen(self, kind, topic, key, qos=10):
         """Record another topic under ``key``."""
