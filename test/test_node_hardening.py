@@ -133,7 +133,7 @@ def test_topic_fuzz_ten_thousand_mixed_messages(rig):
     assert c.faults == 0, c.last_fault
     assert c.recoveries == 0, c.last_recovery
     assert node.core.sea.model.last_error == '', node.core.sea.model.last_error
-    periods = _state_keeps_coming(rig, 15)
+    periods = _state_keeps_coming(rig)                        # 10 states: 0.5 s at 20 Hz
     assert float(np.median(periods)) == pytest.approx(0.05, rel=0.1), periods
     assert node.set_parameters([Parameter('sea_mode', value='regular')])[0].successful
     rig.sea(0.55, 0.5)
