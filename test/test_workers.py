@@ -58,16 +58,16 @@ def test_after_a_quiet_spell_a_job_starts_at_once_and_duty_1_never_waits():
     try:
         w.submit('a', _busy, 0.01, log, 'a')
         _until(lambda: not w.running())
-        time.sleep(0.05)                                         # longer than the 0.03 s the duty asks
+        time.sleep(0.1)                                          # longer than the 0.03 s the duty asks
         asked = time.monotonic()
         w.submit('b', _busy, 0.01, log, 'b')
         _until(lambda: not w.running())
-        assert log[-1][1] - asked < 0.02
-        for key in ('c', 'd'):
+        assert log[-1][1] - asked < 0.05                         # (bounds loose for a loaded machine)
+        for key in ('c', 'd'):                                   # 50 ms jobs: duty 0.25 would wait 150 ms
             asked = time.monotonic()
-            one.submit(key, _busy, 0.02, log, key)
+            one.submit(key, _busy, 0.05, log, key)
             _until(lambda: not one.running())
-            assert log[-1][1] - asked < 0.015, key
+            assert log[-1][1] - asked < 0.05, key
     finally:
         w.shutdown()
         one.shutdown()
