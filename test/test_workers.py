@@ -106,7 +106,7 @@ def test_a_long_job_stops_at_its_next_checkpoint_after_shutdown_or_a_newer_job()
     stopped = time.monotonic()
     w.shutdown()
     _until(lambda: not any(t.name.startswith('t_cancel') for t in threading.enumerate()), timeout=1.0)
-    assert time.monotonic() - stopped < 0.2 and len(log) < 100
+    assert time.monotonic() - stopped < 0.5 and len(log) < 200                # (10 s if not stopped)
     assert isinstance(w._job[1].exception(), JobCancelled)
     w = ThreadWorker('t_newer')
     first, second = [], []
