@@ -8,11 +8,12 @@ import re
 import signal
 import subprocess
 
+import numpy as np
 import pytest
 import yaml
 from colcon_support import ros2run_resolve
 from startup_support import Traced, parse_trace, run_cycle
-from test_node_harness import Probe, make_executor, rao_fields, spin_until, values
+from test_node_harness import Probe, make_executor, rao_fields, spin_until, stamp_s, values
 
 from rollyaw_ros.core.damping import equivalent_vessel
 from rollyaw_ros.core.rao import compute_rao
@@ -57,7 +58,12 @@ def test_installed_node_over_topics_then_signal_exits_0(colcon_install, ros_cont
         want = abs(compute_rao(eq.coefficients(0.74)).Z4c)
         assert rao_fields(probe.last('rao'))['Z4c_abs_rad_per_m'] == pytest.approx(want, rel=1e-9)
         assert probe.last('state').header.frame_id == 'hull'       # -p after the files wins
-        assert spin_until(executor, lambda: probe.count('diagnostics') >= 10, timeout=3)  # 0.2 s from the file
+        # diagnostic_period 0.2 s from the file (the default is 1 s): the stamps of the last few messages
+        n0 = probe.count('diagnostics')
+        assert spin_until(executor, lambda: probe.count('diagnostics') >= n0 + 4, timeout=3)
+        # (a status change publishes at once too: the median interval is the period)
+        stamps = [stamp_s(m) for _, m in probe.got['diagnostics'][n0:]]
+        assert sorted(stamps) == stamps and float(np.median(np.diff(stamps))) == pytest.approx(0.2, rel=0.25), stamps
         assert probe.last('forecast').width == 30
         assert spin_until(executor, lambda: probe.status(STATUS_RESONANCE) is not None
                           and level_of(probe.status(STATUS_RESONANCE)) == 1, timeout=5)   # in the band
