@@ -116,13 +116,16 @@ def test_sea_states_validate():
     assert SpectralSea(2.0, 8.0).omega_peak == pytest.approx(2 * math.pi / 8.0)
 
 
-def test_the_quadratures_scalar_shape_is_the_array_shape_bit_for_bit():
+def test_the_quadratures_scalar_shape_is_the_array_shape_to_the_last_bits():
     """core.wave_spectra._shape_at (the float integrand of shape_integral and jonswap_cumulative) is
-    jonswap_shape at one point, to the last bit, on both sides of the peak, far in the tails and at x <= 0.
+    jonswap_shape at one point within a few units in the last place (1e-15 relative), on both sides of the peak,
+    far in the tails, and exactly 0 at x <= 0. Not bit for bit: numpy's SIMD exp (AVX-512 on some machines of
+    this kind) and libm's differ by an ulp at some points (2.9e-16 measured), and the two agree to the bit elsewhere.
     """
     from rollyaw_ros.core.wave_spectra import _shape_at, jonswap_shape
     xs = np.concatenate([[-1.0, 0.0, 1e-3, 0.05, 1.0], np.linspace(0.2, 6.0, 97), [50.0, 1e4]])
     for gamma in (1.0, 1.7, 3.3, 7.0):
         want = jonswap_shape(xs, gamma)
         got = np.array([_shape_at(float(x), gamma) for x in xs])
-        assert np.array_equal(got, want), gamma
+        np.testing.assert_allclose(got, want, rtol=1e-15, atol=0, err_msg=str(gamma))
+        assert np.array_equal(got[xs <= 0], np.zeros((xs <= 0).sum()))
