@@ -1,0 +1,245 @@
+"""The roll forecast the node publishes: the filter's, blended with the online linear predictor where it helps.
+
+Issues 23 and 26 (docs/kalman.md, "The forecast blend"). The Kalman filter's roll forecast (on the vessel model or
+the data-driven one) and :class:`~rollyaw_ros.estimation.linear_predictor.OnlinePredictor`'s (learnt from the
+roll alone) are both scored *prequentially*: every ``every_s`` the two forecasts over a grid of horizons are
+kept, and once the IMU has reached each target their errors against the measured roll (block means) update
+exponentially forgotten moments (time constant ``memory_s``). At each horizon h the published mean is
+
+    (1 - w) F + w L,   w = clip((E[eF^2] - E[eF eL]) / E[(eF - eL)^2], 0, 1)
+
+(the minimum-variance combination of two correlated forecasts; the IMU noise adds the same to all three
+moments and cancels), ramped in from 0 between ``min_scored`` and twice as many scored origins, so the
+published forecast is the filter's until the evidence is there and moves to the blend without a jump. The
+variance at h is the filter's own times the ratio of the blend's scored error variance (the noise removed) to
+the filter's claimed variance, averaged over the same origins (the mean squared standardized error, so that the
+band's coverage, not only its mean width, is what the scores set): the filter's time variation kept, its level
+calibrated by what happened. Where the measured error is mostly IMU noise (a regular sea) the level is left
+alone. Yaw, the state and the filter's joint covariance (quiet windows) stay the filter's.
+
+Units: times s, roll rad, variances rad^2.
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .linear_predictor import OnlinePredictor
+
+GRID_S = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0, 30.0)   # s, the scored horizons
+SCALE_LIMITS = (0.25, 4.0)      # the variance calibration's bounds (dimensionless)
+NOISE_SHARE = 0.25              # below this share of the error variance beyond the IMU noise: no calibration
+
+
+class ForecastBlend:
+    """Prequential scores of the filter's and the linear predictor's roll forecasts, and their blend.
+
+    Parameters
+    ----------
+    noise_var : float
+        Variance of one IMU roll sample's noise, rad^2.
+    memory_s : float
+        Forgetting time constant of the scores, s.
+    min_scored : int
+        Scored origins per horizon before the blend starts (it is complete at twice as many).
+    every_s : float
+        Time between kept forecast origins, s.
+    predictor : OnlinePredictor or None
+        The linear predictor; None: :class:`~rollyaw_ros.estimation.linear_predictor.OnlinePredictor`'s
+        defaults with ``horizon_s`` the grid's last horizon.
+    grid : tuple of float
+        Scored horizons, s, increasing.
+
+    Raises
+    ------
+    ValueError
+        When an option is out of its range.
+    """
+
+    def __init__(self, noise_var: float, memory_s: float = 600.0, min_scored: int = 120, every_s: float = 1.0,
+                 predictor: OnlinePredictor | None = None, grid: tuple[float, ...] = GRID_S) -> None:
+        if not (noise_var >= 0 and memory_s > 0 and min_scored >= 1 and every_s > 0 and len(grid)):
+            raise ValueError('the blend needs noise_var >= 0, memory_s > 0, min_scored >= 1, every_s > 0 and '
+                             'a grid of horizons')
+        self.noise_var, self.memory_s, self.min_scored = float(noise_var), float(memory_s), int(min_scored)
+        self.every_s = float(every_s)
+        self.grid = np.asarray(grid, dtype=float)
+        self.predictor = predictor if predictor is not None else OnlinePredictor(horizon_s=float(self.grid[-1]))
+        self.forget = math.exp(-self.every_s / self.memory_s)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the scores and the predictor's samples."""
+        self.predictor.reset()
+        n = self.grid.size
+        self.m_ff, self.m_ll, self.m_fl = np.zeros(n), np.zeros(n), np.zeros(n)   # rad^2, forgotten sums
+        self.z_ff, self.z_ll, self.z_fl = np.zeros(n), np.zeros(n), np.zeros(n)   # the same over the claimed var
+        self.z_noise = np.zeros(n)          # forgotten sum of 1 / claimed variance, 1/rad^2
+        self.weight_sum = np.zeros(n)       # the forgotten count
+        self.scored = np.zeros(n, dtype=int)
+        self.pending: deque = deque()       # (t, filter means, filter variances, predictor means)
+        self._weights = None                # weights() until the next score
+        self._next = -math.inf
+
+    # ------------------------------------------------------------------------------------------ inputs
+    def add(self, t: float, roll: float) -> None:
+        """An IMU roll sample: to the predictor, then every kept origin whose targets it completed is scored.
+
+        Parameters
+        ----------
+        t : float
+            Sample time, s.
+        roll : float
+            Roll, rad.
+        """
+        self.predictor.add(t, roll)
+        last = self.predictor.last_centre()
+        while self.pending and self.pending[0][0] + self.grid[-1] <= last:
+            self._score(*self.pending.popleft())
+
+    def due(self, t: float) -> bool:
+        """Whether an origin should be kept at ``t``.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+
+        Returns
+        -------
+        bool
+            True every ``every_s``.
+        """
+        return t >= self._next
+
+    def keep(self, t: float, roll: np.ndarray, roll_var: np.ndarray) -> None:
+        """Keep the filter's forecast at the grid's horizons (and the predictor's, made now) to score later.
+
+        Parameters
+        ----------
+        t : float
+            The forecast origin, s.
+        roll : numpy.ndarray
+            The filter's forecast at :attr:`grid` s ahead, rad.
+        roll_var : numpy.ndarray
+            Its variances, rad^2.
+        """
+        self._next = t + self.every_s
+        self.pending.append((t, np.array(roll, dtype=float), np.array(roll_var, dtype=float),
+                             self.predictor.forecast(t, self.grid)))
+
+    def _score(self, t0, f, fv, lin):
+        target = self.predictor.values_at(t0 + self.grid)
+        ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
+        ef, el = np.where(ok, target - f, 0.0), np.where(ok, target - lin, 0.0)
+        lam = np.where(ok, self.forget, 1.0)
+        self.m_ff = lam * self.m_ff + ef * ef
+        self.m_ll = lam * self.m_ll + el * el
+        self.m_fl = lam * self.m_fl + ef * el
+        inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
+        self.z_ff = lam * self.z_ff + ef * ef * inv
+        self.z_ll = lam * self.z_ll + el * el * inv
+        self.z_fl = lam * self.z_fl + ef * el * inv
+        self.z_noise = lam * self.z_noise + inv
+        self.weight_sum = lam * self.weight_sum + ok
+        self.scored += ok
+        self._weights = None
+
+    # ------------------------------------------------------------------------------------------ the blend
+    def ramp(self) -> np.ndarray:
+        """How far the blend has come in at each grid horizon: 0 before ``min_scored``, 1 from twice as many.
+
+        Returns
+        -------
+        numpy.ndarray
+            Dimensionless, in [0, 1].
+        """
+        return np.clip(self.scored / self.min_scored - 1.0, 0.0, 1.0)
+
+    def weights(self) -> tuple[np.ndarray, np.ndarray]:
+        """The predictor's weight and the variance factor at each grid horizon (ramp included).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (w in [0, 1], variance factor in :data:`SCALE_LIMITS`), dimensionless.
+        """
+        if self._weights is None:
+            self._weights = self._compute_weights()
+        return self._weights
+
+    def _compute_weights(self):
+        ramp = self.ramp()
+        den = self.m_ff + self.m_ll - 2.0 * self.m_fl
+        with np.errstate(invalid='ignore', divide='ignore'):
+            w = np.where(den > 0, np.clip((self.m_ff - self.m_fl) / den, 0.0, 1.0), 0.0) * ramp
+            n = np.maximum(self.weight_sum, 1e-12)
+            blend = ((1 - w) ** 2 * self.m_ff + w * w * self.m_ll + 2 * w * (1 - w) * self.m_fl) / n
+            noise = self.noise_var * self.predictor.noise_factor
+            # the blend's mean squared error over the filter's claimed variance, the noise's share removed
+            z = ((1 - w) ** 2 * self.z_ff + w * w * self.z_ll + 2 * w * (1 - w) * self.z_fl
+                 - noise * self.z_noise) / n
+            scale = np.where(blend - noise > NOISE_SHARE * blend, np.clip(z, *SCALE_LIMITS), 1.0)
+        return w, scale ** ramp
+
+    def apply(self, t: float, horizons: ArrayLike, roll: np.ndarray, roll_var: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """The published roll forecast at ``horizons`` from the filter's (``roll``, ``roll_var``) there.
+
+        Parameters
+        ----------
+        t : float
+            The forecast origin, s.
+        horizons : array_like
+            Horizons, s.
+        roll : numpy.ndarray
+            The filter's forecast, rad.
+        roll_var : numpy.ndarray
+            Its variances, rad^2.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            (roll rad, variance rad^2): the filter's unchanged before the blend starts, beyond the grid and where
+            the predictor cannot forecast.
+        """
+        hz = np.asarray(horizons, dtype=float)
+        roll, roll_var = np.array(roll, dtype=float), np.array(roll_var, dtype=float)
+        if not self.scored.max() > self.min_scored:
+            return roll, roll_var
+        w, scale = self.weights()
+        wh = np.interp(hz, self.grid, w, right=0.0)        # below the first horizon: its weight
+        sh = np.interp(hz, self.grid, scale, right=1.0)
+        lin = self.predictor.forecast(t, hz)
+        ok = np.isfinite(lin)
+        roll[ok] = (1.0 - wh[ok]) * roll[ok] + wh[ok] * lin[ok]
+        roll_var[ok] = roll_var[ok] * sh[ok]
+        return roll, roll_var
+
+    def summary(self, horizon: float = 5.0) -> str:
+        """One line for the model status: the predictor's weight and the blend's error at ``horizon``.
+
+        Parameters
+        ----------
+        horizon : float
+            The horizon described, s (the nearest grid horizon).
+
+        Returns
+        -------
+        str
+            'linear predictor weight 0.62 at 5 s: roll error 0.91 x the filter's (240 scored)' or why not yet.
+        """
+        i = int(np.argmin(np.abs(self.grid - horizon)))
+        h, n = self.grid[i], int(self.scored[i])
+        if not self.predictor.ready:
+            return 'linear predictor learning (no fit yet)'
+        if n <= self.min_scored:
+            return f'linear predictor scored {n} of {self.min_scored} forecasts at {h:g} s before it blends in'
+        w, _ = self.weights()
+        blend = (1 - w[i]) ** 2 * self.m_ff[i] + w[i] ** 2 * self.m_ll[i] + 2 * w[i] * (1 - w[i]) * self.m_fl[i]
+        noise = self.noise_var * self.predictor.noise_factor * self.weight_sum[i]
+        ratio = math.sqrt(max(blend - noise, 0.0) / max(self.m_ff[i] - noise, 1e-30))
+        return f'linear predictor weight {w[i]:.2f} at {h:g} s: roll error {ratio:.2f} x the filter\'s ({n} scored)'
