@@ -148,8 +148,9 @@ def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
     else:
         in_use = 'none yet'
     arbiter = core.arbiter.summary() if core.arbiter is not None else 'off (motion_arbiter_window 0 or no motion_model)'
+    blend = core.blend.summary() if core.blend is not None else 'off (forecast_blend_window 0)'
     return (('model_in_use', in_use), ('motion_model', core.motion_note),
-            ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter))
+            ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter), ('forecast_blend', blend))
 
 
 

@@ -8,7 +8,9 @@ parameters and timers into calls of it and its outputs back into messages) and `
   :meth:`~RollYawCore.on_imu_angles` (roll and heading already decoded); each is checked before any arithmetic
   (:mod:`.inputs`, :mod:`.sea_inputs`), a rejection counted and logged;
 * :meth:`~RollYawCore.tick`: the update timer -- finished heavy work is taken, pending sea-state and model
-  changes applied, the filter predicted; returns the state and the forecast rows;
+  changes applied, the filter predicted; returns the state and the forecast rows (the roll forecast blended
+  with a linear predictor learnt online from the IMU roll where the scores say it helps,
+  :mod:`rollyaw_ros.estimation.forecast_blend`);
 * :meth:`~RollYawCore.statuses` and :meth:`~RollYawCore.summary`: the diagnostics and the log line;
 * the decision support of issue 25: every IMU sample with a pitch feeds the parametric-roll detector
   (:mod:`.parametric_watch`), and the filter's joint forecast gives quiet-window probabilities at the ticks
@@ -33,6 +35,7 @@ import numpy as np
 from ..core.encounter import compass_heading_from_enu_yaw, encounter_angle_from_compass
 from ..core.errors import bounded
 from ..core.seastate import RegularWave
+from ..estimation.forecast_blend import ForecastBlend
 from . import parameters as P
 from . import reports
 from . import status as st
@@ -183,6 +186,7 @@ class RollYawCore:
         self.arbiter_reason = ''      # why the arbiter keeps the data-driven model ('' if it does not)
         self._held_result = None      # the vessel model's latest sea result while the data-driven model is in use
         self._new_motion_tracker()
+        self._new_blend()
         self.calibration_note = 'no IMU estimate yet'     # why the latest estimate did or did not calibrate
         self._configure_forecast()
         self._set_flag(False)
@@ -202,6 +206,10 @@ class RollYawCore:
                         if self.motion is not None and p['motion_arbiter_window'] > 0 else None)
         if self.arbiter_reason:                  # the arbiter's verdict goes with it
             self.arbiter_reason = ''
+
+    def _new_blend(self):
+        window = self.values['forecast_blend_window']
+        self.blend = ForecastBlend(self.values['roll_sigma'] ** 2, memory_s=window) if window > 0 else None
 
     # ------------------------------------------------------------------------------------------ outputs
     def drain(self) -> list[Output]:
@@ -372,6 +380,8 @@ class RollYawCore:
         self.sea.add_imu(t, roll, yaw)
         if self.motion is not None:
             self.motion.add(t, roll, yaw)
+        if self.blend is not None:
+            self.blend.add(t, roll)
         run = self.runner
         lockouts, inflations, resets = run.lockouts, run.inflations, run.resets
         accepted = run.measure(t, roll, yaw)
@@ -422,6 +432,9 @@ class RollYawCore:
         run.tick(t)
         if self.arbiter is not None and self.arbiter.due(t):
             self.arbiter.keep(t, float(run.forecast_at(t, ARBITER_HORIZONS)[0][0]))
+        blend = self.blend
+        if blend is not None and blend.due(t):
+            blend.keep(t, *run.forecast_at(t, blend.grid)[:2])
         if self.quiet.due(t):
             rows = self.quiet.update(t, run.estimator.forecast_covariance, self.last_roll)
             if rows is not None:
@@ -432,6 +445,8 @@ class RollYawCore:
         buf = self.forecast_buf
         if len(buf):
             buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = run.forecast(t, self.values['forecast_step'], len(buf))
+            if blend is not None:
+                buf[:, 1], buf[:, 2] = blend.apply(t, buf[:, 0], buf[:, 1], buf[:, 2])
         return state, buf
 
     def state(self, t: float) -> FilterState | None:
@@ -452,6 +467,9 @@ class RollYawCore:
     def forecast_at(self, t: float, horizons: np.ndarray) -> tuple[np.ndarray, ...] | None:
         """(roll, roll_var, yaw, yaw_var) at ``horizons`` s ahead of ``t`` (yaw the full heading) or None.
 
+        The roll as published: the filter's, blended with the online linear predictor (:attr:`blend`,
+        ``forecast_blend_window``; docs/kalman.md, "The forecast blend").
+
         Parameters
         ----------
         t : float
@@ -464,7 +482,12 @@ class RollYawCore:
         tuple of numpy.ndarray or None
             rad, rad^2; None before the first sea state.
         """
-        return self.runner.forecast_at(t, horizons) if self.runner.estimator is not None else None
+        if self.runner.estimator is None:
+            return None
+        roll, roll_var, yaw, yaw_var = self.runner.forecast_at(t, horizons)
+        if self.blend is not None:
+            roll, roll_var = self.blend.apply(t, horizons, roll, roll_var)
+        return roll, roll_var, yaw, yaw_var
 
     def _poll(self, t):
         self._poll_vessel(t)
@@ -857,6 +880,10 @@ class RollYawCore:
         if changed & {'motion_model', 'motion_window', 'motion_min_window', 'motion_period', 'motion_arbiter_window',
                       'motion_arbiter_margin'}:
             self._new_motion_tracker()
+        if 'forecast_blend_window' in changed:
+            self._new_blend()
+        elif 'roll_sigma' in changed and self.blend is not None:
+            self.blend.noise_var = p['roll_sigma'] ** 2
         if changed & RESONANCE_PARAMETERS:
             self._update_resonance()
         if 'parametric_roll_threshold' in changed:

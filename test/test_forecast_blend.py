@@ -1,0 +1,188 @@
+"""The forecast blend (estimation/forecast_blend.py): the minimum-variance weight and the variance calibration
+against their closed forms on forecasts with known joint errors, the ramp (no jump), a perfect filter kept, and
+with the real online predictor on an AR(2) roll: a useless filter replaced and the blend's +-2 sigma calibrated.
+"""
+import math
+
+import numpy as np
+import pytest
+from scipy.signal import lfilter
+from test_blp import A1, A2
+
+from rollyaw_ros.estimation.forecast_blend import ForecastBlend
+
+
+class KnownPredictor:
+    """A predictor whose forecasts the test sets (``next``) and whose measured values are a known truth."""
+
+    def __init__(self, truth):
+        self.truth, self.next, self.last, self.ready, self.noise_factor = truth, None, -math.inf, True, 1.0
+
+    def reset(self):
+        self.last = -math.inf
+
+    def add(self, t, roll):
+        self.last = t
+
+    def last_centre(self):
+        return self.last
+
+    def forecast(self, t, horizons):
+        return np.array(self.next, dtype=float) if self.next is not None else np.full(np.shape(horizons), np.nan)
+
+    def values_at(self, times):
+        return self.truth(np.asarray(times, dtype=float))
+
+
+def truth(t):
+    return np.sin(0.5 * t)
+
+
+def drive(blend, pred, errors, claimed, until):
+    """One origin per second: the filter's forecast truth + eF (claimed variance ``claimed``), the predictor's
+    truth + eL; ``errors(k)`` gives (eF, eL) at the grid's horizons.
+    """
+    for k in range(until):
+        t = float(k)
+        pred.add(t, 0.0)
+        blend.add(t, 0.0)
+        e_f, e_l = errors(k)
+        target = truth(t + blend.grid)
+        pred.next = target + e_l
+        blend.keep(t, target + e_f, np.full(blend.grid.size, claimed))
+
+
+def test_minimum_variance_weight_and_calibrated_variance_against_the_closed_form():
+    rng = np.random.default_rng(2)
+    cov = np.array([[4.0, 1.0], [1.0, 2.0]])                 # var eF, cov, var eL
+    chol = np.linalg.cholesky(cov)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=1e6, min_scored=50, predictor=pred)
+
+    def errors(k):
+        e = chol @ rng.standard_normal((2, blend.grid.size))
+        return e[0], e[1]
+
+    drive(blend, pred, errors, claimed=4.0, until=6000)
+    w, scale = blend.weights()
+    want_w = (4.0 - 1.0) / (4.0 + 2.0 - 2 * 1.0)            # 0.75
+    want_var = (1 - want_w) ** 2 * 4.0 + want_w ** 2 * 2.0 + 2 * want_w * (1 - want_w) * 1.0
+    assert w == pytest.approx(np.full(w.size, want_w), abs=0.04)
+    assert scale == pytest.approx(np.full(w.size, want_var / 4.0), rel=0.08)
+    # apply: the published mean is the weighted one, the variance the filter's times the factor
+    f, lin = np.array([1.0, 2.0]), np.array([3.0, 6.0])
+    pred.next = None
+    pred.forecast = lambda t, h: lin[:len(h)].copy()
+    roll, var = blend.apply(6000.0, [5.0, 10.0], f, np.array([4.0, 9.0]))
+    i5, i10 = list(blend.grid).index(5.0), list(blend.grid).index(10.0)
+    assert roll == pytest.approx([(1 - w[i5]) * 1.0 + w[i5] * 3.0, (1 - w[i10]) * 2.0 + w[i10] * 6.0])
+    assert var == pytest.approx([4.0 * scale[i5], 9.0 * scale[i10]])
+    # beyond the grid, the filter's own
+    roll, var = blend.apply(6000.0, [45.0], np.array([1.0]), np.array([4.0]))
+    assert (roll[0], var[0]) == (1.0, 4.0)
+    assert 'linear predictor weight 0.7' in blend.summary()
+
+
+def test_the_filter_alone_until_scored_then_a_ramp_without_jumps():
+    rng = np.random.default_rng(5)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=1e6, min_scored=100, predictor=pred)
+    weights = []
+    for k in range(600):
+        t = float(k)
+        blend.add(t, 0.0)
+        pred.add(t, 0.0)
+        target = truth(t + blend.grid)
+        pred.next = target + 0.5 * rng.standard_normal(blend.grid.size)      # the better forecast
+        f = target + 2.0 * rng.standard_normal(blend.grid.size)
+        out, var = blend.apply(t, blend.grid, f, np.full(f.size, 4.0))
+        if blend.scored.max() <= blend.min_scored:
+            assert np.array_equal(out, f) and np.array_equal(var, np.full(f.size, 4.0))   # bit for bit
+        blend.keep(t, f, np.full(f.size, 4.0))
+        weights.append(blend.weights()[0][4])
+    weights = np.array(weights)
+    assert weights[:130].max() == 0.0                         # 100 scored (+30 s to the last target) first
+    assert weights[-1] > 0.9
+    assert np.abs(np.diff(weights)).max() < 0.03              # in by about 1/100 per origin: no jump
+    assert 'scored' in blend.summary()
+
+
+def test_a_perfect_filter_keeps_its_forecast():
+    rng = np.random.default_rng(6)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=600.0, min_scored=50, predictor=pred)
+    drive(blend, pred, lambda k: (1e-3 * rng.standard_normal(blend.grid.size), rng.standard_normal(blend.grid.size)),
+          claimed=1e-6, until=800)
+    w, _ = blend.weights()
+    assert w.max() < 0.01
+
+
+def test_with_the_online_predictor_a_useless_filter_is_replaced_and_the_band_calibrated():
+    """1 Hz AR(2) roll in 0.3 noise; the 'filter' forecasts zero with the process variance: the blend moves to
+    the linear predictor, its 5 s error is the predictor's, and its +-2 sigma covers 90-98 % of the truths.
+    """
+    rng = np.random.default_rng(8)
+    n, noise = 5000, 0.3
+    y = lfilter([1.0], [1.0, -A1, -A2], rng.standard_normal(n + 500))[500:]
+    z = y + noise * rng.standard_normal(n)
+    blend = ForecastBlend(noise ** 2, memory_s=600.0)
+    var_y = float(np.var(y))
+    hits, errs, lin_errs = [], [], []
+    for k in range(n - 10):
+        t = float(k)
+        blend.add(t, float(z[k]))
+        if blend.due(t):
+            blend.keep(t, np.zeros(blend.grid.size), np.full(blend.grid.size, var_y))
+        if k > 1500:
+            roll, var = blend.apply(t, [5.0], np.zeros(1), np.array([var_y]))
+            errs.append(roll[0] - y[k + 5])
+            hits.append(abs(roll[0] - y[k + 5]) <= 2 * math.sqrt(var[0]))
+            lin_errs.append(blend.predictor.forecast(t, [5.0])[0] - y[k + 5])
+    w, _ = blend.weights()
+    assert w[4] > 0.95
+    rms, lin = math.sqrt(np.mean(np.square(errs))), math.sqrt(np.mean(np.square(lin_errs)))
+    assert rms < 1.02 * lin and rms < 0.75 * math.sqrt(var_y)          # the filter: 1.0
+    assert 0.90 <= np.mean(hits) <= 0.98, np.mean(hits)
+
+
+def test_bad_options():
+    for kw in (dict(noise_var=-1.0), dict(noise_var=0.0, memory_s=0.0), dict(noise_var=0.0, min_scored=0),
+               dict(noise_var=0.0, every_s=0.0), dict(noise_var=0.0, grid=())):
+        with pytest.raises(ValueError, match='the blend needs'):
+            ForecastBlend(**kw)
+    assert ForecastBlend(0.0).summary() == 'linear predictor learning (no fit yet)'
+
+
+def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
+    """Rollyaw replay (the node's core, 1 Hz IMU, no sea state, the default vessel file on a 120 m ship): the
+    rows are the filter's alone until the blend has its scores, then the blend's 5 s roll forecast beats the
+    filter's alone on the same samples, and the model status says so.
+    """
+    from rollyaw_ros.analysis.knowledge_eval import _events, ship_for
+    from rollyaw_ros.app import parameters as P
+    from rollyaw_ros.app.replay import Replay
+    from rollyaw_ros.io.vessel_file import default_vessel
+    from rollyaw_ros.truth.rk4_truth import Scenario, simulate
+
+    vessel = default_vessel()
+    ship, period = ship_for(vessel, '120m-11s')
+    sc = Scenario('blend', sea='jonswap', hs=3.0, omega=1.2 * 2 * math.pi / period, quad_zeta=0.10)
+    truth = simulate(ship, sc, 610.0, 1.0, 1, np.random.default_rng(31), math.radians(0.5), math.radians(0.5))
+    t = np.asarray(truth.t)
+    events = _events(t, truth.roll_meas[:, 0], truth.yaw_meas[:, 0], truth.roll[:, 0], truth.yaw[:, 0])
+    rows, summary = {}, {}
+    for window in (600.0, 0.0):
+        rep = Replay(dict(P.defaults(), update_rate=2.0, forecast_blend_window=window), vessel)
+        rows[window] = np.array(rep.run(events, [5.0], every=1.0))
+        summary[window] = dict(rep.core.statuses(600.0))['model'].values
+        rep.close()
+    a, b = rows[600.0], rows[0.0]
+    assert np.array_equal(a[:, 0], b[:, 0])
+    early = a[:, 0] < 150.0                                 # before 120 scored 5 s forecasts
+    assert np.array_equal(a[early, 5:7], b[early, 5:7])
+    late = (a[:, 0] >= 360.0) & (a[:, 0] + 5.0 <= t[-1])
+    k = np.round(a[late, 0] + 5.0 - t[0]).astype(int)
+    rms = {w: math.sqrt(np.mean((r[late, 5] - truth.roll[k, 0]) ** 2)) for w, r in rows.items()}
+    assert rms[600.0] < rms[0.0], rms
+    assert 'linear predictor weight' in dict(summary[600.0])['forecast_blend']
+    assert dict(summary[0.0])['forecast_blend'].startswith('off')
