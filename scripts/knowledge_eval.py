@@ -7,7 +7,9 @@ persistence, AR(16) and the best linear predictor in the same run.
     nice -n 10 .venv/bin/python scripts/knowledge_eval.py --out knowledge_eval.json
 
 prints the Markdown table of docs/any_ship.md; ``--rate``, ``--runs``, ``--duration`` make other runs, ``--ships``
-other ships and seas (``--ships 120m-11s:1.2:3``), ``--levels`` fewer knowledge levels (``--levels 'imu only'``).
+other ships and seas (``--ships 120m-11s:1.2:3``), ``--levels`` fewer knowledge levels (``--levels 'imu only'``),
+``--set NAME=VALUE`` a node parameter other than its default (``--set forecast_blend_window=0``: the filter's
+forecast alone).
 """
 import argparse
 import json
@@ -19,6 +21,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from rollyaw_ros.analysis.knowledge_eval import LEVELS, KnowledgeEvalConfig, evaluate, markdown  # noqa: E402
+from rollyaw_ros.app import parameters as P  # noqa: E402
 from rollyaw_ros.io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path  # noqa: E402
 
 
@@ -31,6 +34,8 @@ def main():
     p.add_argument('--ships', help="ship:peak_ratio:hs_m,... e.g. 120m-11s:1.2:3 (any <length>m-<period>s, the "
                                    "default vessel Froude-scaled; default: the ladder's two)")
     p.add_argument('--levels', help="comma-separated knowledge levels (default all: " + ', '.join(LEVELS) + ')')
+    p.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
+                   help='a node parameter other than its default (repeatable; a number or a word)')
     p.add_argument('--out', help='JSON file for every row')
     a = p.parse_args()
     vessel = load_vessel(resolve_vessel_path(NODE_VESSEL_FILE))
@@ -43,6 +48,17 @@ def main():
         unknown = set(cfg.levels) - set(LEVELS)
         if unknown:
             p.error(f'unknown levels {sorted(unknown)}; they are {", ".join(LEVELS)}')
+    overrides = []
+    for item in a.set:
+        name, sep, value = item.partition('=')
+        if not sep or name not in P.BY_NAME:
+            p.error(f'--set NAME=VALUE with a node parameter name; got {item!r}')
+        kind = type(P.BY_NAME[name].default)
+        try:
+            overrides.append((name, value if kind is str else kind(value)))
+        except ValueError:
+            p.error(f'--set {name}: {value!r} is not a {kind.__name__}')
+    cfg = replace(cfg, overrides=tuple(overrides))
     t0 = time.time()
     rows = evaluate(vessel, cfg, lambda what: print(f'knowledge_eval: {what} ({time.time() - t0:.0f} s)',
                                                     file=sys.stderr, flush=True))
