@@ -158,7 +158,7 @@ def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
     rows are the filter's alone until the blend has its scores, then the blend's 5 s roll forecast beats the
     filter's alone on the same samples, and the model status says so.
     """
-    from rollyaw_ros.analysis.knowledge_eval import _events, ship_for
+    from rollyaw_ros.analysis.knowledge_eval import imu_events, ship_for
     from rollyaw_ros.app import parameters as P
     from rollyaw_ros.app.replay import Replay
     from rollyaw_ros.io.vessel_file import default_vessel
@@ -169,7 +169,7 @@ def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
     sc = Scenario('blend', sea='jonswap', hs=3.0, omega=1.2 * 2 * math.pi / period, quad_zeta=0.10)
     truth = simulate(ship, sc, 610.0, 1.0, 1, np.random.default_rng(31), math.radians(0.5), math.radians(0.5))
     t = np.asarray(truth.t)
-    events = _events(t, truth.roll_meas[:, 0], truth.yaw_meas[:, 0], truth.roll[:, 0], truth.yaw[:, 0])
+    events = imu_events(t, truth.roll_meas[:, 0], truth.yaw_meas[:, 0], truth.roll[:, 0], truth.yaw[:, 0])
     rows, summary = {}, {}
     for window in (600.0, 0.0):
         rep = Replay(dict(P.defaults(), update_rate=2.0, forecast_blend_window=window), vessel)

@@ -110,7 +110,26 @@ def particulars_of(ship: Vessel) -> tuple[MainParticulars, dict[str, float]]:
             dict(gm=ship.gm, roll_radius=math.sqrt(ship.I44 / ship.mass), yaw_radius=math.sqrt(ship.I66 / ship.mass)))
 
 
-def _events(t, roll_meas, yaw_meas, roll, yaw, told=None):
+def imu_events(t: np.ndarray, roll_meas: np.ndarray, yaw_meas: np.ndarray, roll: np.ndarray, yaw: np.ndarray,
+               told: tuple[float, float] | None = None) -> list[Event]:
+    """A record of one realization as the node's events: an IMU sample per time, Hs and Tp every second if told.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times, s, uniform.
+    roll_meas, yaw_meas : numpy.ndarray
+        The IMU's roll and heading, rad.
+    roll, yaw : numpy.ndarray
+        The truth (carried with each IMU event for scoring), rad.
+    told : tuple of float or None
+        (Hs m, Tp s) published on ``wave/significant_height`` and ``wave/peak_period`` every second; None: none.
+
+    Returns
+    -------
+    list of Event
+        In time order (:mod:`rollyaw_ros.io.recording`).
+    """
     out = []
     for k in range(t.size):
         if told is not None and k % max(1, int(round(1.0 / (t[1] - t[0])))) == 0:
@@ -192,7 +211,7 @@ def evaluate_ship(default_vessel: Vessel, ship: Vessel, roll_period: float, peak
     in_use = {lvl: [] for lvl in levels}
     for r in range(cfg.runs):
         for lvl in levels:
-            ev = _events(t, truth.roll_meas[:, r], truth.yaw_meas[:, r], truth.roll[:, r], truth.yaw[:, r],
+            ev = imu_events(t, truth.roll_meas[:, r], truth.yaw_meas[:, r], truth.roll[:, r], truth.yaw[:, r],
                          told if lvl == 'told sea' else None)
             rep = Replay(dict(values, sea_state_source='topics' if lvl == 'told sea' else values['sea_state_source']),
                          models[lvl])

@@ -1,0 +1,27 @@
+"""The per-horizon blend evaluation (analysis/blend_eval.py) on a short record: its rows, the baselines on the same
+samples, and the blend equal to the filter alone where it has not started.
+"""
+import math
+
+import pytest
+
+from rollyaw_ros.analysis.blend_eval import BlendEvalConfig, evaluate, markdown
+from rollyaw_ros.io.vessel_file import default_vessel
+
+
+def test_rows_on_a_short_record():
+    cfg = BlendEvalConfig(ship='60m-8s', peak_ratio=1.4, hs=1.5, level='imu only', horizons=(5.0, 10.0), runs=1,
+                          blp_extra=2, duration=300.0, burn_in=60.0, rate=1.0, overrides=(('update_rate', 2.0),))
+    before = evaluate(default_vessel(), BlendEvalConfig(**dict(cfg.__dict__, duration=200.0)))
+    for r in before:        # 200 s: the blend has not its 120 scored forecasts, so it is the filter's forecast
+        assert r['blend_deg'] == r['filter_deg'] and r['blend_coverage'] == r['filter_coverage']
+    rows = evaluate(default_vessel(), cfg)
+    assert [r['horizon_s'] for r in rows] == [5.0, 10.0]
+    for r in rows:
+        for key in ('blend_deg', 'filter_deg', 'zero_deg', 'ar_deg', 'blp_deg'):
+            assert math.isfinite(r[key]) and r[key] > 0, key
+        assert r['blend_deg'] < r['zero_deg'] and r['filter_deg'] < r['zero_deg']
+        assert 0.0 <= r['blend_coverage'] <= 1.0 and 0.0 <= r['filter_coverage'] <= 1.0
+    assert markdown(rows).count('\n') == 3
+    with pytest.raises(ValueError, match='level is'):
+        evaluate(default_vessel(), BlendEvalConfig(level='vessel file'))
