@@ -172,7 +172,9 @@ def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
     events = imu_events(t, truth.roll_meas[:, 0], truth.yaw_meas[:, 0], truth.roll[:, 0], truth.yaw[:, 0])
     rows, summary = {}, {}
     for window in (600.0, 0.0):
-        rep = Replay(dict(P.defaults(), update_rate=2.0, forecast_blend_window=window), vessel)
+        # no IMU sea-state estimate (the data-driven model throughout) and no quiet windows: not what is tested
+        rep = Replay(dict(P.defaults(), update_rate=1.0, forecast_blend_window=window, sea_estimate_period=0.0,
+                          quiescence_period=0.0), vessel)
         rows[window] = np.array(rep.run(events, [5.0], every=1.0))
         summary[window] = dict(rep.core.statuses(600.0))['model'].values
         rep.close()
