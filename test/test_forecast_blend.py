@@ -1,6 +1,7 @@
-"""The forecast blend (estimation/forecast_blend.py): the minimum-variance weight and the variance calibration
+"""The forecast blend (estimation/forecast_blend.py): the least-squares weights and the variance calibration
 against their closed forms on forecasts with known joint errors, the ramp (no jump), a perfect filter kept, and
-with the real online predictor on an AR(2) roll: a useless filter replaced and the blend's +-2 sigma calibrated.
+with the real online predictor on an AR(2) roll: a useless filter replaced and the blend's +-2 sigma calibrated;
+then through the node's core.
 """
 import math
 
@@ -34,8 +35,11 @@ class KnownPredictor:
         return self.truth(np.asarray(times, dtype=float))
 
 
+AMPLITUDE = 3.0
+
+
 def truth(t):
-    return np.sin(0.5 * t)
+    return AMPLITUDE * np.sin(0.5 * t)
 
 
 def drive(blend, pred, errors, claimed, until):
@@ -52,7 +56,7 @@ def drive(blend, pred, errors, claimed, until):
         blend.keep(t, target + e_f, np.full(blend.grid.size, claimed))
 
 
-def test_minimum_variance_weight_and_calibrated_variance_against_the_closed_form():
+def test_least_squares_weights_and_calibrated_variance_against_the_closed_form():
     rng = np.random.default_rng(2)
     cov = np.array([[4.0, 1.0], [1.0, 2.0]])                 # var eF, cov, var eL
     chol = np.linalg.cholesky(cov)
@@ -64,23 +68,26 @@ def test_minimum_variance_weight_and_calibrated_variance_against_the_closed_form
         return e[0], e[1]
 
     drive(blend, pred, errors, claimed=4.0, until=6000)
-    w, scale = blend.weights()
-    want_w = (4.0 - 1.0) / (4.0 + 2.0 - 2 * 1.0)            # 0.75
-    want_var = (1 - want_w) ** 2 * 4.0 + want_w ** 2 * 2.0 + 2 * want_w * (1 - want_w) * 1.0
-    assert w == pytest.approx(np.full(w.size, want_w), abs=0.04)
-    assert scale == pytest.approx(np.full(w.size, want_var / 4.0), rel=0.08)
+    a, b, scale = blend.weights()
+    # y, F = y + eF, L = y + eL, var y = A^2 / 2: the normal equations of min E[(y - a F - b L)^2]
+    v = AMPLITUDE ** 2 / 2
+    want_a, want_b = np.linalg.solve([[v + 4.0, v + 1.0], [v + 1.0, v + 2.0]], [v, v])     # 0.18, 0.54
+    want_var = (1 - want_a - want_b) ** 2 * v + want_a ** 2 * 4.0 + want_b ** 2 * 2.0 + 2 * want_a * want_b
+    assert a == pytest.approx(np.full(a.size, want_a), abs=0.04)
+    assert b == pytest.approx(np.full(b.size, want_b), abs=0.04)
+    assert scale == pytest.approx(np.full(a.size, want_var / 4.0), rel=0.08)
     # apply: the published mean is the weighted one, the variance the filter's times the factor
     f, lin = np.array([1.0, 2.0]), np.array([3.0, 6.0])
     pred.next = None
     pred.forecast = lambda t, h: lin[:len(h)].copy()
     roll, var = blend.apply(6000.0, [5.0, 10.0], f, np.array([4.0, 9.0]))
     i5, i10 = list(blend.grid).index(5.0), list(blend.grid).index(10.0)
-    assert roll == pytest.approx([(1 - w[i5]) * 1.0 + w[i5] * 3.0, (1 - w[i10]) * 2.0 + w[i10] * 6.0])
+    assert roll == pytest.approx([a[i5] * 1.0 + b[i5] * 3.0, a[i10] * 2.0 + b[i10] * 6.0])   # the mean roll 0
     assert var == pytest.approx([4.0 * scale[i5], 9.0 * scale[i10]])
     # beyond the grid, the filter's own
     roll, var = blend.apply(6000.0, [45.0], np.array([1.0]), np.array([4.0]))
     assert (roll[0], var[0]) == (1.0, 4.0)
-    assert 'linear predictor weight 0.7' in blend.summary()
+    assert f"x {a[4]:.2f} + the linear predictor's x {b[4]:.2f}" in blend.summary()
 
 
 def test_the_filter_alone_until_scored_then_a_ramp_without_jumps():
@@ -99,11 +106,11 @@ def test_the_filter_alone_until_scored_then_a_ramp_without_jumps():
         if blend.scored.max() <= blend.min_scored:
             assert np.array_equal(out, f) and np.array_equal(var, np.full(f.size, 4.0))   # bit for bit
         blend.keep(t, f, np.full(f.size, 4.0))
-        weights.append(blend.weights()[0][4])
-    weights = np.array(weights)
-    assert weights[:130].max() == 0.0                         # 100 scored (+30 s to the last target) first
-    assert weights[-1] > 0.9
-    assert np.abs(np.diff(weights)).max() < 0.03              # in by about 1/100 per origin: no jump
+        weights.append(blend.weights()[:2])
+    a, b = np.array(weights)[:, 0, 4], np.array(weights)[:, 1, 4]
+    assert b[:130].max() == 0.0 and a[:130].min() == 1.0      # 100 scored (+30 s to the last target) first
+    assert b[-1] > 0.8 and a[-1] < 0.15
+    assert np.abs(np.diff(b)).max() < 0.03 and np.abs(np.diff(a)).max() < 0.03   # in by ~1/100 per origin
     assert 'scored' in blend.summary()
 
 
@@ -113,8 +120,8 @@ def test_a_perfect_filter_keeps_its_forecast():
     blend = ForecastBlend(0.0, memory_s=600.0, min_scored=50, predictor=pred)
     drive(blend, pred, lambda k: (1e-3 * rng.standard_normal(blend.grid.size), rng.standard_normal(blend.grid.size)),
           claimed=1e-6, until=800)
-    w, _ = blend.weights()
-    assert w.max() < 0.01
+    a, b, _ = blend.weights()
+    assert b.max() < 0.01 and a.min() > 0.99
 
 
 def test_with_the_online_predictor_a_useless_filter_is_replaced_and_the_band_calibrated():
@@ -138,8 +145,8 @@ def test_with_the_online_predictor_a_useless_filter_is_replaced_and_the_band_cal
             errs.append(roll[0] - y[k + 5])
             hits.append(abs(roll[0] - y[k + 5]) <= 2 * math.sqrt(var[0]))
             lin_errs.append(blend.predictor.forecast(t, [5.0])[0] - y[k + 5])
-    w, _ = blend.weights()
-    assert w[4] > 0.95
+    a, b, _ = blend.weights()
+    assert b[4] > 0.8
     rms, lin = math.sqrt(np.mean(np.square(errs))), math.sqrt(np.mean(np.square(lin_errs)))
     assert rms < 1.02 * lin and rms < 0.75 * math.sqrt(var_y)          # the filter: 1.0
     assert 0.90 <= np.mean(hits) <= 0.98, np.mean(hits)
@@ -186,5 +193,5 @@ def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
     k = np.round(a[late, 0] + 5.0 - t[0]).astype(int)
     rms = {w: math.sqrt(np.mean((r[late, 5] - truth.roll[k, 0]) ** 2)) for w, r in rows.items()}
     assert rms[600.0] < rms[0.0], rms
-    assert 'linear predictor weight' in dict(summary[600.0])['forecast_blend']
+    assert "the linear predictor's x" in dict(summary[600.0])['forecast_blend']
     assert dict(summary[0.0])['forecast_blend'].startswith('off')

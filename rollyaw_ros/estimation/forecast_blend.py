@@ -6,16 +6,19 @@ roll alone) are both scored *prequentially*: every ``every_s`` the two forecasts
 kept, and once the IMU has reached each target their errors against the measured roll (block means) update
 exponentially forgotten moments (time constant ``memory_s``). At each horizon h the published mean is
 
-    (1 - w) F + w L,   w = clip((E[eF^2] - E[eF eL]) / E[(eF - eL)^2], 0, 1)
+    mu + a (F - mu) + b (L - mu),   (a, b) = argmin E[(y - mu - a (F - mu) - b (L - mu))^2], each in [0, 1]
 
-(the minimum-variance combination of two correlated forecasts; the IMU noise adds the same to all three
-moments and cancels), ramped in from 0 between ``min_scored`` and twice as many scored origins, so the
-published forecast is the filter's until the evidence is there and moves to the blend without a jump. The
-variance at h is the filter's own times the ratio of the blend's scored error variance (the noise removed) to
-the filter's claimed variance, averaged over the same origins (the mean squared standardized error, so that the
-band's coverage, not only its mean width, is what the scores set): the filter's time variation kept, its level
-calibrated by what happened. Where the measured error is mostly IMU noise (a regular sea) the level is left
-alone. Yaw, the state and the filter's joint covariance (quiet windows) stay the filter's.
+with mu the predictor's mean roll (the heel) and y the measured roll: the least-squares combination of the two
+forecasts (the IMU noise in y adds variance, no bias). Where both forecasts are good a + b is about 1 (the
+minimum-variance combination of two correlated forecasts); at long horizons, where neither knows much, a + b < 1
+shrinks the forecast towards the mean (the zero forecast about the heel) instead of doing worse than it.
+(a, b) are ramped in from (1, 0) between ``min_scored`` and twice as many scored origins, so the published forecast
+is the filter's until the evidence is there and moves to the blend without a jump. The variance at h is the
+filter's own times the blend's scored mean squared error over the filter's claimed variance (the mean squared
+standardized error, the noise's share removed, so that the band's coverage, not only its mean width, is what the
+scores set): the filter's time variation kept, its level calibrated by what happened. Where the measured error is
+mostly IMU noise (a regular sea) the level is left alone. Yaw, the state and the filter's joint covariance (quiet
+windows) stay the filter's.
 
 Units: times s, roll rad, variances rad^2.
 """
@@ -75,12 +78,13 @@ class ForecastBlend:
         """Forget the scores and the predictor's samples."""
         self.predictor.reset()
         n = self.grid.size
-        self.m_ff, self.m_ll, self.m_fl = np.zeros(n), np.zeros(n), np.zeros(n)   # rad^2, forgotten sums
-        self.z_ff, self.z_ll, self.z_fl = np.zeros(n), np.zeros(n), np.zeros(n)   # the same over the claimed var
+        # forgotten sums of the products ff, ll, fl, fy, ly, yy of the centred filter forecast f, predictor
+        # forecast l and measured roll y (rad^2), and the same over the filter's claimed variance (z: 1)
+        self.moments, self.z_moments = np.zeros((6, n)), np.zeros((6, n))
         self.z_noise = np.zeros(n)          # forgotten sum of 1 / claimed variance, 1/rad^2
         self.weight_sum = np.zeros(n)       # the forgotten count
         self.scored = np.zeros(n, dtype=int)
-        self.pending: deque = deque()       # (t, filter means, filter variances, predictor means)
+        self.pending: deque = deque()       # (t, filter means, filter variances, predictor means, mean roll)
         self._weights = None                # weights() until the next score
         self._next = -math.inf
 
@@ -129,20 +133,20 @@ class ForecastBlend:
         """
         self._next = t + self.every_s
         self.pending.append((t, np.array(roll, dtype=float), np.array(roll_var, dtype=float),
-                             self.predictor.forecast(t, self.grid)))
+                             self.predictor.forecast(t, self.grid), self._mean()))
 
-    def _score(self, t0, f, fv, lin):
+    def _mean(self):
+        return float(getattr(self.predictor, 'mean', 0.0))
+
+    def _score(self, t0, f, fv, lin, mu):
         target = self.predictor.values_at(t0 + self.grid)
         ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
-        ef, el = np.where(ok, target - f, 0.0), np.where(ok, target - lin, 0.0)
+        fc, lc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, target))
+        products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc])
         lam = np.where(ok, self.forget, 1.0)
-        self.m_ff = lam * self.m_ff + ef * ef
-        self.m_ll = lam * self.m_ll + el * el
-        self.m_fl = lam * self.m_fl + ef * el
         inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
-        self.z_ff = lam * self.z_ff + ef * ef * inv
-        self.z_ll = lam * self.z_ll + el * el * inv
-        self.z_fl = lam * self.z_fl + ef * el * inv
+        self.moments = lam * self.moments + products
+        self.z_moments = lam * self.z_moments + products * inv
         self.z_noise = lam * self.z_noise + inv
         self.weight_sum = lam * self.weight_sum + ok
         self.scored += ok
@@ -159,31 +163,55 @@ class ForecastBlend:
         """
         return np.clip(self.scored / self.min_scored - 1.0, 0.0, 1.0)
 
-    def weights(self) -> tuple[np.ndarray, np.ndarray]:
-        """The predictor's weight and the variance factor at each grid horizon (ramp included).
+    def weights(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The filter's and the predictor's weights and the variance factor at each grid horizon (ramp included).
 
         Returns
         -------
         tuple of numpy.ndarray
-            (w in [0, 1], variance factor in :data:`SCALE_LIMITS`), dimensionless.
+            (a, b, each in [0, 1]; the variance factor in :data:`SCALE_LIMITS`), dimensionless.
         """
         if self._weights is None:
             self._weights = self._compute_weights()
         return self._weights
 
+    @staticmethod
+    def _least_squares(m):
+        """(a, b) >= 0 and <= 1 minimizing E[(y - a f - b l)^2] from the moments ff, ll, fl, fy, ly."""
+        ff, ll, fl, fy, ly = m[:5]
+        tiny = 1e-12 * (ff + ll) + 1e-300
+        det = ff * ll - fl * fl
+        with np.errstate(invalid='ignore', divide='ignore'):
+            a = np.where(det > tiny * (ff + ll), (fy * ll - ly * fl) / det, -1.0)
+            b = np.where(det > tiny * (ff + ll), (ly * ff - fy * fl) / det, -1.0)
+            a_only = np.clip(np.where(ff > tiny, fy / ff, 1.0), 0.0, 1.0)     # the best with b = 0, a = 0
+            b_only = np.clip(np.where(ll > tiny, ly / ll, 0.0), 0.0, 1.0)
+        inside = (a >= 0) & (b >= 0)
+
+        def error(x, y):
+            return x * x * ff + y * y * ll + 2 * x * y * fl - 2 * x * fy - 2 * y * ly
+        one = np.where(error(a_only, 0.0) <= error(0.0, b_only), 1, 2)       # the better edge
+        a = np.where(inside, np.clip(a, 0.0, 1.0), np.where(one == 1, a_only, 0.0))
+        b = np.where(inside, np.clip(b, 0.0, 1.0), np.where(one == 1, 0.0, b_only))
+        return a, b
+
     def _compute_weights(self):
         ramp = self.ramp()
-        den = self.m_ff + self.m_ll - 2.0 * self.m_fl
+        a, b = self._least_squares(self.moments)
+        a = (1 - ramp) + ramp * a
+        b = ramp * b
+
+        def mse(m):
+            ff, ll, fl, fy, ly, yy = m
+            return yy - 2 * a * fy - 2 * b * ly + a * a * ff + b * b * ll + 2 * a * b * fl
         with np.errstate(invalid='ignore', divide='ignore'):
-            w = np.where(den > 0, np.clip((self.m_ff - self.m_fl) / den, 0.0, 1.0), 0.0) * ramp
             n = np.maximum(self.weight_sum, 1e-12)
-            blend = ((1 - w) ** 2 * self.m_ff + w * w * self.m_ll + 2 * w * (1 - w) * self.m_fl) / n
+            blend = mse(self.moments) / n
             noise = self.noise_var * self.predictor.noise_factor
             # the blend's mean squared error over the filter's claimed variance, the noise's share removed
-            z = ((1 - w) ** 2 * self.z_ff + w * w * self.z_ll + 2 * w * (1 - w) * self.z_fl
-                 - noise * self.z_noise) / n
+            z = (mse(self.z_moments) - noise * self.z_noise) / n
             scale = np.where(blend - noise > NOISE_SHARE * blend, np.clip(z, *SCALE_LIMITS), 1.0)
-        return w, scale ** ramp
+        return a, b, scale ** ramp
 
     def apply(self, t: float, horizons: ArrayLike, roll: np.ndarray, roll_var: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray]:
@@ -210,17 +238,19 @@ class ForecastBlend:
         roll, roll_var = np.array(roll, dtype=float), np.array(roll_var, dtype=float)
         if not self.scored.max() > self.min_scored:
             return roll, roll_var
-        w, scale = self.weights()
-        wh = np.interp(hz, self.grid, w, right=0.0)        # below the first horizon: its weight
+        a, b, scale = self.weights()
+        ah = np.interp(hz, self.grid, a, right=1.0)        # below the first horizon: its weights
+        bh = np.interp(hz, self.grid, b, right=0.0)
         sh = np.interp(hz, self.grid, scale, right=1.0)
         lin = self.predictor.forecast(t, hz)
         ok = np.isfinite(lin)
-        roll[ok] = (1.0 - wh[ok]) * roll[ok] + wh[ok] * lin[ok]
+        mu = self._mean()
+        roll[ok] = mu + ah[ok] * (roll[ok] - mu) + bh[ok] * (lin[ok] - mu)
         roll_var[ok] = roll_var[ok] * sh[ok]
         return roll, roll_var
 
     def summary(self, horizon: float = 5.0) -> str:
-        """One line for the model status: the predictor's weight and the blend's error at ``horizon``.
+        """One line for the model status: the two weights and the blend's error at ``horizon``.
 
         Parameters
         ----------
@@ -230,7 +260,8 @@ class ForecastBlend:
         Returns
         -------
         str
-            'linear predictor weight 0.62 at 5 s: roll error 0.91 x the filter's (240 scored)' or why not yet.
+            'at 5 s the filter's forecast x 0.38 + the linear predictor's x 0.60: roll error 0.91 x the filter's
+            (240 scored)', or why not yet.
         """
         i = int(np.argmin(np.abs(self.grid - horizon)))
         h, n = self.grid[i], int(self.scored[i])
@@ -238,8 +269,11 @@ class ForecastBlend:
             return 'linear predictor learning (no fit yet)'
         if n <= self.min_scored:
             return f'linear predictor scored {n} of {self.min_scored} forecasts at {h:g} s before it blends in'
-        w, _ = self.weights()
-        blend = (1 - w[i]) ** 2 * self.m_ff[i] + w[i] ** 2 * self.m_ll[i] + 2 * w[i] * (1 - w[i]) * self.m_fl[i]
+        a, b, _ = self.weights()
+        ff, ll, fl, fy, ly, yy = self.moments[:, i]
+        blend = yy - 2 * a[i] * fy - 2 * b[i] * ly + a[i] ** 2 * ff + b[i] ** 2 * ll + 2 * a[i] * b[i] * fl
+        alone = yy - 2 * fy + ff
         noise = self.noise_var * self.predictor.noise_factor * self.weight_sum[i]
-        ratio = math.sqrt(max(blend - noise, 0.0) / max(self.m_ff[i] - noise, 1e-30))
-        return f'linear predictor weight {w[i]:.2f} at {h:g} s: roll error {ratio:.2f} x the filter\'s ({n} scored)'
+        ratio = math.sqrt(max(blend - noise, 0.0) / max(alone - noise, 1e-30))
+        return (f"at {h:g} s the filter's forecast x {a[i]:.2f} + the linear predictor's x {b[i]:.2f}: "
+                f"roll error {ratio:.2f} x the filter's ({n} scored)")
