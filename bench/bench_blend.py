@@ -46,7 +46,7 @@ def rows(quick):
 
     def add():
         state['t'] += 0.1
-        blend.add(state['t'], 0.01)
+        blend.add(state['t'], 0.1 * math.sin(0.7 * state['t']) + 0.01 * rng.standard_normal())
     t_add = best_of(add, repeat=5, number=number)
     horizons = np.arange(1.0, 31.0)
     f, v = np.zeros(horizons.size), np.ones(horizons.size)

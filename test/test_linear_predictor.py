@@ -113,3 +113,12 @@ def test_bad_samples_and_options():
     for kw in (dict(history_s=0.0), dict(window_s=30.0), dict(ridge=-1.0), dict(refit_s=0.0), dict(horizon_s=0)):
         with pytest.raises(ValueError, match='the predictor needs'):
             OnlinePredictor(**kw)
+
+
+def test_a_constant_roll_forecasts_its_mean():
+    """A frozen IMU value (every sample the same): no singular fit, the forecast is the value."""
+    pred = OnlinePredictor()
+    t = np.arange(0, 300, 0.1)
+    feed(pred, t, np.full(t.size, 0.0123))
+    assert pred.ready
+    assert pred.forecast(t[-1], [1.0, 5.0, 30.0]) == pytest.approx([0.0123] * 3)

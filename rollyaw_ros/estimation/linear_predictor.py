@@ -194,7 +194,10 @@ class OnlinePredictor:
         targets = win[:, m:]
         g = phi.T @ phi
         lam = self.ridge * float(np.trace(g)) / m
-        coef = np.linalg.solve(g + lam * np.eye(m), phi.T @ targets)
+        if not lam > 1e-30 * m:                              # a constant roll (a frozen or quantized IMU):
+            coef = np.zeros((m, h))                          # the mean is the forecast
+        else:
+            coef = np.linalg.solve(g + lam * np.eye(m), phi.T @ targets)
         ident = np.zeros((m, 1))
         ident[0, 0] = 1.0
         self.coef = np.concatenate([ident, coef], axis=1)
