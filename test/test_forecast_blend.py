@@ -152,6 +152,14 @@ def test_with_the_online_predictor_a_useless_filter_is_replaced_and_the_band_cal
     assert 0.90 <= np.mean(hits) <= 0.98, np.mean(hits)
 
 
+def test_origins_kept_while_the_imu_is_silent_are_bounded():
+    blend = ForecastBlend(0.0)
+    for k in range(5000):                       # ticks every second, no IMU sample ever
+        if blend.due(float(k)):
+            blend.keep(float(k), np.zeros(blend.grid.size), np.ones(blend.grid.size))
+    assert len(blend.pending) == 150            # 30 s of horizons and 120 s more
+
+
 def test_bad_options():
     for kw in (dict(noise_var=-1.0), dict(noise_var=0.0, memory_s=0.0), dict(noise_var=0.0, min_scored=0),
                dict(noise_var=0.0, every_s=0.0), dict(noise_var=0.0, grid=())):

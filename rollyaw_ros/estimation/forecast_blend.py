@@ -84,7 +84,9 @@ class ForecastBlend:
         self.z_noise = np.zeros(n)          # forgotten sum of 1 / claimed variance, 1/rad^2
         self.weight_sum = np.zeros(n)       # the forgotten count
         self.scored = np.zeros(n, dtype=int)
-        self.pending: deque = deque()       # (t, filter means, filter variances, predictor means, mean roll)
+        # (t, filter means, filter variances, predictor means, mean roll); bounded: while the IMU is silent
+        # nothing is scored, and the oldest origins are dropped
+        self.pending: deque = deque(maxlen=int(math.ceil((self.grid[-1] + 120.0) / self.every_s)))
         self._weights = None                # weights() until the next score
         self._next = -math.inf
 
