@@ -28,12 +28,13 @@ def main():
     p.add_argument('--peak-ratio', type=float, default=d.peak_ratio, help='sea peak over roll frequency')
     p.add_argument('--hs', type=float, default=d.hs, help='significant wave height, m')
     p.add_argument('--level', choices=('told sea', 'imu only'), default=d.level)
+    p.add_argument('--sea', choices=('jonswap', 'regular'), default=d.sea, help='regular: --hs is the wave height')
     p.add_argument('--rate', type=float, default=d.rate, help='IMU rate, Hz')
     p.add_argument('--runs', type=int, default=d.runs)
     p.add_argument('--seed', type=int, default=d.seed)
     p.add_argument('--out', help='JSON file for every row')
     a = p.parse_args()
-    cfg = replace(d, ship=a.ship, peak_ratio=a.peak_ratio, hs=a.hs, level=a.level, rate=a.rate, runs=a.runs,
+    cfg = replace(d, ship=a.ship, peak_ratio=a.peak_ratio, hs=a.hs, sea=a.sea, level=a.level, rate=a.rate, runs=a.runs,
                   seed=a.seed)
     t0 = time.time()
     rows = evaluate(load_vessel(resolve_vessel_path(NODE_VESSEL_FILE)), cfg,

@@ -20,6 +20,7 @@ import numpy as np
 
 from ..app import parameters as P
 from ..app.replay import Replay
+from ..estimation.linear_predictor import OnlinePredictor
 from ..truth.rk4_truth import Scenario, simulate
 from .arpredict import forecasts_at as ar_forecasts_at
 from .blp import leave_one_out
@@ -40,7 +41,10 @@ class BlendEvalConfig:
     peak_ratio : float
         The sea's peak frequency over the roll frequency (dimensionless).
     hs : float
-        Significant wave height, m.
+        Significant wave height, m (a regular wave: its height, twice the amplitude).
+    sea : str
+        'jonswap' or 'regular' (at ``peak_ratio`` x the roll frequency; told on ``wave/frequency`` and
+        ``wave/amplitude``).
     level : str
         'told sea' (the ship's own file, Hs and Tp on the topics) or 'imu only' (the default file, nothing told).
     horizons : tuple
@@ -66,6 +70,7 @@ class BlendEvalConfig:
     ship: str = '150m-8.5s'
     peak_ratio: float = 1.0
     hs: float = 2.0                   # m
+    sea: str = 'jonswap'
     level: str = 'told sea'
     horizons: tuple = (1.0, 2.0, 3.0, 5.0, 10.0, 15.0, 20.0, 30.0)   # s
     runs: int = 2
@@ -94,19 +99,24 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
     Returns
     -------
     list of dict
-        ``horizon_s`` (s), ``blend_deg``, ``filter_deg``, ``zero_deg``, ``ar_deg``, ``blp_deg`` (deg),
+        ``horizon_s`` (s), ``blend_deg``, ``filter_deg``, ``zero_deg``, ``ar_deg``, ``predictor_deg`` (the
+        linear predictor alone), ``blp_deg`` (deg),
         ``blend_coverage``, ``filter_coverage`` (fractions of +-2 sigma).
 
     Raises
     ------
     ValueError
-        For an unknown level.
+        For an unknown level or sea.
     """
-    if cfg.level not in ('told sea', 'imu only'):
-        raise ValueError(f"level is 'told sea' or 'imu only', not {cfg.level!r}")
+    if cfg.level not in ('told sea', 'imu only') or cfg.sea not in ('jonswap', 'regular'):
+        raise ValueError(f"level is 'told sea' or 'imu only' and sea 'jonswap' or 'regular', not {cfg.level!r}, "
+                         f"{cfg.sea!r}")
     ship, period = ship_for(default_vessel, cfg.ship)
-    sc = Scenario(f'{cfg.ship} Hs {cfg.hs:g}', sea='jonswap', hs=cfg.hs, omega=cfg.peak_ratio * 2 * math.pi / period,
+    omega = cfg.peak_ratio * 2 * math.pi / period
+    sc = Scenario(f'{cfg.ship} {cfg.sea} {cfg.hs:g} m', sea=cfg.sea, hs=cfg.hs, amplitude=cfg.hs / 2, omega=omega,
                   quad_zeta=cfg.quad_zeta)
+    told_values, told_names = (((omega, cfg.hs / 2), ('frequency', 'amplitude')) if cfg.sea == 'regular' else
+                               ((cfg.hs, 2 * math.pi / omega), ('significant_height', 'peak_period')))
     told = cfg.level == 'told sea'
     values = dict(P.defaults(), **dict(cfg.overrides))
     if told:
@@ -125,7 +135,7 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
         mean, sd = np.full(target.shape, np.nan), np.full(target.shape, np.nan)
         for r in range(cfg.runs):
             ev = imu_events(t, truth.roll_meas[:, r], truth.yaw_meas[:, r], truth.roll[:, r], truth.yaw[:, r],
-                         (cfg.hs, 2 * math.pi / sc.omega) if told else None)
+                            told_values if told else None, told_names)
             rep = Replay(dict(values, forecast_blend_window=window), ship if told else default_vessel)
             rows = np.array(rep.run(ev, list(hz), every=1.0))
             rep.close()
@@ -140,6 +150,7 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
         got[name] = (mean, sd)
     meas = truth.roll_meas[:, :cfg.runs]
     base = {'zero': np.zeros_like(target), 'ar': ar_forecasts_at(meas, cfg.rate, origins, list(hz)),
+            'predictor': predictor_alone(t, meas, origins, hz),
             'blp': leave_one_out(truth.roll_meas, cfg.rate, list(hz), origins)[:, :, :cfg.runs]}
     out = []
     for i, h in enumerate(hz):
@@ -150,6 +161,39 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
             hit = np.abs(m[:, i] - target[:, i]) <= 2.0 * s[:, i]
             row[f'{name}_coverage'] = float(np.mean(hit[np.isfinite(m[:, i])]))
         out.append(row)
+    return out
+
+
+def predictor_alone(t: np.ndarray, measured: np.ndarray, origins: np.ndarray, horizons: np.ndarray) -> np.ndarray:
+    """The blend's linear predictor alone on the same samples, forecasting at the same origins.
+
+    :class:`~rollyaw_ros.estimation.linear_predictor.OnlinePredictor` with its defaults (its horizon the longest).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times, s.
+    measured : numpy.ndarray
+        (K+1, N) IMU roll, rad.
+    origins : numpy.ndarray
+        Sample indices of the forecasts, increasing.
+    horizons : numpy.ndarray
+        Horizons, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        (J, H, N) forecasts, rad (NaN before its first fit).
+    """
+    out = np.full((origins.size, horizons.size, measured.shape[1]), np.nan)
+    for r in range(measured.shape[1]):
+        pred = OnlinePredictor(horizon_s=float(max(horizons.max(), 1.0)))
+        j = 0
+        for k in range(int(origins[-1]) + 1 if origins.size else 0):
+            pred.add(float(t[k]), float(measured[k, r]))
+            if j < origins.size and origins[j] == k:
+                out[j, :, r] = pred.forecast(float(t[k]), horizons)
+                j += 1
     return out
 
 
@@ -166,10 +210,11 @@ def markdown(rows: list[dict[str, float]]) -> str:
     str
         A Markdown table (RMS in deg, coverage in %).
     """
-    lines = ['| horizon (s) | blend | filter alone | AR(16) | BLP | zero | blend / BLP | filter / BLP | '
-             '±2σ blend | ±2σ filter |', '|---|---|---|---|---|---|---|---|---|---|']
+    lines = ['| horizon (s) | blend | filter alone | linear predictor alone | AR(16) | BLP | zero | blend / BLP | '
+             'filter / BLP | ±2σ blend | ±2σ filter |', '|---|---|---|---|---|---|---|---|---|---|---|']
     for r in rows:
-        lines.append(f"| {r['horizon_s']:g} | {r['blend_deg']:.2f} | {r['filter_deg']:.2f} | {r['ar_deg']:.2f} | "
+        lines.append(f"| {r['horizon_s']:g} | {r['blend_deg']:.2f} | {r['filter_deg']:.2f} | "
+                     f"{r['predictor_deg']:.2f} | {r['ar_deg']:.2f} | "
                      f"{r['blp_deg']:.2f} | {r['zero_deg']:.2f} | {r['blend_deg'] / r['blp_deg']:.2f} | "
                      f"{r['filter_deg'] / r['blp_deg']:.2f} | {100 * r['blend_coverage']:.1f} % | "
                      f"{100 * r['filter_coverage']:.1f} % |")

@@ -111,7 +111,8 @@ def particulars_of(ship: Vessel) -> tuple[MainParticulars, dict[str, float]]:
 
 
 def imu_events(t: np.ndarray, roll_meas: np.ndarray, yaw_meas: np.ndarray, roll: np.ndarray, yaw: np.ndarray,
-               told: tuple[float, float] | None = None) -> list[Event]:
+               told: tuple[float, float] | None = None,
+               told_names: tuple[str, str] = ('significant_height', 'peak_period')) -> list[Event]:
     """A record of one realization as the node's events: an IMU sample per time, Hs and Tp every second if told.
 
     Parameters
@@ -124,6 +125,8 @@ def imu_events(t: np.ndarray, roll_meas: np.ndarray, yaw_meas: np.ndarray, roll:
         The truth (carried with each IMU event for scoring), rad.
     told : tuple of float or None
         (Hs m, Tp s) published on ``wave/significant_height`` and ``wave/peak_period`` every second; None: none.
+    told_names : tuple of str
+        The two inputs ``told`` goes to (('frequency', 'amplitude'): a regular wave's rad/s and m).
 
     Returns
     -------
@@ -133,7 +136,7 @@ def imu_events(t: np.ndarray, roll_meas: np.ndarray, yaw_meas: np.ndarray, roll:
     out = []
     for k in range(t.size):
         if told is not None and k % max(1, int(round(1.0 / (t[1] - t[0])))) == 0:
-            out += [Event(float(t[k]), 'significant_height', told[0]), Event(float(t[k]), 'peak_period', told[1])]
+            out += [Event(float(t[k]), told_names[0], told[0]), Event(float(t[k]), told_names[1], told[1])]
         out.append(Event(float(t[k]), 'imu', (float(roll_meas[k]), float(yaw_meas[k])),
                          (float(roll[k]), float(yaw[k]))))
     return out
