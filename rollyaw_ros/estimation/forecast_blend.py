@@ -179,22 +179,22 @@ class ForecastBlend:
 
     @staticmethod
     def _least_squares(m):
-        """(a, b) >= 0 and <= 1 minimizing E[(y - a f - b l)^2] from the moments ff, ll, fl, fy, ly."""
+        """(a, b), each in [0, 1], minimizing E[(y - a f - b l)^2] from the moments ff, ll, fl, fy, ly."""
         ff, ll, fl, fy, ly = m[:5]
-        tiny = 1e-12 * (ff + ll) + 1e-300
         det = ff * ll - fl * fl
+        solvable = det > 1e-9 * ff * ll                     # the two forecasts not (nearly) proportional
         with np.errstate(invalid='ignore', divide='ignore'):
-            a = np.where(det > tiny * (ff + ll), (fy * ll - ly * fl) / det, -1.0)
-            b = np.where(det > tiny * (ff + ll), (ly * ff - fy * fl) / det, -1.0)
-            a_only = np.clip(np.where(ff > tiny, fy / ff, 1.0), 0.0, 1.0)     # the best with b = 0, a = 0
-            b_only = np.clip(np.where(ll > tiny, ly / ll, 0.0), 0.0, 1.0)
-        inside = (a >= 0) & (b >= 0)
+            a = np.where(solvable, (fy * ll - ly * fl) / det, -1.0)
+            b = np.where(solvable, (ly * ff - fy * fl) / det, -1.0)
+            a_alone = np.clip(np.where(ff > 0, fy / ff, 1.0), 0.0, 1.0)      # the best a with b = 0
+            b_alone = np.clip(np.where(ll > 0, ly / ll, 0.0), 0.0, 1.0)      # the best b with a = 0
 
         def error(x, y):
             return x * x * ff + y * y * ll + 2 * x * y * fl - 2 * x * fy - 2 * y * ly
-        one = np.where(error(a_only, 0.0) <= error(0.0, b_only), 1, 2)       # the better edge
-        a = np.where(inside, np.clip(a, 0.0, 1.0), np.where(one == 1, a_only, 0.0))
-        b = np.where(inside, np.clip(b, 0.0, 1.0), np.where(one == 1, 0.0, b_only))
+        inside = (a >= 0) & (b >= 0)
+        filter_edge = error(a_alone, 0.0) <= error(0.0, b_alone)             # else the predictor's edge
+        a = np.where(inside, np.clip(a, 0.0, 1.0), np.where(filter_edge, a_alone, 0.0))
+        b = np.where(inside, np.clip(b, 0.0, 1.0), np.where(filter_edge, 0.0, b_alone))
         return a, b
 
     def _compute_weights(self):
