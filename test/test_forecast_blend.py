@@ -84,9 +84,12 @@ def test_least_squares_weights_and_calibrated_variance_against_the_closed_form()
     i5, i10 = list(blend.grid).index(5.0), list(blend.grid).index(10.0)
     assert roll == pytest.approx([a[i5] * 1.0 + b[i5] * 3.0, a[i10] * 2.0 + b[i10] * 6.0])   # the mean roll 0
     assert var == pytest.approx([4.0 * scale[i5], 9.0 * scale[i10]])
-    # beyond the grid, the filter's own
-    roll, var = blend.apply(6000.0, [45.0], np.array([1.0]), np.array([4.0]))
-    assert (roll[0], var[0]) == (1.0, 4.0)
+    # beyond the grid the weights taper to the filter's own, reached 1.5 s after 30 s (no step at 30 s)
+    pred.forecast = lambda t, h: np.full(len(h), 3.0)
+    roll, var = blend.apply(6000.0, [30.0, 30.75, 31.5, 60.0], np.ones(4), np.full(4, 4.0))
+    a30, b30, s30 = a[-1], b[-1], scale[-1]
+    assert roll == pytest.approx([a30 + 3 * b30, (a30 + 1) / 2 + 3 * b30 / 2, 1.0, 1.0])
+    assert var == pytest.approx([4 * s30, 4 * (s30 + 1) / 2, 4.0, 4.0])
     assert f"x {a[4]:.2f} + the linear predictor's x {b[4]:.2f}" in blend.summary()
 
 

@@ -30,9 +30,10 @@ from collections import deque
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .linear_predictor import OnlinePredictor
+from .linear_predictor import LATENCY_S, OnlinePredictor
 
 GRID_S = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0, 30.0)   # s, the scored horizons
+TAPER_S = LATENCY_S             # s: beyond the last scored horizon the blend tapers to the filter's in this
 SCALE_LIMITS = (0.25, 4.0)      # the variance calibration's bounds (dimensionless)
 NOISE_SHARE = 0.25              # below this share of the error variance beyond the IMU noise: no calibration
 
@@ -233,17 +234,20 @@ class ForecastBlend:
         Returns
         -------
         tuple of numpy.ndarray
-            (roll rad, variance rad^2): the filter's unchanged before the blend starts, beyond the grid and where
-            the predictor cannot forecast.
+            (roll rad, variance rad^2): the filter's unchanged before the blend starts, from :data:`TAPER_S`
+            after the grid's last horizon on (linear between) and where the predictor cannot forecast.
         """
         hz = np.asarray(horizons, dtype=float)
         roll, roll_var = np.array(roll, dtype=float), np.array(roll_var, dtype=float)
         if not self.scored.max() > self.min_scored:
             return roll, roll_var
         a, b, scale = self.weights()
-        ah = np.interp(hz, self.grid, a, right=1.0)        # below the first horizon: its weights
-        bh = np.interp(hz, self.grid, b, right=0.0)
-        sh = np.interp(hz, self.grid, scale, right=1.0)
+        # below the first horizon its weights; beyond the last linearly to the filter's alone TAPER_S later (as
+        # far as the predictor forecasts: no step in a forecast table longer than the grid)
+        grid = np.append(self.grid, self.grid[-1] + TAPER_S)
+        ah = np.interp(hz, grid, np.append(a, 1.0), right=1.0)
+        bh = np.interp(hz, grid, np.append(b, 0.0), right=0.0)
+        sh = np.interp(hz, grid, np.append(scale, 1.0), right=1.0)
         lin = self.predictor.forecast(t, hz)
         ok = np.isfinite(lin)
         mu = self._mean()
