@@ -122,3 +122,17 @@ def test_a_constant_roll_forecasts_its_mean():
     feed(pred, t, np.full(t.size, 0.0123))
     assert pred.ready
     assert pred.forecast(t[-1], [1.0, 5.0, 30.0]) == pytest.approx([0.0123] * 3)
+
+
+def test_a_huge_time_jump_starts_again_without_allocating_the_gap():
+    """A clock jump of 1e9 s (a corrupt record): the blocks start again after it (no 5e9-element array), and the
+    predictor forecasts again once history_s of samples have come.
+    """
+    pred = OnlinePredictor()
+    t = np.arange(0, 300, 0.1)
+    feed(pred, t, np.sin(0.6 * t))
+    t2 = 1e9 + np.arange(0, 300, 0.1)
+    feed(pred, t2[:5], np.sin(0.6 * t2[:5]))
+    assert pred.blocks.size < 10 and np.isnan(pred.forecast(t2[4], [5.0])).all()
+    feed(pred, t2[5:], np.sin(0.6 * t2[5:]))
+    assert pred.forecast(t2[-1], [5.0]) == pytest.approx(np.sin(0.6 * (t2[-1] + 5.0)), abs=0.05)

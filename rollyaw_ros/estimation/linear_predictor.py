@@ -149,6 +149,9 @@ class OnlinePredictor:
         if b < end:                                          # the block closed early was reopened: keep one
             return
         gap = b - end
+        keep = int(math.ceil(self.window_s / self.step)) + self.m + self.steps
+        if gap >= keep:                                      # a gap longer than all that is kept: start again
+            self.blocks, self.first_block, gap = np.empty(0), b, 0
         if gap:
             fill = np.full(gap, math.nan)
             last = self.blocks[-1] if self.blocks.size else math.nan
@@ -157,7 +160,6 @@ class OnlinePredictor:
             self.blocks = np.concatenate([self.blocks, fill])
         self.blocks = np.append(self.blocks, value)
         self._steps_ahead = None
-        keep = int(math.ceil(self.window_s / self.step)) + self.m + self.steps
         if self.blocks.size > keep + 256:
             cut = self.blocks.size - keep
             self.blocks = self.blocks[cut:]
