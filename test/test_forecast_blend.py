@@ -206,3 +206,25 @@ def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
     assert rms[600.0] < rms[0.0], rms
     assert "the linear predictor's x" in dict(summary[600.0])['forecast_blend']
     assert dict(summary[0.0])['forecast_blend'].startswith('off')
+
+
+def test_the_blend_learns_from_no_refused_or_gated_sample():
+    """Through the core: a decoded roll of 1e200 or inf is refused like an out-of-bounds quaternion (counted, the
+    filter and the blend never see it), a 1 rad spike the filter gates out is not learnt from either.
+    """
+    from rollyaw_ros.app import parameters as P
+    from rollyaw_ros.app.replay import Replay
+    from rollyaw_ros.io.recording import Event
+    from rollyaw_ros.io.vessel_file import default_vessel
+
+    spikes = {300: 1e200, 350: math.inf, 400: 1.0}
+    events = [Event(float(k), 'imu', (0.1 * math.sin(0.6 * k) + spikes.get(k, 0.0), 0.0), None) for k in range(600)]
+    rep = Replay(dict(P.defaults(), update_rate=2.0, sea_estimate_period=0.0, quiescence_period=0.0),
+                 default_vessel())
+    rows = np.array(rep.run(events, [5.0]))
+    counts = rep.core.counters.rejected
+    assert counts['imu_out_of_bounds'] == 1 and counts['imu_invalid'] == 1 and counts['imu_gated'] == 1
+    blocks = rep.core.blend.predictor.blocks
+    assert np.nanmax(np.abs(blocks)) <= 0.1 + 1e-12                    # no spike among the learnt blocks
+    assert np.isfinite(rows[:, 5:7]).all()
+    rep.close()

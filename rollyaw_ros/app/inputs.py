@@ -252,14 +252,38 @@ def check_imu(quaternion: Sequence[float], orientation_covariance: Sequence[floa
     if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
         return bad('imu_invalid', f'orientation quaternion norm {norm:.3g} is not 1')
     roll, pitch, yaw = to_enu(*roll_pitch_yaw(*comps), convention)
-    if abs(roll) > MAX_ROLL_RAD:
-        return bad('imu_out_of_bounds', f'roll {math.degrees(roll):.1f} deg is beyond +/-'
-                                        f'{math.degrees(MAX_ROLL_RAD):.0f} deg (capsized, or a mis-mounted IMU)')
-    if abs(pitch) > MAX_PITCH_RAD:
-        return bad('imu_out_of_bounds', f'pitch {math.degrees(pitch):.1f} deg is beyond +/-'
-                                        f'{math.degrees(MAX_PITCH_RAD):.0f} deg (a mis-mounted IMU, or the wrong '
-                                        'imu_convention)')
+    why = check_angles(roll, yaw, pitch, topic)
+    if why is not None:
+        return None, why
     return ((roll, yaw, pitch) if with_pitch else (roll, yaw)), None
+
+
+def check_angles(roll: float, yaw: float, pitch: float = math.nan, topic: str = 'imu') -> tuple[str, str] | None:
+    """None when decoded IMU angles can be used, else (class, reason): inf, or roll or pitch beyond its bound.
+
+    Parameters
+    ----------
+    roll, yaw, pitch : float
+        ENU roll, heading and pitch, rad (NaN: not measured).
+    topic : str
+        The input's name for the reason.
+
+    Returns
+    -------
+    tuple of (str, str) or None
+        ('imu_invalid' or 'imu_out_of_bounds', reason), or None.
+    """
+    for name, value in (('roll', roll), ('yaw', yaw), ('pitch', pitch)):
+        if not is_float(value) or math.isinf(value):
+            return 'imu_invalid', bounded(f'{topic}: {name} is not a finite number or NaN')
+    if abs(roll) > MAX_ROLL_RAD:
+        return 'imu_out_of_bounds', bounded(f'{topic}: roll {math.degrees(roll):.1f} deg is beyond +/-'
+                                            f'{math.degrees(MAX_ROLL_RAD):.0f} deg (capsized, or a mis-mounted IMU)')
+    if abs(pitch) > MAX_PITCH_RAD:
+        return 'imu_out_of_bounds', bounded(f'{topic}: pitch {math.degrees(pitch):.1f} deg is beyond +/-'
+                                            f'{math.degrees(MAX_PITCH_RAD):.0f} deg (a mis-mounted IMU, or the wrong '
+                                            'imu_convention)')
+    return None
 
 
 class InputClock:

@@ -45,6 +45,7 @@ from .inputs import (
     InputClock,
     InputCounters,
     check_amplitude,
+    check_angles,
     check_frequency,
     check_imu,
     check_speed,
@@ -366,8 +367,13 @@ class RollYawCore:
         Returns
         -------
         bool or None
-            True accepted by the filter, False gated, None not used.
+            True accepted by the filter, False gated, None not used (or refused: inf, a roll or pitch beyond
+            its bound, as :meth:`on_imu` refuses).
         """
+        why = check_angles(roll, yaw, pitch, self.topics['imu'])
+        if why is not None:
+            self._reject(*why, keeping='the last good state')
+            return None
         self.input_clock.seen('imu', t)
         if math.isfinite(roll):
             self.last_roll = (t, roll)
@@ -380,11 +386,11 @@ class RollYawCore:
         self.sea.add_imu(t, roll, yaw)
         if self.motion is not None:
             self.motion.add(t, roll, yaw)
-        if self.blend is not None:
-            self.blend.add(t, roll)
         run = self.runner
         lockouts, inflations, resets = run.lockouts, run.inflations, run.resets
         accepted = run.measure(t, roll, yaw)
+        if self.blend is not None and accepted is not False:     # not a sample the filter gated out
+            self.blend.add(t, roll)
         if accepted is None:
             return None
         if self.arbiter is not None:
