@@ -56,8 +56,11 @@ def test_the_calibrated_vessel_has_the_gm_and_the_damping(vessel):
 def test_the_core_calibrates_to_a_gm_the_vessel_file_does_not_have(vessel):
     """The node's code (replay over the core), the true sea on the topics, a ship whose GM is 0.8 of the file's
     (linear truth): a clear estimate moves the model's GM to it, and the stability status still warns.
+
+    Hs 0.5 m: the undamped linear truth rolls within the IMU's 90 deg bound (at Hs 2 m it rolled to 165 deg, which
+    the core now refuses from decoded angles as it always did from quaternions).
     """
-    sc = Scenario('gm', sea='jonswap', hs=2.0, omega=2 * math.pi / 9.0, gm_factor=0.8)
+    sc = Scenario('gm', sea='jonswap', hs=0.5, omega=2 * math.pi / 9.0, gm_factor=0.8)
     rate = 5.0
     tr = simulate(vessel, sc, 480.0, rate, 1, np.random.default_rng(23), math.radians(0.5), math.radians(0.5))
     values = dict(defaults(), vessel='baghfalaki2012_150m.yaml', sea_state_source='topics', sea_min_window=300.0,
@@ -66,7 +69,7 @@ def test_the_core_calibrates_to_a_gm_the_vessel_file_does_not_have(vessel):
     events = []
     for k, t in enumerate(tr.t):
         if k % int(rate) == 0:
-            events += [Event(float(t), 'significant_height', 2.0), Event(float(t), 'peak_period', 9.0)]
+            events += [Event(float(t), 'significant_height', 0.5), Event(float(t), 'peak_period', 9.0)]
         events.append(Event(float(t), 'imu', (float(tr.roll_meas[k, 0]), float(tr.yaw_meas[k, 0]))))
     rep = Replay(values, vessel)
     rep.run(events, [5.0])
