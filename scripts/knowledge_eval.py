@@ -22,6 +22,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from rollyaw_ros.analysis.knowledge_eval import LEVELS, KnowledgeEvalConfig, evaluate, markdown  # noqa: E402
 from rollyaw_ros.app import parameters as P  # noqa: E402
+from rollyaw_ros.core.errors import InputError  # noqa: E402
+from rollyaw_ros.io.safe_yaml import load_yaml  # noqa: E402
 from rollyaw_ros.io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path  # noqa: E402
 
 
@@ -35,7 +37,8 @@ def main():
                                    "default vessel Froude-scaled; default: the ladder's two)")
     p.add_argument('--levels', help="comma-separated knowledge levels (default all: " + ', '.join(LEVELS) + ')')
     p.add_argument('--set', action='append', default=[], metavar='NAME=VALUE',
-                   help='a node parameter other than its default (repeatable; a number or a word)')
+                   help='a node parameter other than its default (repeatable; the value read as YAML, checked as the '
+                        'node checks it)')
     p.add_argument('--out', help='JSON file for every row')
     a = p.parse_args()
     vessel = load_vessel(resolve_vessel_path(NODE_VESSEL_FILE))
@@ -48,17 +51,19 @@ def main():
         unknown = set(cfg.levels) - set(LEVELS)
         if unknown:
             p.error(f'unknown levels {sorted(unknown)}; they are {", ".join(LEVELS)}')
-    overrides = []
-    for item in a.set:
+    overrides = {}
+    for item in a.set:       # each value read as YAML, as `ros2 param set` reads it, then the node's own checks
         name, sep, value = item.partition('=')
         if not sep or name not in P.BY_NAME:
             p.error(f'--set NAME=VALUE with a node parameter name; got {item!r}')
-        kind = type(P.BY_NAME[name].default)
         try:
-            overrides.append((name, value if kind is str else kind(value)))
-        except ValueError:
-            p.error(f'--set {name}: {value!r} is not a {kind.__name__}')
-    cfg = replace(cfg, overrides=tuple(overrides))
+            overrides[name] = load_yaml(value, f'--set {name}', InputError)
+        except InputError as exc:
+            p.error(str(exc))
+    reasons, _ = P.check(dict(P.defaults(), **overrides), changed=overrides)
+    if reasons:
+        p.error('--set: ' + '; '.join(reasons))
+    cfg = replace(cfg, overrides=tuple(overrides.items()))
     t0 = time.time()
     rows = evaluate(vessel, cfg, lambda what: print(f'knowledge_eval: {what} ({time.time() - t0:.0f} s)',
                                                     file=sys.stderr, flush=True))
