@@ -178,10 +178,10 @@ class ForecastBlend:
             self._weights = self._compute_weights()
         return self._weights
 
-    @staticmethod
-    def _least_squares(m):
-        """(a, b), each in [0, 1], minimizing E[(y - a f - b l)^2] from the moments ff, ll, fl, fy, ly."""
-        ff, ll, fl, fy, ly = m[:5]
+    @classmethod
+    def _least_squares(cls, m):
+        """(a, b), each in [0, 1], minimizing E[(y - a f - b l)^2] from the moments ff, ll, fl, fy, ly, yy."""
+        ff, ll, fl, fy, ly, _ = m
         det = ff * ll - fl * fl
         solvable = det > 1e-9 * ff * ll                     # the two forecasts not (nearly) proportional
         with np.errstate(invalid='ignore', divide='ignore'):
@@ -189,30 +189,29 @@ class ForecastBlend:
             b = np.where(solvable, (ly * ff - fy * fl) / det, -1.0)
             a_alone = np.clip(np.where(ff > 0, fy / ff, 1.0), 0.0, 1.0)      # the best a with b = 0
             b_alone = np.clip(np.where(ll > 0, ly / ll, 0.0), 0.0, 1.0)      # the best b with a = 0
-
-        def error(x, y):
-            return x * x * ff + y * y * ll + 2 * x * y * fl - 2 * x * fy - 2 * y * ly
         inside = (a >= 0) & (b >= 0)
-        filter_edge = error(a_alone, 0.0) <= error(0.0, b_alone)             # else the predictor's edge
+        filter_edge = cls._squared_error(m, a_alone, 0.0) <= cls._squared_error(m, 0.0, b_alone)   # else the other
         a = np.where(inside, np.clip(a, 0.0, 1.0), np.where(filter_edge, a_alone, 0.0))
         b = np.where(inside, np.clip(b, 0.0, 1.0), np.where(filter_edge, 0.0, b_alone))
         return a, b
+
+    @staticmethod
+    def _squared_error(m, a, b):
+        """The forgotten sum of (y - a f - b l)^2 from the moments ff, ll, fl, fy, ly, yy."""
+        ff, ll, fl, fy, ly, yy = m
+        return yy - 2 * a * fy - 2 * b * ly + a * a * ff + b * b * ll + 2 * a * b * fl
 
     def _compute_weights(self):
         ramp = self.ramp()
         a, b = self._least_squares(self.moments)
         a = (1 - ramp) + ramp * a
         b = ramp * b
-
-        def mse(m):
-            ff, ll, fl, fy, ly, yy = m
-            return yy - 2 * a * fy - 2 * b * ly + a * a * ff + b * b * ll + 2 * a * b * fl
         with np.errstate(invalid='ignore', divide='ignore'):
             n = np.maximum(self.weight_sum, 1e-12)
-            blend = mse(self.moments) / n
+            blend = self._squared_error(self.moments, a, b) / n
             noise = self.noise_var * self.predictor.noise_factor
             # the blend's mean squared error over the filter's claimed variance, the noise's share removed
-            z = (mse(self.z_moments) - noise * self.z_noise) / n
+            z = (self._squared_error(self.z_moments, a, b) - noise * self.z_noise) / n
             scale = np.where(blend - noise > NOISE_SHARE * blend, np.clip(z, *SCALE_LIMITS), 1.0)
         return a, b, scale ** ramp
 
@@ -276,9 +275,8 @@ class ForecastBlend:
         if n <= self.min_scored:
             return f'linear predictor scored {n} of {self.min_scored} forecasts at {h:g} s before it blends in'
         a, b, _ = self.weights()
-        ff, ll, fl, fy, ly, yy = self.moments[:, i]
-        blend = yy - 2 * a[i] * fy - 2 * b[i] * ly + a[i] ** 2 * ff + b[i] ** 2 * ll + 2 * a[i] * b[i] * fl
-        alone = yy - 2 * fy + ff
+        blend = self._squared_error(self.moments[:, i], a[i], b[i])
+        alone = self._squared_error(self.moments[:, i], 1.0, 0.0)
         noise = self.noise_var * self.predictor.noise_factor * self.weight_sum[i]
         ratio = math.sqrt(max(blend - noise, 0.0) / max(alone - noise, 1e-30))
         return (f"at {h:g} s the filter's forecast x {a[i]:.2f} + the linear predictor's x {b[i]:.2f}: "
