@@ -352,7 +352,7 @@ class RollYawCore:
         if bad:
             self._reject(*bad, keeping='the last good state')
             return None
-        return self.on_imu_angles(t, *angles)
+        return self._imu_sample(t, *angles)         # check_imu checked the angles too
 
     def on_imu_angles(self, t: float, roll: float, yaw: float, pitch: float = math.nan) -> bool | None:
         """A decoded IMU sample at ``t`` s: ENU roll, heading and pitch (rad; NaN: not measured).
@@ -374,6 +374,10 @@ class RollYawCore:
         if why is not None:
             self._reject(*why, keeping='the last good state')
             return None
+        return self._imu_sample(t, roll, yaw, pitch)
+
+    def _imu_sample(self, t, roll, yaw, pitch):
+        """A checked IMU sample to every estimator (True accepted by the filter, False gated, None not used)."""
         self.input_clock.seen('imu', t)
         if math.isfinite(roll):
             self.last_roll = (t, roll)
