@@ -63,7 +63,7 @@ class OnlinePredictor:
 
     def reset(self) -> None:
         """Forget every sample and the fit."""
-        self._times: list[float] = []     # the first samples' times, until the block length is fixed
+        self._first: list[tuple[float, float]] = []   # the first (t, roll) samples, until the block length is fixed
         self.step = math.nan              # s, the block length
         self.per_block = 0                # samples per full block
         self._edge = math.nan             # s, the start of block 0
@@ -87,6 +87,11 @@ class OnlinePredictor:
     def steps(self) -> int:
         """Steps ahead fitted (H: ``horizon_s`` and :data:`LATENCY_S` more); 0 before the block length is known."""
         return int(math.ceil((self.horizon_s + LATENCY_S) / self.step)) + 1 if self.step == self.step else 0
+
+    @property
+    def window_blocks(self) -> int:
+        """Blocks in the training window (``window_s``); 0 before the block length is known."""
+        return int(math.ceil(self.window_s / self.step)) if self.step == self.step else 0
 
     @property
     def ready(self) -> bool:
@@ -120,18 +125,17 @@ class OnlinePredictor:
         self._maybe_fit(t)
 
     def _learn_rate(self, t, roll):
-        if self._times and t <= self._times[-1][0]:
+        if self._first and t <= self._first[-1][0]:
             return
-        self._times.append((t, roll))
-        if len(self._times) <= RATE_SAMPLES:
+        self._first.append((t, roll))
+        if len(self._first) <= RATE_SAMPLES:
             return
-        ts = np.array([p[0] for p in self._times])
+        ts = np.array([p[0] for p in self._first])
         dt = float(np.median(np.diff(ts)))
         self.per_block = max(1, int(round(BLOCK_S / dt)))
         self.step = self.per_block * dt
         self._edge = ts[0] - 0.5 * dt                       # samples sit in the middle of their share of a block
-        first = self._times
-        self._times = []
+        first, self._first = self._first, []
         for tk, rk in first:
             self.add(tk, rk)
 
@@ -149,7 +153,7 @@ class OnlinePredictor:
         if b < end:                                          # the block closed early was reopened: keep one
             return
         gap = b - end
-        keep = int(math.ceil(self.window_s / self.step)) + self.m + self.steps
+        keep = self.window_blocks + self.m + self.steps
         if gap >= keep:                                      # a gap longer than all that is kept: start again
             self.blocks, self.first_block, gap = np.empty(0), b, 0
         if gap:
@@ -181,7 +185,7 @@ class OnlinePredictor:
             A new fit was made.
         """
         m, h = self.m, self.steps
-        y = self.blocks[-int(math.ceil(self.window_s / self.step)):] if m else np.empty(0)
+        y = self.blocks[-self.window_blocks:] if m else np.empty(0)
         if y.size < m + h + 2 * m:
             return False
         finite = np.isfinite(y)
