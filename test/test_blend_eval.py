@@ -19,7 +19,7 @@ def test_rows_on_a_short_record():
     rows = evaluate(default_vessel(), cfg)
     assert [r['horizon_s'] for r in rows] == [5.0, 10.0]
     for r in rows:
-        for key in ('blend_deg', 'filter_deg', 'zero_deg', 'ar_deg', 'predictor_deg', 'blp_deg'):
+        for key in ('blend_deg', 'filter_deg', 'zero_deg', 'persistence_deg', 'ar_deg', 'predictor_deg', 'blp_deg'):
             assert math.isfinite(r[key]) and r[key] > 0, key
         assert r['blend_deg'] < r['zero_deg'] and r['filter_deg'] < r['zero_deg']
         assert 0.0 <= r['blend_coverage'] <= 1.0 and 0.0 <= r['filter_coverage'] <= 1.0

@@ -6,8 +6,9 @@ beam sea), with the forecast blend (``forecast_blend_window`` as installed) and 
 forecast alone), on a ship of :func:`~rollyaw_ros.analysis.knowledge_eval.ship_for` that either knows nothing
 (``imu only``: the default vessel file, no sea state) or has its own vessel file and the sea state told
 (``told sea``). Scored at every horizon of ``horizons`` on forecasts made every second after ``burn_in``: the
-roll RMS of both, of zero, the sliding AR(16) and the best linear predictor (:mod:`.blp`, leave-one-out) on the
-same samples, and the +-2 sigma coverage of both.
+roll RMS of both, of zero, persistence, the sliding AR(16), the linear predictor alone and the best linear
+predictor (:mod:`.blp`, leave-one-out; :func:`~.knowledge_eval.baselines`) on the same samples, and the +-2 sigma
+coverage of both.
 """
 from __future__ import annotations
 
@@ -22,9 +23,7 @@ from ..app import parameters as P
 from ..app.replay import Replay
 from ..estimation.linear_predictor import OnlinePredictor
 from ..truth.rk4_truth import Scenario, simulate
-from .arpredict import forecasts_at as ar_forecasts_at
-from .blp import leave_one_out
-from .knowledge_eval import imu_events, ship_for
+from .knowledge_eval import baselines, imu_events, ship_for
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
@@ -99,8 +98,8 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
     Returns
     -------
     list of dict
-        ``horizon_s`` (s), ``blend_deg``, ``filter_deg``, ``zero_deg``, ``ar_deg``, ``predictor_deg`` (the
-        linear predictor alone), ``blp_deg`` (deg),
+        ``horizon_s`` (s), ``blend_deg``, ``filter_deg``, ``zero_deg``, ``persistence_deg``, ``ar_deg``,
+        ``predictor_deg`` (the linear predictor alone), ``blp_deg`` (deg),
         ``blend_coverage``, ``filter_coverage`` (fractions of +-2 sigma).
 
     Raises
@@ -126,10 +125,7 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
     truth = simulate(ship, sc, cfg.duration + hz.max(), cfg.rate, cfg.runs + cfg.blp_extra, rng,
                      values['roll_sigma'], values['yaw_sigma'])
     t = np.asarray(truth.t, dtype=float)
-    origins = np.arange(int(math.ceil(cfg.burn_in * cfg.rate)), int(round(cfg.duration * cfg.rate)) + 1,
-                        max(1, int(round(cfg.rate))))
-    hidx = np.round(hz * cfg.rate).astype(int)
-    target = np.stack([truth.roll[origins + k, :cfg.runs] for k in hidx], axis=1)          # (J, H, N)
+    origins, target, known = baselines(truth, cfg.rate, cfg.burn_in, cfg.duration, hz, cfg.runs)
     got = {}
     for name, window in (('blend', values['forecast_blend_window']), ('filter', 0.0)):
         mean, sd = np.full(target.shape, np.nan), np.full(target.shape, np.nan)
@@ -148,10 +144,9 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
             if progress is not None:
                 progress(f'{cfg.ship} run {r} {name}')
         got[name] = (mean, sd)
-    meas = truth.roll_meas[:, :cfg.runs]
-    base = {'zero': np.zeros_like(target), 'ar': ar_forecasts_at(meas, cfg.rate, origins, list(hz)),
-            'predictor': predictor_alone(t, meas, origins, hz),
-            'blp': leave_one_out(truth.roll_meas, cfg.rate, list(hz), origins)[:, :, :cfg.runs]}
+    base = {'zero': known['zero'], 'persistence': known['persistence'], 'ar': known['AR(16)'],
+            'predictor': predictor_alone(t, truth.roll_meas[:, :cfg.runs], origins, hz),
+            'blp': known['best linear predictor']}
     out = []
     for i, h in enumerate(hz):
         row = {'horizon_s': float(h)}

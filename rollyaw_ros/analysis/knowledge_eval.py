@@ -24,7 +24,7 @@ in the same run.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -158,6 +158,47 @@ def _scored(rows, t_end, burn_in, truth_t, truth_roll):
     return out, float(a[0, 0])
 
 
+def baselines(truth: object, rate: float, burn_in: float, duration: float, horizons: Sequence[float], runs: int
+              ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """The scored origins, the truth at each horizon, and the baselines' forecasts on the same samples.
+
+    Origins every second from ``burn_in`` to ``duration``; zero, persistence, the sliding AR(16) of kf-eval and
+    the best linear predictor (leave-one-out over every record of ``truth``: each scored run predicted from all
+    the others).
+
+    Parameters
+    ----------
+    truth : TruthRun
+        :func:`~rollyaw_ros.truth.rk4_truth.simulate`'s records (``roll``, ``roll_meas``: (K+1, N) rad).
+    rate : float
+        IMU rate, Hz.
+    burn_in, duration : float
+        The first and the last origin, s.
+    horizons : sequence of float
+        Horizons, s.
+    runs : int
+        The first ``runs`` records are scored (the rest only train the BLP).
+
+    Returns
+    -------
+    origins : numpy.ndarray
+        Sample indices.
+    target : numpy.ndarray
+        (J, H, runs) true roll at origin + horizon, rad.
+    base : dict
+        {'zero', 'persistence', 'AR(16)', 'best linear predictor': (J, H, runs) forecasts, rad}.
+    """
+    origins = np.arange(int(math.ceil(burn_in * rate)), int(round(duration * rate)) + 1, max(1, int(round(rate))))
+    hidx = [int(round(h * rate)) for h in horizons]
+    target = np.stack([truth.roll[origins + k, :runs] for k in hidx], axis=1)            # (J, H, N)
+    meas = truth.roll_meas[:, :runs]
+    base = {'zero': np.zeros_like(target),
+            'persistence': np.repeat(meas[origins][:, None, :], len(horizons), axis=1),
+            'AR(16)': ar_forecasts_at(meas, rate, origins, list(horizons)),
+            'best linear predictor': leave_one_out(truth.roll_meas, rate, list(horizons), origins)[:, :, :runs]}
+    return origins, target, base
+
+
 def evaluate_ship(default_vessel: Vessel, ship: Vessel, roll_period: float, peak_ratio: float, hs: float,
                   cfg: KnowledgeEvalConfig, particulars_vessel: Vessel | None = None,
                   progress: Callable[[str], object] | None = None) -> list[dict[str, object]]:
@@ -227,18 +268,7 @@ def evaluate_ship(default_vessel: Vessel, ship: Vessel, roll_period: float, peak
             rep.close()
             if progress is not None:
                 progress(f'{name} run {r} {lvl}')
-    # baselines on the same samples, at the same origins (every second after burn_in)
-    origins = np.arange(int(math.ceil(cfg.burn_in * cfg.rate)), int(round(cfg.duration * cfg.rate)) + 1,
-                        max(1, int(round(cfg.rate))))
-    hidx = [int(round(h * cfg.rate)) for h in HORIZONS]
-    n = cfg.runs
-    target = np.stack([truth.roll[origins + k, :n] for k in hidx], axis=1)            # (J, H, N)
-    meas = truth.roll_meas[:, :n]
-    base = {'zero': np.zeros_like(target),
-            'persistence': np.repeat(meas[origins][:, None, :], len(HORIZONS), axis=1),
-            'AR(16)': ar_forecasts_at(meas, cfg.rate, origins, list(HORIZONS)),
-            # every record of the sea in the leave-one-out: each scored run predicted from all the others
-            'best linear predictor': leave_one_out(truth.roll_meas, cfg.rate, list(HORIZONS), origins)[:, :, :n]}
+    origins, target, base = baselines(truth, cfg.rate, cfg.burn_in, cfg.duration, HORIZONS, cfg.runs)
     common = dict(ship=name, hs_m=hs, tp_s=told[1], imu_rate_hz=cfg.rate, runs=cfg.runs,
                   roll_std_deg=math.degrees(float(np.std(truth.roll[origins]))))
     for lvl in levels:
