@@ -762,17 +762,9 @@ def _crossings(t, x):
 
 def _gls(X, y):
     """GLS of y = X beta with the tridiagonal [2, -1] noise covariance of successive decrements:
-    (beta, covariance scaled by the residual, dof).
+    (beta, covariance scaled by the residual, dof); :func:`_gls_rss` without the residual sum.
     """
-    n = y.size
-    S = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)       # one extremum's noise in two decrements
-    W = np.linalg.inv(S)
-    A = X.T @ W @ X
-    beta = np.linalg.solve(A, X.T @ W @ y)
-    r = y - X @ beta
-    dof = n - X.shape[1]
-    s2 = float(r @ W @ r / dof) if dof > 0 else math.nan
-    return beta, s2 * np.linalg.inv(A), dof
+    return _gls_rss(X, y)[:3]
 
 
 def fit_decrement(amplitudes: ArrayLike) -> DecrementFit:
@@ -858,7 +850,7 @@ def fit_decrement_offset(tk: np.ndarray, pk: np.ndarray, t_ref: float,
 def _gls_rss(X, y):
     """:func:`_gls` and the weighted residual sum of squares r' S^-1 r."""
     n = y.size
-    S = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)
+    S = 2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)       # one extremum's noise in two decrements
     W = np.linalg.inv(S)
     A = X.T @ W @ X
     beta = np.linalg.solve(A, X.T @ W @ y)
