@@ -981,17 +981,26 @@ def simulate_model(tt: np.ndarray, w0: float, z: float, q: float, phi0: float, v
         (roll rad, ok) or, with ``sensitivities``, (roll, Jacobian (n, 5), ok); ``ok`` False when the
         integration failed.
     """
-    y0 = np.zeros(12)
+    return _integrate(_rhs, (w0, z, q), 5, tt, w0, phi0, v0, sensitivities)
+
+
+def _integrate(rhs, args, n, tt, w0, phi0, v0, sensitivities):
+    """Integrate a decay equation ``rhs`` (odeint) from (phi0, v0) with the sensitivities to its ``n`` parameters.
+
+    The last two parameters are phi0 and v0. Returns (roll, ok) or (roll, Jacobian (len(tt), n), ok), as
+    :func:`simulate_model` returns them.
+    """
+    y0 = np.zeros(2 + 2 * n)
     y0[0], y0[1] = phi0, v0
-    y0[2 + 3], y0[2 + 5 + 4] = 1.0, 1.0
+    y0[2 + n - 2], y0[2 + 2 * n - 1] = 1.0, 1.0             # d phi / d phi0 and d v / d v0 at the start
     scale = max(abs(phi0), abs(v0) / max(w0, 1e-9), 1e-9)
     with warnings.catch_warnings():
         warnings.simplefilter('ignore')
-        sol, info = integrate.odeint(_rhs, y0, tt, args=(w0, z, q), rtol=1e-9, atol=1e-12 * scale,
+        sol, info = integrate.odeint(rhs, y0, tt, args=args, rtol=1e-9, atol=1e-12 * scale,
                                      mxstep=200_000, full_output=True)
     ok = info.get('message', '') == 'Integration successful.' and np.all(np.isfinite(sol))
     if sensitivities:
-        return sol[:, 0], sol[:, 2:7], ok
+        return sol[:, 0], sol[:, 2:2 + n], ok
     return sol[:, 0], ok
 
 
@@ -1134,18 +1143,7 @@ def simulate_cubic(tt: np.ndarray, w0: float, z: float, q: float, q3: float, k3:
         (roll rad, ok) or, with ``sensitivities``, (roll, Jacobian (n, 7), ok); ``ok`` False when the
         integration failed.
     """
-    y0 = np.zeros(16)
-    y0[0], y0[1] = phi0, v0
-    y0[2 + 5], y0[9 + 6] = 1.0, 1.0
-    scale = max(abs(phi0), abs(v0) / max(w0, 1e-9), 1e-9)
-    with warnings.catch_warnings():
-        warnings.simplefilter('ignore')
-        sol, info = integrate.odeint(_rhs_cubic, y0, tt, args=(w0, z, q, q3, k3), rtol=1e-9,
-                                     atol=1e-12 * scale, mxstep=200_000, full_output=True)
-    ok = info.get('message', '') == 'Integration successful.' and np.all(np.isfinite(sol))
-    if sensitivities:
-        return sol[:, 0], sol[:, 2:9], ok
-    return sol[:, 0], ok
+    return _integrate(_rhs_cubic, (w0, z, q, q3, k3), 7, tt, w0, phi0, v0, sensitivities)
 
 
 def fit_cubic_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, free: ArrayLike,
