@@ -1027,27 +1027,54 @@ def fit_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, max_sa
     RecordFit
         The fit.
     """
+    def scales(x0, span):
+        amp = max(abs(x0[3]), 1e-6)
+        return np.array([x0[0], max(abs(x0[1]), 0.01), max(abs(x0[2]), 0.02 / amp), amp, amp * x0[0], amp,
+                         amp / max(span, 1e-9)])
+    x, cov, rms, n, rho, ok, message = _fit_equation(t, roll, t0, x0, None, simulate_model, scales, max_samples)
+    return RecordFit(x, cov, float(t0), rms, n, rho, ok, message)
+
+
+def _fit_equation(t, roll, t0, x0, free, simulate, scales, max_samples):
+    """Least squares of a decay equation to ``roll`` from ``t0``: the engine of :func:`fit_record` and
+    :func:`fit_cubic_record`.
+
+    ``x0``: the equation's parameters for ``simulate`` (the last two phi0 and dphi0), then the offset and the
+    drift; only the ``free`` ones are fitted (None: all, no column selection), in units of
+    ``scales(x0, span of the record)``. Returns (x, cov with
+    zeros where fixed, rms rad, samples, lag-one residual correlation, ok, message); the covariance inflated for
+    that correlation, (1 + rho) / (1 - rho).
+    """
     sel = t >= t0
     tt, y = t[sel] - t0, roll[sel]
     if tt.size > max_samples:
         step = int(math.ceil(tt.size / max_samples))
         tt, y = tt[::step], y[::step]
     x0 = np.asarray(x0, float)
-    amp = max(abs(x0[3]), 1e-6)
-    scale = np.array([x0[0], max(abs(x0[1]), 0.01), max(abs(x0[2]), 0.02 / amp), amp, amp * x0[0], amp,
-                      amp / max(tt[-1], 1e-9)])
+    k = x0.size
+    select = free is not None
+    free = np.asarray(free, bool) if select else np.ones(k, bool)
+    m = k - 2                                                 # the equation's parameters; then offset, drift
+    amp = max(abs(x0[m - 2]), 1e-6)
+    scale = scales(x0, tt[-1])
     if tt[0] > 0:
         tt = np.concatenate([[0.0], tt])
         y = np.concatenate([[math.nan], y])
     keep = np.isfinite(y)
+    idx = np.nonzero(free)[0]
     failure = {'flag': False}
     cache = {}
+
+    def full(u):
+        x = x0.copy()
+        x[idx] = u * scale[idx]
+        return x
 
     def model(u):
         key = u.tobytes()
         if key not in cache:
-            x = u * scale
-            phi, sens, ok = simulate_model(tt, *x[:5], sensitivities=True)
+            x = full(u)
+            phi, sens, ok = simulate(tt, *x[:m], sensitivities=True)
             if not ok:
                 failure['flag'] = True
             cache.clear()
@@ -1056,37 +1083,38 @@ def fit_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, max_sa
 
     def residual(u):
         x, phi, _ = model(u)
-        r = phi + x[5] + x[6] * tt - y
-        r = r[keep]
+        r = (phi + x[m] + x[m + 1] * tt - y)[keep]
         return np.where(np.isfinite(r), r, 1e3 * amp)
 
     def jacobian(u):
         _, _, sens = model(u)
         J = np.column_stack([sens, np.ones_like(tt), tt])[keep]
-        return np.where(np.isfinite(J), J, 0.0) * scale
-
-    lower = np.array([0.3 * x0[0], -0.5, -np.inf, -np.inf, -np.inf, -np.inf, -np.inf]) / scale
-    upper = np.array([3.0 * x0[0], 2.0, np.inf, np.inf, np.inf, np.inf, np.inf]) / scale
-    u0 = np.clip(x0 / scale, lower + 1e-9, upper - 1e-9)
+        if select:
+            J = J[:, idx]
+        return np.where(np.isfinite(J), J, 0.0) * scale[idx]
+    lower = (np.array([0.3 * x0[0], -0.5] + [-np.inf] * (k - 2)) / scale)[idx]
+    upper = (np.array([3.0 * x0[0], 2.0] + [np.inf] * (k - 2)) / scale)[idx]
+    u0 = np.clip(x0[idx] / scale[idx], lower + 1e-9, upper - 1e-9)
     res = optimize.least_squares(residual, u0, jac=jacobian, bounds=(lower, upper), method='trf',
                                  x_scale=1.0, xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200)
-    x = res.x * scale
+    x = full(res.x)
     r = res.fun
-    n, p = r.size, x.size
+    n, p = r.size, idx.size
     rms = float(np.sqrt(np.mean(r ** 2)))
     rho = float(np.corrcoef(r[:-1], r[1:])[0, 1]) if n > 3 and np.std(r) > 0 else 0.0
     rho = min(max(rho, 0.0), 0.999)
     inflate = (1 + rho) / (1 - rho)
-    J = res.jac / scale
+    J = res.jac / scale[idx]
+    cov = np.zeros((k, k))
     try:
-        cov = np.linalg.inv(J.T @ J) * float(r @ r) / max(n - p, 1) * inflate
+        cov[np.ix_(idx, idx)] = np.linalg.inv(J.T @ J) * float(r @ r) / max(n - p, 1) * inflate
     except np.linalg.LinAlgError:
-        cov = np.full((p, p), math.nan)
+        cov[np.ix_(idx, idx)] = math.nan
     converged = bool(res.success) and not failure['flag'] and bool(np.all(np.isfinite(x)))
     at_bound = bool(np.any(np.isclose(res.x, lower)) or np.any(np.isclose(res.x, upper)))
     message = '' if converged and not at_bound else (
         'a parameter reached its bound' if at_bound else f'not converged: {res.message}')
-    return RecordFit(x, cov, float(t0), rms, int(n), rho, converged and not at_bound, message)
+    return x, cov, rms, int(n), rho, converged and not at_bound, message
 
 
 # --- the cubic model: cubic damping and a cubic (amplitude-dependent) restoring ------------------------------
@@ -1172,74 +1200,14 @@ def fit_cubic_record(t: np.ndarray, roll: np.ndarray, t0: float, x0: ArrayLike, 
     CubicFit
         The fit (``delta_bic`` and ``terms`` not set).
     """
-    sel = t >= t0
-    tt, y = t[sel] - t0, roll[sel]
-    if tt.size > max_samples:
-        step = int(math.ceil(tt.size / max_samples))
-        tt, y = tt[::step], y[::step]
-    x0 = np.asarray(x0, float)
+    def scales(x0, span):
+        amp, w0 = max(abs(x0[5]), 1e-6), x0[0]
+        return np.array([w0, max(abs(x0[1]), 0.01), max(abs(x0[2]), 0.02 / amp),
+                         max(abs(x0[3]), 0.01 / (HARMONIC_Q3 * w0 * amp * amp)), max(abs(x0[4]), 0.01 / (amp * amp)),
+                         amp, amp * w0, amp, amp / max(span, 1e-9)])
     free = np.asarray(free, bool)
-    amp = max(abs(x0[5]), 1e-6)
-    w0 = x0[0]
-    scale = np.array([w0, max(abs(x0[1]), 0.01), max(abs(x0[2]), 0.02 / amp),
-                      max(abs(x0[3]), 0.01 / (HARMONIC_Q3 * w0 * amp * amp)), max(abs(x0[4]), 0.01 / (amp * amp)),
-                      amp, amp * w0, amp, amp / max(tt[-1], 1e-9)])
-    if tt[0] > 0:
-        tt = np.concatenate([[0.0], tt])
-        y = np.concatenate([[math.nan], y])
-    keep = np.isfinite(y)
-    idx = np.nonzero(free)[0]
-    failure = {'flag': False}
-    cache = {}
-
-    def full(u):
-        x = x0.copy()
-        x[idx] = u * scale[idx]
-        return x
-
-    def model(u):
-        key = u.tobytes()
-        if key not in cache:
-            x = full(u)
-            phi, sens, ok = simulate_cubic(tt, *x[:7], sensitivities=True)
-            if not ok:
-                failure['flag'] = True
-            cache.clear()
-            cache[key] = (x, phi, sens)
-        return cache[key]
-
-    def residual(u):
-        x, phi, _ = model(u)
-        r = (phi + x[7] + x[8] * tt - y)[keep]
-        return np.where(np.isfinite(r), r, 1e3 * amp)
-
-    def jacobian(u):
-        _, _, sens = model(u)
-        J = np.column_stack([sens, np.ones_like(tt), tt])[keep][:, idx]
-        return np.where(np.isfinite(J), J, 0.0) * scale[idx]
-
-    lower = (np.array([0.3 * w0, -0.5] + [-np.inf] * 7) / scale)[idx]
-    upper = (np.array([3.0 * w0, 2.0] + [np.inf] * 7) / scale)[idx]
-    u0 = np.clip(x0[idx] / scale[idx], lower + 1e-9, upper - 1e-9)
-    res = optimize.least_squares(residual, u0, jac=jacobian, bounds=(lower, upper), method='trf',
-                                 x_scale=1.0, xtol=1e-10, ftol=1e-12, gtol=1e-10, max_nfev=200)
-    x = full(res.x)
-    r = res.fun
-    n, p = r.size, idx.size
-    rms = float(np.sqrt(np.mean(r ** 2)))
-    rho = float(np.corrcoef(r[:-1], r[1:])[0, 1]) if n > 3 and np.std(r) > 0 else 0.0
-    rho = min(max(rho, 0.0), 0.999)
-    J = res.jac / scale[idx]
-    cov = np.zeros((9, 9))
-    try:
-        cov[np.ix_(idx, idx)] = np.linalg.inv(J.T @ J) * float(r @ r) / max(n - p, 1) * (1 + rho) / (1 - rho)
-    except np.linalg.LinAlgError:
-        cov[np.ix_(idx, idx)] = math.nan
-    converged = bool(res.success) and not failure['flag'] and bool(np.all(np.isfinite(x)))
-    at_bound = bool(np.any(np.isclose(res.x, lower)) or np.any(np.isclose(res.x, upper)))
-    message = '' if converged and not at_bound else (
-        'a parameter reached its bound' if at_bound else f'not converged: {res.message}')
-    return CubicFit(x, free, cov, float(t0), rms, int(n), rho, converged and not at_bound, message=message)
+    x, cov, rms, n, rho, ok, message = _fit_equation(t, roll, t0, x0, free, simulate_cubic, scales, max_samples)
+    return CubicFit(x, free, cov, float(t0), rms, n, rho, ok, message=message)
 
 
 def fit_cubic_model(t: np.ndarray, roll: np.ndarray, reference: RecordFit, x0: ArrayLike,
