@@ -350,5 +350,26 @@ def _start_and_spin(rclpy, factory, name, startup_errors, args, stop, made):
     executor.add_node(node)
     warn_on_namesakes(node)
     _enter('spin')
-    executor.spin_until_future_complete(stop)
+    spin_until_stopped(executor, stop)
     return 0
+
+
+def spin_until_stopped(executor: Any, stop: Any) -> None:
+    """Spin ``executor`` until the future ``stop`` is done (a signal) or its context shuts down.
+
+    Not rclpy's ``spin_until_future_complete``: in this rclpy (Jazzy) it adds a done-callback to the future at
+    every wake-up, a list that only empties when the future completes -- 130 entries a second at the node's
+    default load, about 470,000 an hour, all kept and walked by the garbage collector for as long as the node
+    runs (measured in ``test_main_spin.py``). One callback here wakes the executor when ``stop`` is set.
+
+    Parameters
+    ----------
+    executor : rclpy.executors.Executor
+        The executor, its nodes added.
+    stop : rclpy.task.Future
+        Done when the process is to stop.
+    """
+    stop.add_done_callback(lambda _: executor.wake())
+    context = executor.context
+    while context.ok() and not stop.done() and not stop.cancelled():
+        executor.spin_once()
