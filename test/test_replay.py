@@ -120,10 +120,11 @@ def test_replay_equals_the_node_fed_over_dds(ros_context, vessel, tmp_path, vess
                     tp_pub.publish(Float64(data=float(row['tp_s'])))
                     assert spin_until(executor, lambda: node.core.input_clock.count['peak_period'] > seen)
                     assert spin_until(executor, lambda: not node.core.working(), timeout=10)
-                seen = node.core.input_clock.count['imu']
+                seen = node.core.input_clock.count['imu'] + node.core.imu_queued
                 roll, yaw = float(row['roll_rad']), float(row['yaw_rad'])
                 probe.publish_imu(roll, yaw, raw=quaternion_from_roll_yaw(roll, yaw, float(row['pitch_rad'])))
-                assert spin_until(executor, lambda: node.core.input_clock.count['imu'] > seen)
+                # received: taken, or queued for the next tick (read below through core.estimator, which takes it)
+                assert spin_until(executor, lambda: node.core.input_clock.count['imu'] + node.core.imu_queued > seen)
                 est = node.core.estimator
                 if est is None:                              # before the first sea state: no row (as offline)
                     continue

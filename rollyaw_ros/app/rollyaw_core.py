@@ -24,6 +24,7 @@ chooses (:mod:`.workers`): threads in the node, inline in the replay; results ar
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -75,11 +76,22 @@ if TYPE_CHECKING:
     from ..estimation.motion_filter import FilterState
     from .sea_model import SeaResult
 
+IMU_QUEUE_MAX = 64         # queued IMU messages (queue_imu) delivered at once when this many wait
 THROTTLE_S = 2.0           # s: a repeated log line (per key) at most this often, with the count suppressed
 FORECAST_FIELDS = ('t_offset_s', 'roll_rad', 'roll_var_rad2', 'yaw_rad', 'yaw_var_rad2')
 MODEL_PARAMETERS = {'vessel', 'case', 'threshold'}
 RESONANCE_PARAMETERS = MODEL_PARAMETERS | {'resonance_band', 'roll_warning_angle', 'roll_limit_angle',
                                            'exceedance_warning_probability', 'exceedance_error_probability'}
+
+
+def _imu_first(method):
+    """Deliver the queued IMU messages (:meth:`RollYawCore.queue_imu`) before ``method`` runs."""
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        if self._imu_queue:
+            self._deliver_imu()
+        return method(self, *args, **kwargs)
+    return wrapper
 
 
 @dataclass(frozen=True)
@@ -156,6 +168,7 @@ class RollYawCore:
         self.topics = dict(INPUTS, **(topics or {}))
         self._worker = WORKERS[worker]
         self._outbox = []
+        self._imu_queue = []          # (t, orientation, covariance) of queued IMU messages (queue_imu)
         self._throttle = LogThrottle(THROTTLE_S, monotonic)
         self.counters = InputCounters()
         self.input_clock = InputClock(INPUTS)
@@ -254,6 +267,7 @@ class RollYawCore:
         self._log('error', f'internal fault in {text}', key=('fault', where))
 
     # ------------------------------------------------------------------------------------------ inputs
+    @_imu_first
     def on_wave(self, name: str, t: float, value: object) -> None:
         """A ``wave/*`` message at ``t`` s, checked, then applied under the pair rule and ``sea_mode``.
 
@@ -291,6 +305,7 @@ class RollYawCore:
             self._emit('rao', self.response.rao_row)       # the RAO in use, once per frequency message
         return None
 
+    @_imu_first
     def on_speed(self, name: str, t: float, value: object) -> None:
         """The speed through the water (m/s, forward positive) from ``name`` 'velocity' or 'odom' at ``t`` s.
 
@@ -310,6 +325,7 @@ class RollYawCore:
         self.speed = speed
         return None
 
+    @_imu_first
     def on_wave_direction(self, t: float, value: object) -> None:
         """The direction the waves come from (rad, ``wave_direction_convention``) at ``t`` s.
 
@@ -328,6 +344,34 @@ class RollYawCore:
         self.wave_direction = direction
         return None
 
+    def queue_imu(self, t: float, orientation: Sequence[float], covariance: Sequence[float]) -> None:
+        """An IMU message at ``t`` s, taken as :meth:`on_imu` takes it just before the core's next call.
+
+        The node's way of taking a fast IMU (docs/node.md, "IMU messages in batches"): the messages are
+        processed in order, with their own times, before the next tick, input, status or parameter change
+        (or once :data:`IMU_QUEUE_MAX` wait), so every result is the one :meth:`on_imu` at once would give;
+        a batch of them runs faster than the same messages one by one between other work.
+
+        Parameters
+        ----------
+        t : float
+            Receive time, s.
+        orientation : sequence of float
+            The quaternion (x, y, z, w).
+        covariance : sequence of float
+            Its 9-element row-major covariance, rad^2.
+        """
+        self._imu_queue.append((t, orientation, covariance))
+        if len(self._imu_queue) >= IMU_QUEUE_MAX:
+            self._deliver_imu()
+
+    def _deliver_imu(self):
+        queue, self._imu_queue = self._imu_queue, []
+        take = self._take_imu
+        for t, orientation, covariance in queue:
+            take(t, orientation, covariance)
+
+    @_imu_first
     def on_imu(self, t: float, orientation: Sequence[float], covariance: Sequence[float]) -> bool | None:
         """An IMU message at ``t`` s; True accepted by the filter, False gated, None not used.
 
@@ -347,6 +391,9 @@ class RollYawCore:
         bool or None
             True accepted, False gated, None not used.
         """
+        return self._take_imu(t, orientation, covariance)
+
+    def _take_imu(self, t, orientation, covariance):
         angles, bad = check_imu(orientation, covariance, self.values['imu_convention'], self.topics['imu'],
                                 with_pitch=True)
         if bad:
@@ -354,6 +401,7 @@ class RollYawCore:
             return None
         return self._imu_sample(t, *angles)         # check_imu checked the angles too
 
+    @_imu_first
     def on_imu_angles(self, t: float, roll: float, yaw: float, pitch: float = math.nan) -> bool | None:
         """A decoded IMU sample at ``t`` s: ENU roll, heading and pitch (rad; NaN: not measured).
 
@@ -414,6 +462,7 @@ class RollYawCore:
         return accepted
 
     # ------------------------------------------------------------------------------------------ ticks
+    @_imu_first
     def tick(self, t: float, outputs: bool = True) -> tuple[FilterState, np.ndarray] | None:
         """The update timer at ``t`` s: take finished work, apply pending changes, predict.
 
@@ -459,6 +508,7 @@ class RollYawCore:
                 buf[:, 1], buf[:, 2] = blend.apply(t, buf[:, 0], buf[:, 1], buf[:, 2])
         return state, buf
 
+    @_imu_first
     def state(self, t: float) -> FilterState | None:
         """The filter's state at ``t`` (``Estimator.state()``: roll, full heading, rates, covariances) or None.
 
@@ -474,6 +524,7 @@ class RollYawCore:
         """
         return self.runner.state(t) if self.runner.estimator is not None else None
 
+    @_imu_first
     def forecast_at(self, t: float, horizons: np.ndarray) -> tuple[np.ndarray, ...] | None:
         """(roll, roll_var, yaw, yaw_var) at ``horizons`` s ahead of ``t`` (yaw the full heading) or None.
 
@@ -749,6 +800,7 @@ class RollYawCore:
             self._emit('resonance', flag)
 
     # ------------------------------------------------------------------------------------------ reports
+    @_imu_first
     def statuses(self, t: float) -> list[tuple[str, st.Status]]:
         """[(kind, .status.Status)] of the statuses at ``t`` s (:func:`.reports.statuses`).
 
@@ -764,6 +816,7 @@ class RollYawCore:
         """
         return reports.statuses(self, t)
 
+    @_imu_first
     def summary(self, t: float) -> str:
         """The one-line INFO summary of the current state (:func:`.reports.summary`).
 
@@ -808,6 +861,7 @@ class RollYawCore:
                              f'{est.stability_message}')
 
     # ------------------------------------------------------------------------------------------ parameters
+    @_imu_first
     def validate(self, changes: Mapping[str, Any]) -> str:
         """The reason ('' if none) why setting ``changes`` ({name: value}) is refused.
 
@@ -851,6 +905,7 @@ class RollYawCore:
         except Exception as exc:  # noqa: BLE001 - refuse rather than fail: the reason goes back to the caller
             return bounded(f'validation failed: {exc}')
 
+    @_imu_first
     def apply(self, t: float, changes: Mapping[str, Any]) -> set[str]:
         """Make accepted ``changes`` ({name: value}) effective at ``t`` s; returns the names that changed.
 
@@ -992,8 +1047,17 @@ class RollYawCore:
     # ------------------------------------------------------------------------------------------ read-only
     @property
     def estimator(self) -> Estimator | None:
-        """The running :class:`~rollyaw_ros.estimation.estimator.Estimator` (None before the first sea state)."""
+        """The running :class:`~rollyaw_ros.estimation.estimator.Estimator` (None before the first sea state),
+        with every queued IMU message (:meth:`queue_imu`) taken.
+        """
+        if self._imu_queue:
+            self._deliver_imu()
         return self.runner.estimator
+
+    @property
+    def imu_queued(self) -> int:
+        """IMU messages queued (:meth:`queue_imu`) and not yet taken."""
+        return len(self._imu_queue)
 
     def shutdown(self) -> None:
         """Stop the vessel loader and every worker."""

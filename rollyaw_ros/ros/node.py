@@ -167,6 +167,9 @@ class RollYawNode(Node):
     @guarded('imu')
     def _on_imu(self, msg):
         q = msg.orientation
+        if self.update_timer is not None:          # taken in order before the next tick (or other input)
+            self.core.queue_imu(self.now(), (q.x, q.y, q.z, q.w), msg.orientation_covariance)
+            return
         self.core.on_imu(self.now(), (q.x, q.y, q.z, q.w), msg.orientation_covariance)
         self._flush()
 
