@@ -234,6 +234,8 @@ class SpectralFilterConfig(FilterConfigBase):
         Covariance inflation per further gated update, dimensionless; >= 1.
     reset_after : int
         Gated updates in a row that reset the filter (last resort), dimensionless; a whole number in [1, 1e+06].
+    estimate_calibration_time : float
+        Averaging time of the innovations that scale the published estimate's variance (0: off), s; >= 0.
     """
 
     kind: ClassVar[str] = 'spectral'
@@ -272,6 +274,8 @@ class SpectralFilterConfig(FilterConfigBase):
     inflation_factor: float = setting(4.0, '-', 'covariance inflation per further gated update', lo=1.0)
     reset_after: int = setting(50, '-', 'gated updates in a row that reset the filter (last resort)',
                                lo=1, hi=1_000_000)
+    estimate_calibration_time: float = setting(300.0, 's', "averaging time of the innovations that scale the "
+                                               "published estimate's variance (0: off)", lo=0.0)
 
 
 CONFIG_TYPES = {c.kind: c for c in (SpectralFilterConfig, GroupFilterConfig)}

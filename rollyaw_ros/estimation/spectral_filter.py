@@ -43,6 +43,7 @@ from ..core.angles import unwrap_near, wrap_angle
 from ..core.errors import InputError
 from ..core.groups import threshold_of
 from ..core.seastate import MeasuredResponse, RegularWave
+from .estimate_calibration import EstimateCalibration
 from .filter_config import SpectralFilterConfig, own_config
 from .group_state_space import gate_threshold
 from .motion_filter import (
@@ -174,6 +175,8 @@ class SpectralFilter(Adaptation, Readout):
         self._inflated_at = -math.inf           # self._accepted at the last inflation
         self.gated_in_a_row = 0
         self._install(build_bank(vessel, self._config, self._sea, wn=self._wn))
+        cal = self._config.estimate_calibration_time
+        self._calibration = EstimateCalibration(cal, rows=1) if cal > 0 else None
         self.reset()
 
     # ---------------------------------------------------------------------------------------- structure
@@ -257,6 +260,8 @@ class SpectralFilter(Adaptation, Readout):
         self._yaw_ref = None
         self._last_nis = math.nan
         self.gated_in_a_row = 0
+        if self._calibration is not None:
+            self._calibration.reset()
         self._pending = deque()
         self._next_remember = -math.inf
         self._then = None
@@ -527,6 +532,11 @@ class SpectralFilter(Adaptation, Readout):
         self._last_nis = nis
         if ref is not None:
             self._yaw_ref = ref
+        cal = self._calibration
+        if cal is not None and rows[0] == 0:       # roll only: the heading's stays the filter's (docs/kalman.md)
+            r = self._r[0]
+            cal.update(0, s[0, 0] - r, nu[0], r, dt)
+            cal.rescale([0], s[:1, :1] - r, self._r[:1])
         k = pht @ sinv
         self._x = self._x + k @ nu
         p = self._P
@@ -666,6 +676,11 @@ class SpectralFilter(Adaptation, Readout):
         wrapped.
         """
         roll, yaw, cov = self.orientation()
+        if self._calibration is not None:          # the published roll variance (.estimate_calibration)
+            d = math.sqrt(self._calibration.scales[0])
+            cov[0, 0] *= d * d
+            cov[0, 1] *= d
+            cov[1, 0] *= d
         ref = self._yaw_ref
         yaw = yaw + ref if ref is not None else self.yaw
         return FilterState(roll=roll, yaw=wrap_angle(yaw), roll_rate=self.roll_rate, yaw_rate=self.yaw_rate,
@@ -680,6 +695,13 @@ class SpectralFilter(Adaptation, Readout):
     def config(self) -> SpectralFilterConfig:
         """A copy of the filter's configuration."""
         return replace(self._config)
+
+    @property
+    def estimate_scales(self) -> tuple[float, float]:
+        """(roll, heading) variance scales of the published estimate (:mod:`.estimate_calibration`; 1: off)."""
+        if self._calibration is None:
+            return 1.0, 1.0
+        return float(self._calibration.scales[0]), 1.0
 
     @property
     def accepted(self) -> int:

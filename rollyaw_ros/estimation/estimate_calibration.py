@@ -1,0 +1,117 @@
+"""The published estimate's variance, checked against the filter's own innovations (issue 26; docs/kalman.md,
+"Calibration of the estimate").
+
+The spectral filter's noise scales are matched to its forecast errors a few seconds ahead (its adaptation), so
+under model error its prior covariance can be larger than the estimate's actual error: the roll estimate's ±2σ
+band covered the truth 97.7–99.3 % of the time in kf-eval's scenarios. The innovations tell how large the prior
+error really is. For one measured quantity (roll or heading) with prior variance V, measurement variance r and
+innovation nu = z - H x:
+
+    E[nu^2] = kappa V + r          (kappa: the prior error's actual variance per unit of V)
+
+Per update, normalized by the innovation variance the filter expects, S = V + r (so that the large V of a fresh
+start weighs no more than any other update): with u = nu^2 / S (the NIS) and w = V / S, E[u] = kappa E[w] + 1 -
+E[w], so kappa = (E[u] - 1 + E[w]) / E[w], the means over the last ``time_s`` seconds. The update weighs the measurement
+with k = V / (V + r), so the posterior error's actual variance is (1 - k)^2 kappa V + k^2 r, against the filter's
+(1 - k) V: their ratio is the scale this module gives for the published estimate's variance. The filter's gains
+and its forecasts are not touched. It rests on r being the IMU's noise (the filter rests on it too); kappa is
+kept in [1/KAPPA_MAX, KAPPA_MAX], and starts at 1 with the weight of PRIOR_UPDATES updates.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+KAPPA_MAX = 10.0          # kappa in [1/KAPPA_MAX, KAPPA_MAX]
+PRIOR_UPDATES = 100       # the start (kappa 1) counts as this many updates
+
+
+class EstimateCalibration:
+    """Variance scales of the published estimate's rows (roll, heading) from the innovations.
+
+    Parameters
+    ----------
+    time_s : float
+        Averaging time of the innovation statistics, s (> 0).
+    rows : int
+        Measured quantities (2: roll and heading).
+
+    Raises
+    ------
+    ValueError
+        For a time that is not finite and positive.
+    """
+
+    def __init__(self, time_s: float, rows: int = 2) -> None:
+        if not (math.isfinite(time_s) and time_s > 0):
+            raise ValueError(f'time_s must be finite and > 0, got {time_s!r}')
+        self.time_s = float(time_s)
+        self._rows = rows
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the statistics (a filter restarted from its prior)."""
+        n = self._rows
+        self._u = np.ones(n)         # mean NIS, dimensionless
+        self._w = np.zeros(n)        # mean V / S, dimensionless
+        self._n = np.zeros(n)        # updates counted (the start as PRIOR_UPDATES)
+        self.scales = np.ones(n)     # the estimate's variance scale per row, dimensionless
+        self.kappa = np.ones(n)      # the prior's actual variance per unit of the filter's, dimensionless
+
+    def update(self, row: int, prior_var: float, innovation: float, noise_var: float, dt: float) -> None:
+        """One accepted measurement of ``row``: its prior variance, innovation and noise variance.
+
+        Parameters
+        ----------
+        row : int
+            0 roll, 1 heading.
+        prior_var : float
+            H P H' before the update, rad^2.
+        innovation : float
+            z - H x before the update, rad.
+        noise_var : float
+            The measurement variance the filter used, rad^2.
+        dt : float
+            Time since the previous update, s.
+        """
+        if not (prior_var > 0.0 and noise_var > 0.0 and math.isfinite(innovation)):
+            return
+        s = prior_var + noise_var
+        u, w = innovation * innovation / s, prior_var / s
+        if self._n[row] == 0:
+            self._u[row], self._w[row] = 1.0, w          # kappa 1 to start with
+            self._n[row] = PRIOR_UPDATES
+        else:
+            self._n[row] += 1
+            g = max(-math.expm1(-max(dt, 0.0) / self.time_s), 1.0 / self._n[row])
+            self._u[row] += g * (u - self._u[row])
+            self._w[row] += g * (w - self._w[row])
+        kappa = (self._u[row] - 1.0 + self._w[row]) / self._w[row]
+        self.kappa[row] = min(max(kappa, 1.0 / KAPPA_MAX), KAPPA_MAX)
+
+    def rescale(self, rows: list[int], prior: np.ndarray, noise_var: np.ndarray) -> None:
+        """Set the scales after an update of ``rows`` (prior covariance V of the measured quantities, noise R).
+
+        The actual posterior covariance of the measured quantities, (I - M) D V D (I - M)' + M R M' with
+        M = V (V + R)^-1 and D = diag(sqrt(kappa)), over the filter's (I - M) V, on the diagonal.
+
+        Parameters
+        ----------
+        rows : list of int
+            The rows updated (0 roll, 1 heading).
+        prior : numpy.ndarray
+            Their prior covariance, rad^2.
+        noise_var : numpy.ndarray
+            Their measurement variances, rad^2.
+        """
+        v = np.asarray(prior, dtype=float)
+        r = np.diag(np.asarray(noise_var, dtype=float))
+        m = v @ np.linalg.inv(v + r)
+        i_m = np.eye(len(rows)) - m
+        d = np.sqrt(self.kappa[rows])
+        actual = i_m @ (v * np.outer(d, d)) @ i_m.T + m @ r @ m.T
+        filt = i_m @ v
+        ratio = np.diag(actual) / np.diag(filt)
+        if np.all(np.isfinite(ratio)) and np.all(ratio > 0):
+            self.scales[rows] = ratio
