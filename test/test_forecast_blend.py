@@ -228,3 +228,42 @@ def test_the_blend_learns_from_no_refused_or_gated_sample():
     assert np.nanmax(np.abs(blocks)) <= 0.1 + 1e-12                    # no spike among the learnt blocks
     assert np.isfinite(rows[:, 5:7]).all()
     rep.close()
+
+
+def test_a_step_of_the_told_sea_restarts_the_blend_and_jitter_does_not():
+    from rollyaw_ros.estimation.forecast_blend import SEA_CHANGE
+    rng = np.random.default_rng(9)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=600.0, min_scored=50, predictor=pred)
+    assert blend.on_sea(0.6) is False                                   # the first sea: the reference
+    drive(blend, pred, lambda k: (rng.standard_normal(blend.grid.size), 0.1 * rng.standard_normal(blend.grid.size)),
+          claimed=1.0, until=300)
+    scored = blend.scored.copy()
+    assert scored.min() > 100 and blend.weights()[1][4] > 0.5          # the predictor is in
+    for bad in (math.nan, math.inf, 0.0, -1.0):
+        assert blend.on_sea(bad) is False
+    assert blend.on_sea(0.6 * (1 + 0.9 * SEA_CHANGE)) is False           # within the jitter allowed
+    assert blend.on_sea(0.6 * (1 - 0.9 * SEA_CHANGE)) is False
+    assert np.array_equal(blend.scored, scored)
+    assert blend.on_sea(0.9) is True                                    # a step: forgotten
+    assert blend.scored.max() == 0 and blend.weights()[1].max() == 0.0
+    f = np.arange(blend.grid.size, dtype=float)
+    out, var = blend.apply(400.0, blend.grid, f, np.ones(f.size))
+    assert np.array_equal(out, f) and np.array_equal(var, np.ones(f.size))   # the filter's alone again
+    assert blend.on_sea(0.9 * (1 + 0.9 * SEA_CHANGE)) is False           # the new sea is the reference now
+
+
+def test_the_core_restarts_the_blend_when_the_told_wave_frequency_steps():
+    from rollyaw_ros.app import parameters as P
+    from rollyaw_ros.app.rollyaw_core import RollYawCore
+    values = P.defaults()
+    _, vessel = P.check(values)
+    core = RollYawCore(values, vessel, worker='inline')
+    logs = []
+    for k, omega in enumerate([0.6, 0.62, 0.9]):                          # jitter, then a step
+        t = 10.0 * k
+        core.on_wave('frequency', t, omega)
+        core.on_wave('amplitude', t, 0.5)
+        core.tick(t + 0.05)
+        logs.append([o.value[1] for o in core.drain() if o.topic == 'log' and 'blend restarted' in o.value[1]])
+    assert logs[0] == [] and logs[1] == [] and len(logs[2]) == 1 and '0.9 rad/s' in logs[2][0]

@@ -72,3 +72,18 @@ def test_scenario_evaluation_reports_every_baseline_and_no_restarts(vessel):
     assert [s.name for s in select('robust')][:2] == ['mismatch-gm', 'mismatch-b44']
     with pytest.raises(ValueError, match='unknown scenario'):
         select('nope')
+
+
+def test_the_blended_kind_is_the_spectral_filter_with_the_published_roll_forecast(vessel):
+    """``spectral+blend``: the same filter (estimates identical), its roll forecast blended as the node's core
+    publishes it (app.rollyaw_core.tick): unchanged while the blend has scored too little, different once it has.
+    """
+    from rollyaw_ros.analysis.scenarios import BLENDED
+    res = evaluate_scenario(vessel, SCENARIOS['jonswap-0.75'], runs=1, duration=400.0, burn_in=30.0, seed=5,
+                            horizons=(5.0,), blp_runs=0, filters=('spectral', BLENDED))
+    spec, blend = res.rows[0], res.rows[1]
+    assert (spec['model'], blend['model']) == ('spectral', BLENDED)
+    for key in ('roll_est_rms_rad', 'yaw_est_rms_rad', 'roll_est_cover', 'yaw_fc5_rms_rad'):
+        assert blend[key] == spec[key]
+    assert blend['roll_fc5_rms_rad'] != spec['roll_fc5_rms_rad']
+    assert blend['roll_fc5_rms_rad'] < 1.2 * spec['roll_fc5_rms_rad']

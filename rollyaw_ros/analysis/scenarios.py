@@ -32,6 +32,8 @@ from ..core.angles import wrap_angle
 from ..core.errors import InputError, excerpt
 from ..core.seastate import RegularWave, SpectralSea
 from ..estimation.estimator import FILTER_KINDS, Estimator, config_for
+from ..estimation.forecast_blend import ForecastBlend
+from ..estimation.motion_filter import rao_frequency
 from ..io.progress import progress_bar
 from ..truth.rk4_truth import Scenario, TruthRun, simulate
 from .arpredict import forecasts_at as ar_forecasts_at
@@ -40,6 +42,7 @@ from .blp import leave_one_out
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
 
+BLEND_WINDOW_S = 600.0   # s: the node's forecast_blend_window default (app/parameters.py)
 QZ = 0.10     # quadratic roll damping of the non-linear truths: 0.10 of critical at 10 deg (the issue-11 vessel)
 SCENARIOS = {s.name: s for s in (
     Scenario('regular-0.5', omega=0.5, amplitude=0.5, tags=('regular',)),
@@ -114,8 +117,9 @@ def _rms(a):
 
 MODEL_FREE = 'measured'      # kf-eval's name of the spectral filter on the measured response, no vessel, no sea
 HANDED = 'spectral-measured'  # the spectral filter on vessel and sea, then on the measured response (vessel kept)
-EVAL_FILTERS = FILTER_KINDS + (MODEL_FREE, HANDED)
-MEASURED_KINDS = (MODEL_FREE, HANDED)
+BLENDED = 'spectral+blend'    # the spectral filter's roll forecast blended as the node publishes it (forecast_blend)
+EVAL_FILTERS = FILTER_KINDS + (MODEL_FREE, HANDED, BLENDED)
+MEASURED_KINDS = (MODEL_FREE, HANDED, BLENDED)   # the kinds that run the spectral filter (its configuration)
 
 
 class _Collect:
@@ -126,6 +130,7 @@ class _Collect:
         self.fr, self.frs, self.fy, self.fys = (np.full((len(origins), horizons.size), np.nan) for _ in range(4))
         self.origins, self.horizons, self.j = origins, horizons, 0
         self.first_forecast = -1
+        self.blend = None                 # a ForecastBlend for the BLENDED kind
 
     def __call__(self, k, est):
         origins = self.origins
@@ -142,7 +147,10 @@ class _Collect:
         if self.j < len(origins) and origins[self.j] == k:
             fc = est.filter.forecast(self.horizons, full_heading=True)      # yaw: the full heading (not wrapped)
             j = self.j
-            self.fr[j], self.frs[j] = fc.roll_rad, np.sqrt(np.maximum(fc.roll_var, 0))
+            roll, roll_var = fc.roll_rad, fc.roll_var
+            if self.blend is not None:        # the roll forecast as published (app.rollyaw_core.tick)
+                roll, roll_var = self.blend.apply(float(est.t), self.horizons, roll, roll_var)
+            self.fr[j], self.frs[j] = roll, np.sqrt(np.maximum(roll_var, 0))
             self.fy[j], self.fys[j] = fc.yaw_rad, np.sqrt(np.maximum(fc.yaw_var, 0))
             self.j += 1
 
@@ -159,17 +167,26 @@ def _run_filter(vessel, sc, kind, config, truth, run, origins, horizons, rate):
         gated = est.filter.rejected if est.filter is not None else 0
     else:
         est = Estimator(vessel, told_sea(sc, 0.0), 'C', None, config, 0.0,
-                        kind='spectral' if kind == HANDED else kind)
+                        kind='spectral' if kind in MEASURED_KINDS else kind)
         tracker = ResponseTracker() if kind == HANDED else None
+        out.blend = ForecastBlend(config.roll_sigma ** 2, memory_s=BLEND_WINDOW_S) if kind == BLENDED else None
+        if out.blend is not None:                 # as the core tells it each sea the filter is told
+            out.blend.on_sea(rao_frequency(told_sea(sc, 0.0), vessel))
         stepped = False
         for k in range(1, n):
             t = truth.t[k]
             if sc.step_time is not None and not stepped and t >= sc.step_time:
                 est.advance(t)
                 est.set_sea(told_sea(sc, t))
+                if out.blend is not None:
+                    out.blend.on_sea(rao_frequency(told_sea(sc, t), vessel))
                 stepped = True
             if not est.measure(t, truth.roll_meas[k, run], truth.yaw_meas[k, run]):
                 gated += 1
+            elif out.blend is not None:           # as the node's core: the blend learns from samples not gated
+                out.blend.add(t, truth.roll_meas[k, run])
+            if out.blend is not None and out.blend.due(t):
+                out.blend.keep(t, *est.forecast_at(out.blend.grid)[:2])
             if tracker is not None:
                 tracker.add(t, truth.roll_meas[k, run], truth.yaw_meas[k, run])
                 if tracker.due(t):

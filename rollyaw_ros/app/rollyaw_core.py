@@ -37,6 +37,7 @@ from ..core.encounter import compass_heading_from_enu_yaw, encounter_angle_from_
 from ..core.errors import bounded
 from ..core.seastate import RegularWave
 from ..estimation.forecast_blend import ForecastBlend
+from ..estimation.motion_filter import rao_frequency
 from . import parameters as P
 from . import reports
 from . import status as st
@@ -728,7 +729,11 @@ class RollYawCore:
             self.response = response
             self._emit('rao', response.rao_row)
             self._rao_sent = True
-        started = self.runner.set_sea(t, sea=self._filter_sea(result), vessel=result.vessel)
+        sea = self._filter_sea(result)
+        started = self.runner.set_sea(t, sea=sea, vessel=result.vessel)
+        if self.blend is not None and self.blend.on_sea(rao_frequency(sea, result.vessel)):
+            self._log('info', f'forecast blend restarted: the sea moved to {rao_frequency(sea, result.vessel):.3g} '
+                              'rad/s (the filter\'s forecast is published until the new sea is scored)')
         if result.spectral:
             self._emit('sea_statistics', statistics_row(result)[None])
         if started or new:

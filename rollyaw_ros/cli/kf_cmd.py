@@ -96,7 +96,9 @@ def _add_run_options(p):
     p.add_argument('--scenario-filters', default='spectral', metavar='spectral,group',
                    help="filters run in --scenarios (default spectral; group = the issue-5 filter; measured = the "
                         "spectral filter on the measured response, no vessel and no sea state, from the first sample; "
-                        "spectral-measured = the spectral filter handed the measured response every 30 s, vessel kept)")
+                        "spectral-measured = the spectral filter handed the measured response every 30 s, vessel kept; "
+                        "spectral+blend = the spectral filter with the roll forecast blended as the node publishes it, "
+                        "forecast_blend_window 600 s)")
     add_progress_options(p)
 
 

@@ -36,6 +36,7 @@ GRID_S = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0, 30.0)
 TAPER_S = LATENCY_S             # s: beyond the last scored horizon the blend tapers to the filter's in this
 SCALE_LIMITS = (0.25, 4.0)      # the variance calibration's bounds (dimensionless)
 NOISE_SHARE = 0.25              # below this share of the error variance beyond the IMU noise: no calibration
+SEA_CHANGE = 0.15               # a told sea whose frequency moves by more than this fraction restarts the blend
 
 
 class ForecastBlend:
@@ -90,6 +91,38 @@ class ForecastBlend:
         self.pending: deque = deque(maxlen=int(math.ceil((self.grid[-1] + 120.0) / self.every_s)))
         self._weights = None                # weights() until the next score
         self._next = -math.inf
+        self._sea_omega = None              # rad/s: the told sea's frequency when the scores started (on_sea)
+
+    def on_sea(self, omega: float) -> bool:
+        """The filter was told a sea of frequency ``omega``: restart if it moved by more than SEA_CHANGE.
+
+        The scores and the predictor's samples are the old sea's: after a step of the sea state (a new
+        dominant frequency told on the wave topics) they would keep trusting a predictor of a sea that is gone
+        for as long as the scores' memory, while the filter, told the new sea, is right at once. So a frequency
+        more than :data:`SEA_CHANGE` (relative) from the one the scores started with forgets both (:meth:`reset`):
+        the filter's forecast is published until the new sea has been scored. Small moves (a sensor's jitter,
+        a slowly drifting peak) keep them.
+
+        Parameters
+        ----------
+        omega : float
+            The sea's frequency the filter uses (a regular wave's, a spectrum's peak), rad/s.
+
+        Returns
+        -------
+        bool
+            True when it restarted.
+        """
+        if not (math.isfinite(omega) and omega > 0):
+            return False
+        ref = self._sea_omega
+        if ref is not None and abs(omega / ref - 1.0) > SEA_CHANGE:
+            self.reset()
+            self._sea_omega = omega
+            return True
+        if ref is None:
+            self._sea_omega = omega
+        return False
 
     # ------------------------------------------------------------------------------------------ inputs
     def add(self, t: float, roll: float) -> None:
