@@ -26,7 +26,6 @@ def _run(q_factor, n=30000, seed=1):
         m, p = PHI * m, PHI * PHI * p + q                  # predict
         nu = z - m
         cal.update(0, p, nu, R, DT)
-        cal.rescale([0], np.array([[p]]), np.array([R]))
         k = p / (p + R)
         m, p = m + k * nu, (1 - k) * p                     # update
         err.append(m - x)

@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 KAPPA_MAX = 10.0          # kappa in [1/KAPPA_MAX, KAPPA_MAX]
 PRIOR_UPDATES = 100       # the start (kappa 1) counts as this many updates
 
@@ -53,11 +51,11 @@ class EstimateCalibration:
     def reset(self) -> None:
         """Forget the statistics (a filter restarted from its prior)."""
         n = self._rows
-        self._u = np.ones(n)         # mean NIS, dimensionless
-        self._w = np.zeros(n)        # mean V / S, dimensionless
-        self._n = np.zeros(n)        # updates counted (the start as PRIOR_UPDATES)
-        self.scales = np.ones(n)     # the estimate's variance scale per row, dimensionless
-        self.kappa = np.ones(n)      # the prior's actual variance per unit of the filter's, dimensionless
+        self._u = [1.0] * n          # mean NIS, dimensionless
+        self._w = [0.0] * n          # mean V / S, dimensionless
+        self._n = [0] * n            # updates counted (the start as PRIOR_UPDATES)
+        self.scales = [1.0] * n      # the estimate's variance scale per row, dimensionless
+        self.kappa = [1.0] * n       # the prior's actual variance per unit of the filter's, dimensionless
 
     def update(self, row: int, prior_var: float, innovation: float, noise_var: float, dt: float) -> None:
         """One accepted measurement of ``row``: its prior variance, innovation and noise variance.
@@ -88,30 +86,7 @@ class EstimateCalibration:
             self._u[row] += g * (u - self._u[row])
             self._w[row] += g * (w - self._w[row])
         kappa = (self._u[row] - 1.0 + self._w[row]) / self._w[row]
-        self.kappa[row] = min(max(kappa, 1.0 / KAPPA_MAX), KAPPA_MAX)
-
-    def rescale(self, rows: list[int], prior: np.ndarray, noise_var: np.ndarray) -> None:
-        """Set the scales after an update of ``rows`` (prior covariance V of the measured quantities, noise R).
-
-        The actual posterior covariance of the measured quantities, (I - M) D V D (I - M)' + M R M' with
-        M = V (V + R)^-1 and D = diag(sqrt(kappa)), over the filter's (I - M) V, on the diagonal.
-
-        Parameters
-        ----------
-        rows : list of int
-            The rows updated (0 roll, 1 heading).
-        prior : numpy.ndarray
-            Their prior covariance, rad^2.
-        noise_var : numpy.ndarray
-            Their measurement variances, rad^2.
-        """
-        v = np.asarray(prior, dtype=float)
-        r = np.diag(np.asarray(noise_var, dtype=float))
-        m = v @ np.linalg.inv(v + r)
-        i_m = np.eye(len(rows)) - m
-        d = np.sqrt(self.kappa[rows])
-        actual = i_m @ (v * np.outer(d, d)) @ i_m.T + m @ r @ m.T
-        filt = i_m @ v
-        ratio = np.diag(actual) / np.diag(filt)
-        if np.all(np.isfinite(ratio)) and np.all(ratio > 0):
-            self.scales[rows] = ratio
+        kappa = min(max(kappa, 1.0 / KAPPA_MAX), KAPPA_MAX)
+        self.kappa[row] = kappa
+        # the posterior's actual variance (1 - w)^2 kappa V + w^2 r over the filter's (1 - w) V (w S = V)
+        self.scales[row] = 1.0 + (1.0 - w) * (kappa - 1.0)

@@ -535,8 +535,7 @@ class SpectralFilter(Adaptation, Readout):
         cal = self._calibration
         if cal is not None and rows[0] == 0:       # roll only: the heading's stays the filter's (docs/kalman.md)
             r = self._r[0]
-            cal.update(0, s[0, 0] - r, nu[0], r, dt)
-            cal.rescale([0], s[:1, :1] - r, self._r[:1])
+            cal.update(0, float(s[0, 0]) - r, float(nu[0]), r, dt)
         k = pht @ sinv
         self._x = self._x + k @ nu
         p = self._P
