@@ -68,3 +68,26 @@ def test_the_queue_is_bounded_and_taken_before_any_other_call():
     core.queue_imu(1.03, quaternion_from_roll_yaw(0.01, 0.1), COV)
     core.statuses(1.04)
     assert core.imu_queued == 0
+
+
+def test_a_queued_message_that_raises_is_a_fault_not_the_loss_of_the_others_or_the_tick(monkeypatch):
+    values = P.defaults()
+    _, vessel = P.check(values)
+    core = RollYawCore(values, vessel, worker='inline')
+    core.on_wave('frequency', 0.0, 0.6)
+    core.on_wave('amplitude', 0.0, 0.5)
+    real = core._imu_sample
+    calls = []
+
+    def flaky(t, *angles):
+        calls.append(t)
+        if len(calls) == 2:
+            raise RuntimeError('boom')
+        return real(t, *angles)
+    monkeypatch.setattr(core, '_imu_sample', flaky)
+    for k in range(4):
+        core.queue_imu(0.01 * (k + 1), quaternion_from_roll_yaw(0.01, 0.1), COV)
+    assert core.tick(0.05) is not None                       # the tick ran
+    assert calls == [0.01, 0.02, 0.03, 0.04] and core.input_clock.count['imu'] == 3
+    assert core.counters.faults == 1
+    assert any('internal fault' in o.value[1] for o in core.drain() if o.topic == 'log')

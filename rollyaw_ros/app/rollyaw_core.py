@@ -370,7 +370,10 @@ class RollYawCore:
         queue, self._imu_queue = self._imu_queue, []
         take = self._take_imu
         for t, orientation, covariance in queue:
-            take(t, orientation, covariance)
+            try:
+                take(t, orientation, covariance)
+            except Exception as exc:  # noqa: BLE001 - as the node's IMU callback would: one message, not the call
+                self.fault(self.topics['imu'], exc)
 
     @_imu_first
     def on_imu(self, t: float, orientation: Sequence[float], covariance: Sequence[float]) -> bool | None:
