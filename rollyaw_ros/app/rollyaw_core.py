@@ -373,7 +373,7 @@ class RollYawCore:
             try:
                 take(t, orientation, covariance)
             except Exception as exc:  # noqa: BLE001 - as the node's IMU callback would: one message, not the call
-                self.fault(self.topics['imu'], exc)
+                self.fault('imu', exc)
 
     @_imu_first
     def on_imu(self, t: float, orientation: Sequence[float], covariance: Sequence[float]) -> bool | None:
