@@ -246,6 +246,7 @@ def test_a_step_of_the_told_sea_restarts_the_blend_and_jitter_does_not():
     assert blend.on_sea(0.6 * (1 - 0.9 * SEA_CHANGE)) is False
     assert np.array_equal(blend.scored, scored)
     assert blend.on_sea(0.9) is True                                    # a step: forgotten
+    assert blend.restarts == 1 and 'restarted 1 x on a step of the sea, the latest to 0.9 rad/s' in blend.summary()
     assert blend.scored.max() == 0 and blend.weights()[1].max() == 0.0
     f = np.arange(blend.grid.size, dtype=float)
     out, var = blend.apply(400.0, blend.grid, f, np.ones(f.size))

@@ -735,8 +735,10 @@ class RollYawCore:
         sea = self._filter_sea(result)
         started = self.runner.set_sea(t, sea=sea, vessel=result.vessel)
         if self.blend is not None and self.blend.on_sea(rao_frequency(sea, result.vessel)):
-            self._log('info', f'forecast blend restarted: the sea moved to {rao_frequency(sea, result.vessel):.3g} '
-                              'rad/s (the filter\'s forecast is published until the new sea is scored)')
+            # debug, throttled: a sweeping wave restarts it every few seconds; the model status counts them
+            self._log('debug', f'forecast blend restarted: the sea moved to {rao_frequency(sea, result.vessel):.3g} '
+                               'rad/s (the filter\'s forecast is published until the new sea is scored)',
+                      key='blend_restart')
         if result.spectral:
             self._emit('sea_statistics', statistics_row(result)[None])
         if started or new:

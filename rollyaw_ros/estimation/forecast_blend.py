@@ -73,6 +73,8 @@ class ForecastBlend:
         self.every_s = float(every_s)
         self.grid = np.asarray(grid, dtype=float)
         self.predictor = predictor if predictor is not None else OnlinePredictor(horizon_s=float(self.grid[-1]))
+        self.restarts = 0                   # by on_sea: the told sea moved by more than SEA_CHANGE
+        self._restarted_to = None           # rad/s: the sea of the latest restart
         self.forget = math.exp(-self.every_s / self.memory_s)
         self.reset()
 
@@ -118,7 +120,8 @@ class ForecastBlend:
         ref = self._sea_omega
         if ref is not None and abs(omega / ref - 1.0) > SEA_CHANGE:
             self.reset()
-            self._sea_omega = omega
+            self._sea_omega = self._restarted_to = omega
+            self.restarts += 1
             return True
         if ref is None:
             self._sea_omega = omega
@@ -303,14 +306,17 @@ class ForecastBlend:
         """
         i = int(np.argmin(np.abs(self.grid - horizon)))
         h, n = self.grid[i], int(self.scored[i])
+        since = (f'; restarted {self.restarts} x on a step of the sea, the latest to {self._restarted_to:.3g} rad/s'
+                 if self.restarts else '')
         if not self.predictor.ready:
-            return 'linear predictor learning (no fit yet)'
+            return 'linear predictor learning (no fit yet)' + since
         if n <= self.min_scored:
-            return f'linear predictor scored {n} of {self.min_scored} forecasts at {h:g} s before it blends in'
+            return (f'linear predictor scored {n} of {self.min_scored} forecasts at {h:g} s before it blends in'
+                    + since)
         a, b, _ = self.weights()
         blend = self._squared_error(self.moments[:, i], a[i], b[i])
         alone = self._squared_error(self.moments[:, i], 1.0, 0.0)
         noise = self.noise_var * self.predictor.noise_factor * self.weight_sum[i]
         ratio = math.sqrt(max(blend - noise, 0.0) / max(alone - noise, 1e-30))
         return (f"at {h:g} s the filter's forecast x {a[i]:.2f} + the linear predictor's x {b[i]:.2f}: "
-                f"roll error {ratio:.2f} x the filter's ({n} scored)")
+                f"roll error {ratio:.2f} x the filter's ({n} scored)" + since)
