@@ -50,6 +50,7 @@ def test_a_1_hz_record_of_an_unknown_ship_forecasts_from_its_first_minute(vessel
     assert st['model'].level == 0 and 'data-driven model' in st['model'].message
     assert v['model_in_use'].startswith('measured response')
     assert "the linear predictor's x" in v['forecast_blend']          # the forecast blend is in by 480 s
+    assert v['estimate_calibration'].startswith('roll variance x ')   # the data-driven (spectral) filter's
     # the 5 s forecast after the first 3 minutes beats predicting zero, and its sigma is calibrated
     t, fc, sd, truth = rows[:, 0], rows[:, 5], rows[:, 6], np.asarray(tr.roll[:, 0])
     k = np.searchsorted(tr.t, t + 5.0)

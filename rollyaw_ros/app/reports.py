@@ -149,8 +149,13 @@ def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
         in_use = 'none yet'
     arbiter = core.arbiter.summary() if core.arbiter is not None else 'off (motion_arbiter_window 0 or no motion_model)'
     blend = core.blend.summary() if core.blend is not None else 'off (forecast_blend_window 0)'
+    est = core.runner.estimator
+    scales = getattr(est.filter, 'estimate_scales', None) if est is not None else None
+    calibration = (f"roll variance x {scales[0]:.3g} (the filter's, matched to its innovations)" if scales
+                   else 'none (no filter, or the group filter)')
     return (('model_in_use', in_use), ('motion_model', core.motion_note),
-            ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter), ('forecast_blend', blend))
+            ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter), ('forecast_blend', blend),
+            ('estimate_calibration', calibration))
 
 
 
