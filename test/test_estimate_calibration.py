@@ -18,19 +18,19 @@ def _run(q_factor, n=30000, seed=1):
     x = 0.0
     m, p = 0.0, Q_TRUE / (1 - PHI ** 2)
     q = q_factor * Q_TRUE
-    cal = EstimateCalibration(300.0, rows=1)
+    cal = EstimateCalibration(300.0)
     err, var, scaled = [], [], []
     for _ in range(n):
         x = PHI * x + math.sqrt(Q_TRUE) * rng.standard_normal()
         z = x + math.sqrt(R) * rng.standard_normal()
         m, p = PHI * m, PHI * PHI * p + q                  # predict
         nu = z - m
-        cal.update(0, p, nu, R, DT)
+        cal.update(p, nu, R, DT)
         k = p / (p + R)
         m, p = m + k * nu, (1 - k) * p                     # update
         err.append(m - x)
         var.append(p)
-        scaled.append(p * cal.scales[0])
+        scaled.append(p * cal.scale)
     keep = slice(n // 3, None)
     return (np.mean(np.square(err[keep])), np.mean(var[keep]), np.mean(scaled[keep]), cal)
 
@@ -45,28 +45,28 @@ def test_the_scaled_variance_is_the_actual_error_variance_of_a_mistuned_filter(q
 def test_a_right_filter_keeps_its_own_variance():
     actual, filt, scaled, cal = _run(1.0)
     assert filt == pytest.approx(actual, rel=0.06)
-    assert scaled == pytest.approx(filt, rel=0.06) and cal.kappa[0] == pytest.approx(1.0, abs=0.12)
+    assert scaled == pytest.approx(filt, rel=0.06) and cal.kappa == pytest.approx(1.0, abs=0.12)
 
 
 def test_bounds_start_and_bad_input():
-    cal = EstimateCalibration(10.0, rows=1)
-    assert cal.scales[0] == 1.0 and cal.kappa[0] == 1.0
-    cal.update(0, 1e-4, 0.0, 1e-4, 0.1)                  # the start counts as kappa 1
-    assert cal.kappa[0] == 1.0
+    cal = EstimateCalibration(10.0)
+    assert cal.scale == 1.0 and cal.kappa == 1.0
+    cal.update(1e-4, 0.0, 1e-4, 0.1)                  # the start counts as kappa 1
+    assert cal.kappa == 1.0
     for _ in range(5000):
-        cal.update(0, 1e-4, 0.0, 1e-4, 0.1)               # innovations far below the noise: kappa at its floor
-    assert cal.kappa[0] == pytest.approx(1.0 / KAPPA_MAX)
+        cal.update(1e-4, 0.0, 1e-4, 0.1)               # innovations far below the noise: kappa at its floor
+    assert cal.kappa == pytest.approx(1.0 / KAPPA_MAX)
     for _ in range(5000):
-        cal.update(0, 1e-4, 1.0, 1e-4, 0.1)               # far above: at its ceiling
-    assert cal.kappa[0] == pytest.approx(KAPPA_MAX)
-    before = cal.kappa[0]
+        cal.update(1e-4, 1.0, 1e-4, 0.1)               # far above: at its ceiling
+    assert cal.kappa == pytest.approx(KAPPA_MAX)
+    before = cal.kappa
     for bad in (math.nan, math.inf):
-        cal.update(0, 1e-4, bad, 1e-4, 0.1)
-    cal.update(0, 0.0, 0.1, 1e-4, 0.1)
-    cal.update(0, 1e-4, 0.1, -1.0, 0.1)
-    assert cal.kappa[0] == before                         # ignored
+        cal.update(1e-4, bad, 1e-4, 0.1)
+    cal.update(0.0, 0.1, 1e-4, 0.1)
+    cal.update(1e-4, 0.1, -1.0, 0.1)
+    assert cal.kappa == before                         # ignored
     cal.reset()
-    assert cal.kappa[0] == 1.0 and cal.scales[0] == 1.0
+    assert cal.kappa == 1.0 and cal.scale == 1.0
     with pytest.raises(ValueError):
         EstimateCalibration(0.0)
 

@@ -150,8 +150,8 @@ def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
     arbiter = core.arbiter.summary() if core.arbiter is not None else 'off (motion_arbiter_window 0 or no motion_model)'
     blend = core.blend.summary() if core.blend is not None else 'off (forecast_blend_window 0)'
     est = core.runner.estimator
-    scales = getattr(est.filter, 'estimate_scales', None) if est is not None else None
-    calibration = (f"roll variance x {scales[0]:.3g} (the filter's, matched to its innovations)" if scales
+    scale = getattr(est.filter, 'estimate_scale', None) if est is not None else None
+    calibration = (f"roll variance x {scale:.3g} (the filter's, matched to its innovations)" if scale is not None
                    else 'none (no filter, or the group filter)')
     return (('model_in_use', in_use), ('motion_model', core.motion_note),
             ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter), ('forecast_blend', blend),

@@ -176,7 +176,7 @@ class SpectralFilter(Adaptation, Readout):
         self.gated_in_a_row = 0
         self._install(build_bank(vessel, self._config, self._sea, wn=self._wn))
         cal = self._config.estimate_calibration_time
-        self._calibration = EstimateCalibration(cal, rows=1) if cal > 0 else None
+        self._calibration = EstimateCalibration(cal) if cal > 0 else None
         self.reset()
 
     # ---------------------------------------------------------------------------------------- structure
@@ -535,7 +535,7 @@ class SpectralFilter(Adaptation, Readout):
         cal = self._calibration
         if cal is not None and rows[0] == 0:       # roll only: the heading's stays the filter's (docs/kalman.md)
             r = self._r[0]
-            cal.update(0, float(s[0, 0]) - r, float(nu[0]), r, dt)
+            cal.update(float(s[0, 0]) - r, float(nu[0]), r, dt)
         k = pht @ sinv
         self._x = self._x + k @ nu
         p = self._P
@@ -676,7 +676,7 @@ class SpectralFilter(Adaptation, Readout):
         """
         roll, yaw, cov = self.orientation()
         if self._calibration is not None:          # the published roll variance (.estimate_calibration)
-            d = math.sqrt(self._calibration.scales[0])
+            d = math.sqrt(self._calibration.scale)
             cov[0, 0] *= d * d
             cov[0, 1] *= d
             cov[1, 0] *= d
@@ -696,11 +696,9 @@ class SpectralFilter(Adaptation, Readout):
         return replace(self._config)
 
     @property
-    def estimate_scales(self) -> tuple[float, float]:
-        """(roll, heading) variance scales of the published estimate (:mod:`.estimate_calibration`; 1: off)."""
-        if self._calibration is None:
-            return 1.0, 1.0
-        return float(self._calibration.scales[0]), 1.0
+    def estimate_scale(self) -> float:
+        """The published roll estimate's variance over the filter's (:mod:`.estimate_calibration`; 1: off)."""
+        return 1.0 if self._calibration is None else float(self._calibration.scale)
 
     @property
     def accepted(self) -> int:
