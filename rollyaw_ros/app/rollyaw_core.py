@@ -734,11 +734,11 @@ class RollYawCore:
             self._rao_sent = True
         sea = self._filter_sea(result)
         started = self.runner.set_sea(t, sea=sea, vessel=result.vessel)
-        if self.blend is not None and self.blend.on_sea(rao_frequency(sea, result.vessel)):
+        omega = rao_frequency(sea, result.vessel)
+        if self.blend is not None and self.blend.on_sea(omega):
             # debug, throttled: a sweeping wave restarts it every few seconds; the model status counts them
-            self._log('debug', f'forecast blend restarted: the sea moved to {rao_frequency(sea, result.vessel):.3g} '
-                               'rad/s (the filter\'s forecast is published until the new sea is scored)',
-                      key='blend_restart')
+            self._log('debug', f'forecast blend restarted: the sea moved to {omega:.3g} rad/s (the filter\'s '
+                               'forecast is published until the new sea is scored)', key='blend_restart')
         if result.spectral:
             self._emit('sea_statistics', statistics_row(result)[None])
         if started or new:
@@ -1056,12 +1056,11 @@ class RollYawCore:
 
     # ------------------------------------------------------------------------------------------ read-only
     @property
+    @_imu_first
     def estimator(self) -> Estimator | None:
         """The running :class:`~rollyaw_ros.estimation.estimator.Estimator` (None before the first sea state),
         with every queued IMU message (:meth:`queue_imu`) taken.
         """
-        if self._imu_queue:
-            self._deliver_imu()
         return self.runner.estimator
 
     @property
