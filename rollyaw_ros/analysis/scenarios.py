@@ -119,18 +119,18 @@ MODEL_FREE = 'measured'      # kf-eval's name of the spectral filter on the meas
 HANDED = 'spectral-measured'  # the spectral filter on vessel and sea, then on the measured response (vessel kept)
 BLENDED = 'spectral+blend'    # the spectral filter's roll forecast blended as the node publishes it (forecast_blend)
 EVAL_FILTERS = FILTER_KINDS + (MODEL_FREE, HANDED, BLENDED)
-MEASURED_KINDS = (MODEL_FREE, HANDED, BLENDED)   # the kinds that run the spectral filter (its configuration)
+SPECTRAL_KINDS = (MODEL_FREE, HANDED, BLENDED)   # kf-eval's own kinds, each the spectral filter (its configuration)
 
 
 class _Collect:
     """Per-sample estimates and the forecasts at the origins of one run (NaN before the filter runs)."""
 
-    def __init__(self, n, origins, horizons):
+    def __init__(self, n, origins, horizons, blend=None):
         self.roll, self.roll_sd, self.yaw, self.yaw_sd = (np.full(n, np.nan) for _ in range(4))
         self.fr, self.frs, self.fy, self.fys = (np.full((len(origins), horizons.size), np.nan) for _ in range(4))
         self.origins, self.horizons, self.j = origins, horizons, 0
         self.first_forecast = -1
-        self.blend = None                 # a ForecastBlend for the BLENDED kind
+        self.blend = blend                # a ForecastBlend for the BLENDED kind: the roll forecast as published
 
     def __call__(self, k, est):
         origins = self.origins
@@ -157,7 +157,8 @@ class _Collect:
 
 def _run_filter(vessel, sc, kind, config, truth, run, origins, horizons, rate):
     n = truth.t.size
-    out = _Collect(n, origins, horizons)
+    blend = ForecastBlend(config.roll_sigma ** 2, memory_s=BLEND_WINDOW_S) if kind == BLENDED else None
+    out = _Collect(n, origins, horizons, blend)
     gated = 0
     if kind == MODEL_FREE:               # no vessel, no sea state: the measured response from the first sample
         est, _ = run_model_free(truth.t[1:], truth.roll_meas[1:, run], truth.yaw_meas[1:, run], config,
@@ -166,27 +167,27 @@ def _run_filter(vessel, sc, kind, config, truth, run, origins, horizons, rate):
             est = _Idle()
         gated = est.filter.rejected if est.filter is not None else 0
     else:
-        est = Estimator(vessel, told_sea(sc, 0.0), 'C', None, config, 0.0,
-                        kind='spectral' if kind in MEASURED_KINDS else kind)
+        sea = told_sea(sc, 0.0)
+        est = Estimator(vessel, sea, 'C', None, config, 0.0, kind='spectral' if kind in SPECTRAL_KINDS else kind)
         tracker = ResponseTracker() if kind == HANDED else None
-        out.blend = ForecastBlend(config.roll_sigma ** 2, memory_s=BLEND_WINDOW_S) if kind == BLENDED else None
-        if out.blend is not None:                 # as the core tells it each sea the filter is told
-            out.blend.on_sea(rao_frequency(told_sea(sc, 0.0), vessel))
+        if blend is not None:                     # as the core tells it each sea the filter is told
+            blend.on_sea(rao_frequency(sea, vessel))
         stepped = False
         for k in range(1, n):
             t = truth.t[k]
             if sc.step_time is not None and not stepped and t >= sc.step_time:
                 est.advance(t)
-                est.set_sea(told_sea(sc, t))
-                if out.blend is not None:
-                    out.blend.on_sea(rao_frequency(told_sea(sc, t), vessel))
+                sea = told_sea(sc, t)
+                est.set_sea(sea)
+                if blend is not None:
+                    blend.on_sea(rao_frequency(sea, vessel))
                 stepped = True
             if not est.measure(t, truth.roll_meas[k, run], truth.yaw_meas[k, run]):
                 gated += 1
-            elif out.blend is not None:           # as the node's core: the blend learns from samples not gated
-                out.blend.add(t, truth.roll_meas[k, run])
-            if out.blend is not None and out.blend.due(t):
-                out.blend.keep(t, *est.forecast_at(out.blend.grid)[:2])
+            elif blend is not None:               # as the node's core: the blend learns from samples not gated
+                blend.add(t, truth.roll_meas[k, run])
+            if blend is not None and blend.due(t):
+                blend.keep(t, *est.forecast_at(blend.grid)[:2])
             if tracker is not None:
                 tracker.add(t, truth.roll_meas[k, run], truth.yaw_meas[k, run])
                 if tracker.due(t):
@@ -265,7 +266,7 @@ def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None,
     InputError
         When the filters compared do not share roll_sigma and yaw_sigma.
     """
-    configs = {kind: (configs or {}).get(kind) or config_for('spectral' if kind in MEASURED_KINDS else kind)
+    configs = {kind: (configs or {}).get(kind) or config_for('spectral' if kind in SPECTRAL_KINDS else kind)
                for kind in filters}
     roll_sigma, yaw_sigma = _imu_noise(configs)
     h = np.asarray(horizons, dtype=float)

@@ -152,7 +152,7 @@ def _evaluate(args):
 def _scenario_doc(args):
     from dataclasses import replace
 
-    from ..analysis.scenarios import EVAL_FILTERS, MEASURED_KINDS, evaluate_scenarios, select
+    from ..analysis.scenarios import EVAL_FILTERS, SPECTRAL_KINDS, evaluate_scenarios, select
     from ..estimation.estimator import config_for
     filters = tuple(n.strip() for n in args.scenario_filters.split(',') if n.strip())
     if not filters or any(f not in EVAL_FILTERS for f in filters):
@@ -161,7 +161,7 @@ def _scenario_doc(args):
     chosen = select(args.scenarios)
     budget.check('kf-eval --scenarios', budget.scenarios(len(chosen), args.runs, args.duration, len(filters)))
     vessel = vessel_from_args(args)
-    configs = {kind: replace(config_for('spectral' if kind in MEASURED_KINDS else kind),
+    configs = {kind: replace(config_for('spectral' if kind in SPECTRAL_KINDS else kind),
                              roll_sigma=math.radians(args.roll_sigma_deg), yaw_sigma=math.radians(args.yaw_sigma_deg),
                              gate_probability=args.gate_probability)
                for kind in filters}
