@@ -232,6 +232,9 @@ def test_illinois_and_the_root_scan():
         return p + 0.3 * np.prod([r - p for r in roots], axis=0) * np.exp(-p)
     out = solve_fixed_points(h, h(np.zeros(1)), x_max=np.array([3.0]))
     assert out['x'][0] == pytest.approx(1.5, rel=1e-9) and out['roots'][0] == 3 and out['converged'][0]
+    # the scan in one call of a broadcasting h: the same numbers, every output, to the bit
+    once = solve_fixed_points(h, h(np.zeros(1)), x_max=np.array([3.0]), scan_at_once=True)
+    assert once.keys() == out.keys() and all(np.array_equal(once[k], out[k]) for k in out)
 
 
 def test_the_filter_takes_the_equivalent_vessel(viscous):

@@ -42,6 +42,20 @@ def test_interpolation_is_shape_preserving(vessel):
             assert np.all(y[seg] >= lo - 1e-6 * abs(hi)) and np.all(y[seg] <= hi + 1e-6 * abs(hi)), name
 
 
+def test_coefficients_are_each_columns_own_interpolant(vessel):
+    """The columns evaluated together (one PPoly) are every column's own PCHIP, to the bit, at any shape."""
+    interp = vessel.interpolants()
+    lo, hi = vessel.omega_range
+    for w in (0.5, np.array(0.61), np.random.default_rng(3).uniform(lo, hi, (3, 4)), np.linspace(lo, hi, 401)):
+        coef = vessel.coefficients(w)
+        own = {name: p(w) for name, p in interp.items()}
+        for name in ('A44', 'A46', 'A66', 'B46', 'B66', 'B44_visc'):
+            assert np.shape(getattr(coef, name)) == np.shape(w) and np.array_equal(getattr(coef, name), own[name])
+        assert np.array_equal(coef.B44, own['B44'] + own['B44_visc'])
+        assert np.array_equal(coef.F4, own['F4_abs'] * np.exp(1j * own['F4_arg']))
+        assert np.array_equal(coef.F6, own['F6_abs'] * np.exp(1j * own['F6_arg']))
+
+
 def test_out_of_range_policy(vessel):
     with pytest.raises(OutOfRangeError, match=r'1\.5 rad/s is outside .* \[0\.3, 1\.2\]'):
         vessel.coefficients([0.5, 1.5])
