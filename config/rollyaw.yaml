@@ -164,7 +164,9 @@
 
     # Pair rule: frequency and amplitude (and significant height and peak period) are applied together.
     # A change of one waits for its partner's next message (a repeated value confirms) at most this long,
-    # then it is applied alone. s, [0.0, 60.0]; 0.0 applies every value at once.
+    # then it is applied alone; a partner message that came just before it (less than 0.1 s and half a
+    # cycle earlier: a sensor that sends the amplitude first) is its partner. s, [0.0, 60.0]; 0.0 applies
+    # every value at once.
     sea_pair_timeout: 2.0
 
     # Spectral sea: the resonance diagnostic judges the sea by the probability that |roll| exceeds

@@ -70,6 +70,23 @@ def test_a_frequency_change_waits_for_its_amplitude_and_the_flag_never_flips(rig
     assert rig.until(lambda: rig.node.core.response.omega == 0.4, timeout=2.0)
 
 
+@pytest.mark.parametrize('rig', [{'sea_pair_timeout': 5.0}], indirect=True)
+def test_a_sensor_that_sends_the_amplitude_first_gets_its_frequency_applied_at_once(rig):
+    # The amplitude (unchanged) just before the changed frequency is that frequency's partner of the same
+    # cycle: applied with it, not held for the next cycle's amplitude or the 5 s timeout.
+    rig.sea(1.1, 1.0)
+    spin_for(rig.executor, 0.3)
+    arrived = rig.node.core.sea.inputs.regular.arrived
+    before = arrived['amplitude']
+    rig.probe.amp.publish(Float64(data=1.0))
+    # taken before the frequency is sent (sent together, the executor may take the frequency first)
+    assert rig.until(lambda: arrived['amplitude'] != before)
+    rig.probe.freq.publish(Float64(data=0.9))
+    assert rig.until(lambda: rig.node.core.response.omega == 0.9, timeout=1.0)
+    assert rig.until(lambda: rig.probe.count('rao') and rao_fields(rig.probe.last('rao'))['omega_rad_per_s'] == 0.9,
+                     timeout=1.0)
+
+
 @pytest.mark.parametrize('rig', [{'sea_pair_timeout': 0.5}], indirect=True)
 def test_a_change_without_its_partner_is_applied_alone_after_the_pair_timeout(rig):
     rig.sea(0.4, 0.2)

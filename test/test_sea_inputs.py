@@ -91,6 +91,32 @@ def test_the_pair_rule():
     assert not pair.offer('frequency', 0.7, 7.0)                                          # a repeat: nothing
 
 
+def test_a_partner_sent_just_before_is_this_cycles():
+    """A sensor that publishes the amplitude first, then the frequency, every cycle: a changed frequency goes
+    with the amplitude just received, not one cycle later; one that publishes the frequency first is held.
+    """
+    amp_first = Pair('frequency', 'amplitude')
+    for k, w in enumerate((0.5, 0.5, 0.6, 0.6, 0.7)):            # 1 Hz, the amplitude 1 ms before
+        amp_first.offer('amplitude', 1.0, k)
+        amp_first.offer('frequency', w, k + 0.001)
+        assert amp_first.values == {'frequency': w, 'amplitude': 1.0} and not amp_first.pending
+    freq_first = Pair('frequency', 'amplitude')
+    for k, w in enumerate((0.5, 0.5, 0.6)):                       # 10 Hz, the amplitude 1 ms after
+        t = 0.1 * k
+        freq_first.offer('frequency', w, t)
+        if w == 0.6:                                              # the last amplitude 0.099 s before: the old cycle's
+            assert freq_first.values['frequency'] == 0.5 and freq_first.pending == {'frequency': 0.6}
+        freq_first.offer('amplitude', 1.0, t + 0.001)
+    assert freq_first.values == {'frequency': 0.6, 'amplitude': 1.0}
+    slow = Pair('frequency', 'amplitude')                         # inside half a cycle but beyond the window
+    slow.offer('frequency', 0.5, 0.0), slow.offer('amplitude', 1.0, 9.85)
+    assert not slow.offer('frequency', 0.6, 10.0) and slow.pending == {'frequency': 0.6}
+    both = Pair('significant_height', 'peak_period')              # both changed, the partner first: as before
+    both.offer('significant_height', 2.0, 0.0), both.offer('peak_period', 8.0, 0.0)
+    assert not both.offer('peak_period', 9.0, 1.0) and both.offer('significant_height', 3.0, 1.001)
+    assert both.values == {'significant_height': 3.0, 'peak_period': 9.0}
+
+
 def test_mode_choice_and_an_external_spectral_source():
     sea = SeaInputs('auto', gamma=2.0, pair_timeout=1.0, timeouts={'significant_height': 5.0, 'peak_period': 5.0,
                                                                    'spectrum': 5.0})

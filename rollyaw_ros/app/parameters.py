@@ -161,7 +161,8 @@ SPECS = (
          'wave/significant_height and wave/peak_period (1.0: Pierson-Moskowitz)', 1.0, 20.0),
     Spec('sea_pair_timeout', 2.0, 's', 'A change of one input of a pair (frequency and amplitude; '
          'significant height and peak period) waits this long for its partner\'s next message, then is '
-         'applied alone (0: at once)', 0.0, 60.0),
+         'applied alone (0: at once); a partner message just before it (< 0.1 s and half a cycle) is its '
+         'partner', 0.0, 60.0),
     Spec('exceedance_duration', 3600.0, 's', 'Spectral sea: the duration of the probability that the roll '
          'exceeds roll_limit_angle at least once (the resonance rule and rollyaw/sea_statistics)', 1.0, 86400.0),
     Spec('exceedance_warning_probability', 0.01, '-', 'Spectral sea: resonance WARN when the exceedance '

@@ -8,8 +8,11 @@ Two ways to give the sea (docs/node.md, *Sea state*):
 
 Pair rule (:class:`Pair`): the two inputs of a pair (frequency and amplitude; Hs and Tp) are applied
 together. A changed value waits for its partner's next message (a repeated value is the partner's
-confirmation) at most ``sea_pair_timeout`` s, then it is applied alone. Before both of a pair are known each
-value is taken at once (nothing is judged on half a pair anyway).
+confirmation) at most ``sea_pair_timeout`` s, then it is applied alone -- unless the partner has just sent
+this cycle's value: its latest message came less than :data:`PAIR_WINDOW_S` and less than half of this input's
+own message interval before (a sensor that publishes the amplitude first, then the frequency); then the two are
+applied at once. Before both of a pair are known each value is taken at once (nothing is judged on half a pair
+anyway).
 
 Mode (``sea_mode``): ``regular`` uses the regular pair only, ``spectral`` the spectral inputs only, ``auto``
 the spectral sea while its inputs are fresh (inside their timeouts), else the regular wave. Within the
@@ -180,6 +183,9 @@ def from_params(values: Mapping[str, Any]) -> SeaInputs:
                      {n: values[f'{n}_timeout'] for n in SEA_TIMEOUTS})
 
 
+PAIR_WINDOW_S = 0.1     # s: a partner message at most this long (and half a cycle) before is this cycle's
+
+
 class Pair:
     """Two inputs applied together (see the module docstring): ``values`` the applied ones.
 
@@ -194,6 +200,7 @@ class Pair:
         self.values = {first: None, second: None}
         self.pending = {}
         self.since = None          # s: when the oldest pending change arrived
+        self.arrived = {}          # name -> s: the receive time of its latest message
 
     def partner(self, name: str) -> str:
         """The other input of the pair.
@@ -233,6 +240,7 @@ class Pair:
             True when the applied pair changed.
         """
         other = self.partner(name)
+        previous, self.arrived[name] = self.arrived.get(name), t
         if self.values[name] is None or self.values[other] is None:
             changed = self.values[name] != value
             self.values[name] = value
@@ -242,11 +250,22 @@ class Pair:
             return self._apply()
         if value != self.values[name]:
             self.pending[name] = value
+            if self._partner_sent_first(t, previous, self.arrived.get(other)):
+                return self._apply()                   # the partner's message of this cycle came just before
             self.since = t if self.since is None else self.since
         elif name in self.pending:                     # back to the applied value before the partner came
             del self.pending[name]
             self.since = None
         return False
+
+    @staticmethod
+    def _partner_sent_first(t, previous, partner):
+        """The partner's latest message (at ``partner`` s) is this cycle's, sent just before this one at ``t``:
+        less than PAIR_WINDOW_S and less than half this input's own interval (from ``previous``) earlier.
+        """
+        if previous is None or partner is None:
+            return False
+        return 0.0 <= t - partner < min(PAIR_WINDOW_S, 0.5 * (t - previous))
 
     def poll(self, t: float, timeout: float) -> bool:
         """Apply a change that waited ``timeout`` s for its partner, alone; True when applied.
