@@ -26,7 +26,7 @@ def test_the_cli_default_is_still_the_papers_data_and_the_node_file_only_adds_th
     assert DEFAULT_VESSEL_FILE == 'baghfalaki2012_150m.yaml' and vessel.viscous is None
     assert viscous.viscous is not None and viscous.viscous.B44q > 0
     for f in dataclasses.fields(vessel):
-        if f.name in ('name', 'source', 'viscous', '_interp'):
+        if f.name in ('name', 'source', 'viscous', '_interp', '_stacked'):      # the caches: built on first use
             continue
         a, b = getattr(vessel, f.name), getattr(viscous, f.name)
         if isinstance(a, dict):
