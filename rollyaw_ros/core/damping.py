@@ -184,8 +184,8 @@ def solve_fixed_points(h: Callable[[np.ndarray], np.ndarray], x_lin: ArrayLike, 
         Points of the geometric scan of (0, x_hi] for sign changes.
     scan_at_once : bool
         Evaluate the scan in one call of ``h`` on (K, scan_points - 1) points instead of one call per point (the
-        same numbers; for an ``h`` that broadcasts, e.g. the harmonic linearization's, 1.6 ms -> 0.2 ms per
-        new frequency).
+        same numbers; for an ``h`` that broadcasts, e.g. the harmonic linearization's: half its cost per new
+        frequency, measured in docs/node.md).
 
     Returns
     -------
