@@ -1040,7 +1040,7 @@ def _fit_equation(t, roll, t0, x0, free, simulate, scales, max_samples):
     :func:`fit_cubic_record`.
 
     ``x0``: the equation's parameters for ``simulate`` (the last two phi0 and dphi0), then the offset and the
-    drift; only the ``free`` ones are fitted (None: all, no column selection), in units of
+    drift; only the ``free`` ones are fitted (None: all), in units of
     ``scales(x0, span of the record)``. Returns (x, cov with
     zeros where fixed, rms rad, samples, lag-one residual correlation, ok, message); the covariance inflated for
     that correlation, (1 + rho) / (1 - rho).
@@ -1052,8 +1052,7 @@ def _fit_equation(t, roll, t0, x0, free, simulate, scales, max_samples):
         tt, y = tt[::step], y[::step]
     x0 = np.asarray(x0, float)
     k = x0.size
-    select = free is not None
-    free = np.asarray(free, bool) if select else np.ones(k, bool)
+    free = np.ones(k, bool) if free is None else np.asarray(free, bool)
     m = k - 2                                                 # the equation's parameters; then offset, drift
     amp = max(abs(x0[m - 2]), 1e-6)
     scale = scales(x0, tt[-1])
@@ -1088,9 +1087,7 @@ def _fit_equation(t, roll, t0, x0, free, simulate, scales, max_samples):
 
     def jacobian(u):
         _, _, sens = model(u)
-        J = np.column_stack([sens, np.ones_like(tt), tt])[keep]
-        if select:
-            J = J[:, idx]
+        J = np.column_stack([sens, np.ones_like(tt), tt])[keep][:, idx]
         return np.where(np.isfinite(J), J, 0.0) * scale[idx]
     lower = (np.array([0.3 * x0[0], -0.5] + [-np.inf] * (k - 2)) / scale)[idx]
     upper = (np.array([3.0 * x0[0], 2.0] + [np.inf] * (k - 2)) / scale)[idx]
