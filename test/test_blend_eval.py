@@ -13,8 +13,8 @@ def test_rows_on_a_short_record():
     cfg = BlendEvalConfig(ship='60m-8s', peak_ratio=1.4, hs=1.5, level='imu only', horizons=(5.0, 10.0), runs=1,
                           blp_extra=2, duration=300.0, burn_in=60.0, rate=1.0,
                           overrides=(('update_rate', 1.0), ('sea_estimate_period', 0.0), ('quiescence_period', 0.0)))
-    before = evaluate(default_vessel(), BlendEvalConfig(**dict(cfg.__dict__, duration=200.0)))
-    for r in before:        # 200 s: the blend has not its 120 scored forecasts, so it is the filter's forecast
+    before = evaluate(default_vessel(), BlendEvalConfig(**dict(cfg.__dict__, duration=140.0, blp_extra=3)))
+    for r in before:        # 140 s: the blend has not its 60 scored forecasts, so it is the filter's forecast
         assert r['blend_deg'] == r['filter_deg'] and r['blend_coverage'] == r['filter_coverage']
     rows = evaluate(default_vessel(), cfg)
     assert [r['horizon_s'] for r in rows] == [5.0, 10.0]

@@ -111,10 +111,42 @@ def test_the_filter_alone_until_scored_then_a_ramp_without_jumps():
         blend.keep(t, f, np.full(f.size, 4.0))
         weights.append(blend.weights()[:2])
     a, b = np.array(weights)[:, 0, 4], np.array(weights)[:, 1, 4]
-    assert b[:130].max() == 0.0 and a[:130].min() == 1.0      # 100 scored (+30 s to the last target) first
+    assert b[:105].max() == 0.0 and a[:105].min() == 1.0      # 100 scored at 5 s (+5 s to their targets) first
+    assert b[106] > 0.0
     assert b[-1] > 0.8 and a[-1] < 0.15
     assert np.abs(np.diff(b)).max() < 0.03 and np.abs(np.diff(a)).max() < 0.03   # in by ~1/100 per origin
     assert 'scored' in blend.summary()
+
+
+def test_each_horizon_is_scored_as_soon_as_its_target_is_measured():
+    """Horizon h of an origin t0 is scored at the first sample after t0 + h (not when the grid's last target is),
+    and each horizon's moments are the forgotten sums over its own scored origins, in their order.
+    """
+    rng = np.random.default_rng(8)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=40.0, min_scored=10, predictor=pred)
+    kept = []
+    for k in range(120):
+        t = 0.5 * k
+        blend.add(t, 0.0)
+        expected = [sum(1 for t0, *_ in kept if t0 + h < t) for h in blend.grid]
+        assert blend.scored.tolist() == expected, t
+        if blend.due(t):
+            target = truth(t + blend.grid)
+            pred.next = target + rng.standard_normal(blend.grid.size)
+            f = target + 2.0 * rng.standard_normal(blend.grid.size)
+            blend.keep(t, f, np.full(f.size, 4.0))
+            kept.append((t, f, pred.next))
+    last = 0.5 * 119
+    for i, h in enumerate(blend.grid):
+        ff = fy = ll = 0.0
+        for t0, f, lin in kept:
+            if t0 + h < last:
+                y = truth(t0 + h)
+                lam = blend.forget
+                ff, fy, ll = lam * ff + f[i] ** 2, lam * fy + f[i] * y, lam * ll + lin[i] ** 2
+        assert blend.moments[[0, 3, 1], i] == pytest.approx([ff, fy, ll], rel=1e-12)
+    assert len(blend.pending) == sum(1 for t0, *_ in kept if t0 + blend.grid[-1] >= last)   # the done ones dropped
 
 
 def test_a_perfect_filter_keeps_its_forecast():
@@ -165,6 +197,7 @@ def test_origins_kept_while_the_imu_is_silent_are_bounded():
 
 def test_bad_options():
     for kw in (dict(noise_var=-1.0), dict(noise_var=0.0, memory_s=0.0), dict(noise_var=0.0, min_scored=0),
+               dict(noise_var=0.0, min_scored=130),
                dict(noise_var=0.0, every_s=0.0), dict(noise_var=0.0, grid=())):
         with pytest.raises(ValueError, match='the blend needs'):
             ForecastBlend(**kw)
@@ -198,8 +231,11 @@ def test_through_the_nodes_core_on_a_ship_without_a_vessel_file():
         rep.close()
     a, b = rows[600.0], rows[0.0]
     assert np.array_equal(a[:, 0], b[:, 0])
-    early = a[:, 0] < 150.0                                 # before 120 scored 5 s forecasts
+    early = a[:, 0] < 140.0                                 # before 60 scored 5 s forecasts (about 145 s)
     assert np.array_equal(a[early, 5:7], b[early, 5:7])
+    uncalibrated = a[:, 0] < 200.0                          # the variance until 120 are (about 205 s)
+    assert np.array_equal(a[uncalibrated, 6], b[uncalibrated, 6])
+    assert not np.array_equal(a[uncalibrated, 5], b[uncalibrated, 5])        # the weights came in before
     late = (a[:, 0] >= 360.0) & (a[:, 0] + 5.0 <= t[-1])
     k = np.round(a[late, 0] + 5.0 - t[0]).astype(int)
     rms = {w: math.sqrt(np.mean((r[late, 5] - truth.roll[k, 0]) ** 2)) for w, r in rows.items()}

@@ -12,13 +12,15 @@ with mu the predictor's mean roll (the heel) and y the measured roll: the least-
 forecasts (the IMU noise in y adds variance, no bias). Where both forecasts are good a + b is about 1 (the
 minimum-variance combination of two correlated forecasts); at long horizons, where neither knows much, a + b < 1
 shrinks the forecast towards the mean (the zero forecast about the heel) instead of doing worse than it.
+Each horizon is scored as soon as the IMU has passed its target (the 5 s horizon 25 s before the 30 s one).
 (a, b) are ramped in from (1, 0) between ``min_scored`` and twice as many scored origins, so the published forecast
 is the filter's until the evidence is there and moves to the blend without a jump. The variance at h is the
 filter's own times the blend's scored mean squared error over the filter's claimed variance (the mean squared
 standardized error, the noise's share removed, so that the band's coverage, not only its mean width, is what the
-scores set): the filter's time variation kept, its level calibrated by what happened. Where the measured error is
-mostly IMU noise (a regular sea) the level is left alone. Yaw, the state and the filter's joint covariance (quiet
-windows) stay the filter's.
+scores set): the filter's time variation kept, its level calibrated by what happened, ramped in between
+``min_calibrated`` and twice as many (a variance needs more scores than two weights: measured in docs/kalman.md).
+Where the measured error is mostly IMU noise (a regular sea) the level is left alone. Yaw, the state and the
+filter's joint covariance (quiet windows) stay the filter's.
 
 Units: times s, roll rad, variances rad^2.
 """
@@ -49,7 +51,11 @@ class ForecastBlend:
     memory_s : float
         Forgetting time constant of the scores, s.
     min_scored : int
-        Scored origins per horizon before the blend starts (it is complete at twice as many).
+        Scored origins per horizon before the weights move from the filter's alone (they are complete at twice
+        as many).
+    min_calibrated : int
+        Scored origins per horizon before the variance calibration starts (complete at twice as many): a mean
+        squared error needs more scores than two weights do.
     every_s : float
         Time between kept forecast origins, s.
     predictor : OnlinePredictor or None
@@ -64,12 +70,14 @@ class ForecastBlend:
         When an option is out of its range.
     """
 
-    def __init__(self, noise_var: float, memory_s: float = 600.0, min_scored: int = 120, every_s: float = 1.0,
-                 predictor: OnlinePredictor | None = None, grid: tuple[float, ...] = GRID_S) -> None:
-        if not (noise_var >= 0 and memory_s > 0 and min_scored >= 1 and every_s > 0 and len(grid)):
-            raise ValueError('the blend needs noise_var >= 0, memory_s > 0, min_scored >= 1, every_s > 0 and '
-                             'a grid of horizons')
+    def __init__(self, noise_var: float, memory_s: float = 600.0, min_scored: int = 60, every_s: float = 1.0,
+                 predictor: OnlinePredictor | None = None, grid: tuple[float, ...] = GRID_S,
+                 min_calibrated: int = 120) -> None:
+        if not (noise_var >= 0 and memory_s > 0 and 1 <= min_scored <= min_calibrated and every_s > 0 and len(grid)):
+            raise ValueError('the blend needs noise_var >= 0, memory_s > 0, 1 <= min_scored <= min_calibrated, '
+                             'every_s > 0 and a grid of horizons')
         self.noise_var, self.memory_s, self.min_scored = float(noise_var), float(memory_s), int(min_scored)
+        self.min_calibrated = int(min_calibrated)
         self.every_s = float(every_s)
         self.grid = np.asarray(grid, dtype=float)
         self.predictor = predictor if predictor is not None else OnlinePredictor(horizon_s=float(self.grid[-1]))
@@ -93,6 +101,7 @@ class ForecastBlend:
         self.pending: deque = deque(maxlen=int(math.ceil((self.grid[-1] + 120.0) / self.every_s)))
         self._weights = None                # weights() until the next score
         self._next = -math.inf
+        self._due = math.inf                # s: the earliest target of a kept origin not yet scored
         self._sea_omega = None              # rad/s: the told sea's frequency when the scores started (on_sea)
 
     def on_sea(self, omega: float) -> bool:
@@ -140,8 +149,20 @@ class ForecastBlend:
         """
         self.predictor.add(t, roll)
         last = self.predictor.last_centre()
-        while self.pending and self.pending[0][0] + self.grid[-1] <= last:
-            self._score(*self.pending.popleft())
+        if not last > self._due:             # a target is measured once a block centre lies beyond it
+            return
+        due = math.inf
+        for entry in self.pending:              # oldest first; each horizon scored once its target is measured
+            t0, done = entry[0], entry[-1]
+            reached = int(np.count_nonzero(t0 + self.grid < last))
+            if reached > done:
+                self._score(*entry[:-1], slice(done, reached))
+                entry[-1] = done = reached
+            if done < self.grid.size:
+                due = min(due, t0 + self.grid[done])
+        while self.pending and self.pending[0][-1] == self.grid.size:
+            self.pending.popleft()
+        self._due = due
 
     def due(self, t: float) -> bool:
         """Whether an origin should be kept at ``t``.
@@ -171,36 +192,45 @@ class ForecastBlend:
             Its variances, rad^2.
         """
         self._next = t + self.every_s
-        self.pending.append((t, np.array(roll, dtype=float), np.array(roll_var, dtype=float),
-                             self.predictor.forecast(t, self.grid), self._mean()))
+        self.pending.append([t, np.array(roll, dtype=float), np.array(roll_var, dtype=float),
+                             self.predictor.forecast(t, self.grid), self._mean(), 0])
+        self._due = min(self._due, t + self.grid[0])
 
     def _mean(self):
         return float(getattr(self.predictor, 'mean', 0.0))
 
-    def _score(self, t0, f, fv, lin, mu):
-        target = self.predictor.values_at(t0 + self.grid)
+    def _score(self, t0, f, fv, lin, mu, part):
+        """Score the kept origin ``t0`` at the grid horizons ``part`` (a slice) whose targets are measured."""
+        f, fv, lin = f[part], fv[part], lin[part]
+        target = self.predictor.values_at(t0 + self.grid[part])
         ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
         fc, lc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, target))
         products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc])
         lam = np.where(ok, self.forget, 1.0)
         inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
-        self.moments = lam * self.moments + products
-        self.z_moments = lam * self.z_moments + products * inv
-        self.z_noise = lam * self.z_noise + inv
-        self.weight_sum = lam * self.weight_sum + ok
-        self.scored += ok
+        self.moments[:, part] = lam * self.moments[:, part] + products
+        self.z_moments[:, part] = lam * self.z_moments[:, part] + products * inv
+        self.z_noise[part] = lam * self.z_noise[part] + inv
+        self.weight_sum[part] = lam * self.weight_sum[part] + ok
+        self.scored[part] += ok
         self._weights = None
 
     # ------------------------------------------------------------------------------------------ the blend
-    def ramp(self) -> np.ndarray:
-        """How far the blend has come in at each grid horizon: 0 before ``min_scored``, 1 from twice as many.
+    def ramp(self, start: int | None = None) -> np.ndarray:
+        """How far the blend has come in at each grid horizon: 0 before ``start`` scored origins, 1 from twice as many.
+
+        Parameters
+        ----------
+        start : int or None
+            Scored origins where the ramp starts; None: ``min_scored`` (the weights' ramp; the variance
+            calibration's starts at ``min_calibrated``).
 
         Returns
         -------
         numpy.ndarray
             Dimensionless, in [0, 1].
         """
-        return np.clip(self.scored / self.min_scored - 1.0, 0.0, 1.0)
+        return np.clip(self.scored / (self.min_scored if start is None else start) - 1.0, 0.0, 1.0)
 
     def weights(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The filter's and the predictor's weights and the variance factor at each grid horizon (ramp included).
@@ -249,7 +279,7 @@ class ForecastBlend:
             # the blend's mean squared error over the filter's claimed variance, the noise's share removed
             z = (self._squared_error(self.z_moments, a, b) - noise * self.z_noise) / n
             scale = np.where(blend - noise > NOISE_SHARE * blend, np.clip(z, *SCALE_LIMITS), 1.0)
-        return a, b, scale ** ramp
+        return a, b, scale ** self.ramp(self.min_calibrated)
 
     def apply(self, t: float, horizons: ArrayLike, roll: np.ndarray, roll_var: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray]:
