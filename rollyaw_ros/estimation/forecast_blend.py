@@ -27,6 +27,7 @@ Units: times s, roll rad, variances rad^2.
 from __future__ import annotations
 
 import math
+from bisect import bisect_left
 from collections import deque
 
 import numpy as np
@@ -80,6 +81,7 @@ class ForecastBlend:
         self.min_calibrated = int(min_calibrated)
         self.every_s = float(every_s)
         self.grid = np.asarray(grid, dtype=float)
+        self._grid = [float(g) for g in self.grid]      # the same, for the per-sample bookkeeping
         self.predictor = predictor if predictor is not None else OnlinePredictor(horizon_s=float(self.grid[-1]))
         self.restarts = 0                   # by on_sea: the told sea moved by more than SEA_CHANGE
         self._restarted_to = None           # rad/s: the sea of the latest restart
@@ -151,16 +153,18 @@ class ForecastBlend:
         last = self.predictor.last_centre()
         if not last > self._due:             # a target is measured once a block centre lies beyond it
             return
-        due = math.inf
+        grid, n = self._grid, len(self._grid)
+        due, picks = math.inf, []
         for entry in self.pending:              # oldest first; each horizon scored once its target is measured
             t0, done = entry[0], entry[-1]
-            reached = int(np.count_nonzero(t0 + self.grid < last))
-            if reached > done:
-                self._score(*entry[:-1], slice(done, reached))
+            if done < n and t0 + grid[done] < last:
+                reached = bisect_left(grid, last, key=lambda g: t0 + g)     # the horizons with t0 + h < last
+                picks += [(entry, i) for i in range(done, reached)]
                 entry[-1] = done = reached
-            if done < self.grid.size:
-                due = min(due, t0 + self.grid[done])
-        while self.pending and self.pending[0][-1] == self.grid.size:
+            if done < n:
+                due = min(due, t0 + grid[done])
+        self._score(picks)
+        while self.pending and self.pending[0][-1] == n:
             self.pending.popleft()
         self._due = due
 
@@ -199,21 +203,36 @@ class ForecastBlend:
     def _mean(self):
         return float(getattr(self.predictor, 'mean', 0.0))
 
-    def _score(self, t0, f, fv, lin, mu, part):
-        """Score the kept origin ``t0`` at the grid horizons ``part`` (a slice) whose targets are measured."""
-        f, fv, lin = f[part], fv[part], lin[part]
-        target = self.predictor.values_at(t0 + self.grid[part])
-        ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
-        fc, lc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, target))
-        products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc])
-        lam = np.where(ok, self.forget, 1.0)
-        inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
-        self.moments[:, part] = lam * self.moments[:, part] + products
-        self.z_moments[:, part] = lam * self.z_moments[:, part] + products * inv
-        self.z_noise[part] = lam * self.z_noise[part] + inv
-        self.weight_sum[part] = lam * self.weight_sum[part] + ok
-        self.scored[part] += ok
-        self._weights = None
+    def _score(self, picks):
+        """Score the (kept origin, grid horizon index) ``picks`` (oldest origin first), each horizon's in order.
+
+        One vectorized update per round of distinct horizons: the k-th pick of a horizon goes to round k, so each
+        horizon's moments are forgotten and added to in the order of its origins (usually one round).
+        """
+        rounds: list[list] = []
+        seen = [0] * len(self._grid)
+        for entry, i in picks:
+            k = seen[i]
+            seen[i] += 1
+            if k == len(rounds):
+                rounds.append([])
+            rounds[k].append((entry, i))
+        for part in rounds:
+            idx = np.array([i for _, i in part])
+            f, fv, lin, mu, times = (np.array(v, dtype=float) for v in zip(
+                *[(e[1][i], e[2][i], e[3][i], e[4], e[0] + self._grid[i]) for e, i in part]))
+            target = self.predictor.values_at(times)
+            ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
+            fc, lc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, target))
+            products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc])
+            lam = np.where(ok, self.forget, 1.0)
+            inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
+            self.moments[:, idx] = lam * self.moments[:, idx] + products
+            self.z_moments[:, idx] = lam * self.z_moments[:, idx] + products * inv
+            self.z_noise[idx] = lam * self.z_noise[idx] + inv
+            self.weight_sum[idx] = lam * self.weight_sum[idx] + ok
+            self.scored[idx] += ok
+            self._weights = None
 
     # ------------------------------------------------------------------------------------------ the blend
     def ramp(self, start: int | None = None) -> np.ndarray:
