@@ -149,6 +149,32 @@ def test_each_horizon_is_scored_as_soon_as_its_target_is_measured():
     assert len(blend.pending) == sum(1 for t0, *_ in kept if t0 + blend.grid[-1] >= last)   # the done ones dropped
 
 
+def test_origins_kept_through_a_silence_are_scored_in_their_order_when_the_imu_returns():
+    """Twenty origins kept while the IMU is silent, then one sample 60 s later reaches every target at once: each
+    horizon's moments equal its origins' forgotten sums taken oldest first (several rounds of one update each).
+    """
+    rng = np.random.default_rng(9)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=15.0, min_scored=10, predictor=pred)
+    blend.add(0.0, 0.0)
+    kept = []
+    for k in range(20):
+        t = float(k)
+        pred.next = truth(t + blend.grid) + rng.standard_normal(blend.grid.size)
+        f = truth(t + blend.grid) + 2.0 * rng.standard_normal(blend.grid.size)
+        blend.keep(t, f, np.full(f.size, 4.0))
+        kept.append((t, f, pred.next))
+    assert blend.scored.sum() == 0
+    blend.add(80.0, 0.0)
+    assert blend.scored.tolist() == [20] * blend.grid.size and not blend.pending
+    lam = blend.forget
+    for i, h in enumerate(blend.grid):
+        ff = fy = 0.0
+        for t0, f, _ in kept:
+            ff, fy = lam * ff + f[i] ** 2, lam * fy + f[i] * truth(t0 + h)
+        assert blend.moments[[0, 3], i] == pytest.approx([ff, fy], rel=1e-12)
+
+
 def test_a_perfect_filter_keeps_its_forecast():
     rng = np.random.default_rng(6)
     pred = KnownPredictor(truth)
