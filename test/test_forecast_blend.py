@@ -150,7 +150,7 @@ def test_each_horizon_is_scored_as_soon_as_its_target_is_measured():
 
 
 def test_origins_kept_through_a_silence_are_scored_in_their_order_when_the_imu_returns():
-    """Twenty origins kept while the IMU is silent, then one sample 60 s later reaches every target at once: each
+    """Twenty origins kept while the IMU is silent, then one sample at 80 s reaches every target at once: each
     horizon's moments equal its origins' forgotten sums taken oldest first (several rounds of one update each).
     """
     rng = np.random.default_rng(9)
