@@ -1,6 +1,7 @@
-"""The forecast blend (issues 23, 26): its cost per IMU sample, per published forecast and per refit at 10 Hz,
-each against the default spectral filter's predict+update step (63 states) in the same run. The refit runs
-every 10 s; the add and the apply run per IMU sample and per tick (20 Hz).
+"""The forecast blend (issues 23, 26): its cost per IMU sample, per second of operation (ten samples, an origin
+kept and the horizons its targets complete scored), per published forecast and per refit at 10 Hz, each against
+the default spectral filter's predict+update step (63 states) in the same run. The refit runs every 10 s; the
+add and the apply run per IMU sample and per tick (20 Hz).
 """
 import math
 
@@ -48,6 +49,13 @@ def rows(quick):
         state['t'] += 0.1
         blend.add(state['t'], 0.1 * math.sin(0.7 * state['t']) + 0.01 * rng.standard_normal())
     t_add = best_of(add, repeat=5, number=number)
+    zeros, ones = np.zeros(blend.grid.size), np.ones(blend.grid.size)
+
+    def second():                                # ten samples and one kept origin: the scoring included
+        for _ in range(10):
+            add()
+        blend.keep(state['t'], zeros, ones)
+    t_second = best_of(second, repeat=5, number=max(20, number // 10))
     horizons = np.arange(1.0, 31.0)
     f, v = np.zeros(horizons.size), np.ones(horizons.size)
     t_apply = best_of(lambda: blend.apply(state['t'], horizons, f, v), repeat=5, number=number)
@@ -55,6 +63,8 @@ def rows(quick):
     note = (f'{pred.rows} rows x {pred.m} regressors, {pred.steps} steps; quote it with OPENBLAS_NUM_THREADS=1 '
             '(as the node runs): a BLAS pool on loaded cores made it 100 x slower')
     return [Row('blend add per IMU sample (10 Hz)', t_add * 1e6, 'spectral filter step', t_step * 1e6, 'us'),
+            Row('blend per second of operation (10 samples, 1 origin)', t_second * 1e6, 'spectral filter step',
+                t_step * 1e6, 'us', 'its 13 horizons scored as their targets come, one vectorized update a sample'),
             Row('blend apply per tick (30 rows)', t_apply * 1e6, 'spectral filter step', t_step * 1e6, 'us'),
             Row('linear predictor refit (every 10 s)', t_fit * 1e6, 'spectral filter step', t_step * 1e6, 'us',
                 note)]
