@@ -1,16 +1,19 @@
 """The forecast blend (estimation/forecast_blend.py): the least-squares weights and the variance calibration
-against their closed forms on forecasts with known joint errors, the ramp (no jump), a perfect filter kept, and
-with the real online predictor on an AR(2) roll: a useless filter replaced and the blend's +-2 sigma calibrated;
-then through the node's core.
+against their closed forms on forecasts with known joint errors, the ramp (no jump), each horizon scored when its
+target is measured, a perfect filter kept, and with the real online predictor on an AR(2) roll: a useless filter
+replaced and the blend's +-2 sigma calibrated; random timing, silences and restarts (property-based); then through
+the node's core.
 """
 import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.signal import lfilter
 from test_blp import A1, A2
 
-from rollyaw_ros.estimation.forecast_blend import ForecastBlend
+from rollyaw_ros.estimation.forecast_blend import SCALE_LIMITS, ForecastBlend
 
 
 class KnownPredictor:
@@ -330,3 +333,36 @@ def test_the_core_restarts_the_blend_when_the_told_wave_frequency_steps():
         core.tick(t + 0.05)
         logs.append([o.value[1] for o in core.drain() if o.topic == 'log' and 'blend restarted' in o.value[1]])
     assert logs[0] == [] and logs[1] == [] and len(logs[2]) == 1 and '0.9 rad/s' in logs[2][0]
+
+
+@settings(max_examples=30, deadline=None)
+@given(base=st.sampled_from([0.1, 1.0]), frozen=st.booleans(), duration=st.floats(120.0, 600.0),
+       seed=st.integers(0, 2 ** 32), silences=st.floats(0.0, 0.05), missing=st.floats(0.0, 1.0))
+def test_any_timing_keeps_the_bookkeeping_bounded_and_the_weights_in_range(base, frozen, duration, seed, silences,
+                                                                           missing):
+    """Random timing at 10 or 1 Hz (bursts at twice the rate, silences of 7 and 45 s), rolls (or a frozen IMU),
+    kept origins with finite or missing filter forecasts and restarts on a moved sea: no exception, every horizon
+    scored at most once per kept origin, the kept origins bounded, the weights in [0, 1], the variance factor in its
+    limits and the published forecast finite wherever the filter's is.
+    """
+    rng = np.random.default_rng(seed)
+    blend = ForecastBlend(1e-4, memory_s=120.0, min_scored=5, min_calibrated=10)
+    t, kept, seas = 0.0, 0, 0
+    for _ in range(min(int(duration / base), 2400)):         # at most 240 s at 10 Hz
+        u = rng.random() / base                  # silences and restarts per second, whatever the rate
+        t += 45.0 if u < silences / 4 else 7.0 if u < silences else 0.5 * base if u < 0.1 else base
+        blend.add(t, 0.1 if frozen else 0.3 * math.sin(0.7 * t) + 0.02 * rng.standard_normal())
+        if u < silences / 2:
+            seas += 1
+            kept = 0 if blend.on_sea((0.5, 0.8)[seas % 2]) else kept
+        if blend.due(t):
+            f = np.full(blend.grid.size, np.nan if rng.random() < missing else 0.3 * math.sin(0.7 * t))
+            blend.keep(t, f, np.full(blend.grid.size, 0.01))
+            kept += 1
+        assert blend.scored.max() <= kept
+        assert len(blend.pending) <= blend.pending.maxlen
+    a, b, scale = blend.weights()
+    assert ((0.0 <= a) & (a <= 1.0) & (0.0 <= b) & (b <= 1.0)).all()
+    assert ((scale >= SCALE_LIMITS[0] - 1e-12) & (scale <= SCALE_LIMITS[1] + 1e-12)).all()
+    roll, var = blend.apply(t, [1.0, 5.0, 30.0, 40.0], np.full(4, 0.2), np.full(4, 0.01))
+    assert np.isfinite(roll).all() and (var > 0).all()
