@@ -325,7 +325,7 @@ RULES = {
     'adapt_time': (0.0, [-1.0]), 'nis_time': (0.0, [-1.0]), 'adapt_horizon': (0.0, [-1.0]),
     'frequency_time': (0.0, [-1.0]), 'frequency_range': (0.0, [-1.0]),
     'adapt_max': (1.0, [0.999]), 'inflation_factor': (1.0, [0.5]), 'nis_clip': (1.0, [0.0]),
-    'estimate_calibration_time': (0.0, [-1.0]),
+    'estimate_calibration_time': (0.0, [-1.0]), 'heading_hold_weight': (1.0, [-0.1, 1.1]),
 }
 ALL_FIELDS = [(cls, f.name) for cls in (GroupFilterConfig, SpectralFilterConfig) for f in fields(cls)]
 
@@ -335,7 +335,7 @@ def test_each_config_has_only_its_filters_fields():
     shared = {f.name for f in fields(FilterConfigBase)}
     assert shared == {'roll_sigma', 'yaw_sigma', 'gate_probability', 'initial_heading_sigma'} == group & spectral
     assert group - shared == {'roll_accel_psd', 'yaw_accel_psd', 'wave_psd', 'heading_time_constant', 'initial_window'}
-    assert len(spectral - shared) == 24 and 'components' in spectral and 'wave_psd' not in spectral
+    assert len(spectral - shared) == 25 and 'components' in spectral and 'wave_psd' not in spectral
     assert set(RULES) == group | spectral
     for cls in (GroupFilterConfig, SpectralFilterConfig):
         assert all(unit for unit, _, _ in config_bounds(cls).values())

@@ -13,14 +13,26 @@ Per update, normalized by the innovation variance the filter expects, S = V + r 
 start weighs no more than any other update): with u = nu^2 / S (the NIS) and w = V / S, E[u] = kappa E[w] + 1 -
 E[w], so kappa = (E[u] - 1 + E[w]) / E[w], the means over the last ``time_s`` seconds. The update weighs the measurement
 with w, so the posterior error's actual variance is (1 - w)^2 kappa V + w^2 r, against the filter's (1 - w) V:
-their ratio, 1 + (1 - w)(kappa - 1), is the scale this module gives for the published roll variance (the heading's
-is left as the filter's: docs/kalman.md). The filter's gains
+their ratio, 1 + (1 - w)(kappa - 1), is the scale this module gives for the published roll variance. The filter's gains
 and its forecasts are not touched. It rests on r being the IMU's noise (the filter rests on it too); kappa is
 kept in [1/KAPPA_MAX, KAPPA_MAX], and starts at 1 with the weight of PRIOR_UPDATES updates.
+
+The heading's innovations cannot do the same (its gain is a few per cent, so its innovations are the IMU's noise;
+docs/kalman.md). Its claim is fixed in closed form instead (:func:`heading_hold_ratio`): the mean heading's
+model (heading and turn rate driven by white angular acceleration) allows course changes, and on a heading that
+does not change, its steady-state posterior variance is 1/rho of the error's actual variance, rho 0.75-0.99
+depending only on lambda = q dt^3 / r. The published mean heading's variance is rho^hold_weight times the
+filter's: hold weight 0, the turn model's claim (right on a ship that turns as modelled); 1, a held heading's
+actual variance; 1/2, their geometric mean, which keeps ±2σ inside 93.8-96.8 % in both limits at 10 Hz
+(:meth:`~.spectral_filter.SpectralFilter.state`).
 """
 from __future__ import annotations
 
 import math
+from functools import lru_cache
+
+import numpy as np
+from scipy.linalg import solve_discrete_are, solve_discrete_lyapunov
 
 KAPPA_MAX = 10.0          # kappa in [1/KAPPA_MAX, KAPPA_MAX]
 PRIOR_UPDATES = 100       # the start (kappa 1) counts as this many updates
@@ -84,3 +96,57 @@ class EstimateCalibration:
         self.kappa = min(max(kappa, 1.0 / KAPPA_MAX), KAPPA_MAX)
         # the posterior's actual variance (1 - w)^2 kappa V + w^2 r over the filter's (1 - w) V (w S = V)
         self.scale = 1.0 + (1.0 - w) * (self.kappa - 1.0)
+
+
+LAMBDA_BINS = 20          # heading_hold_ratio's lambda rounded to 1/LAMBDA_BINS decade
+
+
+def heading_hold_ratio(turn_psd: float, noise_var: float, dt: float) -> float:
+    """A held heading's actual error variance over the turn model's claim, in the filter's steady state.
+
+    The model: heading h and turn rate r, d/dt h = r, d/dt r = white noise of PSD ``turn_psd``; h measured every
+    ``dt`` s with variance ``noise_var``. Its steady-state Kalman filter (the discrete Riccati equation) claims the
+    posterior variance P; on a truth whose heading never changes, the actual error e+ = (I - K H) Phi e+ - K v has
+    the variance X of a discrete Lyapunov equation. The ratio X / P depends only on lambda = q dt^3 / r: 0.750 as
+    lambda -> 0 (small gains, long memory), 0.756 at the filter's defaults at 10 Hz, 0.99 at gains near 1. Lambda
+    is rounded to 1/20 decade and the ratio kept (a few per mille).
+
+    Parameters
+    ----------
+    turn_psd : float
+        The heading acceleration's PSD, rad^2/s^3 (> 0).
+    noise_var : float
+        The heading measurement's variance, rad^2 (> 0).
+    dt : float
+        The interval between heading measurements, s (> 0).
+
+    Returns
+    -------
+    float
+        The ratio, in (0, 1]; 1 for inputs that are not finite and positive (the claim left as it is).
+    """
+    if not (turn_psd > 0.0 and noise_var > 0.0 and dt > 0.0 and math.isfinite(turn_psd * noise_var * dt)):
+        return 1.0
+    lam = turn_psd * dt ** 3 / noise_var
+    if not (lam > 0.0 and math.isfinite(lam)):
+        return 1.0
+    return _ratio_at(round(math.log10(lam) * LAMBDA_BINS))
+
+
+@lru_cache(maxsize=256)
+def _ratio_at(key: int) -> float:
+    """heading_hold_ratio at lambda = 10^(key / LAMBDA_BINS) (dt 1, r 1)."""
+    lam = 10.0 ** (key / LAMBDA_BINS)
+    phi = np.array([[1.0, 1.0], [0.0, 1.0]])
+    q = lam * np.array([[1.0 / 3.0, 0.5], [0.5, 1.0]])
+    h = np.array([[1.0, 0.0]])
+    try:
+        prior = solve_discrete_are(phi.T, h.T, q, np.eye(1))
+    except (ValueError, np.linalg.LinAlgError):
+        return 1.0
+    k = prior @ h.T / (h @ prior @ h.T + 1.0)
+    a = np.eye(2) - k @ h
+    post = a @ prior
+    actual = solve_discrete_lyapunov(a @ phi, k @ k.T)
+    ratio = float(actual[0, 0] / post[0, 0])
+    return min(max(ratio, 1e-3), 1.0) if math.isfinite(ratio) else 1.0

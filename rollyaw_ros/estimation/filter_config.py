@@ -236,6 +236,9 @@ class SpectralFilterConfig(FilterConfigBase):
         Gated updates in a row that reset the filter (last resort), dimensionless; a whole number in [1, 1e+06].
     estimate_calibration_time : float
         Averaging time of the innovations that scale the published estimate's variance (0: off), s; >= 0.
+    heading_hold_weight : float
+        The published mean heading's variance: the turn model's (0) to a held heading's actual (1), geometrically,
+        dimensionless; in [0, 1].
     """
 
     kind: ClassVar[str] = 'spectral'
@@ -276,6 +279,8 @@ class SpectralFilterConfig(FilterConfigBase):
                                lo=1, hi=1_000_000)
     estimate_calibration_time: float = setting(300.0, 's', "averaging time of the innovations that scale the "
                                                "published estimate's variance (0: off)", lo=0.0)
+    heading_hold_weight: float = setting(0.5, '-', "the published mean heading's variance: the turn model's (0) "
+                                         "to a held heading's actual (1), geometrically", lo=0.0, hi=1.0)
 
 
 CONFIG_TYPES = {c.kind: c for c in (SpectralFilterConfig, GroupFilterConfig)}

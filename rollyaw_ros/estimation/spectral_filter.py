@@ -43,7 +43,7 @@ from ..core.angles import unwrap_near, wrap_angle
 from ..core.errors import InputError
 from ..core.groups import threshold_of
 from ..core.seastate import MeasuredResponse, RegularWave
-from .estimate_calibration import EstimateCalibration
+from .estimate_calibration import EstimateCalibration, heading_hold_ratio
 from .filter_config import SpectralFilterConfig, own_config
 from .group_state_space import gate_threshold
 from .motion_filter import (
@@ -258,6 +258,7 @@ class SpectralFilter(Adaptation, Readout):
         p.flat[self._q_idx] = self._sigma_flat().ravel()
         self._P = p
         self._yaw_ref = None
+        self._yaw_dt = math.nan                 # mean interval of the heading updates, s (the heading's claim)
         self._last_nis = math.nan
         self.gated_in_a_row = 0
         if self._calibration is not None:
@@ -532,6 +533,8 @@ class SpectralFilter(Adaptation, Readout):
         self._last_nis = nis
         if ref is not None:
             self._yaw_ref = ref
+        if rows[-1] == 1 and dt > 0.0:             # the heading's update interval, for its published variance
+            self._yaw_dt = dt if math.isnan(self._yaw_dt) else self._yaw_dt + 0.1 * (dt - self._yaw_dt)
         cal = self._calibration
         if cal is not None and rows[0] == 0:       # roll only: the heading's stays the filter's (docs/kalman.md)
             r = self._r[0]
@@ -672,9 +675,18 @@ class SpectralFilter(Adaptation, Readout):
         """The :class:`~rollyaw_ros.estimation.motion_filter.FilterState` of the filter now.
 
         Yaw the full heading (reference + h + sum u_k; the yaw about the mean heading before the first yaw fix),
-        wrapped.
+        wrapped. Its variance takes the mean heading's as rho^heading_hold_weight of the filter's (rho
+        :func:`~.estimate_calibration.heading_hold_ratio`, what a heading that does not turn actually has over the
+        turn model's claim): the error read as s e_h + e_wave, s = rho^(weight / 2).
         """
         roll, yaw, cov = self.orientation()
+        hold = self._config.heading_hold_weight
+        if hold > 0.0 and self._yaw_dt > 0.0:
+            rho = heading_hold_ratio(self._alpha_y * self._config.turn_accel_psd, self._r[1], self._yaw_dt)
+            if rho < 1.0:
+                rows = self._H.copy()
+                rows[1, HEADING] = rho ** (0.5 * hold)
+                cov = rows @ self._P @ rows.T
         if self._calibration is not None:          # the published roll variance (.estimate_calibration)
             d = math.sqrt(self._calibration.scale)
             cov[0, 0] *= d * d
