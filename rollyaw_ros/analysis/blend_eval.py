@@ -18,12 +18,15 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+from scipy.special import ndtr
 
 from ..app import parameters as P
 from ..app.replay import Replay
 from ..estimation.linear_predictor import OnlinePredictor
 from ..truth.rk4_truth import Scenario, simulate
 from .knowledge_eval import baselines, imu_events, ship_for
+
+PIT_BINS = 10             # the PIT's bins (flat: 1 / PIT_BINS in each)
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
@@ -100,7 +103,9 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
     list of dict
         ``horizon_s`` (s), ``blend_deg``, ``filter_deg``, ``zero_deg``, ``persistence_deg``, ``ar_deg``,
         ``predictor_deg`` (the linear predictor alone), ``blp_deg`` (deg),
-        ``blend_coverage``, ``filter_coverage`` (fractions of +-2 sigma).
+        ``blend_coverage``, ``filter_coverage`` (fractions of +-2 sigma), ``blend_pit``, ``filter_pit`` (the
+        probability integral transform Phi((truth - mean) / sigma) in :data:`PIT_BINS` equal bins: the largest
+        deviation of a bin's fraction from 1 / PIT_BINS; 0 for a flat one).
 
     Raises
     ------
@@ -155,8 +160,30 @@ def evaluate(default_vessel: Vessel, cfg: BlendEvalConfig,
         for name, (m, s) in got.items():
             hit = np.abs(m[:, i] - target[:, i]) <= 2.0 * s[:, i]
             row[f'{name}_coverage'] = float(np.mean(hit[np.isfinite(m[:, i])]))
+            row[f'{name}_pit'] = pit_deviation((target[:, i] - m[:, i]) / s[:, i])
         out.append(row)
     return out
+
+
+def pit_deviation(z: np.ndarray) -> float:
+    """The largest deviation from flat of the PIT of standardized errors, in :data:`PIT_BINS` equal bins.
+
+    Parameters
+    ----------
+    z : numpy.ndarray
+        (truth - mean) / sigma, dimensionless (non-finite entries left out).
+
+    Returns
+    -------
+    float
+        max |fraction in a bin - 1 / PIT_BINS|, dimensionless (NaN without finite entries).
+    """
+    z = np.asarray(z, dtype=float).ravel()
+    z = z[np.isfinite(z)]
+    if not z.size:
+        return math.nan
+    counts = np.bincount(np.minimum((ndtr(z) * PIT_BINS).astype(int), PIT_BINS - 1), minlength=PIT_BINS)
+    return float(np.max(np.abs(counts / z.size - 1.0 / PIT_BINS)))
 
 
 def predictor_alone(t: np.ndarray, measured: np.ndarray, origins: np.ndarray, horizons: np.ndarray) -> np.ndarray:
@@ -206,11 +233,12 @@ def markdown(rows: list[dict[str, float]]) -> str:
         A Markdown table (RMS in deg, coverage in %).
     """
     lines = ['| horizon (s) | blend | filter alone | linear predictor alone | AR(16) | BLP | zero | blend / BLP | '
-             'filter / BLP | ±2σ blend | ±2σ filter |', '|---|---|---|---|---|---|---|---|---|---|---|']
+             'filter / BLP | ±2σ blend | ±2σ filter | PIT blend / filter |',
+             '|---|---|---|---|---|---|---|---|---|---|---|---|']
     for r in rows:
         lines.append(f"| {r['horizon_s']:g} | {r['blend_deg']:.2f} | {r['filter_deg']:.2f} | "
                      f"{r['predictor_deg']:.2f} | {r['ar_deg']:.2f} | "
                      f"{r['blp_deg']:.2f} | {r['zero_deg']:.2f} | {r['blend_deg'] / r['blp_deg']:.2f} | "
                      f"{r['filter_deg'] / r['blp_deg']:.2f} | {100 * r['blend_coverage']:.1f} % | "
-                     f"{100 * r['filter_coverage']:.1f} % |")
+                     f"{100 * r['filter_coverage']:.1f} % | {r['blend_pit']:.3f} / {r['filter_pit']:.3f} |")
     return '\n'.join(lines)
