@@ -118,3 +118,34 @@ def test_the_arbiter_keeps_the_data_driven_model_where_it_forecasts_better(vesse
     assert float(got[1]) > 1.1 * float(got[2]) and int(got[3]) >= 60, why
     assert core.arbiter.shadow_model == 'vessel'                  # the vessel model is scored in its turn
     rep.close()
+
+
+def test_the_published_forecast_stays_on_the_data_driven_model_while_the_vessel_model_is_on_trial(vessel):
+    """The same ship and record: from the first valid estimate the vessel model is in use (the RAO outputs), but
+    the roll forecast published stays the data-driven model's, which the blend had scored and which scores
+    better beside it (model_arbiter.published): the published 5 s forecast is the blend of the shadow's.
+    """
+    ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
+    tr = _record(ship, 1.0, 540.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
+                  quiescence_period=0.0)
+    seen, checked = [], []
+
+    def look(t, core):
+        in_use = 'data' if core.runner.measured else 'vessel' if core.result is not None else 'none'
+        arb = core.arbiter
+        seen.append((t, in_use, arb.publishing if arb.shadow is not None else in_use))
+        if in_use == 'vessel' and arb.shadow is not None and arb.publishing == 'data':
+            h = np.array([5.0])
+            roll = core.forecast_at(t, h)[0]
+            shadow = arb.shadow.forecast_at(h)
+            expect = core.blend.apply(t, h, shadow[0].copy(), shadow[1].copy())[0] if core.blend else shadow[0]
+            checked.append(abs(roll[0] - expect[0]))
+
+    rep = Replay(values, vessel, on_tick=look)
+    rep.run(_imu_events(tr), [5.0])
+    rep.close()
+    trial = [p for t, m, p in seen if m == 'vessel']
+    assert trial and all(p == 'data' for p in trial)              # the vessel model never published here
+    assert all(p == m for t, m, p in seen if m != 'vessel')        # otherwise the model in use
+    assert len(checked) == len(trial) and max(checked) < 1e-12

@@ -10,6 +10,8 @@ from rollyaw_ros.app.model_arbiter import (
     HORIZON_S,
     MIN_SCORED,
     MIN_SCORED_VESSEL,
+    PUBLISH_DWELL,
+    PUBLISH_HYSTERESIS,
     RETRY_S,
     SHADOW_RATE_HZ,
     ModelArbiter,
@@ -134,3 +136,59 @@ def test_scores_are_forgotten_over_the_window():
             arb.keep(float(k), signal(k + HORIZON_S))
     in_use, shadow = arb.rms()
     assert in_use < shadow and not arb.shadow_wins()
+
+
+def test_the_published_forecast_follows_the_scores_and_stays_with_the_model_published_before():
+    """The data-driven model in use (no shadow) publishes; the vessel model goes into use with the data-driven one
+    as its shadow: the shadow's forecast stays published until MIN_SCORED scores say which forecasts better; a
+    difference inside the hysteresis does not move it; without a shadow the model in use publishes.
+    """
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    assert arb.published('data') is None and arb.publishing == 'data'
+    shadow = Oracle(bias=0.005)
+    arb.start(0.0, 'data', lambda t0: shadow, key='r1')          # the vessel model now in use
+    assert arb.published('vessel') is shadow                      # nothing scored: the one published before
+    run(arb, 0.02, MIN_SCORED - 10.0)
+    assert arb.published('vessel') is shadow
+    run(arb, 0.02, 200.0, t0=MIN_SCORED - 9.0)                    # the vessel model worse: still the shadow's
+    assert arb.published('vessel') is shadow and arb.shadow_wins()    # (the rule would switch back, too)
+    assert "published is the data-driven model's" in arb.summary()
+
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    arb.published('data')
+    arb.start(0.0, 'data', lambda t0: Oracle(bias=0.02), key='r1')
+    run(arb, 0.005, 200.0)                                        # the vessel model in use forecasts better
+    assert arb.published('vessel') is None and arb.publishing == 'vessel'
+    assert 'published is' not in arb.summary()
+
+    arb = ModelArbiter(window=300.0, margin=0.10)
+    arb.published('vessel')                                       # the vessel model published, a data shadow
+    arb.start(0.0, 'data', lambda t0: Oracle(bias=0.01 * (1 - PUBLISH_HYSTERESIS / 2)), key='r1')
+    run(arb, 0.01, 200.0)                                         # better by less than the hysteresis
+    assert arb.published('vessel') is None
+    arb.stop('switched')
+    assert arb.published('data') is None and arb.publishing == 'data'
+
+
+def test_the_published_forecast_moves_at_most_once_per_dwell():
+    """Scores that swap which filter is better every few seconds move the published forecast at most once every
+    PUBLISH_DWELL scored forecasts (each move is a step in it).
+    """
+    arb = ModelArbiter(window=20.0, margin=10.0)                  # short memory: the scores follow the biases
+    arb.published('vessel')
+    shadow = Oracle(bias=0.0)
+    arb.start(0.0, 'data', lambda t0: shadow, key='r1')
+    moves, last, t = [], arb.publishing, 0.0
+    for block in range(40):                                       # 10 s blocks, the better filter alternating
+        shadow.bias, in_use = (0.001, 0.02) if block % 2 else (0.02, 0.001)
+        for _ in range(10):
+            t += 1.0
+            arb.measure(t, signal(t), 0.0)
+            if arb.due(t):
+                arb.keep(t, signal(t + HORIZON_S) + in_use)
+            arb.published('vessel')
+            if arb.publishing != last:
+                moves.append(arb.scored)
+                last = arb.publishing
+    assert len(moves) >= 3 and moves[0] >= MIN_SCORED
+    assert all(b - a >= PUBLISH_DWELL for a, b in zip(moves, moves[1:]))

@@ -16,6 +16,15 @@ often, which made the models alternate). The shadow takes at most
 win unfairly) and starts warm, on the last :data:`WARM_S` s of the samples the motion tracker keeps. A shadow
 that fails is dropped (the reason in :attr:`ModelArbiter.note`; one that cannot start is tried again
 :data:`RETRY_S` later); the filter in use is never touched here.
+
+The published roll forecast (:meth:`ModelArbiter.published`) follows the scores, not the switch rule: the model in
+use is chosen for the RAO-based outputs too (the vessel model first, the margin and the dwell before a switch),
+but the forecast comes from whichever of the two filters has forecast better since the shadow started
+(:data:`MIN_SCORED` scored, :data:`MIN_SCORED_VESSEL` to move to the vessel model; by :data:`PUBLISH_HYSTERESIS`;
+at most once every :data:`PUBLISH_DWELL` scored: each move is a step in the published forecast), and until then
+from the one published before: so the
+vessel model that goes into use at the first IMU sea-state estimate does not publish its forecast before it has
+shown that it forecasts this ship at least as well as the data-driven model it replaced.
 """
 from __future__ import annotations
 
@@ -36,6 +45,8 @@ MIN_SCORED_VESSEL = 180  # ... and before the vessel model's: back to a model th
 SHADOW_RATE_HZ = 10.0    # IMU samples a second the shadow takes at most
 WARM_S = 120.0           # s of the tracker's samples the shadow starts on
 RETRY_S = 60.0           # s before a shadow that could not start is tried again
+PUBLISH_HYSTERESIS = 0.02  # the published forecast moves to the other filter when its RMS is this much lower
+PUBLISH_DWELL = 30         # ... and this many forecasts have been scored since it last moved
 HORIZONS = np.array([HORIZON_S])
 
 
@@ -57,6 +68,7 @@ class ModelArbiter:
         self.key = None                  # the response or result the shadow runs on
         self.switches = 0
         self.note = 'no shadow model yet'
+        self.publishing = None           # the model whose roll forecast is published: 'data', 'vessel' or None
         self._retry_at = -math.inf
         self._reset_scores()
 
@@ -66,6 +78,7 @@ class ModelArbiter:
         self.err = np.zeros(2)           # forgotten sums of squared errors: in use, shadow (rad^2)
         self.count = 0.0
         self.scored = 0
+        self._published_from = 0         # self.scored when the published model last moved
         self._t = None
         self._next_keep = -math.inf
         self._last_feed = -math.inf
@@ -226,6 +239,37 @@ class ModelArbiter:
         in_use, shadow = self.rms()
         return in_use > (1.0 + self.margin) * shadow
 
+    def published(self, in_use: str) -> Estimator | None:
+        """The shadow when the published roll forecast is to be its, else None (the filter in use's).
+
+        The model published stays the one published before until :data:`MIN_SCORED` forecasts of both have been
+        scored since the shadow started (:data:`MIN_SCORED_VESSEL` to move to the vessel model, as for the
+        arbiter's switch to it); then it is the one with the lower RMS error, by
+        :data:`PUBLISH_HYSTERESIS` to move and :data:`PUBLISH_DWELL` scored forecasts after a move before the next
+        (module docstring). Without a shadow it is the model in use.
+
+        Parameters
+        ----------
+        in_use : str
+            The model in use: 'data' or 'vessel'.
+
+        Returns
+        -------
+        Estimator or None
+            The shadow filter, or None for the filter in use.
+        """
+        if self.shadow is None or self.publishing not in (in_use, self.shadow_model):
+            self.publishing = in_use
+        if self.shadow is None:
+            return None
+        target = self.shadow_model if self.publishing == in_use else in_use
+        needed = MIN_SCORED_VESSEL if target == 'vessel' else MIN_SCORED
+        if self.scored >= max(needed, self._published_from + PUBLISH_DWELL):
+            mine, other = self.rms() if self.publishing == in_use else self.rms()[::-1]
+            if other < (1.0 - PUBLISH_HYSTERESIS) * mine:
+                self.publishing, self._published_from = target, self.scored
+        return self.shadow if self.publishing != in_use else None
+
     def summary(self) -> str:
         """One line for the model status: both RMS errors and how many forecasts were scored."""
         if self.shadow is None:
@@ -234,8 +278,11 @@ class ModelArbiter:
         if not math.isfinite(in_use):
             return self.note
         other = _name(self.shadow_model)
+        published = (f'; the roll forecast published is the {other}\'s' if self.publishing == self.shadow_model
+                     else '')
         return (f'{HORIZON_S:g} s roll forecast RMS {math.degrees(in_use):.2f} deg in use, {math.degrees(shadow):.2f}'
-                f' deg the {other} ({self.scored} scored, forgetting {self.window:g} s; switches {self.switches})')
+                f' deg the {other} ({self.scored} scored, forgetting {self.window:g} s; switches {self.switches})'
+                + published)
 
 
 def _name(model):

@@ -497,7 +497,7 @@ class RollYawCore:
             self.arbiter.keep(t, float(run.forecast_at(t, ARBITER_HORIZONS)[0][0]))
         blend = self.blend
         if blend is not None and blend.due(t):
-            blend.keep(t, *run.forecast_at(t, blend.grid)[:2])
+            blend.keep(t, *self._filter_forecast(t, 'forecast_at', blend.grid)[:2])
         if self.quiet.due(t):
             rows = self.quiet.update(t, run.estimator.forecast_covariance, self.last_roll)
             if rows is not None:
@@ -507,7 +507,8 @@ class RollYawCore:
         state = run.state(t)
         buf = self.forecast_buf
         if len(buf):
-            buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = run.forecast(t, self.values['forecast_step'], len(buf))
+            buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = self._filter_forecast(t, 'forecast',
+                                                                               self.values['forecast_step'], len(buf))
             if blend is not None:
                 buf[:, 1], buf[:, 2] = blend.apply(t, buf[:, 0], buf[:, 1], buf[:, 2])
         return state, buf
@@ -549,10 +550,29 @@ class RollYawCore:
         """
         if self.runner.estimator is None:
             return None
-        roll, roll_var, yaw, yaw_var = self.runner.forecast_at(t, horizons)
+        roll, roll_var, yaw, yaw_var = self._filter_forecast(t, 'forecast_at', horizons)
         if self.blend is not None:
             roll, roll_var = self.blend.apply(t, horizons, roll, roll_var)
         return roll, roll_var, yaw, yaw_var
+
+    def _filter_forecast(self, t, how, *args):
+        """The filter forecast the published one is made of: the filter in use's (``runner.forecast`` or
+        ``forecast_at``), or the arbiter's shadow's where its scores say it forecasts this ship better
+        (:meth:`.model_arbiter.ModelArbiter.published`); a shadow that fails here is dropped.
+        """
+        arb = self.arbiter
+        shadow = arb.published('data' if self.runner.measured else 'vessel') if arb is not None else None
+        if shadow is not None:
+            try:
+                with np.errstate(all='ignore'):
+                    shadow.advance(t)
+                    out = shadow.forecast(*args) if how == 'forecast' else shadow.forecast_at(*args)
+                if all(np.isfinite(v).all() for v in out):
+                    return out
+                arb.stop(f'the {arb.shadow_model} shadow gave a non-finite forecast')
+            except Exception as exc:  # noqa: BLE001 - a failed shadow is dropped, the filter in use publishes
+                arb.stop(f'the {arb.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+        return getattr(self.runner, how)(t, *args)
 
     def _poll(self, t):
         self._poll_vessel(t)
