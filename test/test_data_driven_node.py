@@ -149,3 +149,41 @@ def test_the_published_forecast_stays_on_the_data_driven_model_while_the_vessel_
     assert trial and all(p == 'data' for p in trial)              # the vessel model never published here
     assert all(p == m for t, m, p in seen if m != 'vessel')        # otherwise the model in use
     assert len(checked) == len(trial) and max(checked) < 1e-12
+
+
+def test_a_shadow_that_fails_to_forecast_is_dropped_and_the_filter_in_use_publishes(vessel):
+    """A shadow whose forecast raises or is not finite while its forecast is published: the arbiter drops it with
+    the reason, the tick publishes the filter in use's forecast, finite, and no exception leaves the core.
+    """
+    ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
+    tr = _record(ship, 1.0, 420.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
+                  quiescence_period=0.0)
+    notes, rows = [], []
+
+    def broken(*args, **kwargs):
+        raise FloatingPointError('a broken shadow')
+
+    def nan_forecast(*args, **kwargs):
+        return tuple(np.full(len(np.atleast_1d(args[0])), np.nan) for _ in range(4))
+
+    def look(t, core):
+        arb = core.arbiter
+        if core.result is not None and arb.shadow is not None:
+            if 330.0 <= t < 331.0 and arb.publishing == 'data':
+                arb.shadow.forecast_at = nan_forecast
+                arb.shadow.forecast = lambda step, n: nan_forecast(np.ones(n))
+            elif 380.0 <= t < 381.0:
+                arb.publishing = 'data'          # the restarted shadow published (as after 60 better scores)
+                arb.shadow.forecast_at = arb.shadow.forecast = broken
+        fc = core.forecast_at(t, np.array([5.0]))
+        if fc is not None:
+            rows.append(fc[0][0])
+        notes.append(arb.note)
+
+    rep = Replay(values, vessel, on_tick=look)
+    out = rep.run(_imu_events(tr), [5.0])
+    rep.close()
+    assert any('failed: FloatingPointError: a broken shadow' in n for n in notes)
+    assert any('non-finite forecast' in n for n in notes)
+    assert np.isfinite(rows).all() and len(out) > 300
