@@ -82,6 +82,13 @@
     # 0.000316227766017 is a PSD of 1.0e-07 rad^2/s^3.
     turn_accel_noise: 0.000316227766017
 
+    # Spectral filter: the published heading's variance (rollyaw/state). The turn model allows course changes a
+    # held heading does not make, so on a ship that holds its course the model's claim is 1/rho of the actual
+    # error variance (rho 0.75-0.78 at the defaults, in closed form). 0.0 publishes the model's claim (right
+    # for a ship that turns as modelled), 1.0 a held heading's actual variance, 0.5 their geometric mean
+    # (+-2 sigma covers 93.8-96.8 % in both limits at 10 Hz; docs/kalman.md, "The heading's claim"). [0.0, 1.0].
+    heading_hold_weight: 0.5
+
     # Spectral filter: time constant of the component-variance adaptation (each component's roll variance
     # follows its estimated power). s, [0.0, 3600.0]; 0.0 turns it off.
     adapt_time: 60.0

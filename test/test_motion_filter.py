@@ -375,6 +375,7 @@ def test_the_node_parameters_give_the_running_filters_config():
     assert type(group) is GroupFilterConfig and group.roll_sigma == 0.02 and group.heading_time_constant == 30.0
     spectral = P.filter_config(dict(values, components=6, heel_noise=0.001), kind='spectral')
     assert spectral.components == 6 and type(spectral.components) is int and spectral.heel_psd == pytest.approx(1e-6)
+    assert P.filter_config(dict(values, heading_hold_weight=1.0)).heading_hold_weight == 1.0
     for kind in ('spectral', 'group'):                                           # the defaults are the classes'
         got, want = P.filter_config(values, kind=kind), config_for(kind)
         for f in fields(want):

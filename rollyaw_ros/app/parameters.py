@@ -53,7 +53,7 @@ FILTER_FIELDS = {'roll_accel_noise': ('roll_accel_psd', _square), 'yaw_accel_noi
                  'turn_accel_noise': ('turn_accel_psd', _square),
                  **{name: (name, float) for name in ('roll_sigma', 'yaw_sigma', 'gate_probability',
                                                      'heading_time_constant', 'adapt_time', 'nis_time',
-                                                     'adapt_horizon', 'frequency_time')},
+                                                     'adapt_horizon', 'frequency_time', 'heading_hold_weight')},
                  **{name: (name, int) for name in ('components', 'inflate_after', 'reset_after')}}
 
 
@@ -124,6 +124,9 @@ SPECS = (
     Spec('turn_accel_noise', _noise(_F.turn_accel_psd), 'rad/s^1.5', 'Spectral filter: density of the white '
          'noise on the heading acceleration, course changes, before adaptation (square root of its PSD in '
          'rad^2/s^3)', 0.0, 1.0),
+    Spec('heading_hold_weight', _F.heading_hold_weight, '-', "Spectral filter: the published heading's variance, "
+         "from the turn model's claim (0: right for a ship that turns as modelled) to a held heading's actual "
+         "variance (1), geometrically; 0.5 keeps +-2 sigma within 93.8-96.8 % in both limits", 0.0, 1.0),
     Spec('adapt_time', _F.adapt_time, 's', 'Spectral filter: time constant of the component-variance '
          'adaptation (0: off)', 0.0, 3600.0),
     Spec('nis_time', _F.nis_time, 's', 'Spectral filter: time constant of the innovation-matching noise '
