@@ -59,6 +59,24 @@ def test_heel_quadratic_damping_and_turn_are_physics(vessel, effect):
         assert change == pytest.approx(np.full(2, 0.5), abs=0.05)
 
 
+def test_the_autopilot_wander_is_added_to_the_heading_alone_at_its_stated_spread(vessel):
+    """The 'autopilot' truths: the same realization with and without the wander differ in the heading by the
+    wander only (the roll identical), whose spread over many runs is heading_wander, zero-mean, and slow (its
+    rate far below the wave yaw's).
+    """
+    from dataclasses import replace
+    sc = SCENARIOS['autopilot-regular']
+    still = replace(sc, heading_wander=0.0)
+    a = simulate(vessel, sc, 400.0, 2.0, 40, np.random.default_rng(4), 0.0, 0.0)
+    b = simulate(vessel, still, 400.0, 2.0, 40, np.random.default_rng(4), 0.0, 0.0)
+    assert np.array_equal(a.roll, b.roll)
+    wander = a.yaw - b.yaw
+    assert np.std(wander) == pytest.approx(sc.heading_wander, rel=0.1)
+    assert abs(np.mean(wander)) < 0.1 * sc.heading_wander
+    rate = np.diff(wander, axis=0) * 2.0
+    assert np.std(rate) < 2 * math.pi / min(sc.wander_periods) * sc.heading_wander * 1.1
+
+
 def test_scenario_evaluation_reports_every_baseline_and_no_restarts(vessel):
     res = evaluate_scenario(vessel, SCENARIOS['turn'], runs=1, duration=120.0, burn_in=30.0, seed=11,
                             horizons=(0.0, 5.0), blp_runs=3)   # the BLP's column, trained on 3 records, not 12

@@ -61,6 +61,9 @@ SCENARIOS = {s.name: s for s in (
     Scenario('turn', sea='jonswap', omega=0.75, hs=2.0, quad_zeta=QZ, turn=0.5, tags=('robust',)),
     Scenario('jonswap-0.75-told-regular', sea='jonswap', omega=0.75, hs=2.0, quad_zeta=QZ, tell='regular',
              tags=('informed',)),
+    Scenario('autopilot', sea='jonswap', omega=0.75, hs=2.0, quad_zeta=QZ, heading_wander=math.radians(0.5),
+             tags=('heading',)),
+    Scenario('autopilot-regular', omega=0.5, amplitude=0.5, heading_wander=math.radians(0.5), tags=('heading',)),
 )}
 FORECAST_5S = 5.0
 FORECAST_10S = 10.0
@@ -381,7 +384,9 @@ def simulate_scenario(vessel: Vessel, sc: Scenario, duration: float, rate: float
 
 SCENARIO_CLASSES = {'regular': 'regular seas (linear truth)', 'irregular': 'JONSWAP Hs 2 m, quadratic damping',
                     'robust': 'mismatch, start from rest, frequency step, heel, course change',
-                    'informed': 'an irregular sea told to the filter as a regular wave (peak, Hs/2): the node today'}
+                    'informed': 'an irregular sea told to the filter as a regular wave (peak, Hs/2): the node today',
+                    'heading': "an autopilot's heading wander of 0.5 deg (periods 40-110 s) in an irregular and a "
+                               'regular sea'}
 
 
 def select(names: str) -> list[Scenario]:

@@ -85,8 +85,9 @@ def _add_run_options(p):
     p.add_argument('--scenarios', metavar='NAMES', default=None,
                    help='run the issue-12 scenarios instead (independent truth simulator, the node\'s '
                         'Estimator, baselines zero/persistence/AR/best linear predictor): all, regular, '
-                        'irregular, robust or names '
-                        '(regular-0.5, jonswap-0.75, mismatch-gm, rest, heel, turn, ...); --runs, --duration, '
+                        'irregular, robust, heading or names '
+                        '(regular-0.5, jonswap-0.75, mismatch-gm, rest, heel, turn, autopilot, ...); --runs, '
+                        '--duration, '
                         '--seed apply; progress on stderr')
     p.add_argument('--ships', action='store_true',
                    help='run the data-driven model on other ships instead (issue 23: Froude-scaled 60 m / 250 m '

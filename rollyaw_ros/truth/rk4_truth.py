@@ -119,6 +119,10 @@ class Scenario:
         Heading change of a turn, rad.
     turn_time, turn_duration : float
         Start and length of the turn, s.
+    heading_wander : float
+        Standard deviation of an autopilot's heading wander about the course, rad (0: none).
+    wander_periods : tuple of float
+        Periods of the wander's components (equal shares of its variance, random phases per run), s.
     step_time : float or None
         Time of a regular wave frequency step, s.
     step_omega : float or None
@@ -147,6 +151,8 @@ class Scenario:
     turn: float = 0.0                 # rad
     turn_time: float = 200.0          # s, start of the turn
     turn_duration: float = 60.0       # s
+    heading_wander: float = 0.0       # rad, std of an autopilot's wander about the course
+    wander_periods: tuple[float, ...] = (40.0, 70.0, 110.0)    # s
     step_time: float | None = None           # s: regular wave frequency step
     step_omega: float | None = None          # rad/s after the step
     tell: str = 'sea'                 # what the filter is told: 'sea' (its own kind) or 'regular' (peak, Hs/2)
@@ -317,6 +323,17 @@ def _turn_profile(sc, t):
     return psi, rate, acc
 
 
+def _wander(sc, t, rng, runs):
+    """(K+1, N) an autopilot's heading wander, rad: a sum of sinusoids at ``wander_periods`` with equal amplitudes
+    (stationary std ``heading_wander``) and random phases per run. Added to the heading alone: at a wander of
+    tenths of a degree the beam-sea excitation's cos(psi - psi_0) is 1 to 1e-4.
+    """
+    periods = np.asarray(sc.wander_periods, dtype=float)
+    amp = sc.heading_wander * math.sqrt(2.0 / periods.size)
+    phase = rng.uniform(-math.pi, math.pi, (runs, periods.size))
+    return amp * np.sin(2 * math.pi * t[:, None, None] / periods[None, None, :] + phase[None]).sum(axis=2)
+
+
 def simulate(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: int, rng: np.random.Generator,
              roll_sigma: float, yaw_sigma: float, substeps: int = 4) -> TruthRun:
     """``runs`` realizations of scenario ``sc`` sampled at ``rate`` for ``duration``.
@@ -452,6 +469,8 @@ def simulate(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: i
                 record += 1
     psi0 = rng.uniform(-math.pi, math.pi, runs)
     yaw = out[..., 1] + psi0
+    if sc.heading_wander > 0:
+        yaw = yaw + _wander(sc, np.arange(steps + 1) / rate, rng, runs)
     roll_meas = out[..., 0] + roll_sigma * rng.standard_normal((steps + 1, runs))
     yaw_meas = wrap_angle(yaw + yaw_sigma * rng.standard_normal((steps + 1, runs)))
     info = {'w_ref_rad_per_s': ship.w_ref, 'b44q_kg_m2': ship.b44q, 'linear_growth_per_s': ship.linear_growth,
