@@ -22,9 +22,9 @@ use is chosen for the RAO-based outputs too (the vessel model first, the margin 
 but the forecast comes from whichever of the two filters has forecast better since the shadow started
 (:data:`MIN_SCORED` scored, :data:`MIN_SCORED_VESSEL` to move to the vessel model; by :data:`PUBLISH_HYSTERESIS`;
 at most once every :data:`PUBLISH_DWELL` scored: each move is a step in the published forecast), and until then
-from the one published before: so the
-vessel model that goes into use at the first IMU sea-state estimate does not publish its forecast before it has
-shown that it forecasts this ship at least as well as the data-driven model it replaced.
+from the one published before. So the vessel model that goes into use at the first IMU sea-state estimate does
+not publish its forecast before it has shown that it forecasts this ship better than the data-driven model it
+replaced.
 """
 from __future__ import annotations
 
