@@ -177,3 +177,36 @@ def test_the_published_heading_variance_is_the_filters_with_the_mean_headings_sh
         assert pub[0, 1] / own[0, 1] == pytest.approx(expect[0, 1] / cov[0, 1], rel=1e-9)   # the same filters
         assert pub[0, 0] == pytest.approx(own[0, 0], rel=1e-12)
     assert states[1.0][0][1, 1] < states[0.5][0][1, 1]
+
+
+def test_heading_hold_weight_as_a_node_parameter_changes_the_published_heading_variance_at_once(vessel):
+    """Through the application core (the node's and `rollyaw replay`'s): setting the parameter to 0 at runtime
+    publishes the filter's own heading variance from the next state on, the filter's state untouched.
+    """
+    from rollyaw_ros.app.parameters import defaults
+    from rollyaw_ros.app.replay import Replay
+    from rollyaw_ros.io.recording import Event
+    rng = np.random.default_rng(8)
+    events = [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
+                                     1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(1500)]
+    seen = {}
+
+    def look(t, core):
+        est = core.runner.estimator
+        if est is None or t < 100.0:
+            return
+        published = np.asarray(core.state(t).orientation_cov, dtype=float).reshape(2, 2)[1, 1]
+        own = est.filter.orientation()[2][1, 1]
+        key = 'before' if 'before' not in seen else 'after' if 'after' not in seen else None
+        if key == 'before':
+            seen[key] = (published, own)
+            core.apply(t, {'heading_hold_weight': 0.0})
+        elif key == 'after':
+            seen[key] = (published, own)
+
+    rep = Replay(dict(defaults()), vessel, on_tick=look)
+    rep.run(events, [5.0])
+    rep.close()
+    (pub0, own0), (pub1, own1) = seen['before'], seen['after']
+    assert pub0 < 0.95 * own0                       # weight 0.5: the held heading's share taken off
+    assert pub1 == pytest.approx(own1, rel=1e-12)   # weight 0: the filter's own
