@@ -133,7 +133,7 @@ class ModelArbiter:
         try:
             apply(self.shadow)
         except Exception as exc:  # noqa: BLE001
-            self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+            self._failed(exc)
 
     def stop(self, why: str) -> None:
         """No shadow (``why`` kept as the note).
@@ -148,6 +148,10 @@ class ModelArbiter:
         self.shadow = self.shadow_model = self.key = None
         self._reset_scores()
         self.note = why
+
+    def _failed(self, exc):
+        """Drop the shadow that raised ``exc``, the reason as the note (bounded)."""
+        self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
 
     def _feed(self, shadow, t, roll, yaw):
         if t - self._last_feed >= 1.0 / SHADOW_RATE_HZ - 1e-9:
@@ -179,7 +183,7 @@ class ModelArbiter:
         try:
             self._feed(self.shadow, t, roll, yaw)
         except Exception as exc:  # noqa: BLE001
-            self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+            self._failed(exc)
 
     def _score(self, t, measured, in_use, shadow):
         if self._t is not None and t > self._t:
@@ -221,7 +225,7 @@ class ModelArbiter:
             self.shadow.advance(t)
             shadow = float(self.shadow.forecast_at(HORIZONS)[0][0])
         except Exception as exc:  # noqa: BLE001
-            self.stop(f'the {self.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+            self._failed(exc)
             return
         if math.isfinite(in_use) and math.isfinite(shadow):
             self._kept.append((t + HORIZON_S, float(in_use), shadow))
@@ -269,6 +273,41 @@ class ModelArbiter:
             if other < (1.0 - PUBLISH_HYSTERESIS) * mine:
                 self.publishing, self._published_from = target, self.scored
         return self.shadow if self.publishing != in_use else None
+
+    def published_forecast(self, t: float, in_use: str, call: Callable[[Estimator], tuple]) -> tuple | None:
+        """``call(shadow)`` at ``t`` when the published roll forecast is the shadow's (:meth:`published`), else None.
+
+        The shadow is predicted to ``t`` first; one that raises or gives a non-finite forecast is dropped (the
+        reason as the note) and None returned, so the filter in use publishes.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        in_use : str
+            The model in use: 'data' or 'vessel'.
+        call : callable
+            (Estimator) -> tuple of arrays: the forecast wanted.
+
+        Returns
+        -------
+        tuple or None
+            The shadow's forecast, or None for the filter in use's.
+        """
+        shadow = self.published(in_use)
+        if shadow is None:
+            return None
+        try:
+            with np.errstate(all='ignore'):
+                shadow.advance(t)
+                out = call(shadow)
+        except Exception as exc:  # noqa: BLE001 - a failed shadow is dropped, the filter in use publishes
+            self._failed(exc)
+            return None
+        if all(np.isfinite(v).all() for v in out):
+            return out
+        self.stop(f'the {self.shadow_model} shadow gave a non-finite forecast')
+        return None
 
     def summary(self) -> str:
         """One line for the model status: both RMS errors and how many forecasts were scored."""

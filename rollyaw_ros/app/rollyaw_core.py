@@ -558,20 +558,14 @@ class RollYawCore:
     def _filter_forecast(self, t, how, *args):
         """The filter forecast the published one is made of: the filter in use's (``runner.forecast`` or
         ``forecast_at``), or the arbiter's shadow's where its scores say it forecasts this ship better
-        (:meth:`.model_arbiter.ModelArbiter.published`); a shadow that fails here is dropped.
+        (:meth:`.model_arbiter.ModelArbiter.published_forecast`).
         """
         arb = self.arbiter
-        shadow = arb.published('data' if self.runner.measured else 'vessel') if arb is not None else None
-        if shadow is not None:
-            try:
-                with np.errstate(all='ignore'):
-                    shadow.advance(t)
-                    out = shadow.forecast(*args) if how == 'forecast' else shadow.forecast_at(*args)
-                if all(np.isfinite(v).all() for v in out):
-                    return out
-                arb.stop(f'the {arb.shadow_model} shadow gave a non-finite forecast')
-            except Exception as exc:  # noqa: BLE001 - a failed shadow is dropped, the filter in use publishes
-                arb.stop(f'the {arb.shadow_model} shadow failed: {type(exc).__name__}: {exc}'[:200])
+        if arb is not None:
+            out = arb.published_forecast(t, 'data' if self.runner.measured else 'vessel',
+                                         lambda shadow: getattr(shadow, how)(*args))
+            if out is not None:
+                return out
         return getattr(self.runner, how)(t, *args)
 
     def _poll(self, t):
