@@ -125,10 +125,10 @@ def heading_hold_ratio(turn_psd: float, noise_var: float, dt: float) -> float:
     float
         The ratio, in (0, 1]; 1 for inputs that are not finite and positive (the claim left as it is).
     """
-    if not (turn_psd > 0.0 and noise_var > 0.0 and dt > 0.0 and math.isfinite(turn_psd * noise_var * dt)):
+    if not (turn_psd > 0.0 and noise_var > 0.0 and dt > 0.0):
         return 1.0
     lam = turn_psd * dt ** 3 / noise_var
-    if not (lam > 0.0 and math.isfinite(lam)):
+    if not (lam > 0.0 and math.isfinite(lam)):             # an infinite input or an overflow
         return 1.0
     return _ratio_at(round(math.log10(lam) * LAMBDA_BINS))
 
