@@ -249,6 +249,8 @@ CASES = {
                                                    '--wave-amplitude', '1', '--omega', '0.3:1.2:9e-7'),
     'kf-eval: 1e6 scenario runs': S('kf-eval', '--scenarios', 'all', '--runs', '1000000'),
     'kf-eval: unknown scenario': S('kf-eval', '--scenarios', 'nowhere' * 1000),
+    'kf-eval: scenario burn-in past the last origin': S('kf-eval', '--scenarios', 'regular-0.5', '--duration', '100',
+                                                        '--burn-in', '75'),
     'replay: a 1e9 s span (2e10 ticks)': S('replay', '{tmp}/replay_span.csv'),
     'replay: missing columns': S('replay', '{tmp}/replay_cols.csv'),
     'replay: text in a number column': S('replay', '{tmp}/replay_text.csv'),

@@ -105,3 +105,24 @@ def test_the_blended_kind_is_the_spectral_filter_with_the_published_roll_forecas
         assert blend[key] == spec[key]
     assert blend['roll_fc5_rms_rad'] != spec['roll_fc5_rms_rad']
     assert blend['roll_fc5_rms_rad'] < 1.2 * spec['roll_fc5_rms_rad']
+
+
+def test_kf_eval_scenarios_are_scored_from_the_burn_in():
+    """``rollyaw kf-eval --scenarios ... --burn-in`` reaches the scoring (it was ignored until stop 35: every
+    scenario table was scored from 60 s whatever was asked); the document records it.
+    """
+    import json
+
+    from test_support import run_cli
+    docs = {}
+    for burn in ('20', '60'):
+        status, out, err = run_cli('kf-eval', '--scenarios', 'regular-1.0', '--runs', '2', '--duration', '240',
+                                   '--burn-in', burn, '--format', 'json', '--no-progress')
+        assert status == 0, err[-500:]
+        docs[burn] = json.loads(out)
+    assert [d['meta']['burn_in_s'] for d in docs.values()] == [20.0, 60.0]
+    first = {b: {r['model']: r for r in d['scenarios']} for b, d in docs.items()}
+    # the same truth (same seed), scored over different origins: the start from rest rings down, so the
+    # zero forecast's and the estimate's errors differ
+    assert first['20']['zero']['roll_fc5_rms_rad'] != first['60']['zero']['roll_fc5_rms_rad']
+    assert first['20']['spectral']['roll_est_rms_rad'] != first['60']['spectral']['roll_est_rms_rad']

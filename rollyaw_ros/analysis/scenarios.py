@@ -66,6 +66,7 @@ SCENARIOS = {s.name: s for s in (
     Scenario('autopilot-regular', omega=0.5, amplitude=0.5, heading_wander=math.radians(0.5), tags=('heading',)),
 )}
 FORECAST_5S = 5.0
+HORIZONS = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0)   # s, the table's horizons
 FORECAST_10S = 10.0
 BLP_RUNS = 12        # at least this many training realizations for the best linear predictor
 
@@ -222,7 +223,7 @@ def _imu_noise(configs):
 
 def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None, runs: int = 20,
                       duration: float = 600.0, rate: float = 10.0, seed: int = 0, burn_in: float = 60.0,
-                      horizons: Sequence[float] = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0), forecast_every: float = 1.0,
+                      horizons: Sequence[float] = HORIZONS, forecast_every: float = 1.0,
                       filters: Sequence[str] = ('spectral',), progress: Callable[[int], object] | None = None,
                       blp_runs: int = BLP_RUNS, imu_every: int = 1) -> ScenarioResult:
     """One scenario: truth, each filter, the baselines; see the module docstring.
@@ -428,8 +429,8 @@ def select(names: str) -> list[Scenario]:
 
 def evaluate_scenarios(vessel: Vessel, scenarios: Sequence[Scenario], configs: dict | None = None, runs: int = 20,
                        duration: float = 600.0, seed: int = 0, filters: Sequence[str] = ('spectral',),
-                       horizons: Sequence[float] = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0),
-                       show_progress: bool | None = None) -> dict:
+                       horizons: Sequence[float] = HORIZONS,
+                       show_progress: bool | None = None, burn_in: float = 60.0) -> dict:
     """Every scenario in turn, with a progress bar over filter runs on stderr; a JSON-ready dict.
 
     Parameters
@@ -452,6 +453,8 @@ def evaluate_scenarios(vessel: Vessel, scenarios: Sequence[Scenario], configs: d
         Horizons, s.
     show_progress : bool or None
         The bar: True, False or None, only when stderr is a terminal (:func:`rollyaw_ros.io.progress.progress_bar`).
+    burn_in : float
+        Time before scoring (estimates and forecast origins), s.
 
     Returns
     -------
@@ -463,10 +466,11 @@ def evaluate_scenarios(vessel: Vessel, scenarios: Sequence[Scenario], configs: d
         for sc in scenarios:
             bar.describe(sc.name)
             res = evaluate_scenario(vessel, sc, configs, runs=runs, duration=duration, seed=seed, filters=filters,
-                                    horizons=horizons, progress=bar.advance)
+                                    horizons=horizons, progress=bar.advance, burn_in=burn_in)
             rows += res.rows
             curves += res.curves
             info[sc.name] = dict(res.info, tags=list(sc.tags))
     return {'scenarios': rows, 'forecast': curves, 'meta': {'vessel': vessel.name, 'runs': runs,
                                                              'duration_s': duration, 'seed': seed,
+                                                             'burn_in_s': burn_in,
                                                              'filters': list(filters), 'truth': info}}

@@ -87,8 +87,8 @@ def _add_run_options(p):
                         'Estimator, baselines zero/persistence/AR/best linear predictor): all, regular, '
                         'irregular, robust, heading or names '
                         '(regular-0.5, jonswap-0.75, mismatch-gm, rest, heel, turn, autopilot, ...); --runs, '
-                        '--duration, '
-                        '--seed apply; progress on stderr')
+                        '--duration, --seed and --burn-in apply (scored from --burn-in s; the IMU is 10 Hz); '
+                        'progress on stderr')
     p.add_argument('--ships', action='store_true',
                    help='run the data-driven model on other ships instead (issue 23: Froude-scaled 60 m / 250 m '
                         'ships, roll periods 8-20 s, 10 Hz and 1 Hz IMUs, no vessel and no sea state, from the first '
@@ -153,13 +153,16 @@ def _evaluate(args):
 def _scenario_doc(args):
     from dataclasses import replace
 
-    from ..analysis.scenarios import EVAL_FILTERS, SPECTRAL_KINDS, evaluate_scenarios, select
+    from ..analysis.scenarios import EVAL_FILTERS, HORIZONS, SPECTRAL_KINDS, evaluate_scenarios, select
     from ..estimation.estimator import config_for
     filters = tuple(n.strip() for n in args.scenario_filters.split(',') if n.strip())
     if not filters or any(f not in EVAL_FILTERS for f in filters):
         raise CliError(f"--scenario-filters {excerpt(args.scenario_filters)}: expected a comma list of "
                        f"{', '.join(EVAL_FILTERS)}")
     chosen = select(args.scenarios)
+    if args.burn_in + max(HORIZONS) >= args.duration:
+        raise CliError(f'--burn-in {args.burn_in:g} s leaves no forecast origin in --duration {args.duration:g} s '
+                       f'(the scenarios forecast {max(HORIZONS):g} s ahead)')
     budget.check('kf-eval --scenarios', budget.scenarios(len(chosen), args.runs, args.duration, len(filters)))
     vessel = vessel_from_args(args)
     configs = {kind: replace(config_for('spectral' if kind in SPECTRAL_KINDS else kind),
@@ -167,7 +170,8 @@ def _scenario_doc(args):
                              gate_probability=args.gate_probability)
                for kind in filters}
     return evaluate_scenarios(vessel, chosen, configs, runs=args.runs, duration=args.duration,
-                              seed=args.seed, filters=filters, show_progress=progress_choice(args))
+                              seed=args.seed, filters=filters, show_progress=progress_choice(args),
+                              burn_in=args.burn_in)
 
 
 def print_scenarios(doc: dict, fmt: str) -> None:
