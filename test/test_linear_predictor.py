@@ -136,3 +136,35 @@ def test_a_huge_time_jump_starts_again_without_allocating_the_gap():
     assert pred.blocks.size < 10 and np.isnan(pred.forecast(t2[4], [5.0])).all()
     feed(pred, t2[5:], np.sin(0.6 * t2[5:]))
     assert pred.forecast(t2[-1], [5.0]) == pytest.approx(np.sin(0.6 * (t2[-1] + 5.0)), abs=0.05)
+
+
+def test_the_forecast_starts_from_the_newest_sample():
+    """Two samples per block (10 Hz): a forecast made right after the sample that opens a block is as good as one
+    made after the sample that closes it (the grid's newest complete block is then 0.1 s older; before stop 35 the
+    forecast started from it and its 1 s error's mean square was 24 % larger on these origins), and its regressors
+    are the block means laid back from the newest sample.
+    """
+    rng = np.random.default_rng(3)
+    dt, w0, zeta, n = 0.1, 0.7, 0.05, 9000
+    # a lightly damped resonance (a roll-like process) sampled at 10 Hz, in white measurement noise
+    r = math.exp(-zeta * w0 * dt)
+    a1, a2 = 2 * r * math.cos(w0 * dt * math.sqrt(1 - zeta ** 2)), -r * r
+    y = lfilter([1.0], [1.0, -a1, -a2], rng.standard_normal(n + 2000))[2000:]
+    y /= np.std(y)
+    z = y + 0.02 * rng.standard_normal(n)
+    t = np.arange(n) * dt
+    h = 1.0
+    pred = OnlinePredictor()
+    origins = np.arange(3000, n - 60)
+    fc = feed(pred, t, z, origins, horizons=(h,))[:, 0]
+    assert pred.per_block == 2
+    err = fc - y[origins + 10]
+    opens = (origins - 0) % 2 == 0          # the grid's blocks start at sample 0: even samples open a block
+    mse_open, mse_close = np.mean(err[opens] ** 2), np.mean(err[~opens] ** 2)
+    assert mse_open == pytest.approx(mse_close, rel=0.03), (mse_open, mse_close)
+    # the regressors: means of pairs of samples ending at the newest one, newest first
+    k = n - 1
+    x = z[k - 2 * pred.m + 1:k + 1].reshape(pred.m, 2).mean(axis=1)[::-1] - pred.mean
+    centre = t[k] - 0.5 * dt
+    want = np.interp((t[k] + h - centre) / pred.step, np.arange(pred.steps + 1), x @ pred.coef) + pred.mean
+    assert pred.forecast(t[k], [h])[0] == pytest.approx(want, abs=1e-12)

@@ -11,6 +11,13 @@ any horizon interpolates linearly between the steps. Gaps: a run of up to a seco
 interpolated, a longer one is a gap (no regression row spans it, and no forecast is made until ``history_s`` of
 blocks have come after it).
 
+A forecast's regressors are the means of blocks that end at the *newest sample* (the grid's block length, laid
+back from that sample over the raw samples kept), not the grid's last complete blocks: with several samples per
+block the grid's newest complete block is up to a block older than the newest sample, a latency that costs a
+5 s forecast a few per cent at 10 Hz (docs/kalman.md, *The predictor's latency*). The coefficients are those
+fitted on the grid (a stationary roll's statistics do not depend on where the grid starts). Where a block of
+that sliding grid holds no sample (a hole, a gap), the grid's own blocks are used, as before.
+
 Nothing of the ship enters: the vessel model and the sea state meet it only in
 :class:`~rollyaw_ros.estimation.forecast_blend.ForecastBlend`, which scores it against the filter's forecast.
 Units: times s, roll rad.
@@ -27,6 +34,7 @@ BLOCK_S = 0.25            # s, the block length aimed at (a whole number of samp
 FILL_S = 1.0              # s, the longest run of empty blocks interpolated
 RATE_SAMPLES = 20         # intervals measured before the block length is fixed
 LATENCY_S = 1.5           # s, the longest time from the newest block's centre to a forecast origin
+RAW_SPARE = 16            # raw samples kept beyond the history's nominal count (timing jitter)
 
 
 class OnlinePredictor:
@@ -76,6 +84,9 @@ class OnlinePredictor:
         self.rows = 0                     # regression rows of the last fit
         self._steps_ahead = None          # cached forecast at steps 0..H from the newest blocks (None: stale)
         self._next_fit = -math.inf
+        self._raw = np.empty((2, 0))      # the newest raw (t, roll) samples, at columns [0, _raw_n)
+        self._raw_n = 0
+        self._sliding = None              # cached (forecast at steps 0..H, the newest block's centre) or None
 
     # ------------------------------------------------------------------------------------------ samples
     @property
@@ -116,6 +127,7 @@ class OnlinePredictor:
         b = int(math.floor((t - self._edge) / self.step))
         if b < self._cur:
             return                                          # out of order: dropped
+        self._keep_raw(t, roll)
         if b > self._cur:
             self._close(b)
         self._sum += roll
@@ -123,6 +135,21 @@ class OnlinePredictor:
         if self._count >= self.per_block:
             self._close(b + 1)
         self._maybe_fit(t)
+
+    def _keep_raw(self, t, roll):
+        n, raw = self._raw_n, self._raw
+        if n and t <= raw[0, n - 1]:
+            return                                          # not after the newest: its block has it, the slide not
+        if n == raw.shape[1]:
+            keep = (self.m + 1) * self.per_block + RAW_SPARE
+            if n < 2 * keep:
+                raw = self._raw = np.concatenate([raw, np.empty((2, 2 * keep - n))], axis=1)
+            else:                                           # full: the newest ``keep`` to the front
+                raw[:, :keep] = raw[:, n - keep:n]
+                n = keep
+        raw[0, n], raw[1, n] = t, roll
+        self._raw_n = n + 1
+        self._sliding = None
 
     def _learn_rate(self, t, roll):
         if self._first and t <= self._first[-1][0]:
@@ -208,7 +235,7 @@ class OnlinePredictor:
         ident[0, 0] = 1.0
         self.coef = np.concatenate([ident, coef], axis=1)
         self.mean, self.rows = mean, int(good.sum())
-        self._steps_ahead = None
+        self._steps_ahead = self._sliding = None
         return True
 
     # ------------------------------------------------------------------------------------------ forecasts
@@ -244,16 +271,37 @@ class OnlinePredictor:
         out = np.full(hz.shape, math.nan)
         if self.coef is None or self.blocks.size < self.m:
             return out
-        f = self._steps_ahead
-        if f is None:
-            x = self.blocks[-1:-self.m - 1:-1] - self.mean
-            f = self._steps_ahead = x @ self.coef          # NaN throughout after a gap in the history
+        f, centre = self._slide()
+        if f is None:                                      # a hole in the sliding blocks: the grid's
+            f, centre = self._steps_ahead, self.last_centre()
+            if f is None:
+                x = self.blocks[-1:-self.m - 1:-1] - self.mean
+                f = self._steps_ahead = x @ self.coef      # NaN throughout after a gap in the history
         if not np.isfinite(f[0]):
             return out
-        ahead = (t + hz - self.last_centre()) / self.step
+        ahead = (t + hz - centre) / self.step
         ok = (ahead >= 0) & (ahead <= self.steps)
         out[ok] = np.interp(ahead[ok], np.arange(self.steps + 1), f) + self.mean
         return out
+
+    def _slide(self):
+        """(forecast at steps 0..H, the newest block's centre, s) from blocks ending at the newest sample; (None,
+        None) when one of them is empty or the raw samples kept do not reach back over them.
+        """
+        if self._sliding is None:
+            self._sliding = (None, None)
+            n, m = self._raw_n, self.m
+            if n:
+                t, v = self._raw[0, :n], self._raw[1, :n]
+                half = 0.5 * self.step / self.per_block            # a sample sits mid-share, as on the grid
+                edges = t[-1] + half - self.step * np.arange(m, -1, -1)      # oldest first, m + 1 edges
+                cut = np.searchsorted(t, edges, side='right')
+                counts = np.diff(cut)
+                if t[0] <= edges[0] and counts.all():            # every sample after the oldest edge kept
+                    sums = np.diff(np.concatenate([[0.0], np.cumsum(v[cut[0]:cut[-1]])])[cut - cut[0]])
+                    x = (sums / counts)[::-1] - self.mean                    # newest first
+                    self._sliding = (x @ self.coef, float(edges[-1] - 0.5 * self.step))
+        return self._sliding
 
     def values_at(self, times: ArrayLike) -> np.ndarray:
         """The block means interpolated at ``times`` (NaN outside the blocks or next to an empty one).
