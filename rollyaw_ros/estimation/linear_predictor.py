@@ -84,7 +84,7 @@ class OnlinePredictor:
         self.rows = 0                     # regression rows of the last fit
         self._steps_ahead = None          # cached forecast at steps 0..H from the newest blocks (None: stale)
         self._next_fit = -math.inf
-        self._raw = np.empty((2, 0))      # the newest raw (t, roll) samples, at columns [0, _raw_n)
+        self._raw = np.empty((3, 0))      # the newest raw samples (t, roll, running sum of roll), columns [0, _raw_n)
         self._raw_n = 0
         self._sliding = None              # cached (forecast at steps 0..H, the newest block's centre) or None
 
@@ -143,11 +143,13 @@ class OnlinePredictor:
         if n == raw.shape[1]:
             keep = (self.m + 1) * self.per_block + RAW_SPARE
             if n < 2 * keep:
-                raw = self._raw = np.concatenate([raw, np.empty((2, 2 * keep - n))], axis=1)
-            else:                                           # full: the newest ``keep`` to the front
+                raw = self._raw = np.concatenate([raw, np.empty((3, 2 * keep - n))], axis=1)
+            else:                                           # full: the newest ``keep`` to the front, sums rebased
                 raw[:, :keep] = raw[:, n - keep:n]
+                raw[2, :keep] -= raw[2, 0] - raw[1, 0]
                 n = keep
         raw[0, n], raw[1, n] = t, roll
+        raw[2, n] = roll + (raw[2, n - 1] if n else 0.0)
         self._raw_n = n + 1
         self._sliding = None
 
@@ -292,14 +294,13 @@ class OnlinePredictor:
             self._sliding = (None, None)
             n, m = self._raw_n, self.m
             if n:
-                t, v = self._raw[0, :n], self._raw[1, :n]
+                t, total = self._raw[0, :n], self._raw[2, :n]
                 half = 0.5 * self.step / self.per_block            # a sample sits mid-share, as on the grid
                 edges = t[-1] + half - self.step * np.arange(m, -1, -1)      # oldest first, m + 1 edges
                 cut = np.searchsorted(t, edges, side='right')
                 counts = np.diff(cut)
                 if t[0] <= edges[0] and counts.all():            # every sample after the oldest edge kept
-                    sums = np.diff(np.concatenate([[0.0], np.cumsum(v[cut[0]:cut[-1]])])[cut - cut[0]])
-                    x = (sums / counts)[::-1] - self.mean                    # newest first
+                    x = (np.diff(total[cut - 1]) / counts)[::-1] - self.mean      # block means, newest first
                     self._sliding = (x @ self.coef, float(edges[-1] - 0.5 * self.step))
         return self._sliding
 
