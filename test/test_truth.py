@@ -77,6 +77,18 @@ def test_the_autopilot_wander_is_added_to_the_heading_alone_at_its_stated_spread
     assert np.std(rate) < 2 * math.pi / min(sc.wander_periods) * sc.heading_wander * 1.1
 
 
+@pytest.mark.parametrize('name', ['jonswap-0.75', 'turn', 'autopilot', 'heel'])
+def test_the_truths_rates_are_the_derivatives_of_its_angles(vessel, name):
+    """TruthRun.roll_rate and yaw_rate (the integrated velocities, the wander's rate added to the heading's) equal
+    the central differences of roll and heading at 20 Hz to the differences' own error (a few 1e-3 of the rate's
+    spread at these frequencies); they are what kf-eval scores the published rates against.
+    """
+    tr = simulate(vessel, SCENARIOS[name], 200.0, 20.0, 2, np.random.default_rng(8), 0.0, 0.0)
+    for angle, rate in ((tr.roll, tr.roll_rate), (tr.yaw, tr.yaw_rate)):
+        diff = (angle[2:] - angle[:-2]) * 10.0              # (x(t + dt) - x(t - dt)) / (2 dt), dt = 0.05 s
+        assert np.max(np.abs(diff - rate[1:-1])) < 5e-3 * np.std(rate) + 1e-9, name
+
+
 def test_scenario_evaluation_reports_every_baseline_and_no_restarts(vessel):
     res = evaluate_scenario(vessel, SCENARIOS['turn'], runs=1, duration=120.0, burn_in=30.0, seed=11,
                             horizons=(0.0, 5.0), blp_runs=3)   # the BLP's column, trained on 3 records, not 12
@@ -84,6 +96,10 @@ def test_scenario_evaluation_reports_every_baseline_and_no_restarts(vessel):
     assert models == ['spectral', 'zero', 'persistence', 'ar', 'blp']
     spec = res.rows[0]
     assert spec['resets'] == 0 and spec['lockouts'] == 0 and spec['gated_fraction'] < 0.02
+    # the published rates scored against the truth's (their RMS well below the rates' own spread, a coverage)
+    rate_spread = res.info['roll_std_rad'] * res.info['w_ref_rad_per_s']     # about the roll rate's std
+    assert 0 < spec['roll_rate_est_rms_rad_per_s'] < 0.35 * rate_spread
+    assert 0.5 < spec['roll_rate_est_cover'] <= 1.0 and 0.5 < spec['yaw_rate_est_cover'] <= 1.0
     zero = res.rows[1]['roll_fc5_rms_rad']
     assert spec['roll_fc5_rms_rad'] < 0.6 * zero                           # a useful 5 s forecast already
     assert spec['roll_est_rms_rad'] < math.radians(0.5)

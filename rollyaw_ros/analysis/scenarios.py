@@ -119,6 +119,15 @@ def _rms(a):
     return float(np.sqrt(np.nanmean(np.square(a))))
 
 
+def _rate_metrics(errors, hits):
+    """RMS error (rad/s) and 2-sigma coverage of the roll and yaw rate estimates; empty without a truth's rates."""
+    if not errors:
+        return {}
+    e, c = np.concatenate(errors), np.concatenate(hits)
+    return {'roll_rate_est_rms_rad_per_s': _rms(e[:, 0]), 'yaw_rate_est_rms_rad_per_s': _rms(e[:, 1]),
+            'roll_rate_est_cover': float(np.mean(c[:, 0])), 'yaw_rate_est_cover': float(np.mean(c[:, 1]))}
+
+
 MODEL_FREE = 'measured'      # kf-eval's name of the spectral filter on the measured response, no vessel, no sea
 HANDED = 'spectral-measured'  # the spectral filter on vessel and sea, then on the measured response (vessel kept)
 BLENDED = 'spectral+blend'    # the spectral filter's roll forecast blended as the node publishes it (forecast_blend)
@@ -131,6 +140,7 @@ class _Collect:
 
     def __init__(self, n, origins, horizons, blend=None):
         self.roll, self.roll_sd, self.yaw, self.yaw_sd = (np.full(n, np.nan) for _ in range(4))
+        self.rates, self.rates_sd = np.full((n, 2), np.nan), np.full((n, 2), np.nan)   # roll, yaw rate, rad/s
         self.fr, self.frs, self.fy, self.fys = (np.full((len(origins), horizons.size), np.nan) for _ in range(4))
         self.origins, self.horizons, self.j = origins, horizons, 0
         self.first_forecast = -1
@@ -146,6 +156,9 @@ class _Collect:
         cov = st.orientation_cov
         self.roll[k], self.yaw[k] = st.roll, st.yaw
         self.roll_sd[k], self.yaw_sd[k] = math.sqrt(max(cov[0][0], 0)), math.sqrt(max(cov[1][1], 0))
+        rc = st.rate_cov
+        self.rates[k] = st.roll_rate, st.yaw_rate
+        self.rates_sd[k] = math.sqrt(max(rc[0][0], 0)), math.sqrt(max(rc[1][1], 0))
         if self.first_forecast < 0:
             self.first_forecast = k
         if self.j < len(origins) and origins[self.j] == k:
@@ -199,7 +212,8 @@ def _run_filter(vessel, sc, kind, config, truth, run, origins, horizons, rate):
                     if mr is not None:
                         est.set_sea(mr)
             out(k, est)
-    return dict(roll=out.roll, roll_sd=out.roll_sd, yaw=out.yaw, yaw_sd=out.yaw_sd, fr=out.fr, frs=out.frs,
+    return dict(roll=out.roll, roll_sd=out.roll_sd, yaw=out.yaw, yaw_sd=out.yaw_sd, rates=out.rates,
+                rates_sd=out.rates_sd, fr=out.fr, frs=out.frs,
                 fy=out.fy, fys=out.fys, gated=gated, updates=n - 1, inflations=est.inflations,
                 lockouts=est.lockouts, resets=est.resets, first_forecast_s=(
                     float(truth.t[out.first_forecast] - truth.t[1]) if out.first_forecast >= 0 else math.nan))
@@ -303,6 +317,7 @@ def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None,
     for kind in filters:
         er, ey = np.empty_like(true_roll), np.empty_like(true_roll)
         est_r, est_y, cov_r, cov_y, cov_f5, cov_y5 = [], [], [], [], [], []
+        rate_err, rate_cov = [], []                 # (samples, 2) roll and yaw rate errors and their 2-sigma hits
         tot = {'gated': 0, 'updates': 0, 'inflations': 0, 'lockouts': 0, 'resets': 0}
         first_fc = []
         for r in range(runs):
@@ -317,6 +332,10 @@ def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None,
             cov_y.append(np.abs(e_y) <= 2 * out['yaw_sd'][first:])
             cov_f5.append(np.abs(er[:, i5, r]) <= 2 * out['frs'][:, i5])
             cov_y5.append(np.abs(ey[:, i5, r]) <= 2 * out['fys'][:, i5])
+            if truth.roll_rate is not None:
+                e_rate = out['rates'][first:] - np.stack([truth.roll_rate[first:, r], truth.yaw_rate[first:, r]], 1)
+                rate_err.append(e_rate)
+                rate_cov.append(np.abs(e_rate) <= 2 * out['rates_sd'][first:])
             for key in tot:
                 tot[key] += out[key]
             first_fc.append(out['first_forecast_s'])
@@ -325,6 +344,7 @@ def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None,
         add(kind, er, ey, {
             'roll_est_rms_rad': _rms(est_r), 'yaw_est_rms_rad': _rms(est_y),
             'roll_est_cover': float(np.mean(cov_r)), 'yaw_est_cover': float(np.mean(cov_y)),
+            **_rate_metrics(rate_err, rate_cov),
             'roll_fc5_cover': float(np.mean(cov_f5)), 'yaw_fc5_cover': float(np.mean(cov_y5)),
             'gated_fraction': tot['gated'] / max(tot['updates'], 1), **tot,
             'first_forecast_s': float(np.max(first_fc)) if first_fc else math.nan})
@@ -380,7 +400,8 @@ def simulate_scenario(vessel: Vessel, sc: Scenario, duration: float, rate: float
     if every == 1:
         return truth
     return TruthRun(t=truth.t[::every], roll=truth.roll[::every], yaw=truth.yaw[::every],
-                    roll_meas=truth.roll_meas[::every], yaw_meas=truth.yaw_meas[::every], info=truth.info)
+                    roll_meas=truth.roll_meas[::every], yaw_meas=truth.yaw_meas[::every], info=truth.info,
+                    roll_rate=truth.roll_rate[::every], yaw_rate=truth.yaw_rate[::every])
 
 
 SCENARIO_CLASSES = {'regular': 'regular seas (linear truth)', 'irregular': 'JONSWAP Hs 2 m, quadratic damping',

@@ -190,7 +190,8 @@ def print_scenarios(doc: dict, fmt: str) -> None:
         return
     keys = ['scenario', 'model', 'roll_true_rms_rad', 'roll_fc5_rms_rad', 'roll_fc10_rms_rad', 'roll_fc5_over_blp',
             'roll_fc10_over_blp', 'yaw_fc5_rms_rad', 'roll_est_rms_rad',
-            'yaw_est_rms_rad', 'roll_est_cover', 'roll_fc5_cover', 'yaw_est_cover', 'gated_fraction',
+            'yaw_est_rms_rad', 'roll_est_cover', 'roll_fc5_cover', 'yaw_est_cover', 'roll_rate_est_rms_rad_per_s',
+            'yaw_rate_est_rms_rad_per_s', 'roll_rate_est_cover', 'yaw_rate_est_cover', 'gated_fraction',
             'inflations', 'lockouts', 'resets']
     write_columns({k: [r.get(k, float('nan')) for r in rows] for k in keys}, fmt,
                   meta={k: v for k, v in doc['meta'].items() if k != 'truth'})

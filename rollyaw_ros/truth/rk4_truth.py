@@ -200,6 +200,8 @@ class TruthRun:
         (K+1, N) measured heading, wrapped to [-pi, pi), rad.
     info : dict
         What the truth used (reference frequency, quadratic coefficient, growth rate; units in the names).
+    roll_rate, yaw_rate : numpy.ndarray or None
+        (K+1, N) true roll and heading rates, rad/s (None where a truth does not give them).
     """
 
     t: np.ndarray          # (K+1,) s
@@ -208,6 +210,8 @@ class TruthRun:
     roll_meas: np.ndarray  # (K+1, N) rad
     yaw_meas: np.ndarray   # (K+1, N) rad, wrapped to [-pi, pi)
     info: dict
+    roll_rate: np.ndarray | None = None   # (K+1, N) rad/s
+    yaw_rate: np.ndarray | None = None    # (K+1, N) rad/s
 
 
 class TruthShip:
@@ -324,14 +328,16 @@ def _turn_profile(sc, t):
 
 
 def _wander(sc, t, rng, runs):
-    """(K+1, N) an autopilot's heading wander, rad: a sum of sinusoids at ``wander_periods`` with equal amplitudes
-    (stationary std ``heading_wander``) and random phases per run. Added to the heading alone: at a wander of
-    tenths of a degree the beam-sea excitation's cos(psi - psi_0) is 1 to 1e-4.
+    """(K+1, N) an autopilot's heading wander, rad, and its rate, rad/s: a sum of sinusoids at ``wander_periods``
+    with equal amplitudes (stationary std ``heading_wander``) and random phases per run. Added to the heading alone:
+    at a wander of tenths of a degree the beam-sea excitation's cos(psi - psi_0) is 1 to 1e-4.
     """
     periods = np.asarray(sc.wander_periods, dtype=float)
     amp = sc.heading_wander * math.sqrt(2.0 / periods.size)
     phase = rng.uniform(-math.pi, math.pi, (runs, periods.size))
-    return amp * np.sin(2 * math.pi * t[:, None, None] / periods[None, None, :] + phase[None]).sum(axis=2)
+    w = 2 * math.pi / periods[None, None, :]
+    arg = w * t[:, None, None] + phase[None]
+    return amp * np.sin(arg).sum(axis=2), amp * (w * np.cos(arg)).sum(axis=2)
 
 
 def simulate(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: int, rng: np.random.Generator,
@@ -442,10 +448,10 @@ def simulate(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: i
             starts.append(t)
             t += dt
     starts = np.array(starts)
-    out = np.empty((steps + 1, runs, 2))
+    out = np.empty((steps + 1, runs, 4))                          # X4, X6, X4', X6'
     step, record = 0, 0
     if n_warm == 0:
-        out[0] = x[:, :2]
+        out[0] = x
         record = 1
     block = max(16, 2 ** 18 // max(1, runs * w.shape[1]))
     half, sixth = 0.5 * dt, dt / 6.0
@@ -462,22 +468,23 @@ def simulate(vessel: Vessel, sc: Scenario, duration: float, rate: float, runs: i
             x = x + sixth * (k1 + 2.0 * (k2 + k3) + k4)
             step += 1
             if step == n_warm and record == 0:
-                out[0] = x[:, :2]
+                out[0] = x
                 record = 1
             elif step > n_warm and (step - n_warm) % substeps == 0:
-                out[record] = x[:, :2]
+                out[record] = x
                 record += 1
     psi0 = rng.uniform(-math.pi, math.pi, runs)
-    yaw = out[..., 1] + psi0
+    yaw, yaw_rate = out[..., 1] + psi0, out[..., 3].copy()
     if sc.heading_wander > 0:
-        yaw = yaw + _wander(sc, np.arange(steps + 1) / rate, rng, runs)
+        wander, wander_rate = _wander(sc, np.arange(steps + 1) / rate, rng, runs)
+        yaw, yaw_rate = yaw + wander, yaw_rate + wander_rate
     roll_meas = out[..., 0] + roll_sigma * rng.standard_normal((steps + 1, runs))
     yaw_meas = wrap_angle(yaw + yaw_sigma * rng.standard_normal((steps + 1, runs)))
     info = {'w_ref_rad_per_s': ship.w_ref, 'b44q_kg_m2': ship.b44q, 'linear_growth_per_s': ship.linear_growth,
             'roll_std_rad': float(np.std(out[..., 0] - sc.heel)),
             'yaw_rate_std_rad_per_s': float(np.std(np.diff(out[..., 1], axis=0)) * rate)}
     return TruthRun(t=np.arange(steps + 1) / rate, roll=out[..., 0], yaw=yaw, roll_meas=roll_meas,
-                    yaw_meas=yaw_meas, info=info)
+                    yaw_meas=yaw_meas, info=info, roll_rate=out[..., 2].copy(), yaw_rate=yaw_rate)
 
 
 def with_changes(sc: Scenario, **kw: object) -> Scenario:
