@@ -76,6 +76,10 @@ def test_rollyaw_bem_dataset_out_imports_without_options(tmp_path):
     status, _, err = run_cli('import', 'capytaine', nc, '--out', v2)
     assert status == 0, err
     assert rao_rel_diff(load_vessel(v2), load_vessel(v1)) < 1e-9
+    # a stored particular given alone would be ignored: refused, nothing written
+    status, out, err = run_cli('import', 'capytaine', nc, '--out', tmp_path / 'v3.yaml', '--length', '40')
+    assert status == 2 and out == '' and '--length' in err and 'stores its particulars' in err, err
+    assert not (tmp_path / 'v3.yaml').exists()
 
 
 # ------------------------------------------------------------------------------------------------- WAMIT

@@ -469,6 +469,7 @@ def test_the_columns_carry_their_units(tmp_path):
     (('--gm', 4, '--lcb', 40), 'within 10 %'),
     (('--gm', 4, '--fit-range', '20,5'), '0 < LOW < HIGH'),
     (('--gm', 4, '--panel-size', 2), 'is for --bem'),
+    (('--gm', 4, '--bem'), "--panels is the strip theory's"),          # the base arguments give --panels 16
     (('--gm', 'nan'), 'must be a finite number'),
     (('--gm', 4, '--name', 'a\x1b[2Jb'), 'printable'),
 ])

@@ -198,6 +198,8 @@ def cmd_bem(args: argparse.Namespace) -> None:
         raise CliError('--omega needs at least 2 strictly increasing frequencies')
     if args.convergence and args.mesh:
         raise CliError('--convergence needs a HULL file: the panels of a --mesh file are fixed')
+    if args.no_symmetry and args.mesh:
+        raise CliError('--no-symmetry is for a HULL file: a --mesh file is solved with the symmetry it stores')
     if args.mesh:
         from ..io.files import MAX_DATA_BYTES, check_regular_file
         check_regular_file(args.mesh, CliError, 'mesh file', MAX_DATA_BYTES)

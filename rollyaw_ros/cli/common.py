@@ -23,6 +23,40 @@ class CliError(RollyawError):
     """A user error found by the command line itself: printed as one line, exit status 2."""
 
 
+def _same(value: object, default: object) -> bool:
+    if isinstance(value, (np.ndarray, list, tuple)) or isinstance(default, (np.ndarray, list, tuple)):
+        try:
+            return bool(np.array_equal(np.asarray(value, dtype=object), np.asarray(default, dtype=object)))
+        except ValueError:
+            return False
+    return value == default
+
+
+def refuse_unused(args: argparse.Namespace, parser: argparse.ArgumentParser, dests: Sequence[str],
+                  where: str) -> None:
+    """Refuse an option a mode would ignore: one given a value other than its default.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+    parser : argparse.ArgumentParser
+        The (sub-)parser that parsed them (its defaults).
+    dests : sequence of str
+        The options' destinations (``imu_rate`` for ``--imu-rate``).
+    where : str
+        The mode, completing 'does not apply ...' (for example 'to --scenarios (10 Hz IMU)').
+
+    Raises
+    ------
+    CliError
+        Naming the first such option.
+    """
+    for dest in dests:
+        if not _same(getattr(args, dest), parser.get_default(dest)):
+            raise CliError(f"--{dest.replace('_', '-')} does not apply {where}")
+
+
 def parse_grid(text: str, option: str, unit: str, *, allow_zero: bool = False, max_count: int = 10_000_000
                ) -> np.ndarray:
     """'START:STOP:STEP' (STOP included when it falls on the grid) or a comma list -> array.

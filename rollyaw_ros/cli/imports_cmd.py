@@ -82,6 +82,10 @@ def _particulars(args, rho, g, stored=None, volume=None, c44=None):
         part = particulars_from_hull(hull, rho, *vals)
         return part if args.gm is None else Particulars(**{**part.__dict__, 'gm': args.gm})
     if stored is not None and all(getattr(args, k) is None for k in ('kg', 'r44', 'r66', 'i46', 'mass', 'gm')):
+        given = [k for k in ('length', 'beam', 'draught') if getattr(args, k) is not None]
+        if given:
+            raise CliError(f'--{given[0]}: the file stores its particulars (rollyaw_* attributes), which are used '
+                           'as they are; give all of them (--kg, --r44, --r66, --mass, --gm ...) to replace them')
         return Particulars(**stored)
 
     def need(key, what):

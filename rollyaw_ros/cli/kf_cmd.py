@@ -19,11 +19,17 @@ from .common import (
     parse_grid,
     parse_omega,
     positive_float,
+    refuse_unused,
     vessel_from_args,
     write_columns,
 )
 
 SIGMA_DEG = number(0.0, 180.0, low_open=True)
+_PARSERS: dict[str, argparse.ArgumentParser] = {}   # 'kf-eval', 'plot kf-eval': their defaults (refuse_unused)
+# the single-frequency evaluation's options, which the two other modes do not read
+SINGLE_ONLY = ('omega', 'amplitude', 'imu_rate', 'horizon', 'forecast_every', 'truth', 'filters', 'roll_accel_psd',
+               'yaw_accel_psd', 'wave_psd', 'heading_time_constant')
+SHIPS_UNUSED = SINGLE_ONLY + ('burn_in', 'roll_sigma_deg', 'yaw_sigma_deg', 'gate_probability', 'scenario_filters')
 PSD = number(0.0, 100.0)             # the node's range of the same parameters (README)
 
 
@@ -87,13 +93,15 @@ def _add_run_options(p):
                         'Estimator, baselines zero/persistence/AR/best linear predictor): all, regular, '
                         'irregular, robust, heading or names '
                         '(regular-0.5, jonswap-0.75, mismatch-gm, rest, heel, turn, autopilot, ...); --runs, '
-                        '--duration, --seed and --burn-in apply (scored from --burn-in s; the IMU is 10 Hz); '
-                        'progress on stderr')
+                        '--duration, --seed, --burn-in (scored from it, s), --vessel, --scenario-filters, the two '
+                        'sigmas and --gate-probability apply (the IMU is 10 Hz; the single-frequency options are '
+                        'refused); progress on stderr')
     p.add_argument('--ships', action='store_true',
                    help='run the data-driven model on other ships instead (issue 23: Froude-scaled 60 m / 250 m '
                         'ships, roll periods 8-20 s, 10 Hz and 1 Hz IMUs, no vessel and no sea state, from the first '
                         'sample; forecasts scored after 180 s against AR, zero, persistence and the best linear '
-                        'predictor); --runs, --duration (s), --seed apply')
+                        'predictor); --runs, --duration (s), --seed and --vessel apply, the other run options are '
+                        'refused')
     p.add_argument('--scenario-filters', default='spectral', metavar='spectral,group',
                    help="filters run in --scenarios (default spectral; group = the issue-5 filter; measured = the "
                         "spectral filter on the measured response, no vessel and no sea state, from the first sample; "
@@ -118,6 +126,7 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
     _add_run_options(p)
     add_format_option(p)
     p.set_defaults(func=cmd_kf_eval)
+    _PARSERS['kf-eval'] = p
 
     p = plots.add_parser('kf-eval', help='forecast RMS error of roll and yaw against horizon for each model')
     p.add_argument('--input', metavar='FILE.json', help='plot a saved `rollyaw kf-eval --format json` output '
@@ -125,6 +134,22 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
     _add_run_options(p)
     add_plot_output(p)
     p.set_defaults(func=cmd_plot_kf_eval)
+    _PARSERS['plot kf-eval'] = p
+
+
+def _refuse_unused(args, parser):
+    """The options the chosen mode (single frequency, --scenarios, --ships) would ignore, refused."""
+    if args.ships and args.scenarios:
+        raise CliError('--ships and --scenarios are two evaluations: choose one')
+    if args.ships:
+        refuse_unused(args, parser, SHIPS_UNUSED, 'to --ships (its IMUs, noise and scoring are fixed: 10 and 1 Hz, '
+                      '0.5 deg, from 180 s; --runs, --duration, --seed and --vessel apply)')
+    elif args.scenarios:
+        refuse_unused(args, parser, SINGLE_ONLY, 'to --scenarios (a 10 Hz IMU, the horizons 0-30 s and each filter\'s '
+                      'own configuration; --runs, --duration, --seed, --burn-in, --vessel, --scenario-filters, '
+                      '--roll-sigma-deg, --yaw-sigma-deg and --gate-probability apply)')
+    else:
+        refuse_unused(args, parser, ('scenario_filters',), 'without --scenarios')
 
 
 def _evaluate(args):
@@ -220,6 +245,7 @@ def cmd_kf_eval(args: argparse.Namespace) -> None:
     args : argparse.Namespace
         The parsed arguments of ``rollyaw kf-eval`` (see its ``--help``, units there).
     """
+    _refuse_unused(args, _PARSERS['kf-eval'])
     if args.ships:
         rows, keys = _ships(args)
         if args.format == 'json':
@@ -276,14 +302,18 @@ def cmd_plot_kf_eval(args: argparse.Namespace) -> None:
         On a bad argument or input (printed as one line, exit status 2).
     """
     from ..analysis.plots import plot_kf_eval
+    if args.ships:
+        raise CliError('plot kf-eval has no --ships figure (rollyaw kf-eval --ships prints its table)')
     if args.input:
         doc = read_kfeval_json(args.input)
     elif args.scenarios:
         from ..analysis.plots import plot_scenarios
+        _refuse_unused(args, _PARSERS['plot kf-eval'])
         doc = _scenario_doc(args)
         print(f'wrote {plot_scenarios(doc, args.out)}')
         return
     else:
+        _refuse_unused(args, _PARSERS['plot kf-eval'])
         if len(args.omega) > MAX_FREQUENCIES:
             raise CliError(f'--omega: {len(args.omega)} wave frequencies, a figure takes at most {MAX_FREQUENCIES}')
         doc = _evaluate(args).to_json()

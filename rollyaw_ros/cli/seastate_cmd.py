@@ -213,6 +213,9 @@ def cmd_plot_seastate(args: argparse.Namespace) -> None:
         On a bad argument or input (printed as one line, exit status 2).
     """
     from ..analysis.plots import plot_seastate
+    if args.unknown_ship:
+        raise CliError('--unknown-ship: the figure is the wave spectrum estimated through the vessel\'s RAO, which '
+                       'a ship without a vessel file does not have (rollyaw seastate --unknown-ship gives its columns)')
     est = _estimator(args)
     samples, true_sea, _ = _samples(args, est.vessel)
     budget.check('plot seastate', budget.seastate(len(samples), 1))

@@ -78,8 +78,9 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
 
 def _seas(args):
     if args.spectrum is not None:
-        if args.hs is not None or args.tp is not None or args.gamma is not None:
-            raise CliError('--spectrum gives the whole sea: do not combine it with --hs, --tp or --gamma')
+        if args.hs is not None or args.tp is not None or args.gamma is not None or args.normalization != 'exact':
+            raise CliError('--spectrum gives the whole sea: do not combine it with --hs, --tp, --gamma or '
+                           '--normalization')
         return [load_spectrum(args.spectrum)]
     if args.hs is None or args.tp is None:
         raise CliError('give --hs and --tp (a JONSWAP sea), or --spectrum FILE.csv')

@@ -210,6 +210,8 @@ def cmd_vessel(args: argparse.Namespace) -> None:
         raise CliError('--panel-size is for --bem')
     if args.bem and args.method != 'frank':
         raise CliError('--method is the strip theory\'s; --bem solves the 3-D panel method')
+    if args.bem and args.panels != 'auto':
+        raise CliError('--panels is the strip theory\'s (panels per section); with --bem give --panel-size')
     if args.bilge_keel is not None and args.viscous == 'none':
         raise CliError('--bilge-keel adds Ikeda damping: it needs --viscous ikeda')
     if args.bilge_keel is not None and args.bilge_keel[0] > args.length:
