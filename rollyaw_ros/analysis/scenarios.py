@@ -66,8 +66,8 @@ SCENARIOS = {s.name: s for s in (
     Scenario('autopilot-regular', omega=0.5, amplitude=0.5, heading_wander=math.radians(0.5), tags=('heading',)),
 )}
 FORECAST_5S = 5.0
-HORIZONS = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0)   # s, the table's horizons
 FORECAST_10S = 10.0
+HORIZONS = (0.0, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0)   # s, the table's horizons
 BLP_RUNS = 12        # at least this many training realizations for the best linear predictor
 
 

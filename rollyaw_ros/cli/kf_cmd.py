@@ -25,12 +25,12 @@ from .common import (
 )
 
 SIGMA_DEG = number(0.0, 180.0, low_open=True)
+PSD = number(0.0, 100.0)             # the node's range of the same parameters (README)
 _PARSERS: dict[str, argparse.ArgumentParser] = {}   # 'kf-eval', 'plot kf-eval': their defaults (refuse_unused)
 # the single-frequency evaluation's options, which the two other modes do not read
 SINGLE_ONLY = ('omega', 'amplitude', 'imu_rate', 'horizon', 'forecast_every', 'truth', 'filters', 'roll_accel_psd',
                'yaw_accel_psd', 'wave_psd', 'heading_time_constant')
 SHIPS_UNUSED = SINGLE_ONLY + ('burn_in', 'roll_sigma_deg', 'yaw_sigma_deg', 'gate_probability', 'scenario_filters')
-PSD = number(0.0, 100.0)             # the node's range of the same parameters (README)
 
 
 def _horizons(text):
