@@ -121,6 +121,40 @@ def test_the_filter_alone_until_scored_then_a_ramp_without_jumps():
     assert 'scored' in blend.summary()
 
 
+def test_short_horizons_calibrate_their_variance_with_the_weights_and_long_ones_wait():
+    """The variance calibration of a horizon h starts at min_calibrated * min(1, h / 5 s) scored origins, never before
+    the weights' min_scored: the errors of 1 s forecasts a second apart are nearly independent, those of 5 s ones
+    share most of their window. A filter claiming four times its error variance: at 1 s its band narrows from the
+    weights' start, at 5 s only from min_calibrated on.
+    """
+    from rollyaw_ros.estimation.forecast_blend import CALIBRATION_HORIZON_S
+    rng = np.random.default_rng(9)
+    pred = KnownPredictor(truth)
+    blend = ForecastBlend(0.0, memory_s=1e6, min_scored=20, min_calibrated=80, predictor=pred)
+    i1, i3, i5 = (list(blend.grid).index(h) for h in (1.0, 3.0, 5.0))
+    assert CALIBRATION_HORIZON_S == 5.0
+    seen = {}
+    for k in range(260):
+        t = float(k)
+        blend.add(t, 0.0)
+        pred.add(t, 0.0)
+        target = truth(t + blend.grid)
+        pred.next = target + rng.standard_normal(blend.grid.size)
+        blend.keep(t, target + rng.standard_normal(blend.grid.size), np.full(blend.grid.size, 4.0))
+        n = blend.scored
+        scale = blend.weights()[2]
+        for i in (i1, i3, i5):
+            seen.setdefault((i, 'first'), None)
+            if scale[i] != 1.0 and seen[(i, 'first')] is None:
+                seen[(i, 'first')] = int(n[i])
+    # the first scored count at which each horizon's band moved: 1 s with the weights (20), 3 s at 80 * 3/5 = 48,
+    # 5 s at 80
+    assert seen[(i1, 'first')] == 21 and seen[(i3, 'first')] == 49 and seen[(i5, 'first')] == 81
+    # the blend of two independent unit-variance errors has about 0.5 of error variance against the claimed 4:
+    # a factor 0.125, held at the calibration's lower bound
+    assert blend.weights()[2][i1] == SCALE_LIMITS[0]
+
+
 def test_each_horizon_is_scored_as_soon_as_its_target_is_measured():
     """Horizon h of an origin t0 is scored at the first sample after t0 + h (not when the grid's last target is),
     and each horizon's moments are the forgotten sums over its own scored origins, in their order.

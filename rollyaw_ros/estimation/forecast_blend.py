@@ -18,7 +18,10 @@ is the filter's until the evidence is there and moves to the blend without a jum
 filter's own times the blend's scored mean squared error over the filter's claimed variance (the mean squared
 standardized error, the noise's share removed, so that the band's coverage, not only its mean width, is what the
 scores set): the filter's time variation kept, its level calibrated by what happened, ramped in between
-``min_calibrated`` and twice as many (a variance needs more scores than two weights: measured in docs/kalman.md).
+``min_calibrated`` and twice as many scored origins (a variance needs more scores than two weights: measured in
+docs/kalman.md) from :data:`CALIBRATION_HORIZON_S` on, and below it from that many times h / 5 s but not before the
+weights (forecasts ``every_s`` apart have errors correlated over about their horizon: a 1 s horizon's scores are
+nearly independent).
 Where the measured error is mostly IMU noise (a regular sea) the level is left alone. Yaw, the state and the
 filter's joint covariance (quiet windows) stay the filter's.
 
@@ -39,6 +42,7 @@ GRID_S = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 25.0, 30.0)
 TAPER_S = LATENCY_S             # s: beyond the last scored horizon the blend tapers to the filter's in this
 SCALE_LIMITS = (0.25, 4.0)      # the variance calibration's bounds (dimensionless)
 NOISE_SHARE = 0.25              # below this share of the error variance beyond the IMU noise: no calibration
+CALIBRATION_HORIZON_S = 5.0     # s: from this horizon on the variance calibration waits for min_calibrated scores
 SEA_CHANGE = 0.15               # a told sea whose frequency moves by more than this fraction restarts the blend
 
 
@@ -79,6 +83,11 @@ class ForecastBlend:
                              'every_s > 0 and a grid of horizons')
         self.noise_var, self.memory_s, self.min_scored = float(noise_var), float(memory_s), int(min_scored)
         self.min_calibrated = int(min_calibrated)
+        # scored origins before each horizon's variance calibration: errors of forecasts every_s apart are
+        # correlated over about their horizon, so a horizon h has about n every_s / h independent scores; the
+        # full min_calibrated from CALIBRATION_HORIZON_S on, in proportion below it, never before the weights
+        share = np.minimum(1.0, np.asarray(grid, dtype=float) / CALIBRATION_HORIZON_S)
+        self._calibration_start = np.maximum(self.min_scored, self.min_calibrated * share)
         self.every_s = float(every_s)
         self.grid = np.asarray(grid, dtype=float)
         self._grid = [float(g) for g in self.grid]      # the same, for the per-sample bookkeeping
@@ -235,14 +244,15 @@ class ForecastBlend:
             self._weights = None
 
     # ------------------------------------------------------------------------------------------ the blend
-    def ramp(self, start: int | None = None) -> np.ndarray:
+    def ramp(self, start: int | np.ndarray | None = None) -> np.ndarray:
         """How far the blend has come in at each grid horizon: 0 before ``start`` scored origins, 1 from twice as many.
 
         Parameters
         ----------
-        start : int or None
-            Scored origins where the ramp starts; None: ``min_scored`` (the weights' ramp; the variance
-            calibration's starts at ``min_calibrated``).
+        start : int, numpy.ndarray or None
+            Scored origins where the ramp starts (one, or one per grid horizon); None: ``min_scored`` (the
+            weights' ramp; the variance calibration's starts at ``min_calibrated`` from
+            :data:`CALIBRATION_HORIZON_S` on, in proportion to the horizon below it, not before ``min_scored``).
 
         Returns
         -------
@@ -298,7 +308,7 @@ class ForecastBlend:
             # the blend's mean squared error over the filter's claimed variance, the noise's share removed
             z = (self._squared_error(self.z_moments, a, b) - noise * self.z_noise) / n
             scale = np.where(blend - noise > NOISE_SHARE * blend, np.clip(z, *SCALE_LIMITS), 1.0)
-        return a, b, scale ** self.ramp(self.min_calibrated)
+        return a, b, scale ** self.ramp(self._calibration_start)
 
     def apply(self, t: float, horizons: ArrayLike, roll: np.ndarray, roll_var: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray]:
