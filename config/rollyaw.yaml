@@ -283,7 +283,8 @@
     # the last 16 s, refitted every 10 s on the last 900 s), by the least-squares weights of both forecasts
     # scored against the IMU at 1-30 s (summing below 1 where neither knows much: towards the mean roll),
     # forgotten over forecast_blend_window s, [0.0, 7200.0], after 60 scored forecasts; the forecast variance
-    # is calibrated on the same scores after 120. 0: the filter's forecast alone.
+    # is calibrated on the same scores after 120 (below 5 s ahead after 120 x h / 5, not before 60).
+    # 0: the filter's forecast alone.
     forecast_blend_window: 600.0
 
     # Guidance to the master (IMO MSC.1/Circ.1228; docs/node.md, Guidance): the polar table of the current
