@@ -187,3 +187,35 @@ def test_a_shadow_that_fails_to_forecast_is_dropped_and_the_filter_in_use_publis
     assert any('failed: FloatingPointError: a broken shadow' in n for n in notes)
     assert any('non-finite forecast' in n for n in notes)
     assert np.isfinite(rows).all() and len(out) > 300
+
+
+def test_under_the_group_filter_the_data_driven_filter_takes_the_spectral_parameters_and_their_changes(vessel):
+    """`filter_model: group` selects the vessel-model filter; the data-driven filter is spectral whatever it says.
+    It is built with the node's spectral parameters (until stop 35 with the built-in defaults), and a runtime change
+    of one reaches it with its state kept (until stop 35 the group configuration was handed to it, which it refused:
+    the filter was rebuilt from its prior and a recovery counted while the log said it kept its state).
+    """
+    rng = np.random.default_rng(8)
+    events = [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
+                                     1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(1500)]
+    seen = {}
+
+    def look(t, core):
+        est = core.runner.estimator
+        if est is None or t < 100.0 or 'after' in seen:
+            return
+        assert core.runner.measured and est.kind == 'spectral'
+        if 'before' not in seen:
+            seen['before'] = (est, est.filter.config)
+            core.apply(t, {'roll_sigma': 0.03})
+        else:
+            seen['after'] = (est, est.filter.config)
+
+    values = dict(defaults(), filter_model='group', components=3, roll_sigma=0.02, gate_probability=0.99)
+    rep = Replay(values, vessel, on_tick=look)
+    rep.run(events, [5.0])
+    rep.close()
+    (est0, cfg0), (est1, cfg1) = seen['before'], seen['after']
+    assert (cfg0.components, cfg0.roll_sigma, cfg0.gate_probability) == (3, 0.02, 0.99)
+    assert est1 is est0 and cfg1.roll_sigma == 0.03 and cfg1.components == 3
+    assert rep.core.counters.recoveries == 0

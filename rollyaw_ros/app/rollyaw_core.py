@@ -178,6 +178,7 @@ class RollYawCore:
         self.cache = ResponseCache(vessel, case, threshold)
         self.runner = FilterRunner(self.counters, (vessel, case, threshold), P.filter_config(values),
                                    kind=values['filter_model'])
+        self._reconfigure_filters(values)   # both kinds: the data-driven filter is spectral under any filter_model
         self.sea = SeaFlow(vessel, self.values, self._worker)
         self.guidance = GuidanceFlow(self.values, self._worker)
         self.parametric = ParametricWatch(values['parametric_roll_threshold'])
@@ -958,11 +959,11 @@ class RollYawCore:
             self._apply_model(t)
         self._configure_sea(sea_changed, t)
         if 'filter_model' in changed and self.runner.kind != p['filter_model']:
-            self.runner.reconfigure(P.filter_config(p))
+            self._reconfigure_filters(p)
             self.runner.set_kind(t, p['filter_model'])
             self._log('info', f"filter_model {p['filter_model']}: the filter restarts from its prior")
         elif changed & set(P.FILTER_FIELDS):
-            self.runner.reconfigure(P.filter_config(p))
+            self._reconfigure_filters(p)
             self._log('info', 'filter noise/gate settings changed; the filter keeps its state')
         if changed & {'forecast_horizon', 'forecast_step'}:
             self._configure_forecast()
@@ -1041,6 +1042,13 @@ class RollYawCore:
         if self.calibration is not None:
             self._emit('calibration', self.calibration.row(active=False)[None])
         self.calibration, self.calibration_note = None, 'reset: a new vessel file'
+
+    def _reconfigure_filters(self, values):
+        """Both filter kinds' configurations from ``values``: the kind in use and the spectral one, which the
+        data-driven filter and the model arbiter's shadow run whatever ``filter_model`` says.
+        """
+        for kind in ('spectral', 'group'):
+            self.runner.reconfigure(P.filter_config(values, kind))
 
     def _apply_model(self, t):
         p = self.values

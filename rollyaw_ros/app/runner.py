@@ -247,9 +247,10 @@ class FilterRunner:
                 self._rebuild(now)
 
     def reconfigure(self, config: SpectralFilterConfig | GroupFilterConfig) -> None:
-        """New settings of one filter kind (``config.kind``): applied now if that filter runs (state kept).
+        """New settings of one filter kind (``config.kind``): applied now if a filter of that kind runs (state kept).
 
-        Else kept for when it runs (:meth:`set_kind`).
+        Else kept for when it runs (:meth:`set_kind`; the data-driven filter and :meth:`spectral_estimator` are
+        spectral whatever the runner's kind).
 
         Parameters
         ----------
@@ -257,7 +258,7 @@ class FilterRunner:
             The configuration.
         """
         self.configs[config.kind] = config
-        if self.estimator is not None and config.kind == self.kind:
+        if self.estimator is not None and config.kind == self.estimator.kind:
             self._guard(lambda: self.estimator.reconfigure(config), self.estimator.t, 'reconfigure')
 
     def measure(self, now: float, roll: float, yaw: float) -> bool | None:
