@@ -113,8 +113,9 @@
     reset_after: 50
 
     # ---------------------------------------------------------------- filter: process noise
-    # Noise density (square root of the power spectral density) of the white noise on roll acceleration
-    # (what the model misses: wave irregularity, wind, non-linear damping). rad/s^1.5, [0.0, 10.0];
+    # Group filter only (filter_model: group; the spectral filter ignores the next three and
+    # heading_time_constant). Noise density (square root of the power spectral density) of the white noise
+    # on roll acceleration (what the model misses: wave irregularity, wind, non-linear damping). rad/s^1.5, [0.0, 10.0];
     # 0.001 is a PSD of 1.0e-06 rad^2/s^3.
     roll_accel_noise: 0.001
 
@@ -138,7 +139,7 @@
     # diagnostic). Dimensionless, [0.5, 1.0]; 1.0 disables the gate.
     gate_probability: 0.999
 
-    # Low-pass time constant that defines the mean heading; the yaw in rollyaw/forecast is the yaw about
+    # Group filter only. Low-pass time constant that defines the mean heading; the yaw in rollyaw/forecast is the yaw about
     # this mean, the yaw in rollyaw/state the full heading. s, [1.0, 36000.0].
     heading_time_constant: 120.0
 

@@ -139,19 +139,22 @@ SPECS = (
          'covariance is inflated', 1, 1000),
     Spec('reset_after', int(_F.reset_after), '-', 'Spectral filter: gated IMU updates in a row that reset the '
          'filter to its prior, the last resort', 1, 1_000_000),
-    Spec('roll_accel_noise', _noise(_G.roll_accel_psd), 'rad/s^1.5', 'Process noise: density of the unmodelled '
-         'roll acceleration (square root of its PSD in rad^2/s^3)', 0.0, 10.0),
-    Spec('yaw_accel_noise', _noise(_G.yaw_accel_psd), 'rad/s^1.5', 'Process noise: density of the unmodelled '
-         'yaw acceleration (square root of its PSD in rad^2/s^3)', 0.0, 10.0),
-    Spec('wave_noise', _noise(_G.wave_psd), 'm/s^0.5', 'Process noise: density of the wave-state random walk '
-         '(square root of its PSD in m^2/s)', 0.0, 10.0),
+    Spec('roll_accel_noise', _noise(_G.roll_accel_psd), 'rad/s^1.5', 'Group filter (filter_model group '
+         'only): process noise, density of the unmodelled roll acceleration (square root of its PSD in '
+         'rad^2/s^3)', 0.0, 10.0),
+    Spec('yaw_accel_noise', _noise(_G.yaw_accel_psd), 'rad/s^1.5', 'Group filter (filter_model group '
+         'only): process noise, density of the unmodelled yaw acceleration (square root of its PSD in '
+         'rad^2/s^3)', 0.0, 10.0),
+    Spec('wave_noise', _noise(_G.wave_psd), 'm/s^0.5', 'Group filter (filter_model group only): density of '
+         'the wave-state random walk (square root of its PSD in m^2/s)', 0.0, 10.0),
     Spec('roll_sigma', _F.roll_sigma, 'rad', 'Measurement noise: standard deviation of IMU roll', 1e-4, 1.0),
     Spec('yaw_sigma', _F.yaw_sigma, 'rad', 'Measurement noise: standard deviation of IMU heading', 1e-4, 1.0),
     Spec('gate_probability', _F.gate_probability, '-', 'Chi-square gate on IMU updates: an update whose '
          'normalized innovation squared exceeds the chi2 quantile of this probability is rejected (1: no '
          'gate)', 0.5, 1.0),
-    Spec('heading_time_constant', _G.heading_time_constant, 's', 'Low-pass time constant that defines the '
-         'mean heading; yaw is reported about it in the forecast', 1.0, 36000.0),
+    Spec('heading_time_constant', _G.heading_time_constant, 's', 'Group filter (filter_model group only): '
+         'low-pass time constant that defines the mean heading; yaw is reported about it in the forecast',
+         1.0, 36000.0),
     Spec('resonance_band', 0.1, '-', 'Resonance WARN when |omega/wn - 1| is below this', 0.0, 1.0),
     Spec('roll_warning_angle', 0.2618, 'rad', 'Resonance WARN when the predicted roll amplitude '
          '|Z4c| D exceeds this (0.2618 rad = 15 deg)', 0.0, math.pi),
