@@ -80,4 +80,12 @@ def test_the_core_calibrates_to_a_gm_the_vessel_file_does_not_have(vessel):
     status = dict(core.statuses(480.0))
     assert status['stability'].level == 1                                                 # still a WARN
     assert dict(status['model'].values)['model_gm_m'] == pytest.approx(core.calibration.gm_m)
+    # turned off at runtime: the held calibration goes (until stop 35 it stayed in use), its row marked inactive
+    core.drain()
+    core.apply(480.0, {'self_calibration': False})
+    assert core.calibration is None and core.calibration_note == 'dropped: self_calibration is off'
+    assert [o for o in core.drain() if o.topic == 'calibration']
+    core.tick(480.2)
+    assert core.estimator.filter.vessel.gm == pytest.approx(vessel.gm)                  # the file's model again
+    assert dict(dict(core.statuses(480.2))['model'].values)['model_gm_m'] == pytest.approx(vessel.gm)
     rep.close()

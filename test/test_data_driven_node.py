@@ -219,3 +219,27 @@ def test_under_the_group_filter_the_data_driven_filter_takes_the_spectral_parame
     assert (cfg0.components, cfg0.roll_sigma, cfg0.gate_probability) == (3, 0.02, 0.99)
     assert est1 is est0 and cfg1.roll_sigma == 0.03 and cfg1.components == 3
     assert rep.core.counters.recoveries == 0
+
+
+def test_motion_model_turned_off_at_runtime_stops_the_data_driven_filter(vessel):
+    """`motion_model: off` (docs: nothing is published before a sea state): turned off while the data-driven filter
+    runs, the filter stops at once and stays stopped (until stop 35 it kept publishing).
+    """
+    rng = np.random.default_rng(8)
+    events = [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
+                                     1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(1500)]
+    seen = []
+
+    def look(t, core):
+        if t >= 100.0 and not seen:
+            assert core.runner.measured and core.runner.estimator is not None
+            core.apply(t, {'motion_model': 'off'})
+            seen.append(t)
+        elif seen:
+            seen.append(core.runner.estimator)
+
+    rep = Replay(dict(defaults()), vessel, on_tick=look)
+    rep.run(events, [5.0])
+    rep.close()
+    assert len(seen) > 100 and all(e is None for e in seen[1:])
+    assert rep.core.motion is None and not rep.core.runner.measured

@@ -165,3 +165,29 @@ def test_cli_formats_plot_and_refusals(tmp_path):
             (('--hs', '6', '--tp', '11', '--wave-direction', '0', '--present', '5'), 'SPEED_KN,COURSE_DEG')):
         status, out, err = run_cli('polar', *argv)
         assert status == 2 and needle in err and err.count('\n') == 1, (argv, err)
+
+
+def test_the_nodes_guidance_table_follows_its_parameters_at_runtime(vessel):
+    """GuidanceFlow (the node's guidance table): a change of a parameter the table is computed with
+    (guidance_max_speed here) gives a new table at the next update, without waiting for guidance_period or a new
+    sea (until stop 35 the old table stayed until the sea or the model changed).
+    """
+    from rollyaw_ros.app.guidance_flow import TABLE_PARAMETERS, GuidanceFlow
+    from rollyaw_ros.app.parameters import defaults
+    from rollyaw_ros.app.workers import WORKERS
+    from rollyaw_ros.core.seastate import SpectralSea
+    p = dict(defaults(), guidance_max_speed=4.0, guidance_speed_step=2.0, guidance_angle_step=math.radians(45.0))
+    flow = GuidanceFlow(p, WORKERS['inline'])
+    sea = SpectralSea(2.0, 9.0, 3.3)
+    for t in (0.0, 0.1):
+        flow.update(t, sea, vessel)
+    assert flow.table is not None
+    first = max(flow.table.columns['speed_kn'])
+    p['guidance_max_speed'] = 8.0
+    flow.update(0.2, sea, vessel)
+    assert max(flow.table.columns['speed_kn']) == first          # the same sea: no new table by itself
+    assert 'guidance_max_speed' in TABLE_PARAMETERS
+    flow.invalidate()
+    for t in (0.3, 0.4):
+        flow.update(t, sea, vessel)
+    assert max(flow.table.columns['speed_kn']) > first

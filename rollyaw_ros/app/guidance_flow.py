@@ -61,6 +61,10 @@ def angle_grid(p: Mapping[str, Any]) -> np.ndarray:
     return np.round(np.arange(0.0, 360.0 - 0.5 * step, step), 6)
 
 
+TABLE_PARAMETERS = frozenset({'guidance_max_speed', 'guidance_speed_step', 'guidance_angle_step',
+                              'exceedance_duration', 'roll_limit_angle'})   # what a table is computed with
+
+
 def _table(vessel, sea, p, checkpoint):
     return polar_table(vessel, sea, 0.0, speed_grid(p), angle_grid(p), duration=p['exceedance_duration'],
                        roll_limit_deg=math.degrees(p['roll_limit_angle']), progress=checkpoint)
@@ -122,6 +126,13 @@ class GuidanceFlow:
             self._requested, self._next = key, t + p['guidance_period']
             self._worker.submit(key, _table, vessel, sea, dict(p), self._worker.checkpoint)   # stops at shutdown
         return new is not None
+
+    def invalidate(self) -> None:
+        """Compute a new table at the next update: a parameter of :data:`TABLE_PARAMETERS` changed.
+
+        Without waiting for ``guidance_period``; the old table is published until the new one is there.
+        """
+        self._requested, self._next = None, -math.inf
 
     def rows(self, wave_direction_deg: float) -> np.ndarray:
         """The table as a float64 array (cells x :data:`GUIDANCE_FIELDS`), with the compass course of each cell.

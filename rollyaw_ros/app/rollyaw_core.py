@@ -41,7 +41,7 @@ from ..estimation.motion_filter import rao_frequency
 from . import parameters as P
 from . import reports
 from . import status as st
-from .guidance_flow import GuidanceFlow
+from .guidance_flow import TABLE_PARAMETERS, GuidanceFlow
 from .inputs import (
     INPUTS,
     InputClock,
@@ -970,6 +970,16 @@ class RollYawCore:
         if changed & {'motion_model', 'motion_window', 'motion_min_window', 'motion_period', 'motion_arbiter_window',
                       'motion_arbiter_margin'}:
             self._new_motion_tracker()
+            if p['motion_model'] != 'auto' and self.runner.stop_measured():
+                self._log('info', 'motion_model off: the data-driven filter stops; nothing is published before a '
+                          'sea state')
+        if changed & TABLE_PARAMETERS:
+            self.guidance.invalidate()
+        if changed & {'self_calibration', 'calibration_max_change'} and self.calibration is not None:
+            held = abs(self.calibration.gm_factor - 1.0)
+            if not p['self_calibration'] or held > p['calibration_max_change']:
+                self._drop_calibration(t, 'self_calibration is off' if not p['self_calibration'] else
+                                       f"the held change {held:.3g} is beyond calibration_max_change")
         if 'forecast_blend_window' in changed:
             self._new_blend()
         elif 'roll_sigma' in changed and self.blend is not None:
@@ -1033,6 +1043,16 @@ class RollYawCore:
         self.calibration, self.calibration_note = new, 'applied'
         self._log('info', f'self-calibration: {new.describe()}')
         self._emit('calibration', new.row()[None], t=new.t_s)
+        self._apply_model(t)
+        result = self.sea.set_model_vessel(self.model, t)
+        if result is not None:
+            self._use_result(t, result)
+
+    def _drop_calibration(self, t, why):
+        """Back to the vessel file's model from a held self-calibration (a parameter no longer allows it)."""
+        self._reset_calibration()
+        self.calibration_note = f'dropped: {why}'
+        self._log('info', f'self-calibration dropped ({why}): the vessel file\'s model again')
         self._apply_model(t)
         result = self.sea.set_model_vessel(self.model, t)
         if result is not None:

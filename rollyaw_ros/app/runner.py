@@ -140,6 +140,19 @@ class FilterRunner:
         else:
             self._guard_build(now)
 
+    def stop_measured(self) -> bool:
+        """Stop the data-driven filter (``motion_model`` turned off): no filter until a sea state is told.
+
+        Returns
+        -------
+        bool
+            True when one was running.
+        """
+        if self.estimator is None or not self.measured:
+            return False
+        self.estimator, self.sea, self.omega, self.measured, self._pending = None, None, None, False, {}
+        return True
+
     def _guard_build(self, now):
         self.estimator = self.spectral_estimator(None, self.sea, now)
 
