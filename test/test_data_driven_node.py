@@ -243,3 +243,30 @@ def test_motion_model_turned_off_at_runtime_stops_the_data_driven_filter(vessel)
     rep.close()
     assert len(seen) > 100 and all(e is None for e in seen[1:])
     assert rep.core.motion is None and not rep.core.runner.measured
+
+
+def test_a_filter_parameter_changed_at_runtime_reaches_the_arbiters_shadow(vessel):
+    """The model arbiter's shadow (a spectral filter beside the model in use) takes a runtime change of a spectral
+    parameter with its state and scores kept, as the filter in use does (until stop 35 only a new shadow did).
+    """
+    ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
+    tr = _record(ship, 1.0, 420.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
+                  quiescence_period=0.0)
+    seen = {}
+
+    def look(t, core):
+        arb = core.arbiter
+        if arb is None or arb.shadow is None or 'after' in seen:
+            return
+        if 'before' not in seen:
+            seen['before'] = arb.shadow
+            core.apply(t, {'roll_sigma': 0.02})
+        else:
+            seen['after'] = (arb.shadow, arb.shadow.filter.config.roll_sigma)
+
+    rep = Replay(values, vessel, on_tick=look)
+    rep.run(_imu_events(tr), [5.0])
+    rep.close()
+    shadow, sigma = seen['after']
+    assert shadow is seen['before'] and sigma == 0.02

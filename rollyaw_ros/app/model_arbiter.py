@@ -135,6 +135,21 @@ class ModelArbiter:
         except Exception as exc:  # noqa: BLE001
             self._failed(exc)
 
+    def reconfigure(self, config: object) -> None:
+        """New settings of the shadow's (spectral) filter, state and scores kept; a refusal drops the shadow.
+
+        Parameters
+        ----------
+        config : SpectralFilterConfig
+            The configuration (``app.parameters.filter_config(values, 'spectral')``).
+        """
+        if self.shadow is None:
+            return
+        try:
+            self.shadow.reconfigure(config)
+        except Exception as exc:  # noqa: BLE001 - a failed shadow is dropped, the filter in use runs on
+            self._failed(exc)
+
     def stop(self, why: str) -> None:
         """No shadow (``why`` kept as the note).
 

@@ -1069,6 +1069,9 @@ class RollYawCore:
         """
         for kind in ('spectral', 'group'):
             self.runner.reconfigure(P.filter_config(values, kind))
+        arbiter = getattr(self, 'arbiter', None)       # None before the first motion tracker
+        if arbiter is not None:
+            arbiter.reconfigure(P.filter_config(values, 'spectral'))
 
     def _apply_model(self, t):
         p = self.values
