@@ -8,6 +8,7 @@ import re
 
 import numpy as np
 import pytest
+from test_support import slow_roll_imu_events
 
 from rollyaw_ros.app.parameters import defaults
 from rollyaw_ros.app.replay import Replay
@@ -195,9 +196,7 @@ def test_under_the_group_filter_the_data_driven_filter_takes_the_spectral_parame
     of one reaches it with its state kept (until stop 35 the group configuration was handed to it, which it refused:
     the filter was rebuilt from its prior and a recovery counted while the log said it kept its state).
     """
-    rng = np.random.default_rng(8)
-    events = [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
-                                     1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(1500)]
+    events = slow_roll_imu_events()
     seen = {}
 
     def look(t, core):
@@ -225,9 +224,7 @@ def test_motion_model_turned_off_at_runtime_stops_the_data_driven_filter(vessel)
     """`motion_model: off` (docs: nothing is published before a sea state): turned off while the data-driven filter
     runs, the filter stops at once and stays stopped (until stop 35 it kept publishing).
     """
-    rng = np.random.default_rng(8)
-    events = [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
-                                     1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(1500)]
+    events = slow_roll_imu_events()
     seen = []
 
     def look(t, core):

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from test_support import slow_roll_imu_events
 
 from rollyaw_ros.estimation.estimate_calibration import KAPPA_MAX, EstimateCalibration, heading_hold_ratio
 
@@ -185,10 +186,7 @@ def test_heading_hold_weight_as_a_node_parameter_changes_the_published_heading_v
     """
     from rollyaw_ros.app.parameters import defaults
     from rollyaw_ros.app.replay import Replay
-    from rollyaw_ros.io.recording import Event
-    rng = np.random.default_rng(8)
-    events = [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
-                                     1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(1500)]
+    events = slow_roll_imu_events()
     seen = {}
 
     def look(t, core):

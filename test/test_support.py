@@ -39,3 +39,15 @@ def run_cli(*argv):
         except SystemExit as exc:
             status = exc.code
     return status, out.getvalue(), err.getvalue()
+
+
+def slow_roll_imu_events(count=1500, seed=8):
+    """IMU events every 0.1 s with no sea state: a 0.05 rad roll at 0.7 rad/s and a 1 rad heading, 0.008 rad noise
+    on both (the data-driven filter starts on them within a minute).
+    """
+    import math
+
+    from rollyaw_ros.io.recording import Event
+    rng = np.random.default_rng(seed)
+    return [Event(0.1 * k, 'imu', (0.05 * math.sin(0.7 * 0.1 * k) + 0.008 * rng.standard_normal(),
+                                   1.0 + 0.008 * rng.standard_normal(), math.nan), None) for k in range(count)]
