@@ -1043,16 +1043,17 @@ class RollYawCore:
         self.calibration, self.calibration_note = new, 'applied'
         self._log('info', f'self-calibration: {new.describe()}')
         self._emit('calibration', new.row()[None], t=new.t_s)
-        self._apply_model(t)
-        result = self.sea.set_model_vessel(self.model, t)
-        if result is not None:
-            self._use_result(t, result)
+        self._use_model_vessel(t)
 
     def _drop_calibration(self, t, why):
         """Back to the vessel file's model from a held self-calibration (a parameter no longer allows it)."""
         self._reset_calibration()
         self.calibration_note = f'dropped: {why}'
         self._log('info', f'self-calibration dropped ({why}): the vessel file\'s model again')
+        self._use_model_vessel(t)
+
+    def _use_model_vessel(self, t):
+        """The model vessel (the file's, or its self-calibration) applied to the filter and the sea state in use."""
         self._apply_model(t)
         result = self.sea.set_model_vessel(self.model, t)
         if result is not None:
