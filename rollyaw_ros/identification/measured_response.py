@@ -34,6 +34,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..core.autoregression import burg
 from ..core.errors import InputError
 from ..core.seastate import MeasuredResponse
 
@@ -44,41 +45,6 @@ OMEGA_HI = 3.0             # rad/s
 POINTS = 600
 MIN_ROLL_STD = 1e-4        # rad: below this the roll has no variance to place components on
 NOISE_BAND = 0.7           # the noise floor is read above this fraction of the Nyquist frequency
-
-
-def burg(x: ArrayLike, order: int) -> tuple[np.ndarray, float]:
-    """Burg's autoregressive model (a, e) of the zero-mean series ``x``.
-
-    a (order + 1,), a[0] = 1, with x_n + sum a_k x_(n-k) = e_n, and the innovation variance e.
-
-    Parameters
-    ----------
-    x : array_like
-        The zero-mean series, shape (n,), any unit.
-    order : int
-        The model order (fewer when the series is shorter).
-
-    Returns
-    -------
-    a : numpy.ndarray
-        The AR coefficients, shape (order + 1,), a[0] = 1, dimensionless.
-    e : float
-        The innovation variance, units of x^2.
-    """
-    x = np.asarray(x, dtype=float)
-    f, b = x[1:].copy(), x[:-1].copy()
-    a = np.array([1.0])
-    e = float(x @ x) / x.size
-    for _ in range(int(order)):
-        den = f @ f + b @ b
-        k = -2.0 * (f @ b) / den if den > 0 else 0.0
-        ext = np.concatenate([a, [0.0]])
-        a = ext + k * ext[::-1]
-        e *= 1.0 - k * k
-        f, b = (f + k * b)[1:], (b + k * f)[:-1]
-        if f.size == 0:
-            break
-    return a, e
 
 
 def ar_density(a: np.ndarray, e: float, dt: float, omega: ArrayLike) -> np.ndarray:
