@@ -71,7 +71,8 @@ def test_least_squares_weights_and_calibrated_variance_against_the_closed_form()
         return e[0], e[1]
 
     drive(blend, pred, errors, claimed=4.0, until=6000)
-    a, b, scale = blend.weights()
+    a, b, c, scale = blend.weights()
+    assert not c.any()                                       # no iterated AR: its forecast repeats L
     # y, F = y + eF, L = y + eL, var y = A^2 / 2: the normal equations of min E[(y - a F - b L)^2]
     v = AMPLITUDE ** 2 / 2
     want_a, want_b = np.linalg.solve([[v + 4.0, v + 1.0], [v + 1.0, v + 2.0]], [v, v])     # 0.18, 0.54
@@ -94,6 +95,52 @@ def test_least_squares_weights_and_calibrated_variance_against_the_closed_form()
     assert roll == pytest.approx([a30 + 3 * b30, (a30 + 1) / 2 + 3 * b30 / 2, 1.0, 1.0])
     assert var == pytest.approx([4 * s30, 4 * (s30 + 1) / 2, 4.0, 4.0])
     assert f"x {a[4]:.2f} + the linear predictor's x {b[4]:.2f}" in blend.summary()
+
+
+class KnownPair(KnownPredictor):
+    """A predictor with a direct and an iterated forecast, both set by the test (``next``, ``next_iterated``)."""
+
+    def forecasts(self, t, horizons):
+        both = np.full((2, np.size(horizons)), np.nan)
+        if self.next is not None:
+            both[0], both[1] = self.next, self.next_iterated
+        return both
+
+
+def test_three_forecasts_weighted_by_their_normal_equations():
+    """The filter's F, the direct predictor's L and the iterated AR's I with correlated errors of known covariance:
+    the weights are the solution of min E[(y - a F - b L - c I)^2] (all three inside [0, 1]), the published mean
+    is the weighted one, and an iterated forecast that only repeats L takes no weight.
+    """
+    rng = np.random.default_rng(21)
+    cov = np.array([[4.0, 1.0, 0.5], [1.0, 2.0, 1.2], [0.5, 1.2, 1.5]])
+    chol = np.linalg.cholesky(cov)
+    pred = KnownPair(truth)
+    blend = ForecastBlend(0.0, memory_s=1e6, min_scored=50, predictor=pred)
+    for k in range(6000):
+        t = float(k)
+        pred.add(t, 0.0)
+        blend.add(t, 0.0)
+        e = chol @ rng.standard_normal((3, blend.grid.size))
+        target = truth(t + blend.grid)
+        pred.next, pred.next_iterated = target + e[1], target + e[2]
+        blend.keep(t, target + e[0], np.full(blend.grid.size, 4.0))
+    a, b, c, _ = blend.weights()
+    v = AMPLITUDE ** 2 / 2
+    want = np.linalg.solve(v + cov, np.full(3, v))                # E[F F] = v + cov, E[F y] = v
+    assert (want > 0).all() and want.sum() < 1
+    for got, w in zip((a, b, c), want):
+        assert got == pytest.approx(np.full(got.size, w), abs=0.04)
+    pred.next, pred.next_iterated = np.array([3.0]), np.array([5.0])
+    roll, _ = blend.apply(6000.0, [5.0], np.array([1.0]), np.array([4.0]))
+    i5 = list(blend.grid).index(5.0)
+    assert roll[0] == pytest.approx(a[i5] * 1.0 + b[i5] * 3.0 + c[i5] * 5.0)
+    assert 'iterated AR' in blend.summary()
+    # the same scores with I = L exactly: the earlier subset (F, L) wins the tie, I gets nothing
+    m = blend.moments.copy()
+    m[6], m[7], m[8], m[9] = m[1], m[2], m[1], m[4]              # bb = ll, fb = fl, lb = ll, by = ly
+    a2, b2, c2 = ForecastBlend._least_squares(m)
+    assert not c2.any() and (b2 > 0).all()
 
 
 def test_the_filter_alone_until_scored_then_a_ramp_without_jumps():
@@ -142,7 +189,7 @@ def test_short_horizons_calibrate_their_variance_with_the_weights_and_long_ones_
         pred.next = target + rng.standard_normal(blend.grid.size)
         blend.keep(t, target + rng.standard_normal(blend.grid.size), np.full(blend.grid.size, 4.0))
         n = blend.scored
-        scale = blend.weights()[2]
+        scale = blend.weights()[3]
         for i in (i1, i3, i5):
             seen.setdefault((i, 'first'), None)
             if scale[i] != 1.0 and seen[(i, 'first')] is None:
@@ -152,7 +199,7 @@ def test_short_horizons_calibrate_their_variance_with_the_weights_and_long_ones_
     assert seen[(i1, 'first')] == 21 and seen[(i3, 'first')] == 49 and seen[(i5, 'first')] == 81
     # the blend of two independent unit-variance errors has about 0.5 of error variance against the claimed 4:
     # a factor 0.125, held at the calibration's lower bound
-    assert blend.weights()[2][i1] == SCALE_LIMITS[0]
+    assert blend.weights()[3][i1] == SCALE_LIMITS[0]
 
 
 def test_each_horizon_is_scored_as_soon_as_its_target_is_measured():
@@ -218,8 +265,8 @@ def test_a_perfect_filter_keeps_its_forecast():
     blend = ForecastBlend(0.0, memory_s=600.0, min_scored=50, predictor=pred)
     drive(blend, pred, lambda k: (1e-3 * rng.standard_normal(blend.grid.size), rng.standard_normal(blend.grid.size)),
           claimed=1e-6, until=800)
-    a, b, _ = blend.weights()
-    assert b.max() < 0.01 and a.min() > 0.99
+    a, b, c, _ = blend.weights()
+    assert b.max() < 0.01 and c.max() < 0.01 and a.min() > 0.99
 
 
 def test_with_the_online_predictor_a_useless_filter_is_replaced_and_the_band_calibrated():
@@ -243,8 +290,8 @@ def test_with_the_online_predictor_a_useless_filter_is_replaced_and_the_band_cal
             errs.append(roll[0] - y[k + 5])
             hits.append(abs(roll[0] - y[k + 5]) <= 2 * math.sqrt(var[0]))
             lin_errs.append(blend.predictor.forecast(t, [5.0])[0] - y[k + 5])
-    a, b, _ = blend.weights()
-    assert b[4] > 0.8
+    a, b, c, _ = blend.weights()
+    assert b[4] + c[4] > 0.8                                            # the direct and the iterated AR
     rms, lin = math.sqrt(np.mean(np.square(errs))), math.sqrt(np.mean(np.square(lin_errs)))
     assert rms < 1.02 * lin and rms < 0.75 * math.sqrt(var_y)          # the filter: 1.0
     assert 0.90 <= np.mean(hits) <= 0.98, np.mean(hits)
@@ -395,8 +442,8 @@ def test_any_timing_keeps_the_bookkeeping_bounded_and_the_weights_in_range(base,
             kept += 1
         assert blend.scored.max() <= kept
         assert len(blend.pending) <= blend.pending.maxlen
-    a, b, scale = blend.weights()
-    assert ((0.0 <= a) & (a <= 1.0) & (0.0 <= b) & (b <= 1.0)).all()
+    a, b, c, scale = blend.weights()
+    assert ((0.0 <= a) & (a <= 1.0) & (0.0 <= b) & (b <= 1.0) & (0.0 <= c) & (c <= 1.0)).all()
     assert ((scale >= SCALE_LIMITS[0] - 1e-12) & (scale <= SCALE_LIMITS[1] + 1e-12)).all()
     roll, var = blend.apply(t, [1.0, 5.0, 30.0, 40.0], np.full(4, 0.2), np.full(4, 0.01))
     assert np.isfinite(roll).all() and (var > 0).all()

@@ -10,6 +10,7 @@ from scipy.signal import lfilter
 from test_blp import A1, A2, SIG, ar2_autocovariance
 
 from rollyaw_ros.analysis.blp import wiener_coefficients
+from rollyaw_ros.core.autoregression import burg, iterated_coefficients
 from rollyaw_ros.estimation.linear_predictor import OnlinePredictor
 
 
@@ -168,3 +169,63 @@ def test_the_forecast_starts_from_the_newest_sample():
     centre = t[k] - 0.5 * dt
     want = np.interp((t[k] + h - centre) / pred.step, np.arange(pred.steps + 1), x @ pred.coef) + pred.mean
     assert pred.forecast(t[k], [h])[0] == pytest.approx(want, abs=1e-12)
+
+
+def test_burg_recovers_an_autoregression_and_its_iteration_is_the_recursion():
+    """Burg's estimate of a long noise-free AR(2) record is its coefficients (to the sampling error), a stable
+    model on any record; the iterated coefficients reproduce the recursion x[t+k] = sum a_i x[t+k-i] step by step.
+    """
+    rng = np.random.default_rng(3)
+    y = lfilter([1.0], [1.0, -A1, -A2], rng.standard_normal(20500))[500:]
+    full, _ = burg(y - y.mean(), 4)
+    a = -full[1:]                                           # x[t] = sum a_i x[t - i]
+    assert a[:2] == pytest.approx([A1, A2], abs=0.02) and np.abs(a[2:]).max() < 0.02
+    assert not burg(np.zeros(50), 6)[0][1:].any()          # a constant record: the mean is the forecast
+    coef = iterated_coefficients(full, 12)
+    x = list(rng.standard_normal(4))                        # oldest first
+    for _ in range(12):
+        x.append(float(np.dot(a, x[:-5:-1])))
+    newest_first = np.array(x[3::-1])
+    assert newest_first @ coef == pytest.approx(x[3:], abs=1e-12)
+
+
+def test_the_iterated_forecast_comes_from_the_same_regressors():
+    """``forecasts``: the direct fit's forecast (``forecast``) and the iterated AR's, both from the newest
+    regressors; the iterated one is the Burg fit of the training window iterated, and close to the direct one on
+    an AR(2) in little noise (where both are the best predictor).
+    """
+    rng = np.random.default_rng(12)
+    n = 3000
+    y = lfilter([1.0], [1.0, -A1, -A2], rng.standard_normal(n + 500))[500:]
+    z = y + 0.05 * rng.standard_normal(n)
+    t = np.arange(n, dtype=float)
+    pred = OnlinePredictor()
+    feed(pred, t, z)
+    assert pred.fit()                                       # on the window as it is now
+    both = pred.forecasts(t[-1], [1.0, 5.0, 10.0])
+    assert both[0] == pytest.approx(pred.forecast(t[-1], [1.0, 5.0, 10.0]), abs=1e-15)
+    x = z[-pred.m:][::-1] - pred.mean
+    assert both[1] == pytest.approx(x @ pred.iterated[:, [1, 5, 10]] + pred.mean, abs=1e-12)
+    window = pred.blocks[-pred.window_blocks:]
+    assert pred.iterated == pytest.approx(iterated_coefficients(burg(window - window.mean(), pred.m)[0],
+                                                                pred.steps), abs=1e-12)
+    assert both[1] == pytest.approx(both[0], abs=0.15 * float(np.std(y)))
+
+
+def test_no_iterated_fit_on_a_window_with_holes():
+    """More than 5 % of the window's blocks empty (gaps longer than a second): no iterated AR, whose recursion
+    would run through the zero-filled holes; ``forecasts`` repeats the direct one.
+    """
+    rng = np.random.default_rng(4)
+    t = np.arange(2000, dtype=float)
+    keep = (t % 120) < 108                                  # 12 s missing every 120 s
+    z = np.sin(0.5 * t) + 0.1 * rng.standard_normal(t.size)
+    pred = OnlinePredictor()
+    feed(pred, t[keep], z[keep])
+    assert pred.ready and pred.iterated is None
+    both = pred.forecasts(t[keep][-1], [2.0])
+    assert np.isfinite(both).all() and both[1] == both[0]
+    pred.reset()
+    keep = (t % 200) < 198                                  # 2 s missing every 200 s: 1 % empty
+    feed(pred, t[keep], z[keep])
+    assert pred.iterated is not None

@@ -1,24 +1,29 @@
-"""The roll forecast the node publishes: the filter's, blended with the online linear predictor where it helps.
+"""The roll forecast the node publishes: the filter's, blended with the online linear predictor's where they help.
 
-Issues 23 and 26 (docs/kalman.md, "The forecast blend"). The Kalman filter's roll forecast (on the vessel model or
-the data-driven one) and :class:`~rollyaw_ros.estimation.linear_predictor.OnlinePredictor`'s (learnt from the
-roll alone) are both scored *prequentially*: every ``every_s`` the two forecasts over a grid of horizons are
-kept, and once the IMU has reached each target their errors against the measured roll (block means) update
-exponentially forgotten moments (time constant ``memory_s``). At each horizon h the published mean is
+Issues 23 and 26 (docs/kalman.md, "The forecast blend"). The Kalman filter's roll forecast F (on the vessel model
+or the data-driven one) and the two forecasts of
+:class:`~rollyaw_ros.estimation.linear_predictor.OnlinePredictor` (learnt from the roll alone: the direct
+regression L and the iterated Burg AR I) are scored *prequentially*: every ``every_s`` the three forecasts over a
+grid of horizons are kept, and once the IMU has reached each target their errors against the measured roll
+(block means) update exponentially forgotten moments (time constant ``memory_s``). At each horizon h the
+published mean is
 
-    mu + a (F - mu) + b (L - mu),   (a, b) = argmin E[(y - mu - a (F - mu) - b (L - mu))^2], each in [0, 1]
+    mu + a (F - mu) + b (L - mu) + c (I - mu),   (a, b, c) = argmin E[(y - mu - a (F - mu) - ...)^2], each in [0, 1]
 
-with mu the predictor's mean roll (the heel) and y the measured roll: the least-squares combination of the two
-forecasts (the IMU noise in y adds variance, no bias). Where both forecasts are good a + b is about 1 (the
-minimum-variance combination of two correlated forecasts); at long horizons, where neither knows much, a + b < 1
-shrinks the forecast towards the mean (the zero forecast about the heel) instead of doing worse than it.
-Each horizon is scored as soon as the IMU has passed its target (the 5 s horizon 25 s before the 30 s one).
-(a, b) are ramped in from (1, 0) between ``min_scored`` and twice as many scored origins, so the published forecast
-is the filter's until the evidence is there and moves to the blend without a jump. The variance at h is the
+with mu the predictor's mean roll (the heel) and y the measured roll: the least-squares combination of the
+forecasts (the IMU noise in y adds variance, no bias; the bounds by the best subset of forecasts).
+Where the forecasts are good a + b + c is about 1 (the minimum-variance combination of correlated forecasts);
+at long horizons, where none knows much, the sum falls below 1 and shrinks the forecast towards the mean (the
+zero forecast about the heel) instead of doing worse than it. The direct fit and the iterated AR differ where
+it matters: the iterated one learns faster in an irregular sea, the direct one keeps a regular wave's phase, and
+the filter knows the sea before either has learnt. Each horizon is scored as soon as the IMU has passed its
+target (the 5 s horizon 25 s before the 30 s one). The weights are ramped in from (1, 0, 0) between
+``min_scored`` and twice as many scored origins, so the published forecast is the filter's until the evidence is
+there and moves to the blend without a jump. The variance at h is the
 filter's own times the blend's scored mean squared error over the filter's claimed variance (the mean squared
 standardized error, the noise's share removed, so that the band's coverage, not only its mean width, is what the
 scores set): the filter's time variation kept, its level calibrated by what happened, ramped in between
-``min_calibrated`` and twice as many scored origins (a variance needs more scores than two weights: measured in
+``min_calibrated`` and twice as many scored origins (a variance needs more scores than the weights: measured in
 docs/kalman.md) from :data:`CALIBRATION_HORIZON_S` on, and below it from that many times h / 5 s but not before the
 weights (forecasts ``every_s`` apart have errors correlated over about their horizon: a 1 s horizon's scores are
 nearly independent).
@@ -44,10 +49,12 @@ SCALE_LIMITS = (0.25, 4.0)      # the variance calibration's bounds (dimensionle
 NOISE_SHARE = 0.25              # below this share of the error variance beyond the IMU noise: no calibration
 CALIBRATION_HORIZON_S = 5.0     # s: from this horizon on the variance calibration waits for min_calibrated scores
 SEA_CHANGE = 0.15               # a told sea whose frequency moves by more than this fraction restarts the blend
+MOMENTS = 10                    # the scores' moments: ff, ll, fl, fy, ly, yy, bb, fb, lb, by
+SUBSETS = ((0,), (1,), (2,), (0, 1), (0, 2), (1, 2), (0, 1, 2))   # the forecasts' subsets tried (f, l, i)
 
 
 class ForecastBlend:
-    """Prequential scores of the filter's and the linear predictor's roll forecasts, and their blend.
+    """Prequential scores of the filter's and the linear predictor's (direct, iterated) roll forecasts, and their blend.
 
     Parameters
     ----------
@@ -91,6 +98,7 @@ class ForecastBlend:
         self.every_s = float(every_s)
         self.grid = np.asarray(grid, dtype=float)
         self._grid = [float(g) for g in self.grid]      # the same, for the per-sample bookkeeping
+        self._taper_grid = np.append(self.grid, self.grid[-1] + TAPER_S)   # the grid and the taper's end
         self.predictor = predictor if predictor is not None else OnlinePredictor(horizon_s=float(self.grid[-1]))
         self.restarts = 0                   # by on_sea: the told sea moved by more than SEA_CHANGE
         self._restarted_to = None           # rad/s: the sea of the latest restart
@@ -101,16 +109,18 @@ class ForecastBlend:
         """Forget the scores and the predictor's samples."""
         self.predictor.reset()
         n = self.grid.size
-        # forgotten sums of the products ff, ll, fl, fy, ly, yy of the centred filter forecast f, predictor
-        # forecast l and measured roll y (rad^2), and the same over the filter's claimed variance (z: 1)
-        self.moments, self.z_moments = np.zeros((6, n)), np.zeros((6, n))
+        # forgotten sums of the products ff, ll, fl, fy, ly, yy, bb, fb, lb, by of the centred filter forecast f,
+        # direct predictor forecast l, iterated AR forecast b and measured roll y (rad^2), and the same over the
+        # filter's claimed variance (z: 1)
+        self.moments, self.z_moments = np.zeros((MOMENTS, n)), np.zeros((MOMENTS, n))
         self.z_noise = np.zeros(n)          # forgotten sum of 1 / claimed variance, 1/rad^2
         self.weight_sum = np.zeros(n)       # the forgotten count
         self.scored = np.zeros(n, dtype=int)
-        # (t, filter means, filter variances, predictor means, mean roll); bounded: while the IMU is silent
-        # nothing is scored, and the oldest origins are dropped
+        # (t, filter means, filter variances, predictor means (direct, iterated), mean roll, horizons scored);
+        # bounded: while the IMU is silent nothing is scored, and the oldest origins are dropped
         self.pending: deque = deque(maxlen=int(math.ceil((self.grid[-1] + 120.0) / self.every_s)))
         self._weights = None                # weights() until the next score
+        self._tapered = None                # (weights(), then each with its value at the taper's end), for apply
         self._next = -math.inf
         self._due = math.inf                # s: the earliest target of a kept origin not yet scored
         self._sea_omega = None              # rad/s: the told sea's frequency when the scores started (on_sea)
@@ -206,11 +216,22 @@ class ForecastBlend:
         """
         self._next = t + self.every_s
         self.pending.append([t, np.array(roll, dtype=float), np.array(roll_var, dtype=float),
-                             self.predictor.forecast(t, self.grid), self._mean(), 0])
+                             self._predictions(t, self.grid), self._mean(), 0])
         self._due = min(self._due, t + self.grid[0])
 
     def _mean(self):
         return float(getattr(self.predictor, 'mean', 0.0))
+
+    def _predictions(self, t, horizons):
+        """The predictor's direct and iterated forecasts, (2, horizons) rad; the iterated one is the direct one
+        where it has none (a predictor without :meth:`~OnlinePredictor.forecasts`, or no iterated fit).
+        """
+        if not hasattr(self.predictor, 'forecasts'):
+            lin = self.predictor.forecast(t, horizons)
+            return np.stack([lin, lin])
+        both = self.predictor.forecasts(t, horizons)
+        both[1] = np.where(np.isfinite(both[1]), both[1], both[0])
+        return both
 
     def _score(self, picks):
         """Score the (kept origin, grid horizon index) ``picks`` (oldest origin first), each horizon's in order.
@@ -228,12 +249,13 @@ class ForecastBlend:
             rounds[k].append((entry, i))
         for part in rounds:
             idx = np.array([i for _, i in part])
-            f, fv, lin, mu, times = (np.array(v, dtype=float) for v in zip(
-                *[(e[1][i], e[2][i], e[3][i], e[4], e[0] + self._grid[i]) for e, i in part]))
+            f, fv, lin, it, mu, times = (np.array(v, dtype=float) for v in zip(
+                *[(e[1][i], e[2][i], e[3][0, i], e[3][1, i], e[4], e[0] + self._grid[i]) for e, i in part]))
             target = self.predictor.values_at(times)
             ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
-            fc, lc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, target))
-            products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc])
+            fc, lc, bc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, np.where(np.isfinite(it), it, lin), target))
+            products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc,
+                                 bc * bc, fc * bc, lc * bc, bc * yc])
             lam = np.where(ok, self.forget, 1.0)
             inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
             self.moments[:, idx] = lam * self.moments[:, idx] + products
@@ -261,54 +283,69 @@ class ForecastBlend:
         """
         return np.clip(self.scored / (self.min_scored if start is None else start) - 1.0, 0.0, 1.0)
 
-    def weights(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The filter's and the predictor's weights and the variance factor at each grid horizon (ramp included).
+    def weights(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The weights of the filter's, the direct and the iterated forecasts, and the variance factor, per horizon.
+
+        At each grid horizon, the ramp included.
 
         Returns
         -------
         tuple of numpy.ndarray
-            (a, b, each in [0, 1]; the variance factor in :data:`SCALE_LIMITS`), dimensionless.
+            (a, b, c, each in [0, 1]; the variance factor in :data:`SCALE_LIMITS`), dimensionless.
         """
         if self._weights is None:
             self._weights = self._compute_weights()
         return self._weights
 
+    @staticmethod
+    def _normal_equations(m):
+        """(G, c, yy): the forecasts' Gram matrices (n, 3, 3), their products with the roll (n, 3) and yy (n)."""
+        ff, ll, fl, fy, ly, yy, bb, fb, lb, by = m
+        g = np.stack([np.stack([ff, fl, fb], -1), np.stack([fl, ll, lb], -1), np.stack([fb, lb, bb], -1)], -2)
+        return g, np.stack([fy, ly, by], -1), yy
+
     @classmethod
     def _least_squares(cls, m):
-        """(a, b), each in [0, 1], minimizing E[(y - a f - b l)^2] from the moments ff, ll, fl, fy, ly, yy."""
-        ff, ll, fl, fy, ly, _ = m
-        det = ff * ll - fl * fl
-        solvable = det > 1e-9 * ff * ll                     # the two forecasts not (nearly) proportional
-        with np.errstate(invalid='ignore', divide='ignore'):
-            a = np.where(solvable, (fy * ll - ly * fl) / det, -1.0)
-            b = np.where(solvable, (ly * ff - fy * fl) / det, -1.0)
-            a_alone = np.clip(np.where(ff > 0, fy / ff, 1.0), 0.0, 1.0)      # the best a with b = 0
-            b_alone = np.clip(np.where(ll > 0, ly / ll, 0.0), 0.0, 1.0)      # the best b with a = 0
-        inside = (a >= 0) & (b >= 0)
-        filter_edge = cls._squared_error(m, a_alone, 0.0) <= cls._squared_error(m, 0.0, b_alone)   # else the other
-        a = np.where(inside, np.clip(a, 0.0, 1.0), np.where(filter_edge, a_alone, 0.0))
-        b = np.where(inside, np.clip(b, 0.0, 1.0), np.where(filter_edge, 0.0, b_alone))
-        return a, b
+        """(a, b, c), each in [0, 1], minimizing E[(y - a f - b l - c i)^2] from the moments (:data:`MOMENTS`).
 
-    @staticmethod
-    def _squared_error(m, a, b):
-        """The forgotten sum of (y - a f - b l)^2 from the moments ff, ll, fl, fy, ly, yy."""
-        ff, ll, fl, fy, ly, yy = m
-        return yy - 2 * a * fy - 2 * b * ly + a * a * ff + b * b * ll + 2 * a * b * fl
+        Each subset of the three forecasts is solved by least squares and clipped to [0, 1]; the subset whose
+        clipped weights leave the least squared error is kept (ties, within 1e-9 relative: the earlier in
+        :data:`SUBSETS`, so a repeated forecast takes no weight).
+        """
+        g, c, yy = cls._normal_equations(m)
+        n = yy.size
+        best, err = np.zeros((n, 3)), np.full(n, np.inf)
+        for subset in SUBSETS:
+            idx = list(subset)
+            gs, cs = g[:, idx][:, :, idx], c[:, idx]
+            # a tiny ridge: two forecasts that are (nearly) proportional share their weight instead of failing
+            eps = 1e-9 * np.einsum('nii->n', gs)[:, None, None] / len(idx) + 1e-300
+            w = np.zeros((n, 3))
+            w[:, idx] = np.clip(np.linalg.solve(gs + eps * np.eye(len(idx)), cs[..., None])[..., 0], 0.0, 1.0)
+            e = cls._squared_error(m, w)
+            better = e < err * (1.0 - 1e-9)      # a tie (a forecast repeated, as when no iterated AR) keeps the earlier
+            best[better], err[better] = w[better], e[better]
+        return best[:, 0], best[:, 1], best[:, 2]
+
+    @classmethod
+    def _squared_error(cls, m, w):
+        """The forgotten sum of (y - w . (f, l, i))^2 from the moments; ``w`` (n, 3) or (3,)."""
+        g, c, yy = cls._normal_equations(m)
+        w = np.broadcast_to(np.asarray(w, dtype=float), c.shape)
+        return yy - 2 * np.einsum('ni,ni->n', w, c) + np.einsum('ni,nij,nj->n', w, g, w)
 
     def _compute_weights(self):
         ramp = self.ramp()
-        a, b = self._least_squares(self.moments)
-        a = (1 - ramp) + ramp * a
-        b = ramp * b
+        a, b, c = self._least_squares(self.moments)
+        w = np.stack([(1 - ramp) + ramp * a, ramp * b, ramp * c], -1)
         with np.errstate(invalid='ignore', divide='ignore'):
             n = np.maximum(self.weight_sum, 1e-12)
-            blend = self._squared_error(self.moments, a, b) / n
+            blend = self._squared_error(self.moments, w) / n
             noise = self.noise_var * self.predictor.noise_factor
             # the blend's mean squared error over the filter's claimed variance, the noise's share removed
-            z = (self._squared_error(self.z_moments, a, b) - noise * self.z_noise) / n
+            z = (self._squared_error(self.z_moments, w) - noise * self.z_noise) / n
             scale = np.where(blend - noise > NOISE_SHARE * blend, np.clip(z, *SCALE_LIMITS), 1.0)
-        return a, b, scale ** self.ramp(self._calibration_start)
+        return w[:, 0], w[:, 1], w[:, 2], scale ** self.ramp(self._calibration_start)
 
     def apply(self, t: float, horizons: ArrayLike, roll: np.ndarray, roll_var: np.ndarray
               ) -> tuple[np.ndarray, np.ndarray]:
@@ -335,22 +372,25 @@ class ForecastBlend:
         roll, roll_var = np.array(roll, dtype=float), np.array(roll_var, dtype=float)
         if not self.scored.max() > self.min_scored:
             return roll, roll_var
-        a, b, scale = self.weights()
         # below the first horizon its weights; beyond the last linearly to the filter's alone TAPER_S later (as
         # far as the predictor forecasts: no step in a forecast table longer than the grid)
-        grid = np.append(self.grid, self.grid[-1] + TAPER_S)
-        ah = np.interp(hz, grid, np.append(a, 1.0), right=1.0)
-        bh = np.interp(hz, grid, np.append(b, 0.0), right=0.0)
-        sh = np.interp(hz, grid, np.append(scale, 1.0), right=1.0)
-        lin = self.predictor.forecast(t, hz)
+        grid = self._taper_grid
+        if self._tapered is None or self._tapered[0] is not self.weights():
+            a, b, c, scale = self.weights()
+            self._tapered = (self.weights(), np.append(a, 1.0), np.append(b, 0.0), np.append(c, 0.0),
+                             np.append(scale, 1.0))
+        _, a, b, c, scale = self._tapered
+        ah, sh = np.interp(hz, grid, a, right=1.0), np.interp(hz, grid, scale, right=1.0)
+        bh, ch = np.interp(hz, grid, b, right=0.0), np.interp(hz, grid, c, right=0.0)
+        lin, it = self._predictions(t, hz)
         ok = np.isfinite(lin)
         mu = self._mean()
-        roll[ok] = mu + ah[ok] * (roll[ok] - mu) + bh[ok] * (lin[ok] - mu)
+        roll[ok] = mu + ah[ok] * (roll[ok] - mu) + bh[ok] * (lin[ok] - mu) + ch[ok] * (it[ok] - mu)
         roll_var[ok] = roll_var[ok] * sh[ok]
         return roll, roll_var
 
     def summary(self, horizon: float = 5.0) -> str:
-        """One line for the model status: the two weights and the blend's error at ``horizon``.
+        """One line for the model status: the three weights and the blend's error at ``horizon``.
 
         Parameters
         ----------
@@ -360,8 +400,8 @@ class ForecastBlend:
         Returns
         -------
         str
-            'at 5 s the filter's forecast x 0.38 + the linear predictor's x 0.60: roll error 0.91 x the filter's
-            (240 scored)', or why not yet.
+            'at 5 s the filter's forecast x 0.38 + the linear predictor's x 0.30 + the iterated AR's x 0.30: roll
+            error 0.91 x the filter's (240 scored)', or why not yet.
         """
         i = int(np.argmin(np.abs(self.grid - horizon)))
         h, n = self.grid[i], int(self.scored[i])
@@ -372,10 +412,11 @@ class ForecastBlend:
         if n <= self.min_scored:
             return (f'linear predictor scored {n} of {self.min_scored} forecasts at {h:g} s before it blends in'
                     + since)
-        a, b, _ = self.weights()
-        blend = self._squared_error(self.moments[:, i], a[i], b[i])
-        alone = self._squared_error(self.moments[:, i], 1.0, 0.0)
+        a, b, c, _ = self.weights()
+        blend = float(self._squared_error(self.moments[:, i:i + 1], [a[i], b[i], c[i]])[0])
+        alone = float(self._squared_error(self.moments[:, i:i + 1], [1.0, 0.0, 0.0])[0])
         noise = self.noise_var * self.predictor.noise_factor * self.weight_sum[i]
         ratio = math.sqrt(max(blend - noise, 0.0) / max(alone - noise, 1e-30))
-        return (f"at {h:g} s the filter's forecast x {a[i]:.2f} + the linear predictor's x {b[i]:.2f}: "
+        return (f"at {h:g} s the filter's forecast x {a[i]:.2f} + the linear predictor's x {b[i]:.2f} + the "
+                f"iterated AR's x {c[i]:.2f}: "
                 f"roll error {ratio:.2f} x the filter's ({n} scored)" + since)

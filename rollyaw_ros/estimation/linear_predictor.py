@@ -18,6 +18,14 @@ block the grid's newest complete block is up to a block older than the newest sa
 fitted on the grid (a stationary roll's statistics do not depend on where the grid starts). Where a block of
 that sliding grid holds no sample (a hole, a gap), the grid's own blocks are used, as before.
 
+A second forecast comes from the same regressors (:meth:`OnlinePredictor.forecasts`): Burg's AR(m) of the
+training window (:func:`~rollyaw_ros.core.autoregression.burg`), iterated. An iterated AR fits one step ahead,
+whose errors are nearly independent, so it learns from a short record faster than the direct fit, whose h-step
+errors overlap over h; but it is the best predictor only of an exact autoregression, and through a regular
+wave in noise it loses its phase. The blend weighs the two by their scores (docs/kalman.md, *The forecast
+blend*). It is fitted when at least :data:`ITERATED_FINITE` of the window's blocks are measured (its recursion
+would run through zero-filled holes).
+
 Nothing of the ship enters: the vessel model and the sea state meet it only in
 :class:`~rollyaw_ros.estimation.forecast_blend.ForecastBlend`, which scores it against the filter's forecast.
 Units: times s, roll rad.
@@ -30,15 +38,21 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import ArrayLike
 
+from ..core.autoregression import burg, iterated_coefficients
+
 BLOCK_S = 0.25            # s, the block length aimed at (a whole number of samples)
 FILL_S = 1.0              # s, the longest run of empty blocks interpolated
 RATE_SAMPLES = 20         # intervals measured before the block length is fixed
 LATENCY_S = 1.5           # s, the longest time from the newest block's centre to a forecast origin
 RAW_SPARE = 16            # raw samples kept beyond the history's nominal count (timing jitter)
+ITERATED_FINITE = 0.95    # the iterated AR is fitted when at least this share of the window's blocks is measured
+
 
 
 class OnlinePredictor:
     """Direct multi-step least-squares predictor of roll, fitted on a sliding window of the IMU roll.
+
+    A second forecast from the same regressors: the window's Burg AR iterated (:meth:`forecasts`).
 
     Parameters
     ----------
@@ -80,6 +94,8 @@ class OnlinePredictor:
         self._cur = -1                    # the block being filled
         self._sum, self._count = 0.0, 0
         self.coef = None                  # (m, H + 1) coefficients at steps 0..H (step 0: the identity)
+        self.iterated = None              # (m, H + 1) the same from Burg's one-step AR iterated, or None
+        self._both = None                 # (m, 2 H + 2): coef then iterated (iterated: coef where None)
         self.mean = 0.0                   # rad, the training window's mean (the heel)
         self.rows = 0                     # regression rows of the last fit
         self._steps_ahead = None          # cached forecast at steps 0..H from the newest blocks (None: stale)
@@ -236,6 +252,14 @@ class OnlinePredictor:
         ident = np.zeros((m, 1))
         ident[0, 0] = 1.0
         self.coef = np.concatenate([ident, coef], axis=1)
+        if finite.mean() >= ITERATED_FINITE:              # Burg's AR(m) on the window, iterated; the holes as the mean
+            a = np.zeros(m + 1)
+            fitted = burg(yc, m)[0]
+            a[:fitted.size] = fitted
+            self.iterated = iterated_coefficients(a, h)
+        else:
+            self.iterated = None
+        self._both = np.concatenate([self.coef, self.coef if self.iterated is None else self.iterated], axis=1)
         self.mean, self.rows = mean, int(good.sum())
         self._steps_ahead = self._sliding = None
         return True
@@ -254,7 +278,7 @@ class OnlinePredictor:
         return self._edge + (self.first_block + self.blocks.size - 0.5) * self.step
 
     def forecast(self, t: float, horizons: ArrayLike) -> np.ndarray:
-        """Predicted roll at ``t + horizons`` from the blocks complete at ``t``.
+        """Predicted roll at ``t + horizons`` from the blocks complete at ``t`` (the direct fit).
 
         Parameters
         ----------
@@ -269,8 +293,27 @@ class OnlinePredictor:
             rad, one per horizon; NaN where the predictor cannot forecast (no fit yet, a gap in the last
             ``history_s``, more than ``horizon_s`` + :data:`LATENCY_S` after the newest block's centre).
         """
+        return self.forecasts(t, horizons)[0]
+
+    def forecasts(self, t: float, horizons: ArrayLike) -> np.ndarray:
+        """The direct fit's and the iterated AR's predicted roll at ``t + horizons``, from the same regressors.
+
+        Parameters
+        ----------
+        t : float
+            The forecast origin, s.
+        horizons : array_like
+            Horizons, s.
+
+        Returns
+        -------
+        numpy.ndarray
+            rad, shape (2, horizons): the direct fit's (:meth:`forecast`), then the iterated AR's (the direct
+            fit's where no iterated AR was fitted: a window with more than 5 % of its blocks empty); NaN where the
+            predictor cannot forecast.
+        """
         hz = np.asarray(horizons, dtype=float)
-        out = np.full(hz.shape, math.nan)
+        out = np.full((2,) + hz.shape, math.nan)
         if self.coef is None or self.blocks.size < self.m:
             return out
         f, centre = self._slide()
@@ -278,12 +321,14 @@ class OnlinePredictor:
             f, centre = self._steps_ahead, self.last_centre()
             if f is None:
                 x = self.blocks[-1:-self.m - 1:-1] - self.mean
-                f = self._steps_ahead = x @ self.coef      # NaN throughout after a gap in the history
+                f = self._steps_ahead = x @ self._both     # NaN throughout after a gap in the history
         if not np.isfinite(f[0]):
             return out
         ahead = (t + hz - centre) / self.step
         ok = (ahead >= 0) & (ahead <= self.steps)
-        out[ok] = np.interp(ahead[ok], np.arange(self.steps + 1), f) + self.mean
+        grid = np.arange(self.steps + 1)
+        for k, part in enumerate((f[:self.steps + 1], f[self.steps + 1:])):
+            out[k][ok] = np.interp(ahead[ok], grid, part) + self.mean
         return out
 
     def _slide(self):
@@ -301,7 +346,7 @@ class OnlinePredictor:
                 counts = np.diff(cut)
                 if t[0] <= edges[0] and counts.all():            # every sample after the oldest edge kept
                     x = (np.diff(total[cut - 1]) / counts)[::-1] - self.mean      # block means, newest first
-                    self._sliding = (x @ self.coef, float(edges[-1] - 0.5 * self.step))
+                    self._sliding = (x @ self._both, float(edges[-1] - 0.5 * self.step))
         return self._sliding
 
     def values_at(self, times: ArrayLike) -> np.ndarray:
