@@ -281,8 +281,9 @@
 
     # Forecast blend (issues 23, 26; docs/kalman.md, The forecast blend): the roll forecast published is the
     # filter's blended with a linear predictor learnt online from the IMU roll alone (a direct regression on
-    # the last 16 s, refitted every 10 s on the last 900 s), by the least-squares weights of both forecasts
-    # scored against the IMU at 1-30 s (summing below 1 where neither knows much: towards the mean roll),
+    # the last 16 s and Burg's AR of the same order iterated, refitted every 10 s on the last 900 s), by the
+    # least-squares weights of the three forecasts scored against the IMU at 1-30 s (summing below 1 where none
+    # knows much: towards the mean roll),
     # forgotten over forecast_blend_window s, [0.0, 7200.0], after 60 scored forecasts; the forecast variance
     # is calibrated on the same scores after 120 (below 5 s ahead after 120 x h / 5, not before 60).
     # 0: the filter's forecast alone.

@@ -204,9 +204,10 @@ SPECS = (
          'roll forecast RMS error exceeds the shadow\'s by more than this fraction (after 60 scored forecasts '
          'since the shadow started, 180 for the vessel model\'s)', 0.0, 1.0),
     Spec('forecast_blend_window', 600.0, 's', 'Forecast blend (issues 23, 26): the roll forecast published is the '
-         "filter's blended with a linear predictor learnt online from the IMU roll alone, by the least-squares "
-         'weights of both forecasts scored against the IMU (forgotten over this time, after 60 scored), and its '
-         "variance calibrated on the same scores (after 120); 0: the filter's forecast alone", 0.0, 7200.0),
+         "filter's blended with a linear predictor learnt online from the IMU roll alone (a direct regression and "
+         'an iterated AR), by the least-squares weights of the three forecasts scored against the IMU (forgotten '
+         "over this time, after 60 scored), and its variance calibrated on the same scores (after 120); 0: the "
+         "filter's forecast alone", 0.0, 7200.0),
     Spec('guidance_period', 300.0, 's', 'Guidance (IMO MSC.1/Circ.1228): the polar table of the current '
          'spectral sea over speed and encounter angle is recomputed when the sea or the model changes, at most '
          'this often (0: no guidance)', 0.0, 86400.0),
