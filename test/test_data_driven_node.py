@@ -52,6 +52,9 @@ def test_a_1_hz_record_of_an_unknown_ship_forecasts_from_its_first_minute(vessel
     assert v['model_in_use'].startswith('measured response')
     assert "the linear predictor's x" in v['forecast_blend']          # the forecast blend is in by 480 s
     assert v['estimate_calibration'].startswith('roll variance x ')   # the data-driven (spectral) filter's
+    res = dict(st['resonance'].values)                                 # the spectral status's key names, and the old
+    assert res['basis'] == 'measured response (no sea state)'
+    assert res['roll_significant_amplitude_rad'] == res['significant_roll_amplitude_rad'] > 0
     # the 5 s forecast after the first 3 minutes beats predicting zero, and its sigma is calibrated
     t, fc, sd, truth = rows[:, 0], rows[:, 5], rows[:, 6], np.asarray(tr.roll[:, 0])
     k = np.searchsorted(tr.t, t + 5.0)

@@ -177,7 +177,10 @@ def resonance_status(core: Any, t: float) -> st.Status:
     p, result, stale = core.values, core.result, core.sea.stale(t, core.input_clock)
     if result is None and core.runner.measured and core.resonance is not None:
         r = core.resonance
-        return st.Status(r.level, r.message, (('significant_roll_amplitude_rad', r.roll_amplitude),
+        # the spectral status's key names, and the names this status had first (kept for the clients reading them)
+        return st.Status(r.level, r.message, (('roll_significant_amplitude_rad', r.roll_amplitude),
+                                              ('roll_significant_amplitude_deg', math.degrees(r.roll_amplitude)),
+                                              ('significant_roll_amplitude_rad', r.roll_amplitude),
                                               ('significant_roll_amplitude_deg', math.degrees(r.roll_amplitude)),
                                               ('roll_warning_angle_rad', p['roll_warning_angle']),
                                               ('roll_limit_angle_rad', p['roll_limit_angle']),
