@@ -138,7 +138,7 @@ def test_three_forecasts_weighted_by_their_normal_equations():
     assert 'iterated AR' in blend.summary()
     # the same scores with I = L exactly: the earlier subset (F, L) wins the tie, I gets nothing
     m = blend.moments.copy()
-    m[6], m[7], m[8], m[9] = m[1], m[2], m[1], m[4]              # bb = ll, fb = fl, lb = ll, by = ly
+    m[6], m[7], m[8], m[9] = m[1], m[2], m[1], m[4]              # ii = ll, fi = fl, li = ll, iy = ly
     a2, b2, c2 = ForecastBlend._least_squares(m)
     assert not c2.any() and (b2 > 0).all()
 

@@ -49,7 +49,7 @@ SCALE_LIMITS = (0.25, 4.0)      # the variance calibration's bounds (dimensionle
 NOISE_SHARE = 0.25              # below this share of the error variance beyond the IMU noise: no calibration
 CALIBRATION_HORIZON_S = 5.0     # s: from this horizon on the variance calibration waits for min_calibrated scores
 SEA_CHANGE = 0.15               # a told sea whose frequency moves by more than this fraction restarts the blend
-MOMENTS = 10                    # the scores' moments: ff, ll, fl, fy, ly, yy, bb, fb, lb, by
+MOMENTS = 10                    # the scores' moments: ff, ll, fl, fy, ly, yy, ii, fi, li, iy
 SUBSETS = ((0,), (1,), (2,), (0, 1), (0, 2), (1, 2), (0, 1, 2))   # the forecasts' subsets tried (f, l, i)
 
 
@@ -109,8 +109,8 @@ class ForecastBlend:
         """Forget the scores and the predictor's samples."""
         self.predictor.reset()
         n = self.grid.size
-        # forgotten sums of the products ff, ll, fl, fy, ly, yy, bb, fb, lb, by of the centred filter forecast f,
-        # direct predictor forecast l, iterated AR forecast b and measured roll y (rad^2), and the same over the
+        # forgotten sums of the products ff, ll, fl, fy, ly, yy, ii, fi, li, iy of the centred filter forecast f,
+        # direct predictor forecast l, iterated AR forecast i and measured roll y (rad^2), and the same over the
         # filter's claimed variance (z: 1)
         self.moments, self.z_moments = np.zeros((MOMENTS, n)), np.zeros((MOMENTS, n))
         self.z_noise = np.zeros(n)          # forgotten sum of 1 / claimed variance, 1/rad^2
@@ -253,9 +253,9 @@ class ForecastBlend:
                 *[(e[1][i], e[2][i], e[3][0, i], e[3][1, i], e[4], e[0] + self._grid[i]) for e, i in part]))
             target = self.predictor.values_at(times)
             ok = np.isfinite(target) & np.isfinite(f) & np.isfinite(fv) & np.isfinite(lin)
-            fc, lc, bc, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, np.where(np.isfinite(it), it, lin), target))
+            fc, lc, ic, yc = (np.where(ok, v - mu, 0.0) for v in (f, lin, it, target))   # it: lin where it has none
             products = np.stack([fc * fc, lc * lc, fc * lc, fc * yc, lc * yc, yc * yc,
-                                 bc * bc, fc * bc, lc * bc, bc * yc])
+                                 ic * ic, fc * ic, lc * ic, ic * yc])
             lam = np.where(ok, self.forget, 1.0)
             inv = np.where(ok, 1.0 / np.maximum(fv, 1e-30), 0.0)
             self.moments[:, idx] = lam * self.moments[:, idx] + products
@@ -300,9 +300,9 @@ class ForecastBlend:
     @staticmethod
     def _normal_equations(m):
         """(G, c, yy): the forecasts' Gram matrices (n, 3, 3), their products with the roll (n, 3) and yy (n)."""
-        ff, ll, fl, fy, ly, yy, bb, fb, lb, by = m
-        g = np.stack([np.stack([ff, fl, fb], -1), np.stack([fl, ll, lb], -1), np.stack([fb, lb, bb], -1)], -2)
-        return g, np.stack([fy, ly, by], -1), yy
+        ff, ll, fl, fy, ly, yy, ii, fi, li, iy = m
+        g = np.stack([np.stack([ff, fl, fi], -1), np.stack([fl, ll, li], -1), np.stack([fi, li, ii], -1)], -2)
+        return g, np.stack([fy, ly, iy], -1), yy
 
     @classmethod
     def _least_squares(cls, m):
