@@ -447,3 +447,35 @@ def test_any_timing_keeps_the_bookkeeping_bounded_and_the_weights_in_range(base,
     assert ((scale >= SCALE_LIMITS[0] - 1e-12) & (scale <= SCALE_LIMITS[1] + 1e-12)).all()
     roll, var = blend.apply(t, [1.0, 5.0, 30.0, 40.0], np.full(4, 0.2), np.full(4, 0.01))
     assert np.isfinite(roll).all() and (var > 0).all()
+
+
+@settings(max_examples=200, deadline=None)
+@given(seed=st.integers(0, 2 ** 32), scale=st.sampled_from([1e-8, 1e-4, 1.0, 1e4]),
+       repeat=st.sampled_from([None, 1, 2]))
+def test_the_weights_are_the_best_bounded_combination_of_any_scores(seed, scale, repeat):
+    """Random scores (any error covariance of three forecasts, at any scale, one of them possibly a copy of another):
+    the weights are in [0, 1], finite, and leave no more squared error than any single forecast at its best bounded
+    weight or than the filter's forecast alone.
+    """
+    rng = np.random.default_rng(seed)
+    n = 5
+    x = rng.standard_normal((n, 4, 40)) * scale            # per horizon: 40 scored values of f, l, i and y
+    x[:, 0] += rng.uniform(0, 1) * x[:, 3]
+    x[:, 1] += rng.uniform(0, 1) * x[:, 3]
+    if repeat is not None:
+        x[:, repeat] = x[:, 1 if repeat == 2 else 0]
+    f, lin, it, y = x[:, 0], x[:, 1], x[:, 2], x[:, 3]
+    s = lambda u, v: np.sum(u * v, axis=-1)             # noqa: E731
+    m = np.stack([s(f, f), s(lin, lin), s(f, lin), s(f, y), s(lin, y), s(y, y), s(it, it), s(f, it), s(lin, it),
+                  s(it, y)])
+    a, b, c = ForecastBlend._least_squares(m)
+    w = np.stack([a, b, c], -1)
+    assert np.isfinite(w).all() and (w >= 0).all() and (w <= 1).all()
+    err = ForecastBlend._squared_error(m, w)
+    assert (err >= -1e-9 * s(y, y)).all()
+    for k, fc in enumerate((f, lin, it)):
+        single = np.zeros((n, 3))
+        single[:, k] = np.clip(s(fc, y) / np.maximum(s(fc, fc), 1e-300), 0.0, 1.0)
+        assert (err <= ForecastBlend._squared_error(m, single) * (1 + 1e-6) + 1e-12 * scale ** 2).all()
+    filter_alone = np.tile([1.0, 0.0, 0.0], (n, 1))
+    assert (err <= ForecastBlend._squared_error(m, filter_alone) * (1 + 1e-6) + 1e-12 * scale ** 2).all()
