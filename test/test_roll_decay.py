@@ -13,14 +13,8 @@ import pytest
 from test_support import run_cli
 from test_unit_names import dimension, split_unit
 
-from rollyaw_ros.identification.roll_decay import (
-    HARMONIC_Q,
-    DecayError,
-    DecayOptions,
-    analyze_decay,
-    fit_decrement,
-    summary,
-)
+from rollyaw_ros.identification.roll_decay import DecayOptions, analyze_decay, summary
+from rollyaw_ros.identification.roll_decay_fits import HARMONIC_Q, DecayError, fit_decrement
 from rollyaw_ros.io.decay_file import DecayFileError, load_decay_csv, write_decay_csv
 from rollyaw_ros.truth.roll_decay_truth import DecayTruth, simulate
 

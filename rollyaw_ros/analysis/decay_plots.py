@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..identification.roll_decay import HARMONIC_Q, simulate_model
+from ..identification.roll_decay_fits import HARMONIC_Q
+from ..identification.roll_decay_records import simulate_model
 from .plots import plt, save_figure
 
 if TYPE_CHECKING:
