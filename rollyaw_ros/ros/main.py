@@ -146,8 +146,14 @@ def _install(early=None):
     watcher = threading.Thread(target=_watch, name='rollyaw-signals', daemon=True)
     watcher.start()
     _STATE.watcher = watcher
-    if _STATE.early is not None:
-        signal.pthread_kill(watcher.ident, _STATE.early)
+
+
+def _deliver_early():
+    # A signal taken before the watcher ran, handed to it now: after the caller's phase line, which the watcher's
+    # exit during the imports would otherwise race (the trace lost under load).
+    early, _STATE.early = _STATE.early, None     # once
+    if early is not None and _STATE.watcher is not None:
+        signal.pthread_kill(_STATE.watcher.ident, early)
 
 
 def quiet_startup_signals(executable: str, early: Mapping[str, Any] | None = None) -> None:
@@ -172,6 +178,7 @@ def quiet_startup_signals(executable: str, early: Mapping[str, Any] | None = Non
     _install(early)
     _enter('imports', ' inherited=' + ','.join(f'{signal.Signals(sig).name}:{_disposition(handler)}'
                                                for sig, handler in _STATE.inherited.items()))
+    _deliver_early()
 
 
 def _disposition(handler):
@@ -280,6 +287,7 @@ def run(factory: Callable[[], Node], name: str, startup_errors: tuple[type[BaseE
         The exit code (not reached in practice: the process exits with it).
     """
     _install()
+    _deliver_early()
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.task import Future
