@@ -479,3 +479,50 @@ def test_the_weights_are_the_best_bounded_combination_of_any_scores(seed, scale,
         assert (err <= ForecastBlend._squared_error(m, single) * (1 + 1e-6) + 1e-12 * scale ** 2).all()
     filter_alone = np.tile([1.0, 0.0, 0.0], (n, 1))
     assert (err <= ForecastBlend._squared_error(m, filter_alone) * (1 + 1e-6) + 1e-12 * scale ** 2).all()
+
+
+def test_the_quiet_windows_use_the_published_forecast():
+    """Through the node's core (the default vessel told a JONSWAP sea, 10 Hz): once the blend is in, the quiet-window
+    probability at a tick is that of the published forecast's Gaussian — the blended mean and variances at the
+    window grid, the filter's correlations between horizons — and not the filter's alone.
+    """
+    from rollyaw_ros.app import parameters as P
+    from rollyaw_ros.app.replay import Replay
+    from rollyaw_ros.core.quiescence import quiet_windows
+    from rollyaw_ros.io.recording import Event
+    from rollyaw_ros.io.vessel_file import default_vessel
+    from rollyaw_ros.truth.rk4_truth import Scenario, simulate
+
+    vessel = default_vessel()
+    sc = Scenario('quiet', sea='jonswap', hs=0.3, omega=2 * math.pi / 14.0, quad_zeta=0.10)
+    truth = simulate(vessel, sc, 330.0, 10.0, 1, np.random.default_rng(4), math.radians(0.5), math.radians(0.5))
+    t = np.asarray(truth.t)
+    events = [Event(float(t[0]), 'significant_height', 0.3), Event(float(t[0]), 'peak_period', 14.0)]
+    events += [Event(float(tk), 'imu', (float(r), float(y)), None) for tk, r, y in
+               zip(t, truth.roll_meas[:, 0], truth.yaw_meas[:, 0])]
+    values = dict(P.defaults(), sea_state_source='topics', update_rate=2.0, quiescence_roll_limit=math.radians(2.5))
+    seen = []
+
+    def probe(tick, core):
+        q = core.quiet
+        if q.latest is None or q.latest_t != tick or tick < 300.0 or seen:
+            return
+        grid = q.grid
+        roll, roll_var, _, _ = core.forecast_at(tick, grid)            # the published forecast (blended)
+        mean, cov = core.estimator.forecast_covariance(grid)            # the filter's joint Gaussian
+        d = np.sqrt(roll_var / np.diag(cov))
+        expected = quiet_windows(grid, roll, cov * np.outer(d, d), values['quiescence_roll_limit'],
+                                 values['quiescence_window'], samples=1024, seed=0)
+        filter_only = quiet_windows(grid, mean, cov, values['quiescence_roll_limit'], values['quiescence_window'],
+                                    samples=1024, seed=0)
+        seen.append((q.probability, expected.p_quiet_now, filter_only.p_quiet_now, np.abs(roll - mean).max(),
+                     core.blend.scored.max()))
+
+    rep = Replay(values, vessel, on_tick=probe)
+    rep.run(events, [])
+    rep.close()
+    assert seen, 'no quiet-window evaluation after 300 s'
+    published, expected, filter_only, moved, scored = seen[0]
+    assert scored > 2 * 60 and moved > 0                                # the blend is in and moves the mean
+    assert published == pytest.approx(expected, abs=1e-12)
+    assert math.isfinite(filter_only)

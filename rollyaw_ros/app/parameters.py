@@ -227,7 +227,7 @@ SPECS = (
     Spec('quiescence_horizon', 60.0, 's', 'Quiet windows: how far ahead windows are looked for (the wait to the '
          'first quiet one; the online forecast skill up to this horizon)', 1.0, 600.0),
     Spec('quiescence_period', 1.0, 's', 'Quiet windows: how often the probabilities are computed from the '
-         "filter's joint forecast and rollyaw/quiescence published (0: never)", 0.0, 3600.0),
+         "published forecast's joint Gaussian and rollyaw/quiescence published (0: never)", 0.0, 3600.0),
     Spec('self_calibration', True, '-', 'Adjust the model (RAO, natural frequencies, resonance rule, filter) to '
          'the GM and roll damping the IMU estimate shows when the evidence is clear (the rule: '
          'docs/node.md, Self-calibration); the stability status still compares with the vessel file'),

@@ -1,8 +1,9 @@
 """Quiet windows in the application core (issue 25 item 3; docs/parametric_roll.md, *Quiet windows*).
 
-Every ``quiescence_period`` s (at a tick) :class:`QuietFlow` takes the running filter's **joint** Gaussian of
-roll over the next ``quiescence_horizon`` s on a grid of :data:`GRID_STEP_S`
-(``Estimator.forecast_covariance``) and turns it into (:func:`rollyaw_ros.core.quiescence.quiet_windows`):
+Every ``quiescence_period`` s (at a tick) :class:`QuietFlow` takes the **joint** Gaussian of the published roll
+forecast over the next ``quiescence_horizon`` s on a grid of :data:`GRID_STEP_S` (the core's: the filter's
+``Estimator.forecast_covariance`` with the forecast blend's mean and variances) and turns it into
+(:func:`rollyaw_ros.core.quiescence.quiet_windows`):
 
 * for every start s on the grid whose window fits, the probability that |roll| stays below
   ``quiescence_roll_limit`` over [s, s + ``quiescence_window``];
@@ -183,9 +184,9 @@ class QuietFlow:
 
     def update(self, t: float, forecast_covariance: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
                measured: tuple[float, float] | None = None) -> np.ndarray | None:
-        """Evaluate at ``t`` s from ``forecast_covariance(horizons) -> (mean, cov)``, the filter's.
+        """Evaluate at ``t`` s from ``forecast_covariance(horizons) -> (mean, cov)``, the published forecast's.
 
-        The filter's, advanced to ``t``; ``measured`` (time s, roll rad) the latest IMU roll, which scores the
+        At ``t``; ``measured`` (time s, roll rad) the latest IMU roll, which scores the
         kept forecasts first. Returns the table rows (:data:`QUIESCENCE_FIELDS`) or None if the evaluation
         failed (the reason in ``last_error``).
 

@@ -13,7 +13,7 @@ parameters and timers into calls of it and its outputs back into messages) and `
   :mod:`rollyaw_ros.estimation.forecast_blend`);
 * :meth:`~RollYawCore.statuses` and :meth:`~RollYawCore.summary`: the diagnostics and the log line;
 * the decision support of issue 25: every IMU sample with a pitch feeds the parametric-roll detector
-  (:mod:`.parametric_watch`), and the filter's joint forecast gives quiet-window probabilities at the ticks
+  (:mod:`.parametric_watch`), and the published forecast's joint Gaussian gives quiet-window probabilities at the ticks
   (:mod:`.quiet_flow`);
 * :meth:`~RollYawCore.validate` and :meth:`~RollYawCore.apply`: parameter changes (a vessel file parsed off the
   caller's thread, :mod:`.vessel_loader`);
@@ -500,7 +500,7 @@ class RollYawCore:
         if blend is not None and blend.due(t):
             blend.keep(t, *self._filter_forecast(t, 'forecast_at', blend.grid)[:2])
         if self.quiet.due(t):
-            rows = self.quiet.update(t, run.estimator.forecast_covariance, self.last_roll)
+            rows = self.quiet.update(t, lambda h: self._joint_forecast(t, h), self.last_roll)
             if rows is not None:
                 self._emit('quiescence', rows, t=t)
         if not outputs:
@@ -555,6 +555,27 @@ class RollYawCore:
         if self.blend is not None:
             roll, roll_var = self.blend.apply(t, horizons, roll, roll_var)
         return roll, roll_var, yaw, yaw_var
+
+    def _joint_forecast(self, t, horizons):
+        """(mean rad (H,), covariance rad^2 (H, H)) of the roll at ``horizons``: the published forecast's.
+
+        The joint Gaussian of the filter the published forecast is made of (the filter in use's or the arbiter's
+        shadow's, as :meth:`_filter_forecast`) with the blend's mean and, at each horizon, the blend's calibrated
+        variance: the filter's correlations between horizons kept (the blend has none of its own), its covariance
+        scaled by D C D, D the square roots of the blend's variance factors. Without the blend the filter's.
+        """
+        arb, out = self.arbiter, None
+        if arb is not None:
+            out = arb.published_forecast(t, 'data' if self.runner.measured else 'vessel',
+                                         lambda shadow: shadow.forecast_covariance(horizons))
+        mean, cov = out if out is not None else self.runner.estimator.forecast_covariance(horizons)
+        if self.blend is None:
+            return mean, cov
+        var = np.diag(cov).copy()
+        roll, roll_var = self.blend.apply(t, horizons, mean, var)
+        with np.errstate(invalid='ignore', divide='ignore'):
+            d = np.sqrt(np.where(var > 0, roll_var / var, 1.0))
+        return roll, cov * np.outer(d, d)
 
     def _filter_forecast(self, t, how, *args):
         """The filter forecast the published one is made of: the filter in use's (``runner.forecast`` or
