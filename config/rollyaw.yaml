@@ -311,7 +311,7 @@
     # restarts the detector (10 roll periods of warm-up). Dimensionless, [0.05, 100.0].
     parametric_roll_threshold: 0.40
 
-    # Quiet windows (docs/parametric_roll.md, Quiet windows): from the filter's joint forecast of roll, the
+    # Quiet windows (docs/parametric_roll.md, Quiet windows): from the published roll forecast's joint Gaussian, the
     # probability that |roll| stays below quiescence_roll_limit (rad, [0.001, 1.0]; 0.0436 rad = 2.5 deg, the
     # STANAG 4154 figure) for quiescence_window s ([0.5, 300.0], at most quiescence_horizon), for every window
     # start up to quiescence_horizon s ahead ([1.0, 600.0]), and the expected wait for the first quiet one;

@@ -7,10 +7,10 @@ beam sea; it shares no code with the filter) of the node's default vessel in sev
 at ``update_rate``). At
 forecast origins every ``spacing`` s after ``burn_in`` (the quiet-window evaluation at that tick), the
 predicted ``quiescent_probability`` -- P(|roll| < ``quiescence_roll_limit`` over the next ``quiescence_window``
-s) from the filter's joint forecast -- is compared with what the truth did: was |true roll| below the limit at
-every truth sample of the window?
+s) from the published forecast's joint Gaussian -- is compared with what the truth did: was |true roll| below the
+limit at every truth sample of the window?
 
-Reported for the filter and two baselines on the same origins:
+Reported for the node (``node``) and two baselines on the same origins:
 
 * ``persistence of quiet``: quiet predicted (p = 1) when the measured IMU roll was below the limit over the
   last window, else p = 0;
@@ -42,7 +42,7 @@ if TYPE_CHECKING:
 
 COARSE_BINS = (0.0, 0.2, 0.8, 1.0)
 FINE_BINS = tuple(np.round(np.linspace(0.0, 1.0, 11), 6))
-PREDICTORS = ('filter', 'persistence of quiet', 'climatology')
+PREDICTORS = ('node', 'persistence of quiet', 'climatology')   # node: its quiescent_probability
 
 
 @dataclass
@@ -179,7 +179,7 @@ def evaluate_sea(vessel: Vessel, hs: float, tp: float, limit_deg: float, cfg: Qu
         keep = np.isfinite(outcome)
         meas = truth.roll_meas[:, r]
         past = _quiet_after(t, meas, origins - window, window, limit)
-        p['filter'].append(np.array([v[1] for _, v in sorted(taken.items())])[keep])
+        p['node'].append(np.array([v[1] for _, v in sorted(taken.items())])[keep])
         p['persistence of quiet'].append(np.nan_to_num(past[keep]))
         p['climatology'].append(_climatology(t, meas, origins, window, limit)[keep])
         quiet.append(outcome[keep])
@@ -277,7 +277,7 @@ def evaluate(vessel: Vessel, cfg: QuiescenceEvalConfig,
         seas.append(dict(hs_m=hs, tp_s=tp, roll_limit_deg=limit, cases=int(got['quiet'].size),
                          roll_std_deg=got['roll_std_deg'],
                          quiet_fraction=float(got['quiet'].mean()) if got['quiet'].size else math.nan,
-                         mean_probability=float(got['p']['filter'].mean()) if got['quiet'].size else math.nan))
+                         mean_probability=float(got['p']['node'].mean()) if got['quiet'].size else math.nan))
         for k in PREDICTORS:
             ps[k].append(got['p'][k])
         qs.append(got['quiet'])
