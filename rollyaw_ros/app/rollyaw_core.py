@@ -564,10 +564,7 @@ class RollYawCore:
         variance: the filter's correlations between horizons kept (the blend has none of its own), its covariance
         scaled by D C D, D the square roots of the blend's variance factors. Without the blend the filter's.
         """
-        arb, out = self.arbiter, None
-        if arb is not None:
-            out = arb.published_forecast(t, 'data' if self.runner.measured else 'vessel',
-                                         lambda shadow: shadow.forecast_covariance(horizons))
+        out = self._shadow_forecast(t, lambda shadow: shadow.forecast_covariance(horizons))
         mean, cov = out if out is not None else self.runner.estimator.forecast_covariance(horizons)
         if self.blend is None:
             return mean, cov
@@ -582,13 +579,15 @@ class RollYawCore:
         ``forecast_at``), or the arbiter's shadow's where its scores say it forecasts this ship better
         (:meth:`.model_arbiter.ModelArbiter.published_forecast`).
         """
+        out = self._shadow_forecast(t, lambda shadow: getattr(shadow, how)(*args))
+        return out if out is not None else getattr(self.runner, how)(t, *args)
+
+    def _shadow_forecast(self, t, call):
+        """``call(shadow)`` when the published roll forecast is the arbiter's shadow's, else None."""
         arb = self.arbiter
-        if arb is not None:
-            out = arb.published_forecast(t, 'data' if self.runner.measured else 'vessel',
-                                         lambda shadow: getattr(shadow, how)(*args))
-            if out is not None:
-                return out
-        return getattr(self.runner, how)(t, *args)
+        if arb is None:
+            return None
+        return arb.published_forecast(t, 'data' if self.runner.measured else 'vessel', call)
 
     def _poll(self, t):
         self._poll_vessel(t)
