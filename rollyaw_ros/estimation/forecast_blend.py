@@ -322,7 +322,7 @@ class ForecastBlend:
             eps = 1e-9 * np.einsum('nii->n', gs)[:, None, None] / len(idx) + 1e-300
             w = np.zeros((n, 3))
             w[:, idx] = np.clip(np.linalg.solve(gs + eps * np.eye(len(idx)), cs[..., None])[..., 0], 0.0, 1.0)
-            e = cls._squared_error(m, w)
+            e = cls._sse(g, c, yy, w)
             better = e < err * (1.0 - 1e-9)      # a tie (a forecast repeated, as when no iterated AR) keeps the earlier
             best[better], err[better] = w[better], e[better]
         return best[:, 0], best[:, 1], best[:, 2]
@@ -330,7 +330,11 @@ class ForecastBlend:
     @classmethod
     def _squared_error(cls, m, w):
         """The forgotten sum of (y - w . (f, l, i))^2 from the moments; ``w`` (n, 3) or (3,)."""
-        g, c, yy = cls._normal_equations(m)
+        return cls._sse(*cls._normal_equations(m), w)
+
+    @staticmethod
+    def _sse(g, c, yy, w):
+        """The same from the normal equations (:meth:`_normal_equations`)."""
         w = np.broadcast_to(np.asarray(w, dtype=float), c.shape)
         return yy - 2 * np.einsum('ni,ni->n', w, c) + np.einsum('ni,nij,nj->n', w, g, w)
 

@@ -48,7 +48,6 @@ RAW_SPARE = 16            # raw samples kept beyond the history's nominal count 
 ITERATED_FINITE = 0.95    # the iterated AR is fitted when at least this share of the window's blocks is measured
 
 
-
 class OnlinePredictor:
     """Direct multi-step least-squares predictor of roll, fitted on a sliding window of the IMU roll.
 
