@@ -4,6 +4,7 @@ filter fed any sequence of accepted sea states stays finite (issue 15: no input 
 """
 import math
 
+import numpy as np
 import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
@@ -96,6 +97,28 @@ def test_a_valid_attitude_is_accepted_and_read_back(roll, pitch, yaw, var, sign,
     assert angles[0] == pytest.approx(roll, abs=1e-9)
     assert math.remainder(angles[1] - yaw, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
     assert abs(pitch) <= MAX_PITCH_RAD
+
+
+def _generic(values):
+    """check_imu's answer through a plain list: the generic path, element by element."""
+    return list(values)
+
+
+@settings(max_examples=300)
+@given(hs.lists(hs.one_of(FLOATS, hs.booleans(), hs.integers(-3, 3)), min_size=3, max_size=10),
+       hs.lists(hs.one_of(FLOATS, hs.booleans(), hs.integers(-3, 3)), min_size=8, max_size=10),
+       hs.sampled_from(['enu', 'ned']))
+def test_the_fast_paths_of_check_imu_answer_as_the_generic_one(quaternion, covariance, convention):
+    """A float64 array (rclpy's fixed-size fields) and a tuple of floats (the node's quaternion) are checked as a
+    list of the same values is, bools and ints included: the same angles or the same refusal.
+    """
+    expect = check_imu(_generic(quaternion), _generic(covariance), convention, with_pitch=True)
+    tup = tuple(quaternion)
+    floats = all(type(c) is float for c in covariance)
+    as_array = np.array(covariance, dtype=np.float64) if floats else covariance
+    got = check_imu(tup, as_array, convention, with_pitch=True)
+    assert got == expect or (got[0] is not None and expect[0] is not None and
+                             all(a == b or (math.isnan(a) and math.isnan(b)) for a, b in zip(got[0], expect[0])))
 
 
 def _values_for(spec):

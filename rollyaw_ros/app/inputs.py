@@ -22,6 +22,8 @@ import math
 from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from ..core.errors import bounded, excerpt
 from .frames import roll_pitch_yaw, to_enu  # noqa: F401 - roll_pitch_yaw re-exported
 
@@ -233,29 +235,47 @@ def check_imu(quaternion: Sequence[float], orientation_covariance: Sequence[floa
     """
     def bad(cls, why):
         return None, (cls, bounded(f'{topic}: {why}'))
-    comps = tuple(quaternion)
-    if len(comps) != 4 or not all(is_float(c) and math.isfinite(c) for c in comps):
+    comps = _finite_floats(quaternion, 4)
+    if comps is None:
         return bad('imu_invalid', 'orientation has NaN or inf')
-    cov = tuple(orientation_covariance)
-    if len(cov) != 9 or not all(is_float(c) and math.isfinite(c) for c in cov):
+    cov = _finite_floats(orientation_covariance, 9)
+    if cov is None:
         return bad('imu_invalid', 'orientation_covariance has NaN or inf')
     if cov[0] == -1.0:
         return bad('imu_invalid', 'orientation_covariance[0] is -1: the IMU gives no orientation')
     if cov[0] < 0.0 or cov[4] < 0.0 or cov[8] < 0.0:
         return bad('imu_invalid', 'orientation_covariance has a negative variance on its diagonal')
     # Each component is finite and checked below to be at most ~1.1 in norm: the squares cannot overflow.
-    if max(abs(c) for c in comps) > 2.0:
+    x, y, z, w = comps
+    if max(abs(x), abs(y), abs(z), abs(w)) > 2.0:
         return bad('imu_invalid', 'orientation quaternion norm is not 1')
-    norm = math.sqrt(sum(c * c for c in comps))
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
     if norm < 1e-6:
         return bad('imu_invalid', 'orientation is the zero quaternion')
     if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
         return bad('imu_invalid', f'orientation quaternion norm {norm:.3g} is not 1')
-    roll, pitch, yaw = to_enu(*roll_pitch_yaw(*comps), convention)
+    roll, pitch, yaw = to_enu(*roll_pitch_yaw(x, y, z, w), convention)
     why = check_angles(roll, yaw, pitch, topic)
     if why is not None:
         return None, why
     return ((roll, yaw, pitch) if with_pitch else (roll, yaw)), None
+
+
+def _finite_floats(values: Sequence[float], n: int) -> tuple[float, ...] | None:
+    """``values`` as a tuple of ``n`` finite numbers (:func:`is_float`: no bool), or None.
+
+    A message's float64 array (rclpy's fixed-size fields) and a tuple of Python floats (the node's quaternion)
+    take a fast path with the same answer: neither can hold a bool or a non-number.
+    """
+    if type(values) is np.ndarray and values.dtype == np.float64:
+        vals = tuple(values.tolist())
+        return vals if len(vals) == n and all(map(math.isfinite, vals)) else None
+    vals = tuple(values)
+    if len(vals) != n:
+        return None
+    if all(type(c) is float for c in vals):
+        return vals if all(map(math.isfinite, vals)) else None
+    return vals if all(is_float(c) and math.isfinite(c) for c in vals) else None
 
 
 def check_angles(roll: float, yaw: float, pitch: float = math.nan, topic: str = 'imu') -> tuple[str, str] | None:
@@ -273,6 +293,9 @@ def check_angles(roll: float, yaw: float, pitch: float = math.nan, topic: str = 
     tuple of (str, str) or None
         ('imu_invalid' or 'imu_out_of_bounds', reason), or None.
     """
+    if (type(roll) is float and type(yaw) is float and type(pitch) is float and abs(roll) <= MAX_ROLL_RAD
+            and not math.isinf(yaw) and not abs(pitch) > MAX_PITCH_RAD):
+        return None                                    # the usual case, decided as below, without the loop
     for name, value in (('roll', roll), ('yaw', yaw), ('pitch', pitch)):
         if not is_float(value) or math.isinf(value):
             return 'imu_invalid', bounded(f'{topic}: {name} is not a finite number or NaN')
