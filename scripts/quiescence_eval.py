@@ -33,12 +33,18 @@ def main():
     p.add_argument('--duration', type=float, default=600.0, help='record length, s')
     p.add_argument('--rate', type=float, default=10.0, help='IMU rate, Hz')
     p.add_argument('--seed', type=int, default=25)
+    p.add_argument('--no-sea', action='store_true', help='no sea state on the topics (the data-driven model)')
+    p.add_argument('--rate-limit-factor', type=float, default=0.0,
+                   help='> 0: also |roll rate| < this x the roll limit x 2 pi / Tp (quiescence_roll_rate_limit)')
+    p.add_argument('--ship', default='', help="the truth's ship, '<length>m-<period>s' (the node's vessel "
+                   'Froude-scaled; the node keeps its own vessel file; the seas scaled with the length)')
     p.add_argument('--out', help='JSON file of the result (every case probability and outcome)')
     p.add_argument('--plot', help='PNG file of the reliability diagram')
     add_progress_options(p)
     a = p.parse_args()
     vessel = load_vessel(resolve_vessel_path(NODE_VESSEL_FILE))
-    cfg = replace(QuiescenceEvalConfig(), runs=a.runs, duration=a.duration, rate=a.rate, seed=a.seed)
+    cfg = replace(QuiescenceEvalConfig(), runs=a.runs, duration=a.duration, rate=a.rate, seed=a.seed,
+                  told=not a.no_sea, ship=a.ship, rate_limit_factor=a.rate_limit_factor)
     with progress_bar('quiescence-eval', len(cfg.seas) * cfg.runs, progress_choice(a), 'records') as bar:
         def step(what):
             bar.describe(what)

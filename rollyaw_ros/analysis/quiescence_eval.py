@@ -1,10 +1,11 @@
 """Is the quiet-window probability calibrated? (issue 25 item 3; docs/parametric_roll.md, *Quiet windows*).
 
 Realizations of an independent truth (:mod:`rollyaw_ros.truth.rk4_truth`: quadratic roll damping, a JONSWAP
-beam sea; it shares no code with the filter) of the node's default vessel in several sea states, the IMU at
-``rate`` Hz with the node's noise, replayed through the node's application core
-(:class:`~rollyaw_ros.app.replay.Replay`, the default parameters, the sea state told on the topics, ticks
-at ``update_rate``). At
+beam sea; it shares no code with the filter) of the node's default vessel (or, with ``ship``, that vessel
+Froude-scaled to another length and roll period, the node still on its own file) in several sea states, the IMU
+at ``rate`` Hz with the node's noise, replayed through the node's application core
+(:class:`~rollyaw_ros.app.replay.Replay`, the default parameters, the sea state told on the topics or, with
+``told`` false, none: the data-driven model, ticks at ``update_rate``). At
 forecast origins every ``spacing`` s after ``burn_in`` (the quiet-window evaluation at that tick), the
 predicted ``quiescent_probability`` -- P(|roll| < ``quiescence_roll_limit`` over the next ``quiescence_window``
 s) from the published forecast's joint Gaussian -- is compared with what the truth did: was |true roll| below the
@@ -36,11 +37,13 @@ from ..app import parameters as P
 from ..app.replay import Replay
 from ..io.recording import Event
 from ..truth.rk4_truth import Scenario, simulate
+from .knowledge_eval import ship_for
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
 
 COARSE_BINS = (0.0, 0.2, 0.8, 1.0)
+TRUTH_RATE = 10.0        # Hz: the truth's sampling below it (a 1 Hz IMU's truth runs at 10 Hz, the outcome on it)
 FINE_BINS = tuple(np.round(np.linspace(0.0, 1.0, 11), 6))
 PREDICTORS = ('node', 'persistence of quiet', 'climatology')   # node: its quiescent_probability
 
@@ -62,7 +65,7 @@ class QuiescenceEvalConfig:
     spacing : float
         Time between forecast origins, s.
     rate : float
-        IMU sample rate, Hz.
+        IMU sample rate, Hz (the truth at :data:`TRUTH_RATE` or faster, the outcome judged on every truth sample).
     update_rate : float
         Rate of the core's ticks, Hz (the quiet windows are evaluated at ticks).
     quad_zeta : float
@@ -73,6 +76,17 @@ class QuiescenceEvalConfig:
         Random seed (with Hs and Tp).
     overrides : tuple
         ((parameter, value), ...) on top of the node's defaults (:mod:`rollyaw_ros.app.parameters`).
+    told : bool
+        The true Hs and Tp on the topics; False: no sea state at all (the node's data-driven model, as on a ship
+        without wave sensors).
+    ship : str
+        '' (the truth's ship is the node's vessel) or '<length>m-<period>s': the truth's ship is the node's vessel
+        Froude-scaled to that length and roll period (:func:`~.knowledge_eval.ship_for`), the node still on its
+        own vessel file, and every sea scaled with the length (Hs x the scale, Tp x its root); limits unchanged.
+    rate_limit_factor : float
+        0: roll limits only; > 0: a quiet window also keeps |roll rate| below this times the roll limit times
+        the sea's peak frequency 2 pi / Tp (``quiescence_roll_rate_limit``; the truth's own roll rate judges it,
+        the baselines the IMU roll's differences over 1 s).
     """
 
     # (Hs m, Tp s, roll limit deg): the default vessel rolls 1.2 deg (std) in 5 cm of sea at 8 s and 6 deg in
@@ -90,10 +104,14 @@ class QuiescenceEvalConfig:
     decision: float = 0.9             # p at or above which a window is called quiet
     seed: int = 25
     overrides: tuple = ()             # ((parameter, value), ...) on top of the node's defaults
+    told: bool = True                 # the sea state (Hs, Tp) on the topics; False: none (the data-driven model)
+    ship: str = ''                    # '<length>m-<period>s': the truth's ship, the node's vessel Froude-scaled
+    rate_limit_factor: float = 0.0    # > 0: also |roll rate| < factor x limit x 2 pi / Tp (the node's rate limit)
 
 
 def _events(t, roll_meas, yaw_meas, told):
-    out = [Event(float(t[0]), 'significant_height', told[0]), Event(float(t[0]), 'peak_period', told[1])]
+    out = [] if told is None else [Event(float(t[0]), 'significant_height', told[0]),
+                                   Event(float(t[0]), 'peak_period', told[1])]
     out += [Event(float(t[k]), 'imu', (float(roll_meas[k]), float(yaw_meas[k])), None) for k in range(t.size)]
     return out
 
@@ -106,6 +124,14 @@ def _quiet_after(t, x, origins, window, limit):
     out = ((bad[hi] - bad[lo]) == 0).astype(float)
     out[origins + window > t[-1] + 1e-9] = math.nan
     return out
+
+
+def _differenced(t, x, span=1.0):
+    """The rate of ``x`` by central differences over about ``span`` s (one-sided at the ends)."""
+    n = max(1, int(round(0.5 * span / float(np.median(np.diff(t))))))
+    k = np.arange(t.size)
+    lo, hi = np.maximum(k - n, 0), np.minimum(k + n, t.size - 1)
+    return (x[hi] - x[lo]) / (t[hi] - t[lo])
 
 
 def _climatology(t, meas, origins, window, limit):
@@ -148,16 +174,27 @@ def evaluate_sea(vessel: Vessel, hs: float, tp: float, limit_deg: float, cfg: Qu
     dict
         ``p``: {predictor of :data:`PREDICTORS`: (M,) predicted probabilities}; ``quiet``: (M,) 1.0 where the
         truth's |roll| stayed below the limit over the window, else 0.0; ``roll_std_deg``: the truth's roll
-        standard deviation after the burn-in, deg.
+        standard deviation after the burn-in, deg; ``hs_m``, ``tp_s``: the sea the truth ran (m, s; scaled with
+        ``cfg.ship``).
     """
     values = dict(P.defaults(), sea_state_source='topics', update_rate=cfg.update_rate,
                   quiescence_roll_limit=math.radians(limit_deg), **dict(cfg.overrides))
     limit, window = values['quiescence_roll_limit'], values['quiescence_window']
-    sc = Scenario(f'Hs {hs:g} Tp {tp:g}', sea='jonswap', hs=hs, omega=2.0 * math.pi / tp, quad_zeta=cfg.quad_zeta)
+    rate_limit = None
     rng = np.random.default_rng([cfg.seed, int(round(100 * hs)), int(round(100 * tp))])
-    truth = simulate(vessel, sc, cfg.duration + window, cfg.rate, cfg.runs, rng, values['roll_sigma'],
+    ship = vessel
+    if cfg.ship:
+        ship, _ = ship_for(vessel, cfg.ship)
+        scale = ship.length / vessel.length
+        hs, tp = hs * scale, tp * math.sqrt(scale)
+    if cfg.rate_limit_factor > 0:
+        rate_limit = values['quiescence_roll_rate_limit'] = cfg.rate_limit_factor * limit * 2.0 * math.pi / tp
+    sc = Scenario(f'Hs {hs:g} Tp {tp:g}', sea='jonswap', hs=hs, omega=2.0 * math.pi / tp, quad_zeta=cfg.quad_zeta)
+    every = max(1, int(round(TRUTH_RATE / cfg.rate)))     # a slow IMU samples a truth that runs at 10 Hz
+    truth = simulate(ship, sc, cfg.duration + window, cfg.rate * every, cfg.runs, rng, values['roll_sigma'],
                      values['yaw_sigma'])
     t = np.asarray(truth.t, dtype=float)
+    ti = t[::every]
     p = {k: [] for k in PREDICTORS}
     quiet = []
     for r in range(cfg.runs):
@@ -170,22 +207,29 @@ def evaluate_sea(vessel: Vessel, hs: float, tp: float, limit_deg: float, cfg: Qu
                 taken.setdefault(slot, (tick, q.probability))
 
         rep = Replay(values, vessel, on_tick=probe)
-        rep.run(_events(t, truth.roll_meas[:, r], truth.yaw_meas[:, r], (hs, tp)), [])
+        rep.run(_events(ti, truth.roll_meas[::every, r], truth.yaw_meas[::every, r], (hs, tp) if cfg.told else None),
+                [])
         rep.close()
         if not taken:
             continue
         origins = np.array([v[0] for _, v in sorted(taken.items())])
         outcome = _quiet_after(t, truth.roll[:, r], origins, window, limit)
+        meas = truth.roll_meas[::every, r]                   # what the IMU gave
+        past = _quiet_after(ti, meas, origins - window, window, limit)
+        before = _climatology(ti, meas, origins, window, limit)
+        if rate_limit is not None:                           # the truth's own rate; the IMU's over 1 s
+            outcome = np.fmin(outcome, _quiet_after(t, truth.roll_rate[:, r], origins, window, rate_limit))
+            rate = _differenced(ti, meas)
+            past = np.fmin(past, _quiet_after(ti, rate, origins - window, window, rate_limit))
+            before = _climatology(ti, np.where(np.abs(rate) < rate_limit, meas, np.inf), origins, window, limit)
         keep = np.isfinite(outcome)
-        meas = truth.roll_meas[:, r]
-        past = _quiet_after(t, meas, origins - window, window, limit)
         p['node'].append(np.array([v[1] for _, v in sorted(taken.items())])[keep])
         p['persistence of quiet'].append(np.nan_to_num(past[keep]))
-        p['climatology'].append(_climatology(t, meas, origins, window, limit)[keep])
+        p['climatology'].append(before[keep])
         quiet.append(outcome[keep])
         if progress is not None:
             progress(f'Hs {hs:g} m Tp {tp:g} s limit {limit_deg:g} deg run {r}')
-    return {'p': {k: _cat(v) for k, v in p.items()}, 'quiet': _cat(quiet),
+    return {'p': {k: _cat(v) for k, v in p.items()}, 'quiet': _cat(quiet), 'hs_m': hs, 'tp_s': tp,
             'roll_std_deg': math.degrees(float(np.std(truth.roll[t >= t[0] + cfg.burn_in])))}
 
 
@@ -274,7 +318,7 @@ def evaluate(vessel: Vessel, cfg: QuiescenceEvalConfig,
     seas, ps, qs = [], {k: [] for k in PREDICTORS}, []
     for hs, tp, limit in cfg.seas:
         got = evaluate_sea(vessel, hs, tp, limit, cfg, progress)
-        seas.append(dict(hs_m=hs, tp_s=tp, roll_limit_deg=limit, cases=int(got['quiet'].size),
+        seas.append(dict(hs_m=got['hs_m'], tp_s=got['tp_s'], roll_limit_deg=limit, cases=int(got['quiet'].size),
                          roll_std_deg=got['roll_std_deg'],
                          quiet_fraction=float(got['quiet'].mean()) if got['quiet'].size else math.nan,
                          mean_probability=float(got['p']['node'].mean()) if got['quiet'].size else math.nan))
