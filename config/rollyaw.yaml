@@ -315,8 +315,11 @@
     # probability that |roll| stays below quiescence_roll_limit (rad, [0.001, 1.0]; 0.0436 rad = 2.5 deg, the
     # STANAG 4154 figure) for quiescence_window s ([0.5, 300.0], at most quiescence_horizon), for every window
     # start up to quiescence_horizon s ahead ([1.0, 600.0]), and the expected wait for the first quiet one;
-    # computed and published on rollyaw/quiescence every quiescence_period s ([0.0, 3600.0]; 0: never).
+    # computed and published on rollyaw/quiescence every quiescence_period s ([0.0, 3600.0]; 0: never). With
+    # quiescence_roll_rate_limit (rad/s, [0.0, 1.0]; 0.0175 rad/s = 1 deg/s; 0: off) a quiet window also keeps
+    # |roll rate| below it: the rate of each forecast roll path by differences on the 0.5 s grid.
     quiescence_roll_limit: 0.0436
+    quiescence_roll_rate_limit: 0.0
     quiescence_window: 10.0
     quiescence_horizon: 60.0
     quiescence_period: 1.0

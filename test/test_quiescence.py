@@ -9,7 +9,7 @@ import pytest
 from scipy.stats import norm
 
 from rollyaw_ros.core.errors import InputError
-from rollyaw_ros.core.quiescence import quiet_probability_genz, quiet_windows
+from rollyaw_ros.core.quiescence import quiet_probability_genz, quiet_windows, with_rates
 
 LIMIT = math.radians(2.5)
 
@@ -108,6 +108,45 @@ def test_a_roll_rate_limit_uses_the_joint_roll_and_rate_forecast():
     g = quiet_probability_genz(h, np.zeros(2 * n), big, LIMIT, 5.0, start=0, rate_limit=rate_limit)
     assert q.probability[0] == pytest.approx(g, abs=4 * q.standard_error[0] + 0.01)
     assert q.rate_limit_rad_per_s == rate_limit and math.isnan(roll_only.rate_limit_rad_per_s)
+
+
+def test_the_rate_by_differences_of_the_roll_forecast():
+    """with_rates on a random-phase wave a cos(w t + e): the central difference over 2 dt is the derivative times
+    sin(w dt) / (w dt) (its variance a^2 w^2 / 2 times that squared), uncorrelated with the roll at the same
+    horizon; one-sided at the ends; and quiet_windows with a roll-only forecast and a rate limit takes each path's
+    differences: the same as the joint Gaussian of with_rates (to the sampling error), the roll-only numbers
+    exactly when the rate limit cannot bind, never more.
+    """
+    h = np.arange(0.0, 20.5, 0.5)
+    w, a = 2 * math.pi / 8.0, math.radians(2.0)
+    dh = h[:, None] - h[None, :]
+    cov = a * a / 2 * np.cos(w * dh)
+    mean, joint = with_rates(h, np.zeros(h.size), cov)
+    n = h.size
+    sinc = math.sin(w * 0.5) / (w * 0.5)
+    np.testing.assert_allclose(np.diag(joint)[n + 1:-1], a * a * w * w / 2 * sinc ** 2, rtol=1e-12)
+    np.testing.assert_allclose(joint[np.arange(1, n - 1), n + np.arange(1, n - 1)], 0.0, atol=1e-15)
+    assert joint[n, n] == pytest.approx(a * a * (1 - math.cos(w * 0.5)) / 0.25, rel=1e-12)      # forward at 0
+    np.testing.assert_allclose(joint, joint.T, atol=0)
+    x = 0.02 * np.cos(w * h)
+    m2, _ = with_rates(h, x, cov)
+    np.testing.assert_allclose(m2[n + 1:-1], -0.02 * w * np.sin(w * h[1:-1]) * sinc, rtol=1e-9, atol=1e-15)
+    mean_n, cov_n = narrowband(h, sigma_deg=1.0, mean_deg=0.5)
+    rate_limit = math.radians(0.5)
+    by_paths = quiet_windows(h, mean_n, cov_n, LIMIT, 5.0, rate_limit=rate_limit, samples=8192, seed=3)
+    m2, c2 = with_rates(h, mean_n, cov_n)
+    by_joint = quiet_windows(h, m2, c2, LIMIT, 5.0, rate_limit=rate_limit, samples=8192, seed=3)
+    np.testing.assert_allclose(by_paths.probability, by_joint.probability,
+                               atol=float(4 * np.max(by_paths.standard_error) + 0.01))
+    roll_only = quiet_windows(h, mean_n, cov_n, LIMIT, 5.0, samples=8192, seed=3)
+    loose = quiet_windows(h, mean_n, cov_n, LIMIT, 5.0, rate_limit=10.0, samples=8192, seed=3)
+    np.testing.assert_array_equal(loose.probability, roll_only.probability)
+    assert np.all(by_paths.probability <= roll_only.probability)
+    assert by_paths.probability[0] < roll_only.probability[0] - 0.05 and by_paths.rate_limit_rad_per_s == rate_limit
+    with pytest.raises(InputError, match='two strictly increasing'):
+        with_rates([1.0], [0.0], [[1.0]])
+    with pytest.raises(InputError, match='cov shape'):
+        with_rates(h, np.zeros(n), np.eye(n - 1))
 
 
 def test_the_wait_is_geometric_for_independent_identical_points():

@@ -72,6 +72,26 @@ def test_independent_horizons_give_the_product_of_the_marginals():
     assert dict(st.values)['age_s'] == pytest.approx(0.2)
 
 
+def test_a_roll_rate_limit_lowers_the_probability_and_is_reported():
+    """quiescence_roll_rate_limit: the same forecast is less often quiet with a rate limit that binds, exactly as
+    often with one that cannot, and the status names the limit.
+    """
+    def forecast(h):
+        w = 2 * math.pi / 8.0
+        dh = h[:, None] - h[None, :]
+        return np.zeros(h.size), math.radians(1.0) ** 2 * np.cos(w * dh) * np.exp(-0.05 * np.abs(dh))
+    base = _values(quiescence_window=5.0, quiescence_horizon=20.0)
+    rows = QuietFlow(base).update(0.0, forecast)
+    tight = QuietFlow(dict(base, quiescence_roll_rate_limit=math.radians(0.5)))
+    with_rate = tight.update(0.0, forecast)
+    loose = QuietFlow(dict(base, quiescence_roll_rate_limit=1.0)).update(0.0, forecast)
+    assert np.all(with_rate[:, 1] <= rows[:, 1]) and with_rate[0, 1] < rows[0, 1] - 0.1
+    np.testing.assert_array_equal(loose[:, 1], rows[:, 1])
+    st = tight.status(0.0)
+    assert '|roll rate| < 0.5 deg/s' in st.message
+    assert dict(st.values)['roll_rate_limit_rad_per_s'] == pytest.approx(math.radians(0.5))
+
+
 def test_a_failing_forecast_is_reported_not_raised():
     flow = QuietFlow(_values())
 

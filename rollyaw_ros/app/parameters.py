@@ -222,6 +222,9 @@ SPECS = (
          'between false alarms of 100 h on the calibration seas); WARN from half of it', 0.05, 100.0),
     Spec('quiescence_roll_limit', 0.0436, 'rad', 'Quiet windows: the roll limit, |roll| below it for '
          'quiescence_window s is a quiet window (0.0436 rad = 2.5 deg, the STANAG 4154 figure)', 0.001, 1.0),
+    Spec('quiescence_roll_rate_limit', 0.0, 'rad/s', 'Quiet windows: also |roll rate| below this throughout the '
+         'window (the rate of the forecast roll paths by differences on the 0.5 s grid; 0.0175 rad/s = 1 deg/s); 0: '
+         'no rate limit', 0.0, 1.0),
     Spec('quiescence_window', 10.0, 's', 'Quiet windows: the length of the window that must stay below '
          'quiescence_roll_limit; must be <= quiescence_horizon', 0.5, 300.0),
     Spec('quiescence_horizon', 60.0, 's', 'Quiet windows: how far ahead windows are looked for (the wait to the '

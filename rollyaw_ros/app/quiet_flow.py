@@ -6,7 +6,8 @@ forecast over the next ``quiescence_horizon`` s on a grid of :data:`GRID_STEP_S`
 (:func:`rollyaw_ros.core.quiescence.quiet_windows`):
 
 * for every start s on the grid whose window fits, the probability that |roll| stays below
-  ``quiescence_roll_limit`` over [s, s + ``quiescence_window``];
+  ``quiescence_roll_limit`` over [s, s + ``quiescence_window``] (and, with ``quiescence_roll_rate_limit`` > 0,
+  |roll rate| below it: each path's rate by differences on the grid);
 * ``quiescent_probability``: that probability for the window starting now; ``quiescent_wait_s``: the expected
   wait until the first quiet window, given one starts within the horizon (NaN if none is likely to), and the
   probability that none does.
@@ -148,7 +149,8 @@ class QuietFlow:
     Parameters
     ----------
     p : mapping
-        The node's parameters (``quiescence_roll_limit`` rad; ``quiescence_window``, ``quiescence_horizon``,
+        The node's parameters (``quiescence_roll_limit`` rad, ``quiescence_roll_rate_limit`` rad/s;
+        ``quiescence_window``, ``quiescence_horizon``,
         ``quiescence_period`` s), read at every call.
     """
 
@@ -211,7 +213,7 @@ class QuietFlow:
         try:
             mean, cov = forecast_covariance(self.grid)
             q = quiet_windows(self.grid, mean, cov, p['quiescence_roll_limit'], p['quiescence_window'],
-                              samples=SAMPLES, seed=0)
+                              rate_limit=p['quiescence_roll_rate_limit'] or None, samples=SAMPLES, seed=0)
         except Exception as exc:  # noqa: BLE001 - a failed evaluation is reported, the node runs on
             self.last_error = f'{type(exc).__name__}: {exc}'[:200]
             self.latest = None
@@ -258,7 +260,8 @@ class QuietFlow:
             STALE when off or without an evaluation, else OK with the probabilities and waits (rad, s).
         """
         p = self.p
-        values = (('roll_limit_rad', p['quiescence_roll_limit']), ('window_s', p['quiescence_window']),
+        values = (('roll_limit_rad', p['quiescence_roll_limit']),
+                  ('roll_rate_limit_rad_per_s', p['quiescence_roll_rate_limit']), ('window_s', p['quiescence_window']),
                   ('horizon_s', p['quiescence_horizon']))
         horizon = self.skill.trustworthy_horizon()
         beats = (f'the forecast beats zero up to {horizon:g} s' if math.isfinite(horizon)
@@ -272,7 +275,9 @@ class QuietFlow:
         wait = (f'expected wait for a quiet window {q.expected_wait_s:.1f} s' if math.isfinite(q.expected_wait_s)
                 else f'no quiet window expected within {p["quiescence_horizon"]:g} s')
         lim = math.degrees(p['quiescence_roll_limit'])
-        msg = (f'P(|roll| < {lim:.3g} deg for the next {p["quiescence_window"]:g} s) {q.p_quiet_now:.2f}; {wait} '
+        rate = math.degrees(p['quiescence_roll_rate_limit'])
+        rate = f' and |roll rate| < {rate:.3g} deg/s' if rate > 0 else ''
+        msg = (f'P(|roll| < {lim:.3g} deg{rate} for the next {p["quiescence_window"]:g} s) {q.p_quiet_now:.2f}; {wait} '
                f'(P none {q.p_none:.2f}); {beats}')
         return Status(OK, msg, values + (('quiescent_probability', q.p_quiet_now),
                                          ('quiescent_wait_s', q.expected_wait_s),

@@ -1012,7 +1012,8 @@ class RollYawCore:
             self._log('info', 'parametric_roll_threshold changed: the detector restarts (warm-up)')
             if alarm:
                 self._emit('parametric_roll', False)
-        if changed & {'quiescence_roll_limit', 'quiescence_window', 'quiescence_horizon', 'quiescence_period'}:
+        if changed & {'quiescence_roll_limit', 'quiescence_roll_rate_limit', 'quiescence_window', 'quiescence_horizon',
+                       'quiescence_period'}:
             self.quiet.configure()
         return changed
 

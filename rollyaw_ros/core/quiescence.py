@@ -12,7 +12,8 @@ or not; per-horizon marginals cannot tell -- :func:`quiet_windows` gives
   grid): its mean and median given that one starts within the grid, and the probability that none does.
 
 With a roll-rate limit the forecast is the joint one of roll and roll rate: ``mean`` (2H,) and ``cov``
-(2H, 2H) ordered [roll(h_0..h_{H-1}), rate(h_0..h_{H-1})].
+(2H, 2H) ordered [roll(h_0..h_{H-1}), rate(h_0..h_{H-1})]; :func:`with_rates` makes it from a roll forecast
+alone (the rate by differences of the roll on the grid).
 
 Method: ``samples`` paths of the Gaussian, x = m + L z with L from the covariance (Cholesky, or the
 eigen-decomposition with the negative eigenvalues of a rounding-noisy covariance set to 0) and z from a
@@ -102,6 +103,8 @@ def _check(horizons, mean, cov, limit, window, rate_limit, samples):
     n = h.size * (2 if rate_limit is not None else 1)
     m = np.asarray(mean, dtype=float).reshape(-1)
     c = np.asarray(cov, dtype=float)
+    if rate_limit is not None and m.size == h.size and h.size >= 2:
+        n = h.size                                   # roll only: the rate by differences of the paths
     if m.size != n or c.shape != (n, n):
         raise InputError(f'mean must have {n} values and cov shape ({n}, {n}) for {h.size} horizons'
                          + (' with roll and roll rate' if rate_limit is not None else '') +
@@ -196,6 +199,63 @@ def gaussian_paths(mean: ArrayLike, cov: ArrayLike, samples: int, seed: int = 0)
     return m + _normal_points(m.size, int(samples), int(seed)) @ low.T
 
 
+def _differences(h):
+    """(lo, hi, span) of the rate at each grid point: (x[hi] - x[lo]) / span, central inside, one-sided at the ends."""
+    rows = np.arange(h.size)
+    lo, hi = np.maximum(rows - 1, 0), np.minimum(rows + 1, h.size - 1)
+    return lo, hi, h[hi] - h[lo]
+
+
+def with_rates(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """The joint Gaussian of roll and roll rate from a roll forecast's, the rate by differences on the grid.
+
+    The rate at h_j is the roll's central difference (x(h_(j+1)) - x(h_(j-1))) / (h_(j+1) - h_(j-1)), one-sided
+    at the grid's two ends: a linear map D of the roll path, so the rate's mean is D m, the joint covariance
+    [[C, C D'], [D C, D C D']] and every correlation between roll and rate at any two horizons comes with it.
+    It is the rate averaged over two grid steps: for a roll of frequency w the difference over 2 dt is the
+    derivative times sin(w dt) / (w dt) (0.99 at dt 0.5 s and a 5 s roll period, 0.94 at 2.5 s). A forecaster's
+    own rate (a state's derivative) can be given to :func:`quiet_windows` directly instead.
+
+    Parameters
+    ----------
+    horizons : array_like
+        (H,) strictly increasing horizons, s (at least two).
+    mean : array_like
+        (H,) the roll forecast's mean, rad.
+    cov : array_like
+        (H, H) its joint covariance, rad^2.
+
+    Returns
+    -------
+    mean : numpy.ndarray
+        (2H,) [roll (rad), roll rate (rad/s)].
+    cov : numpy.ndarray
+        (2H, 2H) in that order (rad^2, rad^2/s, rad^2/s^2).
+
+    Raises
+    ------
+    InputError
+        For fewer than two horizons, a grid that is not strictly increasing, or shapes that do not match.
+    """
+    h = np.asarray(horizons, dtype=float).reshape(-1)
+    m = np.asarray(mean, dtype=float).reshape(-1)
+    c = np.asarray(cov, dtype=float)
+    if h.size < 2 or not np.all(np.diff(h) > 0):
+        raise InputError('a roll rate from the roll forecast needs at least two strictly increasing horizons (s)')
+    if m.size != h.size or c.shape != (h.size, h.size):
+        raise InputError(f'mean must have {h.size} values and cov shape ({h.size}, {h.size}); got {m.size} and '
+                         f'{c.shape}')
+    n = h.size
+    lo, hi, span = _differences(h)
+    d = np.zeros((n, n))
+    rows = np.arange(n)
+    d[rows, hi] = 1.0 / span
+    d[rows, lo] -= 1.0 / span
+    dc = d @ c
+    joint = np.block([[c, dc.T], [dc, dc @ d.T]])
+    return np.concatenate([m, d @ m]), 0.5 * (joint + joint.T)
+
+
 def quiet_windows(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike, limit: float, window: float,
                   rate_limit: float | None = None, samples: int = 4096, seed: int = 0) -> QuietWindows:
     """P(quiet over [s, s + window]) for every start s on ``horizons`` and the wait to the first quiet window.
@@ -208,10 +268,11 @@ def quiet_windows(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike, limit: f
     horizons : array_like
         (H,) strictly increasing forecast horizons, s after now (1 to :data:`MAX_HORIZONS`).
     mean : array_like
-        (H,) forecast roll mean, rad; (2H,) [roll (rad), roll rate (rad/s)] with ``rate_limit``.
+        (H,) forecast roll mean, rad; with ``rate_limit`` (2H,) [roll (rad), roll rate (rad/s)], or (H,) roll
+        only: then each path's rate is its differences on the grid (:func:`with_rates`' map, H >= 2).
     cov : array_like
-        (H, H) joint covariance of the roll forecast, rad^2; (2H, 2H) in the order of ``mean`` with
-        ``rate_limit`` (rad^2, rad^2/s, rad^2/s^2).
+        (H, H) joint covariance of the roll forecast, rad^2; (2H, 2H) in the order of a (2H,) ``mean``
+        (rad^2, rad^2/s, rad^2/s^2).
     limit : float
         Limit on |roll|, rad (> 0).
     window : float
@@ -237,6 +298,9 @@ def quiet_windows(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike, limit: f
     h, m, c = _check(horizons, mean, cov, limit, window, rate_limit, samples)
     x = gaussian_paths(m, c, int(samples), seed)
     hn = h.size
+    if rate_limit is not None and m.size == hn:           # roll only: each path's rate by its differences
+        lo, hi, span = _differences(h)
+        x = np.concatenate([x, (x[:, hi] - x[:, lo]) / span], axis=1)
     quiet = np.abs(x[:, :hn]) < limit
     if rate_limit is not None:
         quiet &= np.abs(x[:, hn:]) < rate_limit
