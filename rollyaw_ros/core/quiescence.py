@@ -213,7 +213,7 @@ def with_rates(horizons: ArrayLike, mean: ArrayLike, cov: ArrayLike) -> tuple[np
     at the grid's two ends: a linear map D of the roll path, so the rate's mean is D m, the joint covariance
     [[C, C D'], [D C, D C D']] and every correlation between roll and rate at any two horizons comes with it.
     It is the rate averaged over two grid steps: for a roll of frequency w the difference over 2 dt is the
-    derivative times sin(w dt) / (w dt) (0.99 at dt 0.5 s and a 5 s roll period, 0.94 at 2.5 s). A forecaster's
+    derivative times sin(w dt) / (w dt) (at dt 0.5 s: 0.98 for a 10 s roll period, 0.94 for 5 s). A forecaster's
     own rate (a state's derivative) can be given to :func:`quiet_windows` directly instead.
 
     Parameters
