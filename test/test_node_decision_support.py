@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Bool
@@ -145,7 +147,20 @@ def test_a_quiet_sea_gives_a_high_quiescent_probability_and_a_rough_one_a_low_on
     assert level_of(st) == 0 and st.message.startswith('P(|roll| < 2.5 deg for the next 10 s)')
     assert float(values(st)['quiescent_probability']) > 0.95
 
-    _, rough = _quiet_table(rig, sim, T0 + 30.0, 1.0)      # 28 deg of roll: never below 2.5 deg for 10 s
+    # the same quiet sea with a roll-rate limit below its rate (0.25 deg/s), set as `ros2 param set` does
+    client = AsyncParameterClient(rig.probe.node, rig.node.get_name())
+    assert rig.until(lambda: client.services_are_ready(), timeout=5.0)
+
+    def set_rate_limit(value):
+        future = client.set_parameters([Parameter('quiescence_roll_rate_limit', value=value)])
+        assert rig.until(future.done, timeout=5.0) and future.result().results[0].successful
+    set_rate_limit(0.05 * DEG)
+    _, tight = _quiet_table(rig, sim, T0 + 30.0, 0.0101)
+    assert tight['quiescent_probability'][0] < 0.05
+    assert rig.until(lambda: '|roll rate| < 0.05 deg/s' in (rig.probe.status(name).message or ''))
+    set_rate_limit(0.0)
+
+    _, rough = _quiet_table(rig, sim, T0 + 60.0, 1.0)      # 28 deg of roll: never below 2.5 deg for 10 s
     assert rough['quiescent_probability'][0] < 0.05
     assert rough['no_quiet_window_probability'][0] > 0.9
     assert np.all(rough['quiescent_probability'] < 0.05)
