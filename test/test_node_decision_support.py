@@ -155,7 +155,7 @@ def test_a_quiet_sea_gives_a_high_quiescent_probability_and_a_rough_one_a_low_on
         future = client.set_parameters([Parameter('quiescence_roll_rate_limit', value=value)])
         assert rig.until(future.done, timeout=5.0) and future.result().results[0].successful
     set_rate_limit(0.05 * DEG)
-    _, tight = _quiet_table(rig, sim, T0 + 30.0, 0.0101)
+    _, tight = _quiet_table(rig, sim, T0 + 30.0, 0.0101)     # a new amplitude, so the helper sees it applied
     assert tight['quiescent_probability'][0] < 0.05
     assert rig.until(lambda: '|roll rate| < 0.05 deg/s' in (rig.probe.status(name).message or ''))
     set_rate_limit(0.0)

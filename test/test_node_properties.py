@@ -99,9 +99,13 @@ def test_a_valid_attitude_is_accepted_and_read_back(roll, pitch, yaw, var, sign,
     assert abs(pitch) <= MAX_PITCH_RAD
 
 
+class _Float(float):
+    """A float that is not of type float: check_imu takes it by the element-by-element path (is_float)."""
+
+
 def _generic(values):
-    """check_imu's answer through a plain list: the generic path, element by element."""
-    return list(values)
+    """The values as a list that only the generic, element-by-element path of check_imu takes."""
+    return [_Float(v) if type(v) is float else v for v in values]
 
 
 @settings(max_examples=300)
