@@ -19,7 +19,8 @@ def main(paths):
             rows += json.load(f)['scenarios']
     names = list(dict.fromkeys(r['scenario'] for r in rows))
     by = {(r['scenario'], r['model']): r for r in rows}
-    filters = [m for m in dict.fromkeys(r['model'] for r in rows) if m not in ('zero', 'persistence', 'ar', 'blp')]
+    baselines = ('zero', 'persistence', 'ar', 'blp', 'blp+heading')
+    filters = [m for m in dict.fromkeys(r['model'] for r in rows) if m not in baselines]
     print('| scenario | roll RMS | ' + ' | '.join(f'{m} 5 s' for m in filters)
           + ' | zero 5 s | persistence 5 s | AR 5 s | ' + ' | '.join(f'{m}/zero' for m in filters) + ' |')
     print('|' + '---|' * (5 + 2 * len(filters)))

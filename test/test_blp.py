@@ -1,11 +1,12 @@
 """The best linear predictor baseline (analysis/blp.py): the regression on noisy records against the closed-form
-Wiener predictor of a process with a known autocovariance, leave-one-out honesty, bad input.
+Wiener predictor of a process with a known autocovariance, leave-one-out honesty, the heading's regressors, bad
+input.
 """
 import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from rollyaw_ros.analysis.blp import fit_direct, leave_one_out, wiener_coefficients
+from rollyaw_ros.analysis.blp import HEADING_BLOCKS, fit_direct, heading_features, leave_one_out, wiener_coefficients
 from rollyaw_ros.core.errors import InputError
 
 A1, A2, SIG = 1.6, -0.9, 1.0          # an AR(2) resonance (pole radius 0.95), unit innovations
@@ -60,6 +61,45 @@ def test_leave_one_out_never_sees_the_run_it_predicts():
         assert np.allclose(loo[:, :, r], fit.forecasts_at(z[:, r:r + 1], origins)[:, :, 0], atol=1e-8)
 
 
+def test_the_heading_regressors_are_its_motion_about_the_newest_block_across_the_wrap():
+    """A steady turn through +-pi: every block mean lies a whole number of blocks' turn behind the newest one,
+    whatever the wrap; a steady course gives zeros at any heading; too short a history gives NaN.
+    """
+    rate, turn = 10.0, 0.05                                     # Hz, rad/s
+    t = np.arange(600) / rate
+    psi = np.angle(np.exp(1j * (3.0 + turn * t)))[:, None]     # wrapped, crosses pi at t = 2.8 s
+    origins = np.array([200, 350, 599])
+    f = heading_features(psi, rate, origins)
+    expect = -turn * 1.0 * np.arange(1, HEADING_BLOCKS + 1)    # 1 s blocks
+    assert f.shape == (3, 1, HEADING_BLOCKS)
+    assert np.allclose(f[:, 0], expect, atol=1e-12)
+    assert np.allclose(heading_features(np.full((400, 2), -2.9), rate, origins[:2]), 0.0, atol=1e-12)
+    assert np.isnan(heading_features(psi, rate, np.array([100]))).all()          # 17 s needed, 10 s there
+
+
+def test_the_heading_adds_what_it_knows_of_the_roll_and_nothing_when_it_knows_nothing():
+    """Roll and heading driven by the same innovations (two resonances of one input), the roll seen in heavy
+    noise: with the heading's regressors the leave-one-out forecast error falls well below the roll-only BLP's;
+    with a heading independent of the roll it stays the roll-only error within the regression's sampling (2 %).
+    """
+    rng = np.random.default_rng(5)
+    n, runs, h = 3000, 12, 3
+    e = rng.standard_normal((n + 500, runs))
+    y = lfilter([1.0], [1.0, -A1, -A2], e, axis=0)[500:]
+    shared = lfilter([0.3], [1.0, -1.2, 0.5], e, axis=0)[500:]
+    alone = lfilter([0.3], [1.0, -1.2, 0.5], rng.standard_normal((n + 500, runs)), axis=0)[500:]
+    z = y + 3.0 * rng.standard_normal(y.shape)
+    origins = np.arange(40, n - h)
+    kw = dict(order=16, step=1.0)
+    mse = {}
+    for name, psi in (('roll', None), ('shared', shared), ('alone', alone)):
+        heading = None if psi is None else psi + 0.05 * rng.standard_normal(psi.shape) + 1.0
+        f = leave_one_out(z, 1.0, [float(h)], origins, heading=heading, **kw)[:, 0]
+        mse[name] = float(np.mean((f - y[origins + h]) ** 2))
+    assert mse['shared'] < 0.8 * mse['roll']
+    assert mse['alone'] == pytest.approx(mse['roll'], rel=0.02)
+
+
 def test_bad_input_is_refused():
     with pytest.raises(InputError, match='more training data'):
         fit_direct(np.zeros((50, 1)), 1.0, [1.0], order=16, step=1.0)
@@ -67,3 +107,10 @@ def test_bad_input_is_refused():
         fit_direct(np.full((500, 2), np.nan), 1.0, [1.0], order=16, step=1.0)
     with pytest.raises(InputError, match='lags'):
         wiener_coefficients(np.ones(5), 0.0, 8, 1)
+    z = np.zeros((300, 3))
+    with pytest.raises(InputError, match='headings must be finite'):
+        leave_one_out(z, 1.0, [1.0], np.arange(40, 290), heading=np.zeros((300, 2)), order=16, step=1.0)
+    with pytest.raises(InputError, match='headings must be finite'):
+        leave_one_out(z, 1.0, [1.0], np.arange(40, 290), heading=np.full((300, 3), np.inf), order=16, step=1.0)
+    with pytest.raises(InputError, match='extra runs need their headings'):
+        leave_one_out(z, 1.0, [1.0], np.arange(40, 290), extra=z, heading=z, order=16, step=1.0)

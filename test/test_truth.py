@@ -93,7 +93,7 @@ def test_scenario_evaluation_reports_every_baseline_and_no_restarts(vessel):
     res = evaluate_scenario(vessel, SCENARIOS['turn'], runs=1, duration=120.0, burn_in=30.0, seed=11,
                             horizons=(0.0, 5.0), blp_runs=3)   # the BLP's column, trained on 3 records, not 12
     models = [r['model'] for r in res.rows]
-    assert models == ['spectral', 'zero', 'persistence', 'ar', 'blp']
+    assert models == ['spectral', 'zero', 'persistence', 'ar', 'blp', 'blp+heading']
     spec = res.rows[0]
     assert spec['resets'] == 0 and spec['lockouts'] == 0 and spec['gated_fraction'] < 0.02
     # the published rates scored against the truth's (their RMS well below the rates' own spread, a coverage)

@@ -20,6 +20,12 @@ here:
 The regression on a finite window is the BLP restricted to that window; with 25.6 s of history (almost two roll
 periods of a 15 s roll) the truncation costs less than the estimation error of the filters compared with it
 (measured in docs/kalman.md). Nothing of the filters enters.
+
+That is the limit issue 26 names: the best linear predictor from the roll alone. The IMU also measures the
+heading, whose wave-frequency part is another noisy view of the same waves; :func:`leave_one_out` with
+``heading`` adds :func:`heading_features` (the heading's block means over the last :data:`HEADING_BLOCKS` s, each
+about the newest, so the course itself does not enter) to the regressors: the best linear predictor of the roll
+from everything the IMU gives, a lower bar (docs/kalman.md, *The heading's information*).
 """
 from __future__ import annotations
 
@@ -35,6 +41,8 @@ STEP_S = 0.2        # s per block (at least one IMU sample)
 
 
 SLOW_ORDER = 64     # blocks when the IMU is slower than one sample per block (a 1 Hz IMU: 64 s of samples)
+HEADING_BLOCKS = 16     # heading regressors: block means over the HEADING_BLOCKS blocks before the newest,
+HEADING_STEP_S = 1.0    # of this length (s), each about the newest block's
 
 
 def _block(rate, step):
@@ -104,6 +112,42 @@ def features(measured: np.ndarray, rate: float, origins: np.ndarray, order: int 
     return f
 
 
+def heading_features(heading: np.ndarray, rate: float, origins: np.ndarray, blocks: int = HEADING_BLOCKS,
+                     step: float = HEADING_STEP_S) -> np.ndarray:
+    """The heading's regressors at sample indices ``origins``: its recent motion about the newest block.
+
+    The heading is unwrapped along time; the means over ``blocks`` + 1 blocks of ``step`` s ending at each origin
+    are taken, and each of the older ``blocks`` minus the newest is a regressor (newest first), so a steady course
+    gives zeros whatever it is. NaN rows where the history does not reach back far enough.
+
+    Parameters
+    ----------
+    heading : numpy.ndarray
+        (K+1, N) measured headings, rad.
+    rate : float
+        Sample rate, Hz.
+    origins : numpy.ndarray
+        Sample indices.
+    blocks : int
+        Regressors.
+    step : float
+        Block length, s.
+
+    Returns
+    -------
+    numpy.ndarray
+        (J, N, blocks), rad.
+    """
+    psi = np.unwrap(np.asarray(heading, dtype=float), axis=0)
+    f = features(psi, rate, origins, blocks + 1, step)[..., :blocks + 1]
+    return f[..., 1:] - f[..., :1]
+
+
+def _heading_span(rate):
+    """Samples of history the heading regressors need before an origin (less one)."""
+    return (HEADING_BLOCKS + 1) * _block(rate, HEADING_STEP_S) - 1
+
+
 @dataclass(frozen=True)
 class DirectPredictor:
     """Per-horizon regression coefficients on :func:`features` (the direct linear predictor).
@@ -154,14 +198,17 @@ class DirectPredictor:
         return np.einsum('jnp,hp->jhn', f, self.coef)
 
 
-def _design(z, rate, hidx, order, step, first):
+def _design(z, rate, hidx, order, step, first, heading=None):
     d = _block(rate, step)
-    lo = max(int(first), order * d - 1)
+    lo = max(int(first), order * d - 1, _heading_span(rate) if heading is not None else 0)
     origins = np.arange(lo, z.shape[0] - int(hidx.max()))
-    if origins.size * z.shape[1] < 4 * (order + 1):
+    p = order + 1 + (HEADING_BLOCKS if heading is not None else 0)
+    if origins.size * z.shape[1] < 4 * p:
         raise InputError(f'the best linear predictor needs more training data than {origins.size} origins x '
-                         f'{z.shape[1]} runs for {order + 1} coefficients')
+                         f'{z.shape[1]} runs for {p} coefficients')
     a = features(z, rate, origins, order, step)                               # (J, N, p + 1)
+    if heading is not None:
+        a = np.concatenate([a, heading_features(heading, rate, origins)], axis=-1)
     y = np.stack([z[origins + k] for k in hidx], axis=-1)                      # (J, N, H)
     return a, y, d
 
@@ -255,12 +302,13 @@ def wiener_coefficients(acov: ArrayLike, noise_var: float, order: int, h: int) -
 
 
 def leave_one_out(measured: np.ndarray, rate: float, horizons: ArrayLike, origins: np.ndarray,
-                  extra: np.ndarray | None = None, order: int | None = None, step: float = STEP_S, first: int = 0
-                  ) -> np.ndarray:
+                  extra: np.ndarray | None = None, order: int | None = None, step: float = STEP_S, first: int = 0,
+                  heading: np.ndarray | None = None, extra_heading: np.ndarray | None = None) -> np.ndarray:
     """Forecasts of each run of ``measured`` by the direct predictor fitted on every *other* run.
 
     And on the runs of ``extra``: each run is predicted by a predictor that never saw it (normal equations
-    summed per run, the run's own share removed).
+    summed per run, the run's own share removed). With ``heading`` the regressors include
+    :func:`heading_features` (the predictor from the IMU's roll and heading).
 
     Parameters
     ----------
@@ -280,16 +328,21 @@ def leave_one_out(measured: np.ndarray, rate: float, horizons: ArrayLike, origin
         Block length, s.
     first : int
         First sample index of a training origin.
+    heading : numpy.ndarray or None
+        (K+1, N) measured headings of the same runs, rad, or None (the roll alone).
+    extra_heading : numpy.ndarray or None
+        The headings of ``extra`` (required with ``heading`` and ``extra``), rad.
 
     Returns
     -------
     numpy.ndarray
-        (J, H, N) forecasts, rad.
+        (J, H, N) forecasts, rad (NaN where an origin's history is too short).
 
     Raises
     ------
     InputError
-        For non-finite samples, a negative horizon or too little training data.
+        For non-finite samples, a negative horizon, too little training data, or headings missing or not
+        of the roll's shape.
     """
     z = np.asarray(measured, dtype=float)
     h = np.asarray(horizons, dtype=float).reshape(-1)
@@ -297,7 +350,13 @@ def leave_one_out(measured: np.ndarray, rate: float, horizons: ArrayLike, origin
     order = default_order(rate, step) if order is None else int(order)
     if np.any(hidx < 0) or not np.all(np.isfinite(z)):
         raise InputError('the best linear predictor needs finite training samples and horizons >= 0 s')
-    a, y, _ = _design(z, rate, hidx, order, step, first)
+    if heading is not None:
+        heading = np.asarray(heading, dtype=float)
+        if heading.shape != z.shape or not np.all(np.isfinite(heading)):
+            raise InputError("the headings must be finite and of the roll samples' shape")
+        if extra is not None and (extra_heading is None or np.shape(extra_heading) != np.shape(extra)):
+            raise InputError("the extra runs need their headings, of their roll samples' shape")
+    a, y, _ = _design(z, rate, hidx, order, step, first, heading)
     scale = np.sqrt(np.mean(a * a, axis=(0, 1)))
     scale[scale == 0] = 1.0
     a = a / scale
@@ -305,11 +364,15 @@ def leave_one_out(measured: np.ndarray, rate: float, horizons: ArrayLike, origin
     cross = np.einsum('jnp,jnh->nph', a, y)
     tot_g, tot_c = gram.sum(axis=0), cross.sum(axis=0)
     if extra is not None:
-        ea, ey, _ = _design(np.asarray(extra, dtype=float), rate, hidx, order, step, first)
+        ea, ey, _ = _design(np.asarray(extra, dtype=float), rate, hidx, order, step, first,
+                            None if heading is None else np.asarray(extra_heading, dtype=float))
         ea = ea / scale
         tot_g = tot_g + np.einsum('jnp,jnq->pq', ea, ea)
         tot_c = tot_c + np.einsum('jnp,jnh->ph', ea, ey)
-    f = features(z, rate, origins, order, step) / scale                        # (J, N, p + 1)
+    f = features(z, rate, origins, order, step)                                # (J, N, p + 1)
+    if heading is not None:
+        f = np.concatenate([f, heading_features(heading, rate, origins)], axis=-1)
+    f = f / scale
     out = np.empty((len(origins), h.size, z.shape[1]))
     for r in range(z.shape[1]):
         coef = np.linalg.solve(tot_g - gram[r], tot_c - cross[r])              # (p + 1, H)

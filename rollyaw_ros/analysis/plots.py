@@ -264,7 +264,7 @@ def plot_scenarios(doc: dict, path: str | Path) -> Path:
     names = list(dict.fromkeys(r['scenario'] for r in rows))
     models = list(dict.fromkeys(r['model'] for r in rows))
     styles = {'spectral': ('C0', '-'), 'group': ('C3', '-'), 'zero': ('0.6', ':'), 'persistence': ('0.4', '--'),
-              'ar': ('C2', '-.'), 'blp': ('k', '-')}
+              'ar': ('C2', '-.'), 'blp': ('k', '-'), 'blp+heading': ('k', '--')}
     cols = min(3, len(names))
     nrow = int(math.ceil(len(names) / cols))
     fig, axes = plt.subplots(nrow, cols, figsize=(4.2 * cols, 3.0 * nrow + 0.5), squeeze=False, sharex=True)

@@ -12,8 +12,12 @@ Baselines in the same run, on the same realizations:
 * ``blp``: the best linear predictor of the truth (:mod:`rollyaw_ros.analysis.blp`): the direct regression of the
   roll h s ahead on 25.6 s of the measured roll, fitted for each run on the *other* runs of the same scenario (and,
   with fewer than ``blp_runs`` of them, on further realizations of it simulated on another random stream), applied
-  to the same noisy samples as the filters -- the forecast-skill limit of a linear filter (issue 26). Each filter
-  row carries its ratio to it at 5 s and 10 s.
+  to the same noisy samples as the filters -- the forecast-skill limit of a linear filter on the roll (issue 26).
+  Each filter row carries its ratio to it at 5 s and 10 s;
+* ``blp+heading``: the same with the measured heading's last 16 s as regressors too
+  (:func:`~rollyaw_ros.analysis.blp.heading_features`): the limit of a linear predictor from everything the IMU
+  gives, lower than ``blp`` where the heading's wave part carries the waves; the ratios
+  ``roll_fc5_over_blp_heading``, ``roll_fc10_over_blp_heading``.
 
 Yaw is scored as the full heading (what ``rollyaw/state`` publishes), estimate and forecast.
 """
@@ -358,13 +362,21 @@ def evaluate_scenario(vessel: Vessel, sc: Scenario, configs: dict | None = None,
         extra = None if more <= 0 else simulate_scenario(
             vessel, sc, duration, rate * imu_every, more,
             np.random.default_rng([int(seed), zlib.crc32(sc.name.encode()), 1]), roll_sigma, yaw_sigma,
-            imu_every).roll_meas
-        add('blp', leave_one_out(truth.roll_meas, rate, h, origins, extra, first=first) - true_roll, None, {})
-        lim = res.rows[-1]
+            imu_every)
+        roll_extra = None if extra is None else extra.roll_meas
+        add('blp', leave_one_out(truth.roll_meas, rate, h, origins, roll_extra, first=first) - true_roll, None, {})
+        # the same from the IMU's roll and heading: the limit of everything the IMU gives (a lower bar)
+        add('blp+heading', leave_one_out(truth.roll_meas, rate, h, origins, roll_extra, first=first,
+                                         heading=truth.yaw_meas,
+                                         extra_heading=None if extra is None else extra.yaw_meas) - true_roll,
+            None, {})
+        lim, both = res.rows[-2], res.rows[-1]
         for row in res.rows:
             if row['model'] in filters:
                 row['roll_fc5_over_blp'] = row['roll_fc5_rms_rad'] / lim['roll_fc5_rms_rad']
                 row['roll_fc10_over_blp'] = row['roll_fc10_rms_rad'] / lim['roll_fc10_rms_rad']
+                row['roll_fc5_over_blp_heading'] = row['roll_fc5_rms_rad'] / both['roll_fc5_rms_rad']
+                row['roll_fc10_over_blp_heading'] = row['roll_fc10_rms_rad'] / both['roll_fc10_rms_rad']
     return res
 
 

@@ -214,7 +214,8 @@ def print_scenarios(doc: dict, fmt: str) -> None:
         print(json.dumps(doc, indent=1))
         return
     keys = ['scenario', 'model', 'roll_true_rms_rad', 'roll_fc5_rms_rad', 'roll_fc10_rms_rad', 'roll_fc5_over_blp',
-            'roll_fc10_over_blp', 'yaw_fc5_rms_rad', 'roll_est_rms_rad',
+            'roll_fc10_over_blp', 'roll_fc5_over_blp_heading', 'roll_fc10_over_blp_heading', 'yaw_fc5_rms_rad',
+            'roll_est_rms_rad',
             'yaw_est_rms_rad', 'roll_est_cover', 'roll_fc5_cover', 'yaw_est_cover', 'roll_rate_est_rms_rad_per_s',
             'yaw_rate_est_rms_rad_per_s', 'roll_rate_est_cover', 'yaw_rate_est_cover', 'gated_fraction',
             'inflations', 'lockouts', 'resets']
