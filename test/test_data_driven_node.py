@@ -1,14 +1,15 @@
 """Any ship, from its own motion (issue 23 item 2), through the application core the node and `rollyaw replay`
 share: a record of a ship the package has no vessel file for, at 1 Hz, with no sea-state input, gives a filtered
 state and a forecast from its first minute, and the model status says which model runs; a sea state arriving
-later takes over without a jump in the estimate.
+later takes over without a jump in the estimate; a motion unit's record of the roll alone (no heading column)
+forecasts the roll the same way.
 """
 import math
 import re
 
 import numpy as np
 import pytest
-from test_support import slow_roll_imu_events
+from test_support import run_cli, slow_roll_imu_events
 
 from rollyaw_ros.app.parameters import defaults
 from rollyaw_ros.app.replay import Replay
@@ -65,6 +66,30 @@ def test_a_1_hz_record_of_an_unknown_ship_forecasts_from_its_first_minute(vessel
     coverage = np.mean(np.abs(err) <= 2.0 * sd[keep])
     assert 0.8 <= coverage <= 1.0, coverage
     rep.close()
+
+
+def test_a_record_of_the_roll_alone_forecasts_the_roll_and_leaves_the_heading_empty(other_ship, tmp_path):
+    """`rollyaw replay` on a 1 Hz CSV of t_s and roll_rad only (a motion unit that logs no heading), the node's
+    defaults: a note says so, the yaw columns are empty (NaN), and the roll is forecast from the first minute as
+    with a heading (5 s forecast below 0.85 x zero's after 3 minutes, its +-2 sigma covering 80-100 %).
+    """
+    tr = _record(other_ship, 1.0, 480.0, seed=6)
+    path, out = tmp_path / 'roll_only.csv', tmp_path / 'out.csv'
+    path.write_text('t_s,roll_rad\n' + ''.join(f'{t!r},{r!r}\n' for t, r in zip(tr.t.tolist(),
+                                                                                 tr.roll_meas[:, 0].tolist())))
+    status, _, err = run_cli('replay', path, '--horizons', '5', '--out', out)
+    assert status == 0, err
+    assert 'no yaw_rad column: the roll alone' in err
+    rows = np.genfromtxt(out, delimiter=',', names=True)
+    assert rows.size > 0 and rows['t_s'][0] - tr.t[0] <= 60.0
+    assert np.isnan(rows['yaw_rad']).all() and np.isnan(rows['yaw_fc_5_std_rad']).all()
+    assert np.isfinite(rows['roll_fc_5_rad']).all()
+    t, truth = rows['t_s'], np.asarray(tr.roll[:, 0])
+    k = np.searchsorted(tr.t, t + 5.0)
+    keep = (t >= tr.t[0] + 180.0) & (k < tr.t.size)
+    err5 = rows['roll_fc_5_rad'][keep] - truth[k[keep]]
+    assert np.sqrt(np.mean(err5 ** 2)) < 0.85 * np.sqrt(np.mean(truth[k[keep]] ** 2))
+    assert 0.8 <= np.mean(np.abs(err5) <= 2.0 * rows['roll_fc_5_std_rad'][keep]) <= 1.0
 
 
 def test_a_sea_state_takes_over_without_a_jump(vessel):

@@ -301,6 +301,21 @@ def test_the_old_omega_column_is_read_with_a_note(vessel, tmp_path):
     assert len(out.splitlines()) > 10
 
 
+def test_score_of_rows_without_a_heading_is_nan_for_the_yaw_only():
+    """A record of the roll alone: the yaw columns are NaN, so their scores are NaN (no warning), the roll's not."""
+    import warnings
+    cols = len(columns([1.0]))
+    rows = []
+    for k in range(10):
+        row = [float(k), 0.1 * k, 0.01, math.nan, math.nan, 0.1 * (k + 1) + 0.02, 0.01, math.nan, math.nan]
+        rows.append(row + [math.nan] * (cols - len(row)) + [0.1 * k, 0.3])
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        sc = score(rows, [1.0])
+    assert sc['roll_rms_rad'] == pytest.approx(0.0) and sc['roll_fc_1_rms_rad'] == pytest.approx(0.02)
+    assert math.isnan(sc['yaw_rms_rad']) and math.isnan(sc['yaw_fc_1_rms_rad'])
+
+
 def test_the_node_is_wiring_only():
     """ros/node.py's node derives from rclpy's Node alone and stays a short module (issue 22)."""
     from rclpy.node import Node

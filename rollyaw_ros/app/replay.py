@@ -88,7 +88,8 @@ class Replay:
 
         Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,
         then the decision support of :data:`WATCH_COLUMNS`, then roll_true, yaw_true) at each usable IMU event
-        once the filter runs; yaw is the full heading.
+        once the filter runs; yaw is the full heading, NaN until a heading has been measured (a record of the
+        roll alone).
         ``every`` > 0 (s): rows only at the first IMU event at or after each multiple of it, from ``after`` s
         (an evaluation's forecast origins; every event is processed the same either way).
 
@@ -112,6 +113,7 @@ class Replay:
         core = self.core
         out = []
         next_row = after
+        heading = False                  # a heading measured yet (a record of the roll alone has none)
         for ev in sorted(events, key=lambda e: e.t):     # stable: a row's sea inputs stay before its IMU
             self._ticks_until(ev.t)
             if ev.kind != 'imu':
@@ -125,19 +127,22 @@ class Replay:
                 continue
             if ev.value[0] == 'raw':
                 accepted = core.on_imu(ev.t, ev.value[1:5], ev.value[5])
+                heading = True
             else:
                 accepted = core.on_imu_angles(ev.t, *ev.value)
+                heading = heading or math.isfinite(ev.value[1])
             self._drain()
             if accepted is None or ev.t < next_row - 1e-9:
                 continue
             if every > 0:
                 next_row = (math.floor(ev.t / every + 1e-9) + 1) * every
             r, y, _, _, cov, _ = core.state(ev.t)
-            row = [ev.t, r, math.sqrt(max(cov[0][0], 0.0)), y, math.sqrt(max(cov[1][1], 0.0))]
+            no = 1.0 if heading else math.nan              # no heading measured: the yaw columns empty (NaN)
+            row = [ev.t, r, math.sqrt(max(cov[0][0], 0.0)), no * y, no * math.sqrt(max(cov[1][1], 0.0))]
             if horizons.size:
                 fr, frv, fy, fyv = core.forecast_at(ev.t, horizons)
                 for i in range(horizons.size):
-                    row += [fr[i], math.sqrt(max(frv[i], 0.0)), fy[i], math.sqrt(max(fyv[i], 0.0))]
+                    row += [fr[i], math.sqrt(max(frv[i], 0.0)), no * fy[i], no * math.sqrt(max(fyv[i], 0.0))]
             row += watch_values(core)
             row += list(ev.truth) if ev.truth else [math.nan, math.nan]
             out.append(row)
@@ -223,15 +228,18 @@ def score(rows: Sequence[Sequence[float]], horizons: Sequence[float]) -> dict[st
     if a.size == 0 or np.all(np.isnan(a[:, -2])):
         return None
     t, rt, yt = a[:, 0], a[:, -2], a[:, -1]
-    out = {'roll_rms_rad': float(np.sqrt(np.nanmean((a[:, 1] - rt) ** 2))),
-           'yaw_rms_rad': float(np.sqrt(np.nanmean(wrap_angle(a[:, 3] - yt) ** 2)))}
+    out = {'roll_rms_rad': _rms(a[:, 1] - rt), 'yaw_rms_rad': _rms(wrap_angle(a[:, 3] - yt))}
     for i, h in enumerate(horizons):
         j = np.searchsorted(t, t + h - 1e-3)
         ok = (j < t.size) & (np.abs(t[np.minimum(j, t.size - 1)] - (t + h)) < 1e-3)
         k = j[ok]
         tag = f'{h:g}'.replace('.', 'p')
-        out[f'roll_fc_{tag}_rms_rad'] = float(np.sqrt(np.nanmean((a[ok, 5 + 4 * i] - rt[k]) ** 2))) if k.size \
-            else math.nan
-        out[f'yaw_fc_{tag}_rms_rad'] = float(np.sqrt(np.nanmean(wrap_angle(a[ok, 7 + 4 * i] - yt[k]) ** 2))) \
-            if k.size else math.nan
+        out[f'roll_fc_{tag}_rms_rad'] = _rms(a[ok, 5 + 4 * i] - rt[k])
+        out[f'yaw_fc_{tag}_rms_rad'] = _rms(wrap_angle(a[ok, 7 + 4 * i] - yt[k]))
     return out
+
+
+def _rms(e):
+    """The RMS of the finite values of ``e``, NaN when there are none (no truth, no heading measured)."""
+    e = e[np.isfinite(e)]
+    return float(np.sqrt(np.mean(e * e))) if e.size else math.nan

@@ -33,10 +33,10 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
     """
     p = commands.add_parser('replay', help="run the node's estimator (same code, same parameters file) over a "
                             'recorded CSV or rosbag2 and write estimates and forecasts')
-    p.add_argument('input', help='CSV (t_s, roll_rad, yaw_rad [, pitch_rad, omega_rad_per_s, amplitude_m, hs_m, '
-                   'tp_s, speed_m_per_s, wave_direction_rad, roll_true_rad, yaw_true_rad]) or a rosbag2 directory '
-                   '/ .mcap / .db3 file; writes the estimates, the forecasts and the parametric-roll and '
-                   'quiet-window columns')
+    p.add_argument('input', help='CSV (t_s, roll_rad [, yaw_rad (without it the roll alone, the yaw columns '
+                   'empty), pitch_rad, omega_rad_per_s, amplitude_m, hs_m, tp_s, speed_m_per_s, wave_direction_rad, '
+                   'roll_true_rad, yaw_true_rad]) or a rosbag2 directory / .mcap / .db3 file; writes the estimates, '
+                   'the forecasts and the parametric-roll and quiet-window columns')
     p.add_argument('--params', metavar='FILE', help="the node's parameters file (config/rollyaw.yaml format; "
                    'default: the node defaults)')
     p.add_argument('--horizons', default='1,5,10', help='forecast horizons, s, comma list (default 1,5,10)')

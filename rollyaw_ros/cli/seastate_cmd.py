@@ -23,7 +23,7 @@ MAX_ESTIMATES = 100_000
 
 def _add_options(p):
     p.add_argument('--input', required=True, metavar='FILE.csv|BAG',
-                   help='CSV (t_s, roll_rad, yaw_rad [, hs_m, tp_s, ...], as rollyaw replay) or a rosbag2 '
+                   help='CSV (t_s, roll_rad [, yaw_rad, hs_m, tp_s, ...], as rollyaw replay) or a rosbag2 '
                    '(directory / .mcap / .db3; the .../imu topic, and the sea-state topics replay reads, '
                    'if recorded, for the plot)')
     p.add_argument('--window', type=number(60.0, 86400.0), default=1200.0, metavar='S',

@@ -1,9 +1,10 @@
 """Recorded inputs of the node as time-ordered events (``rollyaw replay``, ``rollyaw seastate``): a CSV of
 decoded samples or a rosbag2 of the node's own topics. SI units; columns name them.
 
-CSV: ``t_s``, ``roll_rad``, ``yaw_rad`` (ENU roll and heading), optional ``pitch_rad`` (ENU/FLU, bow down
-positive), optional sea-state columns ``omega_rad_per_s`` (the regular wave's frequency; the old name
-``omega_rad_s`` is still read, with a note), ``amplitude_m``, ``hs_m``, ``tp_s``, the ship underway
+CSV: ``t_s``, ``roll_rad`` (ENU roll), ``yaw_rad`` (the heading; optional: a motion unit that logs no heading
+gives the roll alone, with a note), optional ``pitch_rad`` (ENU/FLU, bow down positive), optional sea-state
+columns ``omega_rad_per_s`` (the regular wave's frequency; the old name ``omega_rad_s`` is still read, with a
+note), ``amplitude_m``, ``hs_m``, ``tp_s``, the ship underway
 ``speed_m_per_s`` (through the water) and ``wave_direction_rad`` (where the waves come from, in the
 parameters' ``wave_direction_convention``), and truth columns ``roll_true_rad``, ``yaw_true_rad``; an empty
 cell is no message at that time. rosbag2 (MCAP or sqlite3, read with ``rosbags``): topics ending in
@@ -108,9 +109,12 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
     reader = csv.DictReader(text.splitlines())
     try:
         cols = set(reader.fieldnames or ())
-        missing = {'t_s', 'roll_rad', 'yaw_rad'} - cols
+        missing = {'t_s', 'roll_rad'} - cols
         if missing:
             raise InputError(f'{shown}: missing column(s) {", ".join(sorted(missing))}')
+        has_yaw = 'yaw_rad' in cols
+        if not has_yaw:
+            notes.append(f'{shown}: no yaw_rad column: the roll alone (no heading is estimated or forecast)')
         names = {}                                  # CSV column -> column it is read as, in SEA_COLUMNS order
         old_of = {new: old for old, new in OLD_COLUMNS.items()}
         for new in SEA_COLUMNS:
@@ -128,7 +132,7 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
             try:
                 t = _number(row['t_s'])
                 sea = {SEA_COLUMNS[new]: _number(row[col]) for col, new in names.items()}
-                roll, yaw = _number(row['roll_rad']), _number(row['yaw_rad'])
+                roll, yaw = _number(row['roll_rad']), _number(row['yaw_rad']) if has_yaw else None
                 pitch = _number(row['pitch_rad']) if has_pitch else None
                 tr = (_number(row['roll_true_rad']), _number(row['yaw_true_rad'])) if truth else None
             except (ValueError, TypeError, AttributeError):
