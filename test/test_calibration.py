@@ -24,7 +24,8 @@ def test_the_rule_takes_clear_evidence_only():
     assert why == '' and cal.gm_m == 3.0 and cal.gm_factor == pytest.approx(0.75)
     for bad, words in ((replace(GOOD, valid=False), 'no valid'), (replace(GOOD, stability='unknown'), 'cannot tell'),
                        (replace(GOOD, gm_sigma_m=0.5), 'sigma'), (replace(GOOD, gm_m=3.95), 'agrees'),
-                       (replace(GOOD, gm_m=1.5), 'more than its GM'), (replace(GOOD, gm_m=math.nan), 'no GM')):
+                       (replace(GOOD, gm_m=1.5), 'more than its GM'), (replace(GOOD, gm_m=math.nan), 'no GM'),
+                       (replace(GOOD, heading_used=False), 'from the roll alone')):
         cal, why = evidence(bad, gm_file=4.0, gm_model=4.0)
         assert cal is None and words in why, (bad, why)
     # already calibrated: an estimate that agrees with the model within 2 sigma changes nothing

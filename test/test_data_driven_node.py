@@ -92,6 +92,29 @@ def test_a_record_of_the_roll_alone_forecasts_the_roll_and_leaves_the_heading_em
     assert 0.8 <= np.mean(np.abs(err5) <= 2.0 * rows['roll_fc_5_std_rad'][keep]) <= 1.0
 
 
+def test_an_estimate_from_the_roll_alone_is_reported_not_run_on(vessel, other_ship):
+    """The IMU sea-state estimate of a record without a heading (from 300 s on) is the roll spectrum's alone,
+    which trades the sea against the ship: the data-driven model stays, no self-calibration, and the stability
+    status does not judge its GM; the same record with its heading is estimated with it.
+    """
+    tr = _record(other_ship, 1.0, 480.0, seed=6)
+    events = [Event(float(t), 'imu', (float(tr.roll_meas[k, 0]), math.nan)) for k, t in enumerate(tr.t)]
+    values = dict(defaults(), sea_state_source='auto', quiescence_period=0.0)
+    rep = Replay(values, vessel)
+    rep.run(events, [5.0])
+    assert rep.estimates and rep.estimates[-1].valid and rep.estimates[-1].from_roll_alone
+    st = dict(rep.core.statuses(float(tr.t[-1])))
+    v = dict(st['model'].values)
+    assert v['model_in_use'].startswith('measured response')
+    assert 'from the roll alone' in v['sea_state_source'] and 'from the roll alone' in v['self_calibration_note']
+    assert st['stability'].level == 3                                  # STALE: not judged
+    rep.close()
+    with_heading = Replay(values, vessel)
+    with_heading.run(_imu_events(tr), [5.0])
+    assert not with_heading.estimates[-1].from_roll_alone
+    with_heading.close()
+
+
 def test_a_sea_state_takes_over_without_a_jump(vessel):
     """The default ship, no sea state for 240 s (the data-driven model runs), then Hs and Tp on the topics:
     the filter hands over keeping its state -- the roll estimate right after the hand-over is the one just

@@ -2,6 +2,7 @@
 the estimate table and the worker's schedule (app/sea_estimate_worker.py), the new parameters' rules.
 """
 import math
+from dataclasses import replace
 
 from rollyaw_ros.app import parameters as P
 from rollyaw_ros.app.levels import OK, STALE, WARN
@@ -99,7 +100,7 @@ def test_topics_source_never_feeds_the_estimate(vessel):
     assert not src.apply(301.0, inputs) and inputs.sea(301.0) is None and src.in_use(301.0) == 'topics'
 
 
-def test_stability_status_levels_and_evidence():
+def test_stability_status_levels_and_evidence(vessel):
     assert STATUS_KINDS == ('resonance', 'inputs', 'model', 'stability', 'guidance', 'parametric_roll', 'quiescence')
     assert status_name('/ship1/rollyaw_node', 'stability') == 'ship1/rollyaw_node: stability'
     warn = stability_status(estimate(600.0, stability='warn'), 4.0, 0.1, 1200.0, 30.0, True)
@@ -113,6 +114,16 @@ def test_stability_status_levels_and_evidence():
     assert stability_status(None, 4.0, 0.1, 1200.0, 30.0, True).level == STALE
     assert 'use_imu is false' in stability_status(estimate(1.0), 4.0, 0.1, 1200.0, 30.0, False).message
     assert 'sea_estimate_period is 0' in stability_status(None, 4.0, 0.1, 1200.0, 0.0, True).message
+    # fitted from the roll alone (no heading): a verdict the status does not pass on, an estimate not run on
+    alone = replace(estimate(600.0, stability='warn'), heading_used=False)
+    judged = stability_status(alone, 4.0, 0.1, 1200.0, 30.0, True)
+    assert judged.level == STALE and judged.message.startswith('GM not judged: fitted from the roll alone')
+    assert dict(judged.values)['verdict'] == 'warn' and alone.from_roll_alone
+    assert not replace(alone, valid=False).from_roll_alone
+    hs, tp, gamma, why = usable(alone, vessel)
+    assert hs is None and 'from the roll alone' in why
+    src, _ = rule('imu')
+    assert not src.offer(alone, vessel) and src.offer(estimate(630.0), vessel)
 
 
 def test_the_estimate_table_row():

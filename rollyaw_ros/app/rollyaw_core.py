@@ -899,11 +899,14 @@ class RollYawCore:
         if use != self._last_use:               # a change of the source in use or of the estimate's validity
             self._last_use = use
             self._log('info', f'{source.describe(t)}; latest estimate: {est.reason or "valid"}')
-        if est.stability != self._last_verdict:
-            self._last_verdict = est.stability
-            level = 'warning' if est.stability == 'warn' else 'info'
-            self._log(level, f'stability {est.stability.upper() if level == "warning" else est.stability}: '
-                             f'{est.stability_message}')
+        alone = est.from_roll_alone and est.stability != 'unknown'      # not judged (st.stability_status)
+        verdict = 'unknown' if alone else est.stability
+        if verdict != self._last_verdict:
+            self._last_verdict = verdict
+            level = 'warning' if verdict == 'warn' else 'info'
+            self._log(level, f'stability {verdict.upper() if level == "warning" else verdict}: '
+                             + ('GM not judged from the roll alone (no heading): ' if alone else '')
+                             + est.stability_message)
 
     # ------------------------------------------------------------------------------------------ parameters
     @_imu_first

@@ -16,8 +16,9 @@ spectral rules then apply unchanged (equivalent damping, statistics, the exceeda
 * **Before the first valid estimate**: ``imu`` has no sea state (no filter, resonance and model statuses
   STALE, exactly as a node that has not heard its wave topics); ``auto`` keeps the last sea the topics gave
   (if any: judged on the last good values, as with stale topics) until the first valid estimate.
-* **An estimate that turns invalid** (``valid`` false, or Hs / Tp failing the node's own checks of
-  ``wave/significant_height`` and ``wave/peak_period``) never replaces a valid one: the last valid estimate
+* **An estimate that turns invalid** (``valid`` false, fitted from the roll alone without a heading, or Hs / Tp
+  failing the node's own checks of ``wave/significant_height`` and ``wave/peak_period``) never replaces a
+  valid one: the last valid estimate
   stays in use (the sea changes over hours; the window it describes is at most ``sea_window`` old) and the
   diagnostics say so, with the current reason and the held estimate's age. Once that age exceeds
   ``sea_window`` the held estimate is reported stale (the sea is judged on the last good values, as with
@@ -64,6 +65,9 @@ def usable(estimate: SeaStateEstimate | None,
         return None, None, None, 'no estimate yet'
     if not estimate.valid:
         return None, None, None, estimate.reason or 'not valid'
+    if estimate.from_roll_alone:
+        return None, None, None, ('from the roll alone (no heading): its spectrum trades the sea against the ship, '
+                                  'so it is reported, not run on')
     hs, bad = check_significant_height(estimate.hs_m, 'estimated Hs')
     if bad is None:
         tp, bad = check_peak_period(estimate.tp_s, vessel, 'estimated Tp')

@@ -4,7 +4,8 @@ model the node runs (RAO, natural frequencies, resonance rule, the filter), when
 The IMU sea-state estimator (:mod:`rollyaw_ros.identification`) fits the GM (through the roll natural
 frequency) and the roll damping beyond the vessel file's. The rule, stated once (:func:`evidence`):
 
-* the estimate is valid and its stability verdict is not ``unknown`` (the estimator could tell);
+* the estimate is valid, was fitted with a heading (not from the roll alone) and its stability verdict is not
+  ``unknown`` (the estimator could tell);
 * its GM is precise: sigma at most ``calibration_gm_sigma`` of the GM (default 5 %);
 * and it differs from the model's GM by more than two sigmas (else the model is kept: nothing to correct);
 * the change is bounded: |GM / GM_file - 1| at most ``calibration_max_change`` (default 0.5); a larger one
@@ -143,6 +144,8 @@ def evidence(estimate: SeaStateEstimate | None, gm_file: float, gm_model: float,
     """
     if estimate is None or not estimate.valid:
         return None, 'no valid IMU estimate'
+    if estimate.from_roll_alone:
+        return None, 'the estimate is from the roll alone (no heading): it cannot separate the GM from the sea'
     if estimate.stability == 'unknown':
         return None, f'the estimate cannot tell ({estimate.stability_message or "verdict unknown"})'
     gm, sigma = float(estimate.gm_m), float(estimate.gm_sigma_m)

@@ -348,7 +348,8 @@ def stability_status(estimate: SeaStateEstimate | None, gm_file: float, toleranc
 
     ``estimate`` the latest :class:`~rollyaw_ros.identification.SeaStateEstimate` (None before the first);
     the verdict is the estimator's (:mod:`rollyaw_ros.identification.stability`): WARN for 'warn', OK for
-    'ok', STALE for 'unknown' (the window cannot tell: too short, too uncertain, no converged fit). STALE, not
+    'ok', STALE for 'unknown' (the window cannot tell: too short, too uncertain, no converged fit) and for a
+    verdict fitted from the roll alone (no heading: measured wrong on independent truths). STALE, not
     OK (which would claim a check that was not made) and not WARN (a warning that means "cannot tell" for
     hours would teach the crew to ignore this status); the message says why it cannot tell.
 
@@ -385,6 +386,10 @@ def stability_status(estimate: SeaStateEstimate | None, gm_file: float, toleranc
               ('roll_natural_omega_sigma_rad_per_s', estimate.roll_natural_omega_sigma_rad_per_s),
               ('window_s', estimate.window_s), ('estimate_time_s', estimate.time_s), ('verdict', estimate.stability)
               ) + values
+    if estimate.from_roll_alone and estimate.stability != 'unknown':
+        return Status(STALE, bounded('GM not judged: fitted from the roll alone (no heading), whose spectrum trades '
+                                     f'the sea against the ship; the fit says: {estimate.stability_message}'),
+                      values)
     if estimate.stability == 'warn':
         return Status(WARN, bounded(f'GM differs from the vessel file: {estimate.stability_message}'), values)
     if estimate.stability == 'ok':

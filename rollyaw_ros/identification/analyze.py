@@ -215,6 +215,7 @@ def analyze(vessel: Vessel, t: np.ndarray, roll: np.ndarray, yaw: np.ndarray, no
         return fail(f'too many gaps: {100 * roll_gap:.0f} % of the window has no roll sample (time without a '
                     f'sample for more than {GAP_INTERVALS:g} sample intervals of {rec.interval:.3g} s)')
     use_yaw = opt.use_yaw and yaw_gap <= opt.max_gap_fraction and bool(np.all(np.isfinite(yaw)))
+    out['heading_used'] = use_yaw
     nper = segment_length(span, opt.segment, rate)
     w, s_roll = welch_spectra(roll, rate, nper, gain=lambda f: rec.power_gain(f, 0))
     _, s_yaw = welch_spectra(yaw, rate, nper, gain=lambda f: rec.power_gain(f, 1)) if use_yaw else (w, None)

@@ -126,6 +126,9 @@ class SeaStateEstimate:
     diagnostics : dict or None
         Fit diagnostics (transfer chi^2 per dof, transfer bins, the Whittle fit's wn in rad/s, whether the sea
         state was refitted); not a column.
+    heading_used : bool
+        The fit had the heading (yaw) as well as the roll; False: the roll alone (no yaw in the window, too many
+        gaps in it, or ``use_yaw`` off); not a column.
     """
 
     time_s: float = NAN
@@ -172,6 +175,16 @@ class SeaStateEstimate:
     gm_candidates: dict = None
     gm_doubts: dict = None
     diagnostics: dict = None
+    heading_used: bool = True
+
+    @property
+    def from_roll_alone(self) -> bool:
+        """Whether a valid fit had no heading (:attr:`heading_used` False): the roll spectrum alone.
+
+        Alone it trades the sea against the ship (Hs, Tp and GM), so the node reports such an estimate but does
+        not run on it or calibrate from it (docs/any_ship.md, *A record of the roll alone*).
+        """
+        return self.valid and not self.heading_used
 
     def columns(self) -> dict[str, float | int | bool | str]:
         """{name_with_unit: value} of every scalar field (the CLI's columns, the node's diagnostic keys)."""
