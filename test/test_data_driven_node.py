@@ -145,12 +145,13 @@ def test_a_sea_state_takes_over_without_a_jump(vessel):
 
 def test_the_arbiter_keeps_the_data_driven_model_where_it_forecasts_better(vessel):
     """docs/any_ship.md, *The model arbiter*: a 60 m ship rolling at 8 s given the default 150 m vessel file (8.5 s:
-    close enough that the IMU estimate's GM does not contradict it). The vessel model takes over at the first
-    valid estimate, the data-driven model runs beside it as the shadow, and once it has forecast 5 s ahead
-    better by more than the margin it is in use again, the model status saying why with both scores.
+    close enough that the IMU estimate's GM does not contradict it), in a 0.6 m sea (its estimate through the
+    file reads 2.8-3.6 m, a plausible sea). The vessel model takes over at the first valid estimate, the
+    data-driven model runs beside it as the shadow, and once it has forecast 5 s ahead better by more than the
+    margin it is in use again, the model status saying why with both scores.
     """
     ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
-    tr = _record(ship, 1.0, 540.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    tr = _record(ship, 1.0, 540.0, seed=11, hs=0.6, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
     values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
                   quiescence_period=0.0)
     seen = []
@@ -172,13 +173,33 @@ def test_the_arbiter_keeps_the_data_driven_model_where_it_forecasts_better(vesse
     rep.close()
 
 
+def test_an_estimate_steeper_than_any_sea_is_not_run_on(vessel):
+    """The same ship in a 1.5 m sea: read through the 150 m file the IMU estimate gives Hs 9-12 m at Tp 5.7 s
+    (Hs over the peak wavelength 0.17-0.25, no real sea), which the GM rule does not catch (verdict unknown):
+    it is reported and not run on, so the data-driven model stays throughout and says why.
+    """
+    ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
+    tr = _record(ship, 1.0, 420.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
+                  quiescence_period=0.0)
+    seen = []
+    rep = Replay(values, vessel, on_tick=lambda t, core: seen.append(core.result is None or core.runner.measured))
+    rep.run(_imu_events(tr), [5.0])
+    est = rep.estimates[-1]
+    assert est.valid and est.hs_m > 0.1 * 9.81 * est.tp_s ** 2 / (2 * math.pi)
+    assert all(seen)                                          # never the vessel model
+    v = dict(dict(rep.core.statuses(float(tr.t[-1])))['model'].values)
+    assert v['model_in_use'].startswith('measured response') and 'steeper than any sea' in v['sea_state_source']
+    rep.close()
+
+
 def test_the_published_forecast_stays_on_the_data_driven_model_while_the_vessel_model_is_on_trial(vessel):
     """The same ship and record: from the first valid estimate the vessel model is in use (the RAO outputs), but
     the roll forecast published stays the data-driven model's, which the blend had scored and which scores
     better beside it (model_arbiter.published): the published 5 s forecast is the blend of the shadow's.
     """
     ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
-    tr = _record(ship, 1.0, 540.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    tr = _record(ship, 1.0, 540.0, seed=11, hs=0.6, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
     values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
                   quiescence_period=0.0)
     seen, checked = [], []
@@ -208,7 +229,7 @@ def test_a_shadow_that_fails_to_forecast_is_dropped_and_the_filter_in_use_publis
     the reason, the tick publishes the filter in use's forecast, finite, and no exception leaves the core.
     """
     ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
-    tr = _record(ship, 1.0, 420.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    tr = _record(ship, 1.0, 420.0, seed=11, hs=0.6, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
     values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
                   quiescence_period=0.0)
     notes, rows = [], []
@@ -298,7 +319,7 @@ def test_a_filter_parameter_changed_at_runtime_reaches_the_arbiters_shadow(vesse
     parameter with its state and scores kept, as the filter in use does (until stop 35 only a new shadow did).
     """
     ship = froude_scaled(vessel, 60.0, roll_period_s=8.0)
-    tr = _record(ship, 1.0, 420.0, seed=11, hs=1.5, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
+    tr = _record(ship, 1.0, 420.0, seed=11, hs=0.6, tp=2 * math.pi / (1.4 * 2 * math.pi / 8.0))
     values = dict(defaults(), sea_state_source='auto', sea_estimate_period=100.0, guidance_period=0.0,
                   quiescence_period=0.0)
     seen = {}

@@ -64,6 +64,10 @@ def test_an_invalid_estimate_never_replaces_a_valid_one_and_the_held_one_goes_st
     # An estimate outside the node's own checks (Tp whose peak is outside the table) is not usable.
     assert usable(estimate(0.0, tp=30.0), vessel)[3].startswith('estimated Tp 30 s: its peak frequency')
     assert usable(estimate(0.0, hs=45.0), vessel)[3].startswith('estimated Hs 45 m is above')
+    # nor a sea steeper than any sea (Hs over the peak wavelength above 0.1): 7.9 m at 7 s is 0.103, 7.5 m 0.098
+    assert 'steeper than any sea (Hs over the peak wavelength 0.10 > 0.1)' in usable(estimate(0.0, hs=7.9, tp=7.0),
+                                                                                      vessel)[3]
+    assert usable(estimate(0.0, hs=7.5, tp=7.0), vessel)[3] is None
     src.forget()
     assert src.held is None and not src.apply(1000.0, SeaInputs('auto', 3.3, 0.0, TIMEOUTS))
 

@@ -16,9 +16,10 @@ spectral rules then apply unchanged (equivalent damping, statistics, the exceeda
 * **Before the first valid estimate**: ``imu`` has no sea state (no filter, resonance and model statuses
   STALE, exactly as a node that has not heard its wave topics); ``auto`` keeps the last sea the topics gave
   (if any: judged on the last good values, as with stale topics) until the first valid estimate.
-* **An estimate that turns invalid** (``valid`` false, fitted from the roll alone without a heading, or Hs / Tp
-  failing the node's own checks of ``wave/significant_height`` and ``wave/peak_period``) never replaces a
-  valid one: the last valid estimate
+* **An estimate that turns invalid** (``valid`` false, fitted from the roll alone without a heading, Hs / Tp
+  failing the node's own checks of ``wave/significant_height`` and ``wave/peak_period``, or a sea steeper than
+  any sea, Hs over the peak wavelength above :data:`MAX_STEEPNESS`: read through a vessel file that is not this
+  ship) never replaces a valid one: the last valid estimate
   stays in use (the sea changes over hours; the window it describes is at most ``sea_window`` old) and the
   diagnostics say so, with the current reason and the held estimate's age. Once that age exceeds
   ``sea_window`` the held estimate is reported stale (the sea is judged on the last good values, as with
@@ -41,6 +42,7 @@ if TYPE_CHECKING:
     from .sea_inputs import SeaInputs
 
 SEA_STATE_SOURCES = ('topics', 'imu', 'auto')
+MAX_STEEPNESS = 0.1     # an estimated sea's Hs over its peak wavelength g Tp^2 / (2 pi): 1.5 x DNV-RP-C205's 1/15
 TOPIC_PAIRS = (('frequency', 'amplitude'), ('significant_height', 'peak_period'), ('spectrum',))
 IMU_SOURCE = 'imu'
 
@@ -73,6 +75,11 @@ def usable(estimate: SeaStateEstimate | None,
         tp, bad = check_peak_period(estimate.tp_s, vessel, 'estimated Tp')
     if bad is not None:
         return None, None, None, bad[1]
+    steepness = 2.0 * math.pi * hs / (vessel.g * tp * tp)
+    if steepness > MAX_STEEPNESS:
+        return None, None, None, (f'estimated Hs {hs:.3g} m at Tp {tp:.3g} s is steeper than any sea (Hs over the '
+                                  f'peak wavelength {steepness:.2f} > {MAX_STEEPNESS:g}): the vessel file does not '
+                                  "describe this ship's response")
     gamma = float(estimate.gamma) if math.isfinite(estimate.gamma) else None
     return hs, tp, gamma, None
 
