@@ -164,3 +164,11 @@ def test_the_cli_on_a_one_hz_record_of_a_ship_with_no_vessel_file(tmp_path, vess
             assert last['stability'] == 'unknown' and 'no vessel file' in last['stability_message']
         else:
             assert float(last['hs_m']) > 0 and float(last['gm_m']) > 0
+        assert 'no heading' not in err
+    # the same record without its heading column: read, estimated from the roll alone, and said so
+    alone = tmp_path / 'roll_only.csv'
+    alone.write_text('t_s,roll_rad\n' + '\n'.join(r.rsplit(',', 1)[0] for r in rows) + '\n')
+    status, out, err = run_cli('seastate', '--input', alone, '--step', '450', '--format', 'csv')
+    assert status == 0, err
+    assert 'no yaw_rad column' in err and "estimates are the roll spectrum's alone" in err
+    assert len(list(csv.DictReader(io.StringIO(out)))) == len(table)

@@ -155,6 +155,10 @@ def cmd_seastate(args: argparse.Namespace) -> None:
             est.add(t, roll, yaw)
         rows.append(est.estimate(samples[-1][0]))
         bar.advance()
+    if any(r.from_roll_alone for r in rows):
+        print('rollyaw seastate: note: the input has no heading (yaw) in some windows: their estimates are the roll '
+              "spectrum's alone, where Hs, Tp and GM trade off (on independent truths wrong by tens of per cent); the "
+              'node reports such an estimate but does not run on it (docs/any_ship.md)', file=sys.stderr)
     names = column_names()
     table = [unknown_ship_columns(r) if args.unknown_ship else r.columns() for r in rows]
     cols = {n: [c[n] for c in table] for n in names}
