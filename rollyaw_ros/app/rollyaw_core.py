@@ -899,7 +899,7 @@ class RollYawCore:
         if use != self._last_use:               # a change of the source in use or of the estimate's validity
             self._last_use = use
             self._log('info', f'{source.describe(t)}; latest estimate: {est.reason or "valid"}')
-        alone = est.from_roll_alone and est.stability != 'unknown'      # not judged (st.stability_status)
+        alone = st.verdict_not_judged(est)                 # as the stability status: not passed on
         verdict = 'unknown' if alone else est.stability
         if verdict != self._last_verdict:
             self._last_verdict = verdict

@@ -342,6 +342,22 @@ def model_status(vessel: Vessel, case: str | None, cache: ResponseCache, respons
     return Status(WARN, text, values)
 
 
+def verdict_not_judged(estimate: SeaStateEstimate) -> bool:
+    """Whether the estimator's GM verdict is not passed on: it gave one ('ok' or 'warn') from the roll alone.
+
+    Parameters
+    ----------
+    estimate : SeaStateEstimate
+        The IMU estimate.
+
+    Returns
+    -------
+    bool
+        True when :func:`stability_status` reports it STALE, 'GM not judged'.
+    """
+    return estimate.from_roll_alone and estimate.stability != 'unknown'
+
+
 def stability_status(estimate: SeaStateEstimate | None, gm_file: float, tolerance: float, window: float,
                      period: float, use_imu: bool) -> Status:
     """The stability status: does the GM the roll implies match the vessel file's (issue 13).
@@ -386,7 +402,7 @@ def stability_status(estimate: SeaStateEstimate | None, gm_file: float, toleranc
               ('roll_natural_omega_sigma_rad_per_s', estimate.roll_natural_omega_sigma_rad_per_s),
               ('window_s', estimate.window_s), ('estimate_time_s', estimate.time_s), ('verdict', estimate.stability)
               ) + values
-    if estimate.from_roll_alone and estimate.stability != 'unknown':
+    if verdict_not_judged(estimate):
         return Status(STALE, bounded('GM not judged: fitted from the roll alone (no heading), whose spectrum trades '
                                      f'the sea against the ship; the fit says: {estimate.stability_message}'),
                       values)
