@@ -304,12 +304,15 @@
 
     # ---------------------------------------------------------------- decision support (issue 25)
     # Parametric roll (docs/parametric_roll.md): every IMU sample's roll and pitch feed an online detector
-    # (roll^2 phase-locked to pitch at the 2:1 frequency ratio, with a growing roll) and a CUSUM on its
-    # indicator; the alarm (rollyaw/parametric_roll, latched; the parametric_roll status ERROR) when the CUSUM
-    # reaches this threshold, WARN from half of it. The threshold is the false-alarm design: 0.40 gives a mean
-    # time between false alarms of 100 h on the calibration seas (scripts/parametric_calibrate.py). A change
-    # restarts the detector (10 roll periods of warm-up). Dimensionless, [0.05, 100.0].
-    parametric_roll_threshold: 0.40
+    # (roll^2 phase-locked to pitch at the 2:1 frequency ratio, with a growing roll: its score), a CUSUM on the
+    # score and a Shewhart chart on the score itself; the alarm (rollyaw/parametric_roll, latched; the
+    # parametric_roll status ERROR) when the CUSUM reaches parametric_roll_threshold or the score reaches
+    # parametric_roll_score_threshold, WARN from half of either. The thresholds are the false-alarm design: 0.48
+    # and 1.24 give a mean time between false alarms of 200 h each, 100 h together, on the calibration seas
+    # (scripts/parametric_calibrate.py). A change restarts the detector (10 roll periods of warm-up).
+    # Dimensionless, [0.05, 100.0] each.
+    parametric_roll_threshold: 0.48
+    parametric_roll_score_threshold: 1.24
 
     # Quiet windows (docs/parametric_roll.md, Quiet windows): from the published roll forecast's joint Gaussian, the
     # probability that |roll| stays below quiescence_roll_limit (rad, [0.001, 1.0]; 0.0436 rad = 2.5 deg, the

@@ -4,8 +4,9 @@
 Simulates calibration records of seas without parametric excitation (rollyaw_ros.truth.parametric_truth;
 families beam, head, following at roll periods 12, 16 and 25 s, seed 1000: not the evaluation's periods or
 seeds), runs the detector and the baselines on them at 1 and 10 Hz with 0.5 deg IMU noise, and prints the
-thresholds for a mean time between false alarms of 100 h (the largest over the rates), as they are set in
-ParametricRollOptions.threshold and analysis/parametric_eval.BASELINES.
+thresholds for a mean time between false alarms of 100 h (the detector's CUSUM and score alarms each at 200 h,
+so that the two together meet it; the largest over the rates), as they are set in
+ParametricRollOptions.threshold, ParametricRollOptions.score_threshold and analysis/parametric_eval.BASELINES.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python scripts/parametric_calibrate.py [--runs 8] [--json out.json]
 """
@@ -38,7 +39,8 @@ def main():
                   f'{d["scale"]:.4g}, excursions {d["rate_per_h"]:.3g}/h, tail {d["n_tail"]}, extrapolated '
                   f'{d["extrapolated"]})')
     print(f'{res["hours"]:g} h per rate; design ({args.mtbfa:g} h): {res["design"]}')
-    print(f'in the code: threshold {ParametricRollOptions().threshold}, baselines {BASELINES}')
+    o = ParametricRollOptions()
+    print(f'in the code: threshold {o.threshold}, score_threshold {o.score_threshold}, baselines {BASELINES}')
     if args.json:
         with open(args.json, 'w') as handle:
             json.dump(res, handle, indent=1, default=float)

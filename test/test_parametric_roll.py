@@ -65,6 +65,29 @@ def test_exponential_growth_locked_to_pitch_raises_the_alarm_and_measures_the_gr
     assert st.level == 'ERROR' and st.reason.startswith('parametric roll:') and st.indicator >= 1.0
 
 
+def test_a_fast_onset_raises_the_score_alarm_before_the_cusum_has_integrated_it():
+    # 1.0 per 20 s period (the model basin's 4 -> 26 deg in a minute at 32 s is about that): the Shewhart chart on
+    # the score answers when the score crosses its threshold; the CUSUM alone (score_threshold out of reach) later.
+    sigma = 0.05
+    t, roll, pitch = pair(duration=520.0, growth=sigma, grow_from=400.0, noise=0.5 * DEG, seed=5)
+    first = {}
+    for name, opts in (('both', ParametricRollOptions()), ('cusum', ParametricRollOptions(score_threshold=1e6)),
+                       ('score', ParametricRollOptions(threshold=1e6))):
+        det = ParametricRollDetector(opts)
+        for k in range(t.size):
+            det.add(t[k], roll[k], pitch[k])
+            snap = det.snapshot()
+            if snap['alarm'][0]:
+                first[name] = (t[k], float(snap['score'][0]), float(snap['cusum'][0]))
+                break
+    o = ParametricRollOptions()
+    t_score, score, cusum = first['score']
+    assert score >= o.score_threshold and cusum < o.threshold       # raised by the score, the CUSUM still below
+    assert first['both'][0] == min(t_score, first['cusum'][0]) and t_score < first['cusum'][0] - 5.0
+    # the score's threshold 1.24 is a roll 3.5 x its reference with full lock, read through the band-pass's delay
+    assert 400.0 < t_score < 400.0 + math.log(6.0) / sigma
+
+
 def test_growth_without_the_two_to_one_relation_is_not_parametric_roll():
     for ratio in (1.0, 2.7):
         t, roll, pitch = pair(duration=560.0, ratio=ratio, growth=0.02, grow_from=400.0, noise=0.5 * DEG, seed=3)
@@ -114,8 +137,9 @@ def test_bad_samples_are_skipped_and_a_gap_restarts_the_detector():
     assert not st.alarm
 
 
-@pytest.mark.parametrize('field, value', [('threshold', 0.0), ('lock_floor', 1.0), ('bank_size', 3.5),
-                                          ('step_s', math.nan), ('min_roll_period_s', 50.0), ('ratio_tolerance', True)])
+@pytest.mark.parametrize('field, value', [('threshold', 0.0), ('score_threshold', -1.0), ('lock_floor', 1.0),
+                                          ('bank_size', 3.5), ('step_s', math.nan), ('min_roll_period_s', 50.0),
+                                          ('ratio_tolerance', True)])
 def test_bad_options_are_refused_with_their_name(field, value):
     with pytest.raises(InputError, match=field if field != 'min_roll_period_s' else 'below'):
         ParametricRollDetector(ParametricRollOptions(**{field: value}))

@@ -312,8 +312,8 @@ def run_detectors(t: np.ndarray, roll: np.ndarray, pitch: np.ndarray, options: P
     """Alarm rising-edge times (s) of the detector and of each baseline on records (S, N).
 
     {'detector': [N arrays], name: [N arrays]}; with ``calibration`` also the detector's CUSUM excursion maxima
-    (``'excursions'``) and the baselines' statistics per block (``'statistics'``: name -> (B, N) array, with
-    ``'dt_periods'``).
+    (``'excursions'``) and the baselines' statistics and the detector's score per block (``'statistics'``: name ->
+    (B, N) array, with ``'score'`` and ``'dt_periods'``).
 
     Parameters
     ----------
@@ -327,7 +327,7 @@ def run_detectors(t: np.ndarray, roll: np.ndarray, pitch: np.ndarray, options: P
         {baseline name: threshold} (envelope deg, amplitude ratio, growth per roll period); None:
         :data:`BASELINES`.
     calibration : bool
-        Also return the CUSUM excursion maxima and the baselines' statistics.
+        Also return the CUSUM excursion maxima, the baselines' statistics and the detector's score.
 
     Returns
     -------
@@ -343,14 +343,14 @@ def run_detectors(t: np.ndarray, roll: np.ndarray, pitch: np.ndarray, options: P
     base = _Baselines(n, BASELINES if baselines is None else baselines)
     edges = [[] for _ in range(n)]
     was = np.zeros(n, bool)
-    traces = {k: [] for k in (*base.th, 'dt_periods')}
+    traces = {k: [] for k in (*base.th, 'score', 'dt_periods')}
     for k in range(t.size):
         det.add(t[k], roll[k], pitch[k])
         if det._t is not None and det._t != base.t and det._block is None:
             snap = det.snapshot()
             values = base.update(det._t, det._x[0] + det._mean[0], snap)
             if calibration and values is not None:
-                for name, v in values.items():
+                for name, v in (*values.items(), ('score', snap['score'])):
                     traces[name].append(np.where(snap['ready'], v, -np.inf))
                 traces['dt_periods'].append(np.broadcast_to(getattr(det, '_dt_periods', 0.0), (n,)).copy())
             now = snap['alarm']
@@ -371,7 +371,8 @@ def exceedance_maxima(values: np.ndarray, dt_periods: object, base: float) -> np
     Parameters
     ----------
     values : numpy.ndarray
-        (B, N) a baseline's statistic per block (its own unit: deg, ratio or growth per roll period).
+        (B, N) a baseline's statistic or the detector's score per block (its own unit: deg, ratio, growth per
+        roll period, or the score's).
     dt_periods : object
         Not used (the blocks' lengths in roll periods; the maxima do not depend on them).
     base : float
@@ -393,8 +394,9 @@ def calibrate(rates: Sequence[float] = RATES_HZ, periods: Sequence[float] = CALI
               progress: Callable[[int, int, str], object] | None = None) -> dict[str, object]:
     """The false-alarm design on calibration records: the thresholds of the detector and the baselines.
 
-    On other seeds, roll periods and families than :func:`evaluate`'s: per rate, the CUSUM threshold of the
-    detector and the thresholds of the baselines for a mean time between false alarms of ``mtbfa_h`` hours
+    On other seeds, roll periods and families than :func:`evaluate`'s: per rate, the detector's CUSUM and score
+    thresholds, each for a mean time between false alarms of 2 ``mtbfa_h`` hours (so that the detector's two
+    alarms together meet ``mtbfa_h``), and the thresholds of the baselines for ``mtbfa_h`` hours
     (:func:`~rollyaw_ros.identification.parametric_roll.design_threshold`); the largest over the rates is the
     design. ``runs`` one-hour records per family and period.
 
@@ -420,15 +422,16 @@ def calibrate(rates: Sequence[float] = RATES_HZ, periods: Sequence[float] = CALI
     Returns
     -------
     dict
-        ``hours`` (h simulated), ``mtbfa_h`` (h), ``rates``: {rate Hz: {'detector' and each baseline: the dict
-        of ``design_threshold`` (a baseline's with its ``base``)}}, ``design``: {name: the largest threshold
-        over the rates} (the CUSUM's, and the baselines' in their units).
+        ``hours`` (h simulated), ``mtbfa_h`` (h), ``rates``: {rate Hz: {'detector' (the CUSUM), 'score' and
+        each baseline: the dict of ``design_threshold`` (the score's and a baseline's with its ``base``)}},
+        ``design``: {name: the largest threshold over the rates} (the CUSUM's, the score's, and the baselines' in
+        their units).
     """
     from ..identification.parametric_roll import design_threshold
     options = (options if options is not None else ParametricRollOptions()).validated()
     rates = tuple(sorted(set(float(r) for r in rates)))
     base_rate = max(10.0, max(rates))
-    collected = {r: {'excursions': [], 'statistics': {k: [] for k in BASELINES}} for r in rates}
+    collected = {r: {'excursions': [], 'statistics': {k: [] for k in (*BASELINES, 'score')}} for r in rates}
     hours = 0.0
     total, step = len(families) * len(periods), 0
     for family in families:
@@ -442,7 +445,7 @@ def calibrate(rates: Sequence[float] = RATES_HZ, periods: Sequence[float] = CALI
                 nrng = _rng(seed, 'calibration-noise', family, period, rate)
                 out = run_detectors(tt, with_noise(rt, nrng), with_noise(pt_, nrng), options, calibration=True)
                 collected[rate]['excursions'].append(out['excursions'])
-                for k in BASELINES:
+                for k in (*BASELINES, 'score'):
                     collected[rate]['statistics'][k].append(out['statistics'][k])
             step += 1
             if progress is not None:
@@ -450,18 +453,19 @@ def calibrate(rates: Sequence[float] = RATES_HZ, periods: Sequence[float] = CALI
     result = {'hours': hours, 'mtbfa_h': mtbfa_h, 'rates': {}}
     for rate in rates:
         c = collected[rate]
-        row = {'detector': design_threshold(np.concatenate(c['excursions']), hours, mtbfa_h)}
-        for k in BASELINES:
+        # the detector's two alarms (CUSUM, Shewhart on the score) each at twice the design's time: together it
+        row = {'detector': design_threshold(np.concatenate(c['excursions']), hours, 2.0 * mtbfa_h)}
+        for k in (*BASELINES, 'score'):
             values = np.concatenate([v.reshape(-1) for v in c['statistics'][k]])
             base = float(np.quantile(values[np.isfinite(values)], 0.99))
             maxima = np.concatenate([exceedance_maxima(v, None, base) for v in c['statistics'][k]])
-            d = design_threshold(maxima, hours, mtbfa_h)
+            d = design_threshold(maxima, hours, mtbfa_h * (2.0 if k == 'score' else 1.0))
             d['threshold'] += base
             d['base'] = base
             row[k] = d
         result['rates'][rate] = row
     result['design'] = {name: max(result['rates'][r][name]['threshold'] for r in rates)
-                        for name in ('detector', *BASELINES)}
+                        for name in ('detector', 'score', *BASELINES)}
     return result
 
 
@@ -504,7 +508,7 @@ class Evaluation:
         missed)}.
     meta : dict
         The options: runs, ``rates_Hz``, ``periods_s``, growths, seas, ``null_hours_per_family`` (h), families,
-        seed, the detector's threshold, the baselines' thresholds, ``noise_deg`` (deg).
+        seed, the detector's thresholds (CUSUM, score), the baselines' thresholds, ``noise_deg`` (deg).
     """
 
     onsets: list = field(default_factory=list)        # one row per (rate, period, growth, sea, detector)
@@ -649,7 +653,8 @@ def evaluate(runs: int = 10, rates: Sequence[float] = RATES_HZ, periods: Sequenc
                                  'false_alarms_per_h_upper95': poisson_upper(c, h) if h else math.nan})
     ev.meta = {'runs': runs, 'rates_Hz': list(rates), 'periods_s': list(periods), 'growths': list(growths),
                'seas': list(seas), 'null_hours_per_family': null_hours, 'families': fams, 'seed': seed,
-               'threshold': options.threshold, 'baselines': dict(baselines), 'noise_deg': NOISE_RAD / DEG}
+               'threshold': options.threshold, 'score_threshold': options.score_threshold,
+               'baselines': dict(baselines), 'noise_deg': NOISE_RAD / DEG}
     return ev
 
 

@@ -2,7 +2,7 @@
 
 :class:`ParametricWatch` feeds every IMU sample with a pitch to the online detector
 (:class:`~rollyaw_ros.identification.parametric_roll.ParametricRollDetector`: the phase lock of roll^2 with
-pitch at the 2:1 frequency ratio, and a CUSUM change detector on it with a calibrated false-alarm design),
+pitch at the 2:1 frequency ratio, and a CUSUM and a Shewhart chart on it with a calibrated false-alarm design),
 and gives the ``parametric_roll`` diagnostic status and the value of the latched ``rollyaw/parametric_roll``
 topic (the alarm). No pitch (a recording without ``pitch_rad``): the status is STALE and says so.
 """
@@ -22,17 +22,21 @@ LEVELS = {'OK': OK, 'WARN': WARN, 'ERROR': ERROR}
 
 
 class ParametricWatch:
-    """The detector of one ship at the alarm threshold ``threshold`` (the CUSUM's, dimensionless).
+    """The detector of one ship at the alarm thresholds ``threshold`` (the CUSUM's) and ``score_threshold``.
 
     Parameters
     ----------
     threshold : float
         The CUSUM's alarm threshold, dimensionless (the ``parametric_roll_threshold`` parameter).
+    score_threshold : float
+        The Shewhart chart's alarm threshold on the score, dimensionless (``parametric_roll_score_threshold``).
     """
 
-    def __init__(self, threshold: float) -> None:
+    def __init__(self, threshold: float, score_threshold: float) -> None:
         self.threshold = float(threshold)
-        self.detector = ParametricRollDetector(ParametricRollOptions(threshold=self.threshold))
+        self.score_threshold = float(score_threshold)
+        self.detector = ParametricRollDetector(ParametricRollOptions(threshold=self.threshold,
+                                                                     score_threshold=self.score_threshold))
         self.samples = 0              # IMU samples with a pitch given to the detector
 
     def add(self, t: float, roll: float, pitch: float) -> bool:
@@ -80,7 +84,7 @@ class ParametricWatch:
         return self.detector.state(t)
 
     def indicator(self) -> float:
-        """The CUSUM statistic over the threshold (the alarm at 1), NaN before any pitch."""
+        """max(CUSUM / threshold, score / score_threshold) (the alarm at 1), NaN before any pitch."""
         return self.detector.indicator if self.samples else math.nan
 
     def status(self, t: float) -> Status:
@@ -99,8 +103,9 @@ class ParametricWatch:
         s = self.state(t)
         if s is None:
             return Status(STALE, 'no IMU pitch yet: parametric-roll detection needs the roll and the pitch',
-                          (('threshold', self.threshold),))
-        values = (('indicator', s.indicator), ('threshold', self.threshold), ('frequency_ratio', s.frequency_ratio),
+                          (('threshold', self.threshold), ('score_threshold', self.score_threshold)))
+        values = (('indicator', s.indicator), ('threshold', self.threshold), ('score', s.score),
+                  ('score_threshold', self.score_threshold), ('frequency_ratio', s.frequency_ratio),
                   ('phase_lock', s.phase_lock), ('amplitude_ratio', s.amplitude_ratio),
                   ('growth_rate_per_s', s.growth_rate_per_s), ('roll_period_s', s.roll_period_s),
                   ('roll_amplitude_rad', s.roll_amplitude_rad), ('pitch_amplitude_rad', s.pitch_amplitude_rad),

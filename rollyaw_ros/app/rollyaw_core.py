@@ -181,7 +181,8 @@ class RollYawCore:
         self._reconfigure_filters(values)   # both kinds: the data-driven filter is spectral under any filter_model
         self.sea = SeaFlow(vessel, self.values, self._worker)
         self.guidance = GuidanceFlow(self.values, self._worker)
-        self.parametric = ParametricWatch(values['parametric_roll_threshold'])
+        self.parametric = ParametricWatch(values['parametric_roll_threshold'],
+                                          values['parametric_roll_score_threshold'])
         self.quiet = QuietFlow(self.values)
         self.last_roll = None         # (t s, roll rad) of the latest decoded IMU sample
         self.response = None          # .response.Response at the current wave frequency
@@ -1009,10 +1010,10 @@ class RollYawCore:
             self.blend.noise_var = p['roll_sigma'] ** 2
         if changed & RESONANCE_PARAMETERS:
             self._update_resonance()
-        if 'parametric_roll_threshold' in changed:
+        if changed & {'parametric_roll_threshold', 'parametric_roll_score_threshold'}:
             alarm = self.parametric.alarm
-            self.parametric = ParametricWatch(p['parametric_roll_threshold'])
-            self._log('info', 'parametric_roll_threshold changed: the detector restarts (warm-up)')
+            self.parametric = ParametricWatch(p['parametric_roll_threshold'], p['parametric_roll_score_threshold'])
+            self._log('info', 'parametric-roll threshold changed: the detector restarts (warm-up)')
             if alarm:
                 self._emit('parametric_roll', False)
         if changed & {'quiescence_roll_limit', 'quiescence_roll_rate_limit', 'quiescence_window', 'quiescence_horizon',

@@ -22,17 +22,20 @@ pitch, a change detector on the indicator), the detector measures, online:
 * the indicator, per block: ``score = lock_weight * ratio_weight * ln(amplitude_ratio)``, ``lock_weight`` the
   phase lock above ``lock_floor`` rescaled to [0, 1], ``ratio_weight`` 1 for |ratio - 2| <= ``ratio_tolerance``
   falling linearly to 0 at twice that;
-* a CUSUM change detector on it (Page): S <- max(0, S + (score - ``allowance``) dt / T_roll); the alarm is
-  raised when S reaches ``threshold`` and held while S > 0 (at least ``hold_periods`` roll periods).
-  ``indicator`` = S / threshold (the alarm at 1).
+* two change detectors on it: a CUSUM (Page), S <- max(0, S + (score - ``allowance``) dt / T_roll), which
+  integrates moderate evidence, and a Shewhart chart on the score itself, which answers a fast onset without
+  the CUSUM's integration time; the alarm is raised when S reaches ``threshold`` or the score reaches
+  ``score_threshold``, and held while S > 0 (at least ``hold_periods`` roll periods). ``indicator`` =
+  max(S / threshold, score / score_threshold) (the alarm at 1).
 
-The threshold is the false-alarm design (docs/parametric_roll.md): the CUSUM's excursions (from 0 back to 0)
-on calibration records of seas without parametric excitation have maxima whose tail is exponential (the
-Cramer-Lundberg / Siegmund form of a CUSUM's excursions); with r excursions per hour and the tail
-P(M > h) = p_u exp(-(h - u) / s) above the quantile u of the fit, the false-alarm rate is r P(M > h), and the
-threshold gives the design mean time between false alarms (:func:`design_threshold`). The default
-``threshold`` comes from ``scripts/parametric_calibrate.py`` (100 h, on other seeds, roll periods and seas
-than ``rollyaw parametric-eval`` uses).
+The thresholds are the false-alarm design (docs/parametric_roll.md), each for twice the design's mean time
+between false alarms so that the two together meet it: the CUSUM's excursions (from 0 back to 0) on
+calibration records of seas without parametric excitation have maxima whose tail is exponential (the
+Cramer-Lundberg / Siegmund form of a CUSUM's excursions), and so, above a high quantile, have the maxima of
+the score's exceedances; with r excursions per hour and the tail P(M > h) = p_u exp(-(h - u) / s) above the
+quantile u of the fit, the false-alarm rate is r P(M > h), and the threshold gives the design mean time
+between false alarms (:func:`design_threshold`). The defaults come from ``scripts/parametric_calibrate.py``
+(100 h for the two together, on other seeds, roll periods and seas than ``rollyaw parametric-eval`` uses).
 
 Work per sample: samples are averaged into blocks of at least ``step_s`` (0.25 s; a 1 Hz IMU's samples are
 processed one by one), and a block costs a fixed amount of vectorized work (two banks, two complex filters,
@@ -68,8 +71,10 @@ TINY = 1e-30
 class ParametricRollOptions:
     """The detector's settings (SI; periods in roll periods of the current estimate).
 
-    ``threshold`` is the CUSUM alarm threshold (dimensionless: roll periods x log amplitude excess), the
-    calibrated false-alarm design; ``warn_fraction`` of it is the WARN level. ``min_roll_period_s`` and
+    ``threshold`` is the CUSUM alarm threshold (dimensionless: roll periods x log amplitude excess) and
+    ``score_threshold`` the Shewhart chart's on the score (log amplitude ratio x weights), the calibrated
+    false-alarm design; ``warn_fraction`` of the indicator (the larger of the two over its threshold) is the
+    WARN level. ``min_roll_period_s`` and
     ``max_roll_period_s`` bound the roll periods the detector looks for (pitch periods from half the minimum to
     half the maximum are searched as well: the banks cover [min/2, max]).
 
@@ -77,6 +82,8 @@ class ParametricRollOptions:
     ----------
     threshold : float
         CUSUM alarm threshold, dimensionless (roll periods x log amplitude excess).
+    score_threshold : float
+        Shewhart alarm threshold on the score, dimensionless (log amplitude ratio x weights).
     allowance : float
         CUSUM allowance subtracted from the score, dimensionless.
     warn_fraction : float
@@ -109,7 +116,8 @@ class ParametricRollOptions:
         The roll period assumed before one is measured, s.
     """
 
-    threshold: float = 0.40
+    threshold: float = 0.48
+    score_threshold: float = 1.24
     allowance: float = 0.55
     warn_fraction: float = 0.5
     min_roll_period_s: float = 4.0
@@ -140,7 +148,8 @@ class ParametricRollOptions:
         InputError
             When an option is not a finite number in its range, or min_roll_period_s >= max_roll_period_s.
         """
-        limits = {'threshold': (1e-6, 1e6), 'allowance': (0.0, 10.0), 'warn_fraction': (0.0, 1.0),
+        limits = {'threshold': (1e-6, 1e6), 'score_threshold': (1e-6, 1e6), 'allowance': (0.0, 10.0),
+                  'warn_fraction': (0.0, 1.0),
                   'min_roll_period_s': (0.5, 1000.0), 'max_roll_period_s': (0.5, 1000.0), 'bank_size': (8, 200),
                   'bank_q': (0.01, 1.0),
                   'relative_bandwidth': (0.05, 2.0), 'lock_periods': (0.25, 100.0), 'lock_floor': (0.0, 0.99),
@@ -163,8 +172,9 @@ class ParametricRollOptions:
 class ParametricRollState:
     """What the detector says at one time (SI).
 
-    ``level`` 'OK', 'WARN' (evidence building: the CUSUM above ``warn_fraction`` of the threshold) or 'ERROR' (the
-    alarm); ``indicator`` the CUSUM statistic over the threshold (the alarm at 1); the evidence: ``frequency_ratio``
+    ``level`` 'OK', 'WARN' (evidence building: the indicator above ``warn_fraction``) or 'ERROR' (the
+    alarm); ``indicator`` the larger of the CUSUM statistic over its threshold and the score over its threshold (the
+    alarm at 1); the evidence: ``frequency_ratio``
     (pitch over roll dominant frequency; 2 at parametric resonance), ``phase_lock`` (0..1), ``amplitude_ratio`` (roll
     amplitude over its reference level), ``growth_rate_per_s`` (of the roll amplitude, 1/s), ``roll_period_s`` (the roll
     period the detector uses: twice the pitch period when the ratio holds, else the roll's own); ``reason`` one line.
@@ -178,7 +188,9 @@ class ParametricRollState:
     alarm : bool
         True while the alarm holds.
     indicator : float
-        The CUSUM statistic over the threshold (the alarm at 1), dimensionless.
+        max(CUSUM / threshold, score / score_threshold) (the alarm at 1), dimensionless.
+    score : float
+        The score the two alarms watch (ln amplitude ratio x lock and ratio weights), dimensionless.
     frequency_ratio : float
         Pitch over roll dominant frequency, dimensionless (2 at parametric resonance).
     phase_lock : float
@@ -199,6 +211,7 @@ class ParametricRollState:
     level: str
     alarm: bool
     indicator: float
+    score: float
     frequency_ratio: float
     phase_lock: float
     amplitude_ratio: float
@@ -268,9 +281,13 @@ class ParametricRollDetector:
 
     @property
     def indicator(self) -> float | np.ndarray:
-        """The CUSUM statistic over the threshold (the alarm at 1; a float, or (batch,) in batch mode)."""
-        out = self._cusum / self.options.threshold
+        """max(CUSUM / threshold, score / score_threshold) (the alarm at 1; a float, or (batch,) in batch mode)."""
+        out = self._indicator()
         return float(out[0]) if self.batch is None else out
+
+    def _indicator(self):
+        o = self.options
+        return np.maximum(self._cusum / o.threshold, self._score / o.score_threshold)
 
     def track_excursions(self) -> ParametricRollDetector:
         """Collect the maxima of the CUSUM's excursions from now on (``excursions``; the calibration's data)."""
@@ -441,7 +458,7 @@ class ParametricRollDetector:
             if ended.any():
                 self.excursions.extend(self._excursion[ended].tolist())
             self._excursion = np.where(self._cusum > 0.0, np.maximum(self._excursion, self._cusum), 0.0)
-        over = ready & (self._cusum >= o.threshold)
+        over = ready & ((self._cusum >= o.threshold) | (self._score >= o.score_threshold))
         if over.any() or self._alarm.any():
             self._alarm_since = np.where(over & ~self._alarm, t, self._alarm_since)
             held = (t - self._alarm_since) < o.hold_periods * period
@@ -469,7 +486,7 @@ class ParametricRollDetector:
         slow = GROWTH_SLOW_PERIODS - GROWTH_FAST_PERIODS
         return {
             'alarm': self._alarm.copy(), 'cusum': self._cusum.copy(), 'score': self._score.copy(),
-            'indicator': self._cusum / o.threshold,
+            'indicator': self._indicator(),
             'frequency_ratio': self._omega[1] / self._omega[0],
             'phase_lock': np.abs(self._cross) / np.maximum(self._cross_norm, TINY),
             'amplitude_ratio': np.sqrt((amp2 + TINY) / (self._ref + TINY)),
@@ -515,7 +532,8 @@ class ParametricRollDetector:
         else:
             level, reason = 'OK', f'no parametric roll: {evidence}'
         return ParametricRollState(
-            t=t, level=level, alarm=s['alarm'], indicator=s['indicator'], frequency_ratio=ratio, phase_lock=lock,
+            t=t, level=level, alarm=s['alarm'], indicator=s['indicator'], score=s['score'], frequency_ratio=ratio,
+            phase_lock=lock,
             amplitude_ratio=amp, growth_rate_per_s=s['growth_rate_per_s'], roll_period_s=s['roll_period_s'],
             roll_amplitude_rad=s['roll_amplitude_rad'], pitch_amplitude_rad=s['pitch_amplitude_rad'], reason=reason)
 
