@@ -307,10 +307,11 @@
     # (roll^2 phase-locked to pitch at the 2:1 frequency ratio, with a growing roll: its score), a CUSUM on the
     # score and a Shewhart chart on the score itself; the alarm (rollyaw/parametric_roll, latched; the
     # parametric_roll status ERROR) when the CUSUM reaches parametric_roll_threshold or the score reaches
-    # parametric_roll_score_threshold, WARN from half of either. The thresholds are the false-alarm design: 0.48
+    # parametric_roll_score_threshold, WARN from half the CUSUM's threshold or from a score half-way from the
+    # CUSUM's allowance 0.55 to its threshold (0.895). The thresholds are the false-alarm design: 0.48
     # and 1.24 give a mean time between false alarms of 200 h each, 100 h together, on the calibration seas
     # (scripts/parametric_calibrate.py). A change restarts the detector (10 roll periods of warm-up).
-    # Dimensionless, [0.05, 100.0] each.
+    # Dimensionless, [0.05, 100.0] and [0.6, 100.0].
     parametric_roll_threshold: 0.48
     parametric_roll_score_threshold: 1.24
 

@@ -86,6 +86,14 @@ def test_a_fast_onset_raises_the_score_alarm_before_the_cusum_has_integrated_it(
     assert first['both'][0] == min(t_score, first['cusum'][0]) and t_score < first['cusum'][0] - 5.0
     # the score's threshold 1.24 is a roll 3.5 x its reference with full lock, read through the band-pass's delay
     assert 400.0 < t_score < 400.0 + math.log(6.0) / sigma
+    # the indicator: the score's excess over the allowance over the threshold's (1 at the score's alarm)
+    det = ParametricRollDetector(ParametricRollOptions(threshold=1e6))
+    for k in range(t.size):
+        det.add(t[k], roll[k], pitch[k])
+    snap = det.snapshot()
+    assert det.indicator == pytest.approx((snap['score'][0] - o.allowance) / (o.score_threshold - o.allowance))
+    with pytest.raises(InputError, match='above allowance'):
+        ParametricRollOptions(score_threshold=0.5).validated()
 
 
 def test_growth_without_the_two_to_one_relation_is_not_parametric_roll():

@@ -223,8 +223,8 @@ SPECS = (
          'half of it or of the score threshold', 0.05, 100.0),
     Spec('parametric_roll_score_threshold', 1.24, '-', 'Parametric roll: the alarm threshold of the score itself '
          '(ln of the roll amplitude over its reference, weighted by the phase lock and the 2:1 ratio: a fast onset '
-         'raises it before the CUSUM has integrated), the false-alarm design (1.24: 200 h on the calibration seas)',
-         0.05, 100.0),
+         'raises it before the CUSUM has integrated), the false-alarm design (1.24: 200 h on the calibration seas); '
+         'WARN from 0.895, half-way from the CUSUM\'s allowance 0.55 to it', 0.6, 100.0),
     Spec('quiescence_roll_limit', 0.0436, 'rad', 'Quiet windows: the roll limit, |roll| below it for '
          'quiescence_window s is a quiet window (0.0436 rad = 2.5 deg, the STANAG 4154 figure)', 0.001, 1.0),
     Spec('quiescence_roll_rate_limit', 0.0, 'rad/s', 'Quiet windows: also |roll rate| below this throughout the '

@@ -84,7 +84,7 @@ class ParametricWatch:
         return self.detector.state(t)
 
     def indicator(self) -> float:
-        """max(CUSUM / threshold, score / score_threshold) (the alarm at 1), NaN before any pitch."""
+        """The detector's indicator (the CUSUM's or the score's progress to the alarm at 1), NaN before any pitch."""
         return self.detector.indicator if self.samples else math.nan
 
     def status(self, t: float) -> Status:

@@ -26,7 +26,10 @@ pitch, a change detector on the indicator), the detector measures, online:
   integrates moderate evidence, and a Shewhart chart on the score itself, which answers a fast onset without
   the CUSUM's integration time; the alarm is raised when S reaches ``threshold`` or the score reaches
   ``score_threshold``, and held while S > 0 (at least ``hold_periods`` roll periods). ``indicator`` =
-  max(S / threshold, score / score_threshold) (the alarm at 1).
+  max(S / threshold, (score - allowance) / (score_threshold - allowance)) (the alarm at 1; the score's part is
+  its excess over the allowance, where the CUSUM begins to count, so that WARN at half of it stays rare in
+  seas without parametric excitation: 0.11-0.14 an hour on the calibration seas, against 0.6-1.3 at half the
+  score's threshold itself).
 
 The thresholds are the false-alarm design (docs/parametric_roll.md), each for twice the design's mean time
 between false alarms so that the two together meet it: the CUSUM's excursions (from 0 back to 0) on
@@ -146,7 +149,8 @@ class ParametricRollOptions:
         Raises
         ------
         InputError
-            When an option is not a finite number in its range, or min_roll_period_s >= max_roll_period_s.
+            When an option is not a finite number in its range, min_roll_period_s >= max_roll_period_s or
+            score_threshold <= allowance.
         """
         limits = {'threshold': (1e-6, 1e6), 'score_threshold': (1e-6, 1e6), 'allowance': (0.0, 10.0),
                   'warn_fraction': (0.0, 1.0),
@@ -165,6 +169,8 @@ class ParametricRollOptions:
                                  f'got {value!r}')
         if not self.min_roll_period_s < self.max_roll_period_s:
             raise InputError('parametric roll option min_roll_period_s must be below max_roll_period_s')
+        if not self.score_threshold > self.allowance:
+            raise InputError('parametric roll option score_threshold must be above allowance')
         return replace(self, bank_size=int(self.bank_size))
 
 
@@ -173,8 +179,8 @@ class ParametricRollState:
     """What the detector says at one time (SI).
 
     ``level`` 'OK', 'WARN' (evidence building: the indicator above ``warn_fraction``) or 'ERROR' (the
-    alarm); ``indicator`` the larger of the CUSUM statistic over its threshold and the score over its threshold (the
-    alarm at 1); the evidence: ``frequency_ratio``
+    alarm); ``indicator`` the larger of the CUSUM statistic over its threshold and the score's excess over the
+    allowance over its threshold's (the alarm at 1); the evidence: ``frequency_ratio``
     (pitch over roll dominant frequency; 2 at parametric resonance), ``phase_lock`` (0..1), ``amplitude_ratio`` (roll
     amplitude over its reference level), ``growth_rate_per_s`` (of the roll amplitude, 1/s), ``roll_period_s`` (the roll
     period the detector uses: twice the pitch period when the ratio holds, else the roll's own); ``reason`` one line.
@@ -188,7 +194,8 @@ class ParametricRollState:
     alarm : bool
         True while the alarm holds.
     indicator : float
-        max(CUSUM / threshold, score / score_threshold) (the alarm at 1), dimensionless.
+        max(CUSUM / threshold, (score - allowance) / (score_threshold - allowance)) (the alarm at 1),
+        dimensionless.
     score : float
         The score the two alarms watch (ln amplitude ratio x lock and ratio weights), dimensionless.
     frequency_ratio : float
@@ -281,13 +288,16 @@ class ParametricRollDetector:
 
     @property
     def indicator(self) -> float | np.ndarray:
-        """max(CUSUM / threshold, score / score_threshold) (the alarm at 1; a float, or (batch,) in batch mode)."""
+        """max(CUSUM / threshold, (score - allowance) / (score_threshold - allowance)) (the alarm at 1).
+
+        A float, or (batch,) in batch mode.
+        """
         out = self._indicator()
         return float(out[0]) if self.batch is None else out
 
     def _indicator(self):
         o = self.options
-        return np.maximum(self._cusum / o.threshold, self._score / o.score_threshold)
+        return np.maximum(self._cusum / o.threshold, (self._score - o.allowance) / (o.score_threshold - o.allowance))
 
     def track_excursions(self) -> ParametricRollDetector:
         """Collect the maxima of the CUSUM's excursions from now on (``excursions``; the calibration's data)."""
