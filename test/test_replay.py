@@ -340,3 +340,17 @@ def test_replay_reads_pitch_speed_and_wave_direction_columns(vessel, tmp_path):
     assert len(out) == 10 and rep.core.pitch == pytest.approx(0.02)
     assert rep.core.speed == 5.0 and rep.core.wave_direction == pytest.approx(1.2)
     assert rep.core.counters.rejected['speed_nonfinite'] == 1
+
+
+def test_ticks_at_epoch_times_keep_to_the_update_period_without_drift():
+    # A recording stamped with epoch times (1.7e9 s): the ticks are the first + k / update_rate. Before, the period
+    # was added tick by tick, and at that magnitude each addition of 0.05 s rounds the same way: 0.1 ms behind
+    # after 2 min, 80 ms after a day.
+    values, vessel = load_params(None)
+    t0 = 1.7e9
+    ticks = []
+    rep = Replay(values, vessel, on_tick=lambda t, core: ticks.append(t))
+    events = [Event(t0 + 0.1 * k, 'imu', (0.01 * math.sin(0.5 * 0.1 * k), 0.0, 0.0)) for k in range(1201)]
+    rep.run(events, HORIZONS)
+    k = np.arange(len(ticks))
+    assert len(ticks) == 2401 and np.array_equal(np.asarray(ticks), t0 + k / values['update_rate'])

@@ -57,6 +57,7 @@ class Replay:
         self.core = RollYawCore(values, vessel, worker='inline')
         self.period = 1.0 / values['update_rate']
         self.next_tick = None
+        self._first_tick, self._ticks = None, 0     # ticks at first + k period (no drift from adding the period)
         self.estimates = []
         self.log = log                 # callable(level, text) for the core's log lines, or None
         self.on_tick = on_tick         # callable(t, core) after each tick (an evaluation's probe), or None
@@ -77,10 +78,11 @@ class Replay:
 
     def _ticks_until(self, t):
         if self.next_tick is None:
-            self.next_tick = t
+            self.next_tick = self._first_tick = t
         while self.next_tick <= t:
             self._tick(self.next_tick)
-            self.next_tick += self.period
+            self._ticks += 1
+            self.next_tick = self._first_tick + self._ticks * self.period
 
     def run(self, events: Iterable[Event], horizons: Sequence[float], every: float = 0.0,
             after: float = -math.inf) -> list[list[float]]:
