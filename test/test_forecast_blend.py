@@ -94,6 +94,12 @@ def test_least_squares_weights_and_calibrated_variance_against_the_closed_form()
     a30, b30, s30 = a[-1], b[-1], scale[-1]
     assert roll == pytest.approx([a30 + 3 * b30, (a30 + 1) / 2 + 3 * b30 / 2, 1.0, 1.0])
     assert var == pytest.approx([4 * s30, 4 * (s30 + 1) / 2, 4.0, 4.0])
+    # below the grid likewise from the filter's own at 0 s (its estimate; nothing is scored there) to the 1 s
+    # weights. Before: the 1 s weights and variance factor at 0 and 0.5 s as well.
+    roll, var = blend.apply(6000.0, [0.0, 0.5, 1.0], np.ones(3), np.full(3, 4.0))
+    a1, b1, s1 = a[0], b[0], scale[0]
+    assert roll == pytest.approx([1.0, (1 + a1) / 2 + 3 * b1 / 2, a1 + 3 * b1])
+    assert var == pytest.approx([4.0, 4 * (1 + s1) / 2, 4 * s1])
     assert f"x {a[4]:.2f} + the linear predictor's x {b[4]:.2f}" in blend.summary()
 
 

@@ -98,7 +98,9 @@ class ForecastBlend:
         self.every_s = float(every_s)
         self.grid = np.asarray(grid, dtype=float)
         self._grid = [float(g) for g in self.grid]      # the same, for the per-sample bookkeeping
-        self._taper_grid = np.append(self.grid, self.grid[-1] + TAPER_S)   # the grid and the taper's end
+        # the grid and its tapers: from the filter's alone at 0 s to the first horizon, and after the last
+        self._lead = 1 if self.grid[0] > 0.0 else 0
+        self._taper_grid = np.concatenate([[0.0] * self._lead, self.grid, [self.grid[-1] + TAPER_S]])
         self.predictor = predictor if predictor is not None else OnlinePredictor(horizon_s=float(self.grid[-1]))
         self.restarts = 0                   # by on_sea: the told sea moved by more than SEA_CHANGE
         self._restarted_to = None           # rad/s: the sea of the latest restart
@@ -369,20 +371,23 @@ class ForecastBlend:
         Returns
         -------
         tuple of numpy.ndarray
-            (roll rad, variance rad^2): the filter's unchanged before the blend starts, from :data:`TAPER_S`
-            after the grid's last horizon on (linear between) and where the predictor cannot forecast.
+            (roll rad, variance rad^2): the filter's unchanged before the blend starts, at 0 s, from
+            :data:`TAPER_S` after the grid's last horizon on (linear between each and the grid) and where the
+            predictor cannot forecast.
         """
         hz = np.asarray(horizons, dtype=float)
         roll, roll_var = np.array(roll, dtype=float), np.array(roll_var, dtype=float)
         if not self.scored.max() > self.min_scored:
             return roll, roll_var
-        # below the first horizon its weights; beyond the last linearly to the filter's alone TAPER_S later (as
-        # far as the predictor forecasts: no step in a forecast table longer than the grid)
+        # from the filter's alone at 0 s (its estimate: nothing was scored there) linearly to the first horizon's
+        # weights; beyond the last linearly to the filter's alone TAPER_S later (as far as the predictor forecasts:
+        # no step in a forecast table longer than the grid)
         grid = self._taper_grid
         if self._tapered is None or self._tapered[0] is not self.weights():
             a, b, c, scale = self.weights()
-            self._tapered = (self.weights(), np.append(a, 1.0), np.append(b, 0.0), np.append(c, 0.0),
-                             np.append(scale, 1.0))
+            lead = self._lead
+            self._tapered = (self.weights(), np.r_[[1.0] * lead, a, 1.0], np.r_[[0.0] * lead, b, 0.0],
+                             np.r_[[0.0] * lead, c, 0.0], np.r_[[1.0] * lead, scale, 1.0])
         _, a, b, c, scale = self._tapered
         ah, sh = np.interp(hz, grid, a, right=1.0), np.interp(hz, grid, scale, right=1.0)
         bh, ch = np.interp(hz, grid, b, right=0.0), np.interp(hz, grid, c, right=0.0)
