@@ -301,6 +301,26 @@ def test_the_old_omega_column_is_read_with_a_note(vessel, tmp_path):
     assert len(out.splitlines()) > 10
 
 
+def test_a_spreadsheet_s_csv_reads_as_the_plain_one(vessel, tmp_path):
+    """A byte-order mark, blanks after the commas and CRLF line ends (a spreadsheet's export) read the same events.
+    Before: 'missing column(s) roll_rad' for a header 't_s, roll_rad, yaw_rad', 't_s' for one with a BOM.
+    """
+    plain = tmp_path / 'plain.csv'
+    write_sim_csv(plain, vessel, seconds=2.0)
+    lines = plain.read_text().splitlines()
+    sheet = tmp_path / 'sheet.csv'
+    sheet.write_bytes(('\ufeff' + '\r\n'.join(', '.join(line.split(',')) for line in lines) + '\r\n').encode())
+    a, b = read_csv(plain), read_csv(sheet)
+    assert len(a.events) > 10 and b.notes == a.notes
+    assert [(e.t, e.kind, e.value) for e in a.events] == [(e.t, e.kind, e.value) for e in b.events]
+    # a column the replay does not read (speed in knots, not speed_m_per_s) is named in a note, not ignored
+    extra = tmp_path / 'extra.csv'
+    extra.write_text('\n'.join([lines[0] + ',speed_kn'] + [line + ',12.0' for line in lines[1:]]) + '\n')
+    c = read_csv(extra)
+    assert len(c.notes) == 1 and "'speed_kn' not read" in c.notes[0] and 'speed_m_per_s' in c.notes[0]
+    assert [(e.t, e.kind, e.value) for e in a.events] == [(e.t, e.kind, e.value) for e in c.events]
+
+
 def test_score_of_rows_without_a_heading_is_nan_for_the_yaw_only():
     """A record of the roll alone: the yaw columns are NaN, so their scores are NaN (no warning), the roll's not."""
     import warnings

@@ -239,6 +239,6 @@ def read_text_limited(path: str | os.PathLike, error_type: type[Exception], what
     if len(data) > max_bytes:                      # grew while being read
         raise error_type(f'{shown}: {what} is more than the limit of {max_bytes} bytes')
     try:
-        return data.decode('utf-8')
+        return data.decode('utf-8-sig')            # a leading byte-order mark (a spreadsheet's export) dropped
     except UnicodeDecodeError as exc:
         raise error_type(f'{shown}: {what} is not UTF-8 text (byte {exc.start})') from None

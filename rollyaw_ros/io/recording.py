@@ -28,6 +28,7 @@ from .files import MAX_DATA_BYTES, path_text, quote, read_text_limited
 SEA_COLUMNS = {'omega_rad_per_s': 'frequency', 'amplitude_m': 'amplitude', 'hs_m': 'significant_height',
                'tp_s': 'peak_period', 'speed_m_per_s': 'velocity', 'wave_direction_rad': 'wave_direction'}
 OLD_COLUMNS = {'omega_rad_s': 'omega_rad_per_s'}       # read with a note (units rule: `_per_` divides)
+READ_COLUMNS = {'t_s', 'roll_rad', 'yaw_rad', 'pitch_rad', 'roll_true_rad', 'yaw_true_rad'}   # besides the sea's
 BAG_TOPICS = {'wave/frequency': 'frequency', 'wave/amplitude': 'amplitude', 'wave/significant_height':
               'significant_height', 'wave/peak_period': 'peak_period', 'wave/hs': 'significant_height',
               'wave/tp': 'peak_period', 'wave/spectrum': 'spectrum', 'wave/direction': 'wave_direction', 'imu': 'imu',
@@ -108,7 +109,8 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
     text = read_text_limited(path, InputError, 'replay CSV', MAX_DATA_BYTES)
     reader = csv.DictReader(text.splitlines())
     try:
-        cols = set(reader.fieldnames or ())
+        reader.fieldnames = [name.strip() for name in (reader.fieldnames or ())]   # blanks after the commas
+        cols = set(reader.fieldnames)
         missing = {'t_s', 'roll_rad'} - cols
         if missing:
             raise InputError(f'{shown}: missing column(s) {", ".join(sorted(missing))}')
@@ -125,6 +127,12 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
                 notes.append(f'{shown}: column {old_of[new]} is read as {new} (the old name; please rename it)')
         truth = {'roll_true_rad', 'yaw_true_rad'} <= cols
         has_pitch = 'pitch_rad' in cols
+        unread = sorted(cols - READ_COLUMNS - set(SEA_COLUMNS) - set(OLD_COLUMNS) - {''})
+        if unread:                                  # e.g. speed_kn for speed_m_per_s: say so, not silently
+            shown_cols = ', '.join(quote(c) for c in unread[:5]) + (f' and {len(unread) - 5} more'
+                                                                   if len(unread) > 5 else '')
+            notes.append(f'{shown}: column(s) {shown_cols} not read (the columns read: '
+                         f'{", ".join(sorted(READ_COLUMNS | set(SEA_COLUMNS)))})')
         for i, row in enumerate(reader, start=2):
             if max_events is not None and len(events) > max_events:
                 raise InputError(f'{shown}: more than {max_events} events by line {i} (the memory budget; '
