@@ -17,6 +17,7 @@ from rollyaw_ros.app.frames import quaternion_from_roll_yaw
 from rollyaw_ros.app.parameters import load_params
 from rollyaw_ros.app.replay import WATCH_COLUMNS, Replay, columns, score, watch_values
 from rollyaw_ros.core.damping import equivalent_vessel
+from rollyaw_ros.core.errors import InputError
 from rollyaw_ros.core.seastate import SpectralSea
 from rollyaw_ros.io.recording import Event, read_bag, read_csv
 from rollyaw_ros.truth.rk4_truth import Scenario, simulate
@@ -319,6 +320,21 @@ def test_a_spreadsheet_s_csv_reads_as_the_plain_one(vessel, tmp_path):
     c = read_csv(extra)
     assert len(c.notes) == 1 and "'speed_kn' not read" in c.notes[0] and 'speed_m_per_s' in c.notes[0]
     assert [(e.t, e.kind, e.value) for e in a.events] == [(e.t, e.kind, e.value) for e in c.events]
+    # angles in degrees, named so (a motion unit's log): the same events to rounding; both units of one: refused
+    head = lines[0].split(',')
+    deg = [c.replace('_rad', '_deg') if c in ('roll_rad', 'yaw_rad', 'pitch_rad') else c for c in head]
+    conv = [math.degrees if c.endswith('_deg') else (lambda v: v) for c in deg]
+    body = [','.join(v if v == '' else repr(f(float(v))) for f, v in zip(conv, line.split(',')))
+            for line in lines[1:]]
+    (tmp_path / 'deg.csv').write_text('\n'.join([','.join(deg)] + body) + '\n')
+    d = read_csv(tmp_path / 'deg.csv')
+    assert d.notes == a.notes and [(e.t, e.kind) for e in d.events] == [(e.t, e.kind) for e in a.events]
+    for ea, ed in zip(a.events, d.events):
+        assert np.allclose(np.asarray(ed.value, float), np.asarray(ea.value, float), rtol=1e-12, atol=1e-15,
+                           equal_nan=True)
+    (tmp_path / 'both.csv').write_text('t_s,roll_rad,roll_deg\n0,0.1,5.7\n')
+    with pytest.raises(InputError, match='both roll_rad and roll_deg'):
+        read_csv(tmp_path / 'both.csv')
 
 
 def test_score_of_rows_without_a_heading_is_nan_for_the_yaw_only():

@@ -2,12 +2,14 @@
 decoded samples or a rosbag2 of the node's own topics. SI units; columns name them.
 
 CSV: ``t_s``, ``roll_rad`` (ENU roll), ``yaw_rad`` (the heading; optional: a motion unit that logs no heading
-gives the roll alone, with a note), optional ``pitch_rad`` (ENU/FLU, bow down positive), optional sea-state
+gives the roll alone, with a note), optional ``pitch_rad`` (ENU/FLU, bow down positive) — each angle may be
+given in degrees instead, as ``roll_deg``, ``yaw_deg``, ``pitch_deg`` (not both) —, optional sea-state
 columns ``omega_rad_per_s`` (the regular wave's frequency; the old name ``omega_rad_s`` is still read, with a
 note), ``amplitude_m``, ``hs_m``, ``tp_s``, the ship underway
 ``speed_m_per_s`` (through the water) and ``wave_direction_rad`` (where the waves come from, in the
 parameters' ``wave_direction_convention``), and truth columns ``roll_true_rad``, ``yaw_true_rad``; an empty
-cell is no message at that time. rosbag2 (MCAP or sqlite3, read with ``rosbags``): topics ending in
+cell is no message at that time; a column not read is named in a note. Header names may carry blanks after the
+commas. rosbag2 (MCAP or sqlite3, read with ``rosbags``): topics ending in
 ``wave/frequency``, ``wave/amplitude``, ``wave/significant_height`` (or ``wave/hs``), ``wave/peak_period`` (or
 ``wave/tp``), ``wave/spectrum`` (Float64MultiArray), ``wave/direction``, ``imu``, ``velocity``
 (TwistStamped) and ``odom`` (Odometry); time = the recorded receive time.
@@ -28,7 +30,8 @@ from .files import MAX_DATA_BYTES, path_text, quote, read_text_limited
 SEA_COLUMNS = {'omega_rad_per_s': 'frequency', 'amplitude_m': 'amplitude', 'hs_m': 'significant_height',
                'tp_s': 'peak_period', 'speed_m_per_s': 'velocity', 'wave_direction_rad': 'wave_direction'}
 OLD_COLUMNS = {'omega_rad_s': 'omega_rad_per_s'}       # read with a note (units rule: `_per_` divides)
-READ_COLUMNS = {'t_s', 'roll_rad', 'yaw_rad', 'pitch_rad', 'roll_true_rad', 'yaw_true_rad'}   # besides the sea's
+ANGLES = ('roll', 'yaw', 'pitch')        # read from <name>_rad, or <name>_deg in degrees
+READ_COLUMNS = {'t_s', 'roll_true_rad', 'yaw_true_rad', *(f'{a}_{u}' for a in ANGLES for u in ('rad', 'deg'))}
 BAG_TOPICS = {'wave/frequency': 'frequency', 'wave/amplitude': 'amplitude', 'wave/significant_height':
               'significant_height', 'wave/peak_period': 'peak_period', 'wave/hs': 'significant_height',
               'wave/tp': 'peak_period', 'wave/spectrum': 'spectrum', 'wave/direction': 'wave_direction', 'imu': 'imu',
@@ -81,6 +84,11 @@ def _number(text):
     return None if text == '' else float(text)
 
 
+def _angle(row, column, unit):
+    value = _number(row[column])
+    return None if value is None else value * unit
+
+
 def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recording:
     """The :class:`Recording` of a replay CSV (module docstring), in row order.
 
@@ -111,10 +119,17 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
     try:
         reader.fieldnames = [name.strip() for name in (reader.fieldnames or ())]   # blanks after the commas
         cols = set(reader.fieldnames)
-        missing = {'t_s', 'roll_rad'} - cols
+        angle = {}                                  # roll, yaw, pitch: (column, its unit in rad)
+        for name in ANGLES:
+            both = [c for c in (f'{name}_rad', f'{name}_deg') if c in cols]
+            if len(both) == 2:
+                raise InputError(f'{shown}: both {name}_rad and {name}_deg: one {name} column, please')
+            if both:
+                angle[name] = (both[0], 1.0 if both[0].endswith('_rad') else math.pi / 180.0)
+        missing = [c for c, ok in (('t_s', 't_s' in cols), ('roll_rad (or roll_deg)', 'roll' in angle)) if not ok]
         if missing:
-            raise InputError(f'{shown}: missing column(s) {", ".join(sorted(missing))}')
-        has_yaw = 'yaw_rad' in cols
+            raise InputError(f'{shown}: missing column(s) {", ".join(missing)}')
+        has_yaw = 'yaw' in angle
         if not has_yaw:
             notes.append(f'{shown}: no yaw_rad column: the roll alone (no heading is estimated or forecast)')
         names = {}                                  # CSV column -> column it is read as, in SEA_COLUMNS order
@@ -126,7 +141,6 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
                 names[old_of[new]] = new
                 notes.append(f'{shown}: column {old_of[new]} is read as {new} (the old name; please rename it)')
         truth = {'roll_true_rad', 'yaw_true_rad'} <= cols
-        has_pitch = 'pitch_rad' in cols
         unread = sorted(cols - READ_COLUMNS - set(SEA_COLUMNS) - set(OLD_COLUMNS) - {''})
         if unread:                                  # e.g. speed_kn for speed_m_per_s: say so, not silently
             shown_cols = ', '.join(quote(c) for c in unread[:5]) + (f' and {len(unread) - 5} more'
@@ -140,8 +154,7 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
             try:
                 t = _number(row['t_s'])
                 sea = {SEA_COLUMNS[new]: _number(row[col]) for col, new in names.items()}
-                roll, yaw = _number(row['roll_rad']), _number(row['yaw_rad']) if has_yaw else None
-                pitch = _number(row['pitch_rad']) if has_pitch else None
+                roll, yaw, pitch = (_angle(row, *angle[a]) if a in angle else None for a in ANGLES)
                 tr = (_number(row['roll_true_rad']), _number(row['yaw_true_rad'])) if truth else None
             except (ValueError, TypeError, AttributeError):
                 raise InputError(f'{shown}: line {i}: not a number') from None
