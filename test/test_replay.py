@@ -223,6 +223,63 @@ def test_replay_reads_rosbag2(vessel, tmp_path, storage):
     assert score([list(r) + [math.nan, math.nan] for r in from_bag], HORIZONS) is None
 
 
+def _imu_bag(path, topics, seconds=90.0):
+    """A bag with the same 10 Hz IMU samples (roll 0.1 sin t and noise) on each of ``topics``, a Float64 '/depth'."""
+    from rosbags.rosbag2 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    from rollyaw_ros.ros.convert import quaternion_from_roll_yaw
+    store = get_typestore(Stores.ROS2_JAZZY)
+    Float64, Imu = store.types['std_msgs/msg/Float64'], store.types['sensor_msgs/msg/Imu']
+    Header, Time = store.types['std_msgs/msg/Header'], store.types['builtin_interfaces/msg/Time']
+    Quat, Vec = store.types['geometry_msgs/msg/Quaternion'], store.types['geometry_msgs/msg/Vector3']
+    rng = np.random.default_rng(5)
+    with Writer(path, version=8) as w:
+        conns = [w.add_connection(t, 'sensor_msgs/msg/Imu', typestore=store) for t in topics]
+        depth = w.add_connection('/depth', 'std_msgs/msg/Float64', typestore=store)
+        for k in range(int(seconds * 10)):
+            ns = (k + 1) * 10 ** 8
+            q = quaternion_from_roll_yaw(0.1 * math.sin(k / 10) + 0.01 * rng.standard_normal(), 0.3, 0.0)
+            msg = Imu(header=Header(stamp=Time(sec=ns // 10 ** 9, nanosec=ns % 10 ** 9), frame_id='imu'),
+                      orientation=Quat(x=q[0], y=q[1], z=q[2], w=q[3]), orientation_covariance=np.zeros(9),
+                      angular_velocity=Vec(x=0.0, y=0.0, z=0.0), angular_velocity_covariance=np.zeros(9),
+                      linear_acceleration=Vec(x=0.0, y=0.0, z=0.0), linear_acceleration_covariance=np.zeros(9))
+            for c in conns:
+                w.write(c, ns, store.serialize_cdr(msg, 'sensor_msgs/msg/Imu'))
+            w.write(depth, ns, store.serialize_cdr(Float64(data=50.0), 'std_msgs/msg/Float64'))
+
+
+def test_a_bag_s_imu_under_another_name_is_found_by_its_type_or_remapped(tmp_path):
+    """Before: a bag of a driver's /imu/data gave no IMU event and replay wrote nothing, without a word."""
+    from rollyaw_ros.io.recording import parse_remap, read_recording
+    one = tmp_path / 'one'
+    _imu_bag(one, ['/imu/data'])
+    rec = read_bag(one)
+    assert sum(e.kind == 'imu' for e in rec.events) == 900
+    assert any("'/imu/data' read as the IMU" in n for n in rec.notes)
+    assert any("'/depth' not read" in n for n in rec.notes)
+    status, out, err = run_cli('replay', str(one), '--horizons', '1')
+    assert status == 0 and "'/imu/data' read as the IMU" in err and len(out.splitlines()) > 10
+    two = tmp_path / 'two'
+    _imu_bag(two, ['/imu/data', '/imu/data_raw'])
+    with pytest.raises(InputError, match='2 sensor_msgs/msg/Imu topics .* --remap imu:=TOPIC'):
+        read_bag(two)
+    rec = read_recording(two, remap=parse_remap(['imu:=/imu/data_raw']))
+    assert sum(e.kind == 'imu' for e in rec.events) == 900 and any("'/imu/data' not read" in n for n in rec.notes)
+    status, out, err = run_cli('replay', str(two), '--remap', 'imu:=/imu/data', '--horizons', '1')
+    assert status == 0 and len(out.splitlines()) > 10
+    for bad, why in ((['imu=/imu/data'], 'expected NAME:=TOPIC'), (['gyro:=/imu/data'], 'not an input'),
+                     (['imu:=/a', 'imu:=/b'], 'given twice')):
+        with pytest.raises(InputError, match=why):
+            parse_remap(bad)
+    with pytest.raises(InputError, match='the bag has no such topic'):
+        read_bag(two, remap={'imu': '/nothing'})
+    csv_path = tmp_path / 'r.csv'
+    csv_path.write_text('t_s,roll_rad\n0,0.1\n')
+    status, out, err = run_cli('replay', str(csv_path), '--remap', 'imu:=/imu/data')
+    assert status != 0 and 'applies to a rosbag2' in err
+
+
 def test_replay_takes_the_spectral_inputs_with_the_node_rules():
     values, vessel = load_params(None)                 # the node's defaults: the viscous vessel, sea_mode auto
     events = [Event(0.0, 'frequency', 0.6), Event(0.0, 'amplitude', 1.0), Event(0.0, 'significant_height', 4.0),

@@ -170,8 +170,14 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
     return Recording(events, notes)
 
 
-def read_bag(path: str | os.PathLike, max_events: int | None = None) -> Recording:
+def read_bag(path: str | os.PathLike, max_events: int | None = None,
+             remap: dict[str, str] | None = None) -> Recording:
     """The :class:`Recording` of a rosbag2 directory or file (MCAP or sqlite3), by receive time.
+
+    A topic is read by its name (:func:`bag_kind`), or as ``remap`` says (``{'imu': '/imu/data'}``: the node's
+    topic name to the bag's, as a ROS remapping ``imu:=/imu/data``). A bag without an IMU topic of the node's
+    name but with exactly one ``sensor_msgs/msg/Imu`` topic reads that one as the IMU, with a note; with several,
+    none is guessed (an error naming them). Topics not read are named in a note.
 
     Parameters
     ----------
@@ -179,28 +185,37 @@ def read_bag(path: str | os.PathLike, max_events: int | None = None) -> Recordin
         The bag.
     max_events : int, optional
         Most messages (None: no limit), counted from the bag's index before any message is read.
+    remap : dict, optional
+        {node topic name (a key of :data:`BAG_TOPICS`): the bag's topic}.
 
     Returns
     -------
     Recording
-        The events of the topics :func:`bag_kind` knows, SI.
+        The events of the topics read, SI, and the notes.
 
     Raises
     ------
     InputError
-        For more than ``max_events`` messages, or a bag rosbags cannot read (one line naming the file).
+        For more than ``max_events`` messages, a remapped topic the bag does not have, several IMU topics and
+        none of the node's name, or a bag rosbags cannot read (one line naming the file).
     """
     from rosbags.highlevel import AnyReader
-    events = []
+    shown = path_text(path)
+    remap = dict(remap or {})
+    bad = sorted(set(remap) - set(BAG_TOPICS))
+    if bad:
+        raise InputError(f'--remap {quote(bad[0])}: not an input of the node (one of {", ".join(BAG_TOPICS)})')
+    events, notes = [], []
     try:
         with AnyReader([Path(path)]) as reader:
-            conns = [c for c in reader.connections if bag_kind(c.topic)]
+            kinds = _bag_kinds(reader.connections, remap, shown, notes)
+            conns = [c for c in reader.connections if c.topic in kinds]
             count = sum(int(getattr(c, 'msgcount', 0) or 0) for c in conns)
             if max_events is not None and count > max_events:
-                raise InputError(f'{path_text(path)}: {count} messages, more than {max_events} (the memory '
+                raise InputError(f'{shown}: {count} messages, more than {max_events} (the memory '
                                  'budget; ROLLYAW_MEMORY_BUDGET_MIB)')
             for conn, stamp, raw in reader.messages(connections=conns):
-                kind = bag_kind(conn.topic)
+                kind = kinds[conn.topic]
                 msg = reader.deserialize(raw, conn.msgtype)
                 t = stamp * 1e-9
                 if kind == 'imu':
@@ -220,9 +235,42 @@ def read_bag(path: str | os.PathLike, max_events: int | None = None) -> Recordin
     except Exception as exc:  # noqa: BLE001 - rosbags raises many types; one line names the file
         if isinstance(exc, InputError):
             raise
-        raise InputError(f'{path_text(path)}: cannot read the rosbag2 ({type(exc).__name__}: {quote(str(exc))})') \
+        raise InputError(f'{shown}: cannot read the rosbag2 ({type(exc).__name__}: {quote(str(exc))})') \
             from None
-    return Recording(events)
+    return Recording(events, notes)
+
+
+IMU_TYPE = 'sensor_msgs/msg/Imu'
+
+
+def _bag_kinds(connections, remap, shown, notes):
+    """{bag topic: event kind} of the topics read (see :func:`read_bag`); notes appended."""
+    topics = {c.topic: c.msgtype for c in connections}
+    kinds = {}
+    for name, topic in remap.items():
+        if topic not in topics:
+            raise InputError(f'{shown}: --remap {name}:={quote(topic)}: the bag has no such topic')
+        kinds[topic] = BAG_TOPICS[name]
+    remapped = {BAG_TOPICS[name] for name in remap}
+    for topic in topics:
+        kind = bag_kind(topic)
+        if topic not in kinds and kind is not None and kind not in remapped:
+            kinds[topic] = kind
+    if 'imu' not in kinds.values():
+        imus = sorted(t for t, ty in topics.items() if ty == IMU_TYPE and t not in kinds)
+        if len(imus) == 1:
+            kinds[imus[0]] = 'imu'
+            notes.append(f'{shown}: {quote(imus[0])} read as the IMU (the bag\'s one {IMU_TYPE} topic; '
+                         '--remap imu:=TOPIC to choose)')
+        elif imus:
+            listed = ', '.join(quote(t) for t in imus[:5]) + (f' and {len(imus) - 5} more' if len(imus) > 5 else '')
+            raise InputError(f'{shown}: no topic named imu and {len(imus)} {IMU_TYPE} topics ({listed}): '
+                             'choose one with --remap imu:=TOPIC')
+    unread = sorted(set(topics) - set(kinds))
+    if unread:
+        listed = ', '.join(quote(t) for t in unread[:5]) + (f' and {len(unread) - 5} more' if len(unread) > 5 else '')
+        notes.append(f'{shown}: topic(s) {listed} not read (--remap NAME:=TOPIC reads one as the node\'s NAME)')
+    return kinds
 
 
 def bag_kind(topic: str) -> str | None:
@@ -262,7 +310,8 @@ def is_bag(path: str | os.PathLike) -> bool:
     return p.is_dir() or p.suffix in ('.mcap', '.db3')
 
 
-def read_recording(path: str | os.PathLike, max_events: int | None = None) -> Recording:
+def read_recording(path: str | os.PathLike, max_events: int | None = None,
+                   remap: dict[str, str] | None = None) -> Recording:
     """:func:`read_bag` or :func:`read_csv` by the path's kind (:func:`is_bag`).
 
     Parameters
@@ -271,6 +320,8 @@ def read_recording(path: str | os.PathLike, max_events: int | None = None) -> Re
         The recording.
     max_events : int, optional
         Most events (None: no limit).
+    remap : dict, optional
+        A bag's topic remapping (:func:`read_bag`); a CSV refuses one.
 
     Returns
     -------
@@ -280,6 +331,43 @@ def read_recording(path: str | os.PathLike, max_events: int | None = None) -> Re
     Raises
     ------
     InputError
-        As the reader raises.
+        As the reader raises, or for a remapping of a CSV.
     """
-    return read_bag(path, max_events) if is_bag(path) else read_csv(path, max_events)
+    if is_bag(path):
+        return read_bag(path, max_events, remap)
+    if remap:
+        raise InputError(f'{path_text(path)}: --remap applies to a rosbag2, not to a CSV (its columns name the '
+                         'inputs)')
+    return read_csv(path, max_events)
+
+
+def parse_remap(items: list[str] | None) -> dict[str, str]:
+    """{node topic name: bag topic} of ``--remap NAME:=TOPIC`` arguments.
+
+    Parameters
+    ----------
+    items : list of str or None
+        The arguments, each ``NAME:=TOPIC`` (NAME a key of :data:`BAG_TOPICS`, e.g. ``imu:=/imu/data``).
+
+    Returns
+    -------
+    dict
+        The remapping.
+
+    Raises
+    ------
+    InputError
+        For an argument not of that form, an unknown NAME or a NAME given twice.
+    """
+    out = {}
+    for item in items or ():
+        name, sep, topic = str(item).partition(':=')
+        name, topic = name.strip().lstrip('/'), topic.strip()
+        if not sep or not name or not topic:
+            raise InputError(f'--remap {quote(item)}: expected NAME:=TOPIC, e.g. imu:=/imu/data')
+        if name not in BAG_TOPICS:
+            raise InputError(f'--remap {quote(name)}: not an input of the node (one of {", ".join(BAG_TOPICS)})')
+        if name in out:
+            raise InputError(f'--remap {quote(name)}: given twice')
+        out[name] = topic
+    return out
