@@ -266,7 +266,7 @@ def test_a_bag_s_imu_under_another_name_is_found_by_its_type_or_remapped(tmp_pat
         read_bag(two)
     rec = read_recording(two, remap=parse_remap(['imu:=/imu/data_raw']))
     assert sum(e.kind == 'imu' for e in rec.events) == 900 and any("'/imu/data' not read" in n for n in rec.notes)
-    status, out, err = run_cli('replay', str(two), '--remap', 'imu:=/imu/data', '--horizons', '1')
+    status, out, err = run_cli('replay', str(two), '--remap', 'imu:=imu/data', '--horizons', '1')   # the slash
     assert status == 0 and len(out.splitlines()) > 10
     for bad, why in ((['imu=/imu/data'], 'expected NAME:=TOPIC'), (['gyro:=/imu/data'], 'not an input'),
                      (['imu:=/a', 'imu:=/b'], 'given twice')):

@@ -220,7 +220,7 @@ SPECS = (
     Spec('parametric_roll_threshold', 0.48, '-', 'Parametric roll (issue 25; docs/parametric_roll.md): the alarm '
          'threshold of the CUSUM on the roll/pitch 2:1 phase-lock score, the false-alarm design (0.48: a mean time '
          'between false alarms of 200 h on the calibration seas, 100 h with the score threshold beside it); WARN from '
-         'half of it or of the score threshold', 0.05, 100.0),
+         'half of it (or at the score\'s WARN level, see parametric_roll_score_threshold)', 0.05, 100.0),
     Spec('parametric_roll_score_threshold', 1.24, '-', 'Parametric roll: the alarm threshold of the score itself '
          '(ln of the roll amplitude over its reference, weighted by the phase lock and the 2:1 ratio: a fast onset '
          'raises it before the CUSUM has integrated), the false-alarm design (1.24: 200 h on the calibration seas); '

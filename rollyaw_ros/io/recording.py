@@ -248,6 +248,8 @@ def _bag_kinds(connections, remap, shown, notes):
     topics = {c.topic: c.msgtype for c in connections}
     kinds = {}
     for name, topic in remap.items():
+        if topic not in topics and '/' + topic in topics:     # imu:=imu/data for the bag's /imu/data
+            topic = '/' + topic
         if topic not in topics:
             raise InputError(f'{shown}: --remap {name}:={quote(topic)}: the bag has no such topic')
         kinds[topic] = BAG_TOPICS[name]
