@@ -306,12 +306,14 @@
     # Parametric roll (docs/parametric_roll.md): every IMU sample's roll and pitch feed an online detector
     # (roll^2 phase-locked to pitch at the 2:1 frequency ratio, with a growing roll: its score), a CUSUM on the
     # score and a Shewhart chart on the score itself; the alarm (rollyaw/parametric_roll, latched; the
-    # parametric_roll status ERROR) when the CUSUM reaches parametric_roll_threshold or the score reaches
-    # parametric_roll_score_threshold, WARN from half the CUSUM's threshold or from a score half-way from the
-    # CUSUM's allowance 0.55 to its threshold (0.895). The thresholds are the false-alarm design: 0.48
-    # and 1.24 give a mean time between false alarms of 200 h each, 100 h together, on the calibration seas
-    # (scripts/parametric_calibrate.py). A change restarts the detector (10 roll periods of warm-up).
-    # Dimensionless, [0.05, 100.0] and [0.6, 100.0].
+    # parametric_roll status ERROR) when the CUSUM or the score reaches its threshold, WARN from half the CUSUM's
+    # threshold or from a score half-way from the CUSUM's allowance 0.55 to its threshold. The thresholds are the
+    # false-alarm design (scripts/parametric_calibrate.py): 200 h each, 100 h together, on the calibration seas.
+    # parametric_roll_by_rate true: the design at the IMU rate the detector measures (CUSUM 0.48; score 1.24 at
+    # 1 Hz, 1.14 at 10 Hz and above, log-linear between); false: the two thresholds below (dimensionless,
+    # [0.05, 100.0] and [0.6, 100.0]; 0.48 and 1.24 are the largest designs). A change of any of the three
+    # restarts the detector (10 roll periods of warm-up).
+    parametric_roll_by_rate: true
     parametric_roll_threshold: 0.48
     parametric_roll_score_threshold: 1.24
 

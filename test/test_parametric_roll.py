@@ -12,6 +12,7 @@ from rollyaw_ros.core.errors import InputError
 from rollyaw_ros.identification.parametric_roll import (
     ParametricRollDetector,
     ParametricRollOptions,
+    design_at,
     design_threshold,
     excursion_maxima,
 )
@@ -71,8 +72,9 @@ def test_a_fast_onset_raises_the_score_alarm_before_the_cusum_has_integrated_it(
     sigma = 0.05
     t, roll, pitch = pair(duration=520.0, growth=sigma, grow_from=400.0, noise=0.5 * DEG, seed=5)
     first = {}
-    for name, opts in (('both', ParametricRollOptions()), ('cusum', ParametricRollOptions(score_threshold=1e6)),
-                       ('score', ParametricRollOptions(threshold=1e6))):
+    for name, opts in (('both', ParametricRollOptions(by_rate=False)),
+                       ('cusum', ParametricRollOptions(score_threshold=1e6, by_rate=False)),
+                       ('score', ParametricRollOptions(threshold=1e6, by_rate=False))):
         det = ParametricRollDetector(opts)
         for k in range(t.size):
             det.add(t[k], roll[k], pitch[k])
@@ -87,13 +89,36 @@ def test_a_fast_onset_raises_the_score_alarm_before_the_cusum_has_integrated_it(
     # the score's threshold 1.24 is a roll 3.5 x its reference with full lock, read through the band-pass's delay
     assert 400.0 < t_score < 400.0 + math.log(6.0) / sigma
     # the indicator: the score's excess over the allowance over the threshold's (1 at the score's alarm)
-    det = ParametricRollDetector(ParametricRollOptions(threshold=1e6))
+    det = ParametricRollDetector(ParametricRollOptions(threshold=1e6, by_rate=False))
     for k in range(t.size):
         det.add(t[k], roll[k], pitch[k])
     snap = det.snapshot()
     assert det.indicator == pytest.approx((snap['score'][0] - o.allowance) / (o.score_threshold - o.allowance))
     with pytest.raises(InputError, match='above allowance'):
         ParametricRollOptions(score_threshold=0.5).validated()
+
+
+def test_the_thresholds_are_the_design_at_the_imu_rate_it_measures():
+    assert design_at(1.0) == (0.48, 1.24) and design_at(10.0) == (0.48, 1.14)
+    assert design_at(math.sqrt(10.0)) == pytest.approx((0.48, 1.19))           # log-linear between
+    assert design_at(5.0, ((1.0, 0.2, 1.0), (10.0, 0.4, 2.0)))[0] == pytest.approx(0.2 + 0.2 * math.log10(5.0))
+    assert design_at(100.0) == design_at(10.0) and design_at(0.5) == design_at(1.0)
+    assert design_at(math.nan) == (0.48, 1.24) == (ParametricRollOptions().threshold,
+                                                   ParametricRollOptions().score_threshold)
+    for rate in (1.0, 2.0, 10.0, 50.0):
+        t, roll, pitch = pair(rate=rate, duration=200.0)
+        rng = np.random.default_rng(3)
+        t = t + 0.3 / rate * rng.uniform(-1, 1, t.size)                        # irregular timing: its mean rate
+        det = ParametricRollDetector()
+        assert det.thresholds == design_at(math.nan) and math.isnan(det.rate_hz)
+        feed(det, t, roll, pitch)
+        assert det.rate_hz == pytest.approx(rate, rel=0.01)
+        assert det.thresholds == pytest.approx(design_at(rate), abs=0.002)
+        fixed = feed(ParametricRollDetector(ParametricRollOptions(threshold=0.7, score_threshold=2.0,
+                                                                  by_rate=False)), t, roll, pitch)
+        assert fixed.thresholds == (0.7, 2.0)
+    with pytest.raises(InputError, match='by_rate'):
+        ParametricRollOptions(by_rate=1).validated()
 
 
 def test_growth_without_the_two_to_one_relation_is_not_parametric_roll():

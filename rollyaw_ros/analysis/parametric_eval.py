@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..identification.parametric_roll import ParametricRollDetector, ParametricRollOptions
+from ..identification.parametric_roll import RATE_DESIGNS, ParametricRollDetector, ParametricRollOptions
 from ..truth import parametric_truth as pt
 
 if TYPE_CHECKING:
@@ -508,7 +508,8 @@ class Evaluation:
         missed)}.
     meta : dict
         The options: runs, ``rates_Hz``, ``periods_s``, growths, seas, ``null_hours_per_family`` (h), families,
-        seed, the detector's thresholds (CUSUM, score), the baselines' thresholds, ``noise_deg`` (deg).
+        seed, the detector's thresholds (CUSUM, score; by rate or fixed, the designs), the baselines'
+        thresholds, ``noise_deg`` (deg).
     """
 
     onsets: list = field(default_factory=list)        # one row per (rate, period, growth, sea, detector)
@@ -654,6 +655,7 @@ def evaluate(runs: int = 10, rates: Sequence[float] = RATES_HZ, periods: Sequenc
     ev.meta = {'runs': runs, 'rates_Hz': list(rates), 'periods_s': list(periods), 'growths': list(growths),
                'seas': list(seas), 'null_hours_per_family': null_hours, 'families': fams, 'seed': seed,
                'threshold': options.threshold, 'score_threshold': options.score_threshold,
+               'thresholds_by_rate': options.by_rate, 'rate_designs': [list(d) for d in RATE_DESIGNS],
                'baselines': dict(baselines), 'noise_deg': NOISE_RAD / DEG}
     return ev
 

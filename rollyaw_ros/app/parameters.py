@@ -217,14 +217,19 @@ SPECS = (
          0.1, 10.0),
     Spec('guidance_angle_step', 0.2618, 'rad', 'Guidance: the encounter-angle step of the polar table (0.2618 rad '
          '= 15 deg)', 0.0175, 1.5708),
-    Spec('parametric_roll_threshold', 0.48, '-', 'Parametric roll (issue 25; docs/parametric_roll.md): the alarm '
-         'threshold of the CUSUM on the roll/pitch 2:1 phase-lock score, the false-alarm design (0.48: a mean time '
-         'between false alarms of 200 h on the calibration seas, 100 h with the score threshold beside it); WARN from '
-         'half of it (or at the score\'s WARN level, see parametric_roll_score_threshold)', 0.05, 100.0),
-    Spec('parametric_roll_score_threshold', 1.24, '-', 'Parametric roll: the alarm threshold of the score itself '
-         '(ln of the roll amplitude over its reference, weighted by the phase lock and the 2:1 ratio: a fast onset '
-         'raises it before the CUSUM has integrated), the false-alarm design (1.24: 200 h on the calibration seas); '
-         'WARN from 0.895, half-way from the CUSUM\'s allowance 0.55 to it', 0.6, 100.0),
+    Spec('parametric_roll_by_rate', True, '-', 'Parametric roll (issue 25; docs/parametric_roll.md): the alarm '
+         'thresholds are the false-alarm design at the IMU rate the detector measures (CUSUM 0.48; score 1.24 at 1 Hz, '
+         '1.14 at 10 Hz and above, log-linear between; a mean time between false alarms of 100 h on the '
+         'calibration seas); false: parametric_roll_threshold and parametric_roll_score_threshold'),
+    Spec('parametric_roll_threshold', 0.48, '-', 'Parametric roll, with parametric_roll_by_rate false: the alarm '
+         'threshold of the CUSUM on the roll/pitch 2:1 phase-lock score (0.48: the largest design, 200 h at every '
+         'designed rate, 100 h with the score threshold beside it); WARN from half of it (or at the score\'s WARN '
+         'level, see parametric_roll_score_threshold)', 0.05, 100.0),
+    Spec('parametric_roll_score_threshold', 1.24, '-', 'Parametric roll, with parametric_roll_by_rate false: the '
+         'alarm threshold of the score itself (ln of the roll amplitude over its reference, weighted by the phase '
+         'lock and the 2:1 ratio: a fast onset raises it before the CUSUM has integrated; 1.24: the largest design, '
+         '200 h at every designed rate); WARN from half-way from the CUSUM\'s allowance 0.55 to the score threshold '
+         'in use (0.895 at 1.24)', 0.6, 100.0),
     Spec('quiescence_roll_limit', 0.0436, 'rad', 'Quiet windows: the roll limit, |roll| below it for '
          'quiescence_window s is a quiet window (0.0436 rad = 2.5 deg, the STANAG 4154 figure)', 0.001, 1.0),
     Spec('quiescence_roll_rate_limit', 0.0, 'rad/s', 'Quiet windows: also |roll rate| below this throughout the '

@@ -22,7 +22,7 @@ LEVELS = {'OK': OK, 'WARN': WARN, 'ERROR': ERROR}
 
 
 class ParametricWatch:
-    """The detector of one ship at the alarm thresholds ``threshold`` (the CUSUM's) and ``score_threshold``.
+    """The detector of one ship: the false-alarm design at the IMU's rate, or fixed alarm thresholds.
 
     Parameters
     ----------
@@ -30,13 +30,13 @@ class ParametricWatch:
         The CUSUM's alarm threshold, dimensionless (the ``parametric_roll_threshold`` parameter).
     score_threshold : float
         The Shewhart chart's alarm threshold on the score, dimensionless (``parametric_roll_score_threshold``).
+    by_rate : bool
+        The design at the IMU rate the detector measures instead of the two (``parametric_roll_by_rate``).
     """
 
-    def __init__(self, threshold: float, score_threshold: float) -> None:
-        self.threshold = float(threshold)
-        self.score_threshold = float(score_threshold)
-        self.detector = ParametricRollDetector(ParametricRollOptions(threshold=self.threshold,
-                                                                     score_threshold=self.score_threshold))
+    def __init__(self, threshold: float, score_threshold: float, by_rate: bool = True) -> None:
+        self.detector = ParametricRollDetector(ParametricRollOptions(
+            threshold=float(threshold), score_threshold=float(score_threshold), by_rate=bool(by_rate)))
         self.samples = 0              # IMU samples with a pitch given to the detector
 
     def add(self, t: float, roll: float, pitch: float) -> bool:
@@ -101,11 +101,13 @@ class ParametricWatch:
             STALE before any pitch, else the detector's level and reason with its values (rad, s, 1/s).
         """
         s = self.state(t)
+        det = self.detector
+        cusum_th, score_th = det.thresholds
+        design = (('threshold', cusum_th), ('score_threshold', score_th),
+                  ('thresholds', 'by the IMU rate' if det.options.by_rate else 'fixed'), ('imu_rate_hz', det.rate_hz))
         if s is None:
-            return Status(STALE, 'no IMU pitch yet: parametric-roll detection needs the roll and the pitch',
-                          (('threshold', self.threshold), ('score_threshold', self.score_threshold)))
-        values = (('indicator', s.indicator), ('threshold', self.threshold), ('score', s.score),
-                  ('score_threshold', self.score_threshold), ('frequency_ratio', s.frequency_ratio),
+            return Status(STALE, 'no IMU pitch yet: parametric-roll detection needs the roll and the pitch', design)
+        values = (('indicator', s.indicator), ('score', s.score), *design, ('frequency_ratio', s.frequency_ratio),
                   ('phase_lock', s.phase_lock), ('amplitude_ratio', s.amplitude_ratio),
                   ('growth_rate_per_s', s.growth_rate_per_s), ('roll_period_s', s.roll_period_s),
                   ('roll_amplitude_rad', s.roll_amplitude_rad), ('pitch_amplitude_rad', s.pitch_amplitude_rad),

@@ -182,7 +182,7 @@ class RollYawCore:
         self.sea = SeaFlow(vessel, self.values, self._worker)
         self.guidance = GuidanceFlow(self.values, self._worker)
         self.parametric = ParametricWatch(values['parametric_roll_threshold'],
-                                          values['parametric_roll_score_threshold'])
+                                          values['parametric_roll_score_threshold'], values['parametric_roll_by_rate'])
         self.quiet = QuietFlow(self.values)
         self.last_roll = None         # (t s, roll rad) of the latest decoded IMU sample
         self.response = None          # .response.Response at the current wave frequency
@@ -1010,9 +1010,10 @@ class RollYawCore:
             self.blend.noise_var = p['roll_sigma'] ** 2
         if changed & RESONANCE_PARAMETERS:
             self._update_resonance()
-        if changed & {'parametric_roll_threshold', 'parametric_roll_score_threshold'}:
+        if changed & {'parametric_roll_threshold', 'parametric_roll_score_threshold', 'parametric_roll_by_rate'}:
             alarm = self.parametric.alarm
-            self.parametric = ParametricWatch(p['parametric_roll_threshold'], p['parametric_roll_score_threshold'])
+            self.parametric = ParametricWatch(p['parametric_roll_threshold'], p['parametric_roll_score_threshold'],
+                                              p['parametric_roll_by_rate'])
             self._log('info', 'parametric-roll threshold changed: the detector restarts (warm-up)')
             if alarm:
                 self._emit('parametric_roll', False)

@@ -63,6 +63,11 @@ from numpy.typing import ArrayLike
 from ..core.errors import InputError
 
 LEVELS = ('OK', 'WARN', 'ERROR')
+# The false-alarm design per IMU rate (scripts/parametric_calibrate.py: 100 h for the two alarms together, each
+# 200 h): (rate Hz, CUSUM threshold, score threshold); log-linear in the rate between two, the nearest outside.
+# The score's designs rest on 55-80-point tails; the CUSUM's 1 Hz one (0.29) on 6 points, and with it the
+# evaluation's 40 h at 1 Hz held a false alarm: its largest design, 0.48, is kept at every rate.
+RATE_DESIGNS = ((1.0, 0.48, 1.24), (10.0, 0.48, 1.14))
 GROWTH_FAST_PERIODS = 0.25       # the growth rate: exponential means of ln|R| over 0.25 and 1 roll periods
 GROWTH_SLOW_PERIODS = 1.0
 MEAN_PERIODS = 5.0               # roll and pitch means (heel, trim) over 5 roll periods
@@ -75,9 +80,10 @@ class ParametricRollOptions:
     """The detector's settings (SI; periods in roll periods of the current estimate).
 
     ``threshold`` is the CUSUM alarm threshold (dimensionless: roll periods x log amplitude excess) and
-    ``score_threshold`` the Shewhart chart's on the score (log amplitude ratio x weights), the calibrated
-    false-alarm design; ``warn_fraction`` of the indicator (the larger of the two over its threshold) is the
-    WARN level. ``min_roll_period_s`` and
+    ``score_threshold`` the Shewhart chart's on the score (log amplitude ratio x weights), used when ``by_rate``
+    is False; with ``by_rate`` (the default) the thresholds are the calibrated false-alarm design at the IMU rate
+    the detector measures (:data:`RATE_DESIGNS`; until 10 samples have come, the larger of each, which are
+    these two defaults); ``warn_fraction`` of the indicator is the WARN level. ``min_roll_period_s`` and
     ``max_roll_period_s`` bound the roll periods the detector looks for (pitch periods from half the minimum to
     half the maximum are searched as well: the banks cover [min/2, max]).
 
@@ -87,6 +93,8 @@ class ParametricRollOptions:
         CUSUM alarm threshold, dimensionless (roll periods x log amplitude excess).
     score_threshold : float
         Shewhart alarm threshold on the score, dimensionless (log amplitude ratio x weights).
+    by_rate : bool
+        Use the false-alarm design at the measured IMU rate (:data:`RATE_DESIGNS`) instead of the two above.
     allowance : float
         CUSUM allowance subtracted from the score, dimensionless.
     warn_fraction : float
@@ -121,6 +129,7 @@ class ParametricRollOptions:
 
     threshold: float = 0.48
     score_threshold: float = 1.24
+    by_rate: bool = True
     allowance: float = 0.55
     warn_fraction: float = 0.5
     min_roll_period_s: float = 4.0
@@ -160,7 +169,11 @@ class ParametricRollOptions:
                   'ratio_tolerance': (0.01, 1.0), 'reference_periods': (1.0, 1000.0),
                   'warmup_periods': (0.0, 1000.0), 'hold_periods': (0.0, 1000.0), 'step_s': (0.0, 10.0),
                   'max_gap_s': (0.01, 3600.0), 'initial_roll_period_s': (0.5, 1000.0)}
+        if not isinstance(self.by_rate, bool):
+            raise InputError(f'parametric roll option by_rate must be true or false, got {self.by_rate!r}')
         for f in fields(self):
+            if f.name == 'by_rate':
+                continue
             value = getattr(self, f.name)
             lo, hi = limits[f.name]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
@@ -296,8 +309,27 @@ class ParametricRollDetector:
         return float(out[0]) if self.batch is None else out
 
     def _indicator(self):
+        cusum_th, score_th = self.thresholds
+        allowance = self.options.allowance
+        return np.maximum(self._cusum / cusum_th, (self._score - allowance) / (score_th - allowance))
+
+    @property
+    def rate_hz(self) -> float:
+        """The IMU rate measured since the last (re)start, Hz (NaN before 10 samples)."""
+        n, span = self._samples, (self._t_last - self._t_first) if self._samples else 0.0
+        return (n - 1) / span if n >= 10 and span > 0 else math.nan
+
+    @property
+    def thresholds(self) -> tuple[float, float]:
+        """(CUSUM, score) thresholds in use: the options' or, with ``by_rate``, the design at :attr:`rate_hz`."""
         o = self.options
-        return np.maximum(self._cusum / o.threshold, (self._score - o.allowance) / (o.score_threshold - o.allowance))
+        if not o.by_rate:
+            return o.threshold, o.score_threshold
+        rate = self.rate_hz
+        key = round(math.log(rate), 3) if rate == rate else None      # the design moves with the rate's log
+        if self._design is None or self._design[0] != key:
+            self._design = (key, design_at(rate))
+        return self._design[1]
 
     def track_excursions(self) -> ParametricRollDetector:
         """Collect the maxima of the CUSUM's excursions from now on (``excursions``; the calibration's data)."""
@@ -312,6 +344,8 @@ class ParametricRollDetector:
     def _reset(self):
         n = self.shape[0]
         k = self.options.bank_size
+        self._samples, self._t_first, self._t_last = 0, math.nan, math.nan   # accepted samples: the IMU rate
+        self._design = None            # (rate key, thresholds) of the design in use
         self._t = None                 # (mean) time of the last processed block
         self._block = None             # [count, sum t, sum roll, sum pitch, last t]
         self._age = 0.0
@@ -384,6 +418,10 @@ class ParametricRollDetector:
             self.restarts += 1
             self._reset()
             b = None
+        if not self._samples:
+            self._t_first = t
+        self._samples += 1
+        self._t_last = t
         if b is None:
             self._block = b = [1, t, roll, pitch, t]
         else:
@@ -468,7 +506,8 @@ class ParametricRollDetector:
             if ended.any():
                 self.excursions.extend(self._excursion[ended].tolist())
             self._excursion = np.where(self._cusum > 0.0, np.maximum(self._excursion, self._cusum), 0.0)
-        over = ready & ((self._cusum >= o.threshold) | (self._score >= o.score_threshold))
+        cusum_th, score_th = self.thresholds
+        over = ready & ((self._cusum >= cusum_th) | (self._score >= score_th))
         if over.any() or self._alarm.any():
             self._alarm_since = np.where(over & ~self._alarm, t, self._alarm_since)
             held = (t - self._alarm_since) < o.hold_periods * period
@@ -546,6 +585,34 @@ class ParametricRollDetector:
             phase_lock=lock,
             amplitude_ratio=amp, growth_rate_per_s=s['growth_rate_per_s'], roll_period_s=s['roll_period_s'],
             roll_amplitude_rad=s['roll_amplitude_rad'], pitch_amplitude_rad=s['pitch_amplitude_rad'], reason=reason)
+
+
+def design_at(rate_hz: float, designs: tuple = RATE_DESIGNS) -> tuple[float, float]:
+    """(CUSUM, score) thresholds of the false-alarm design at an IMU rate.
+
+    Log-linear in the rate between the two nearest designed rates, the nearest one's outside them; an unknown
+    rate (NaN) gets the larger of each (the most conservative).
+
+    Parameters
+    ----------
+    rate_hz : float
+        The IMU rate, Hz (NaN: not known yet).
+    designs : tuple
+        ((rate Hz, CUSUM threshold, score threshold), ...), rates increasing.
+
+    Returns
+    -------
+    tuple of float
+        (CUSUM threshold, score threshold), dimensionless.
+    """
+    rates = np.array([d[0] for d in designs], dtype=float)
+    cusum = np.array([d[1] for d in designs], dtype=float)
+    score = np.array([d[2] for d in designs], dtype=float)
+    if not (isinstance(rate_hz, (int, float)) and rate_hz > 0 and math.isfinite(rate_hz)):
+        return float(cusum.max()), float(score.max())
+    x = math.log(rate_hz)
+    lx = np.log(rates)
+    return float(np.interp(x, lx, cusum)), float(np.interp(x, lx, score))
 
 
 def run_batch(t: np.ndarray, roll: ArrayLike, pitch: ArrayLike, options: ParametricRollOptions | None = None,
