@@ -189,6 +189,23 @@ def test_vessel_coefficient_csv_loads_or_refuses_cleanly(tmp_path, data):
     assert np.all(np.isfinite(rao.Z4c)) and np.all(np.isfinite(rao.Z6c))     # a loaded vessel: finite RAOs
 
 
+def test_a_coefficient_finite_in_its_units_but_beyond_a_float_in_si_is_refused(tmp_path):
+    # Found by the property test above: 1.8e305 t m^2 is 1.8e308 kg m^2, an overflow in the unit conversion (a
+    # RuntimeWarning, then inf) before the limits were checked.
+    src = (ROOT / 'config' / 'vessels' / 'baghfalaki2012_150m.yaml').read_text()
+    lines = (ROOT / 'config' / 'vessels' / 'baghfalaki2012_table1.csv').read_text().splitlines()
+    k = [i for i, line in enumerate(lines) if line and not line.startswith('#')][1]     # the first data row
+    cells = lines[k].split(',')
+    cells[1] = '1.797693134862316e+305'
+    lines[k] = ','.join(cells)
+    (tmp_path / 'baghfalaki2012_table1.csv').write_text('\n'.join(lines) + '\n')
+    (tmp_path / 'v.yaml').write_text(src)
+    with warnings.catch_warnings():
+        warnings.simplefilter('error')
+        with pytest.raises(VesselError, match='beyond a floating-point number in SI'):
+            load_vessel(tmp_path / 'v.yaml')
+
+
 BOX = {'format': 'rollyaw_hull/1', 'name': 'box', 'rho': 1025.0, 'g': 9.81,
        'mass_properties': {'kg': 4.0, 'r44': 3.0, 'r66': 10.0, 'i46': 0.0},
        'sections': [{'x': -20.0, 'offsets': [[5.0, -2.5], [5.0, 0.0]]},

@@ -240,7 +240,12 @@ def _parse_table(source, spec, base_dir, units, max_bytes=MAX_FILE_BYTES, allow=
     si = {}
     for c, values in data.items():
         kind = allowed[c]
-        si[c] = values * factors[kind] if kind in factors else values
+        with np.errstate(over='ignore'):           # a finite cell beyond a float once in SI: refused below
+            si[c] = values * factors[kind] if kind in factors else values
+        if not np.all(np.isfinite(si[c])):
+            i = int(np.argmax(~np.isfinite(si[c])))
+            raise _fault(where, c, f'{values[i]:g} {units} units is beyond a floating-point number in SI: far beyond '
+                         'any vessel (check the units)', row=i + 1)
         if kind in TABLE_LIMITS:
             _check_limit(where, c, si[c], *TABLE_LIMITS[kind])
     return si, where
