@@ -345,7 +345,8 @@ def _parse_headings(source, spec, base_dir, units, omega, f4, f6, max_bytes=MAX_
     fac = UNIT_SYSTEMS[units]['moment']
     tables = []
     for name in ('F4', 'F6'):
-        amp = data[f'{name}_amp'] * fac
+        with np.errstate(over='ignore'):           # beyond a float in SI: inf, refused by the limit
+            amp = data[f'{name}_amp'] * fac
         _check_limit(where, f'{key}.{name}_amp', amp, *TABLE_LIMITS['moment'])
         grid = np.zeros(n * m, dtype=complex)
         grid[cell] = amp * np.exp(1j * np.radians(data[f'{name}_phase_deg']))
