@@ -237,3 +237,20 @@ def test_on_the_truth_regular_wave_onsets_are_alarmed_and_a_head_sea_without_gm_
         det.add(rec.t[k], rec.roll[k], rec.pitch[k])
         alarms += int(det.snapshot()['alarm'].sum())
     assert alarms == 0
+
+
+def test_a_threshold_set_while_the_design_by_rate_is_on_is_named_in_a_warning():
+    from rollyaw_ros.app.parameters import defaults
+    from rollyaw_ros.app.parametric_watch import unused_thresholds
+    from rollyaw_ros.app.rollyaw_core import RollYawCore
+    from rollyaw_ros.io.vessel_file import node_vessel
+    d = defaults()
+    assert unused_thresholds(d, d) is None
+    assert unused_thresholds(dict(d, parametric_roll_threshold=0.4, parametric_roll_by_rate=False), d) is None
+    core = RollYawCore(dict(d, parametric_roll_threshold=0.4), node_vessel(), worker='inline')
+    try:
+        logs = [out.value for out in core.drain() if out.topic == 'log']
+        assert any(level == 'warning' and 'parametric_roll_threshold set but not used' in text for level, text in logs)
+        assert core.parametric.detector.thresholds == (0.48, 1.24)          # the design (no rate measured yet)
+    finally:
+        core.shutdown()

@@ -21,6 +21,28 @@ if TYPE_CHECKING:
 LEVELS = {'OK': OK, 'WARN': WARN, 'ERROR': ERROR}
 
 
+def unused_thresholds(values: dict, defaults: dict) -> str | None:
+    """A warning when a threshold parameter is set but not used (``parametric_roll_by_rate`` true), else None.
+
+    Parameters
+    ----------
+    values, defaults : dict
+        The parameters in use and their defaults.
+
+    Returns
+    -------
+    str or None
+        One line naming the parameters set and not used.
+    """
+    if not values['parametric_roll_by_rate']:
+        return None
+    names = [n for n in ('parametric_roll_threshold', 'parametric_roll_score_threshold') if values[n] != defaults[n]]
+    if not names:
+        return None
+    return (f'{" and ".join(names)} set but not used: parametric_roll_by_rate is true (the false-alarm design at '
+            'the IMU rate); set it false to use them')
+
+
 class ParametricWatch:
     """The detector of one ship: the false-alarm design at the IMU's rate, or fixed alarm thresholds.
 

@@ -58,7 +58,7 @@ from .log_throttle import LogThrottle
 from .measured_sea import ResponseTracker
 from .model_arbiter import HORIZONS as ARBITER_HORIZONS
 from .model_arbiter import ModelArbiter
-from .parametric_watch import ParametricWatch
+from .parametric_watch import ParametricWatch, unused_thresholds
 from .quiet_flow import QuietFlow
 from .resonance import encounter_resonance, measured_resonance, resonance, spectral_resonance, underway_wave
 from .response import ResponseCache
@@ -212,6 +212,9 @@ class RollYawCore:
         self._log('info', f'{vessel.name}: table {lo:g}-{hi:g} rad/s, case {values["case"]} (threshold '
                           f'{self.cache.threshold:g}), table groups {st.table_groups_text(self.cache.groups)}; '
                           f'waiting for {self.topics["frequency"]} and {self.topics["amplitude"]}')
+        unused = unused_thresholds(values, P.defaults())
+        if unused:
+            self._log('warning', unused)
 
     def _new_motion_tracker(self):
         p = self.values
@@ -1015,6 +1018,9 @@ class RollYawCore:
             self.parametric = ParametricWatch(p['parametric_roll_threshold'], p['parametric_roll_score_threshold'],
                                               p['parametric_roll_by_rate'])
             self._log('info', 'parametric-roll threshold changed: the detector restarts (warm-up)')
+            unused = unused_thresholds(p, P.defaults())
+            if unused:
+                self._log('warning', unused)
             if alarm:
                 self._emit('parametric_roll', False)
         if changed & {'quiescence_roll_limit', 'quiescence_roll_rate_limit', 'quiescence_window', 'quiescence_horizon',
