@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 import re
 import stat
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 
 from ..core.errors import excerpt
 
@@ -125,8 +125,8 @@ def key_text(key: object) -> str:
     return quote(key)
 
 
-def keys_text(keys: Iterable[object], shown: int = 3) -> str:
-    """Up to ``shown`` keys (:func:`key_text`) and how many more.
+def keys_text(keys: Iterable[object], shown: int = 3, name: Callable[[object], str] = key_text) -> str:
+    """Up to ``shown`` keys (each by ``name``: :func:`key_text`, or e.g. :func:`quote`) and how many more.
 
     Parameters
     ----------
@@ -134,6 +134,8 @@ def keys_text(keys: Iterable[object], shown: int = 3) -> str:
         The keys.
     shown : int
         Most keys named.
+    name : callable
+        How a key is written.
 
     Returns
     -------
@@ -141,7 +143,7 @@ def keys_text(keys: Iterable[object], shown: int = 3) -> str:
         'a, b, c and 4 more'.
     """
     keys = list(keys)
-    text = ', '.join(key_text(k) for k in keys[:shown])
+    text = ', '.join(name(k) for k in keys[:shown])
     return text + (f' and {len(keys) - shown} more' if len(keys) > shown else '')
 
 

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from .files import MAX_DATA_BYTES, path_text, quote, read_text_limited
+from .files import MAX_DATA_BYTES, keys_text, path_text, quote, read_text_limited
 
 SEA_COLUMNS = {'omega_rad_per_s': 'frequency', 'amplitude_m': 'amplitude', 'hs_m': 'significant_height',
                'tp_s': 'peak_period', 'speed_m_per_s': 'velocity', 'wave_direction_rad': 'wave_direction'}
@@ -143,9 +143,7 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
         truth = {'roll_true_rad', 'yaw_true_rad'} <= cols
         unread = sorted(cols - READ_COLUMNS - set(SEA_COLUMNS) - set(OLD_COLUMNS) - {''})
         if unread:                                  # e.g. speed_kn for speed_m_per_s: say so, not silently
-            shown_cols = ', '.join(quote(c) for c in unread[:5]) + (f' and {len(unread) - 5} more'
-                                                                   if len(unread) > 5 else '')
-            notes.append(f'{shown}: column(s) {shown_cols} not read (the columns read: '
+            notes.append(f'{shown}: column(s) {keys_text(unread, 5, quote)} not read (the columns read: '
                          f'{", ".join(sorted(READ_COLUMNS | set(SEA_COLUMNS)))})')
         for i, row in enumerate(reader, start=2):
             if max_events is not None and len(events) > max_events:
@@ -265,13 +263,12 @@ def _bag_kinds(connections, remap, shown, notes):
             notes.append(f'{shown}: {quote(imus[0])} read as the IMU (the bag\'s one {IMU_TYPE} topic; '
                          '--remap imu:=TOPIC to choose)')
         elif imus:
-            listed = ', '.join(quote(t) for t in imus[:5]) + (f' and {len(imus) - 5} more' if len(imus) > 5 else '')
-            raise InputError(f'{shown}: no topic named imu and {len(imus)} {IMU_TYPE} topics ({listed}): '
-                             'choose one with --remap imu:=TOPIC')
+            raise InputError(f'{shown}: no topic named imu and {len(imus)} {IMU_TYPE} topics '
+                             f'({keys_text(imus, 5, quote)}): choose one with --remap imu:=TOPIC')
     unread = sorted(set(topics) - set(kinds))
     if unread:
-        listed = ', '.join(quote(t) for t in unread[:5]) + (f' and {len(unread) - 5} more' if len(unread) > 5 else '')
-        notes.append(f'{shown}: topic(s) {listed} not read (--remap NAME:=TOPIC reads one as the node\'s NAME)')
+        notes.append(f'{shown}: topic(s) {keys_text(unread, 5, quote)} not read (--remap NAME:=TOPIC reads one as '
+                     'the node\'s NAME)')
     return kinds
 
 
