@@ -17,6 +17,7 @@ from ..io.vessel_file import DEFAULT_VESSEL_FILE, load_vessel, resolve_vessel_pa
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
+    from ..io.recording import Recording
 
 
 class CliError(RollyawError):
@@ -245,6 +246,44 @@ def add_format_option(parser: argparse.ArgumentParser, extra: Sequence[str] = ()
     parser.add_argument('--format', choices=('table', 'csv', 'json', *extra), default='table',
                         help='output format (default: an aligned table)'
                         + (f'; {", ".join(extra)} needs --out FILE' if extra else ''))
+
+
+def add_remap_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--remap NAME:=TOPIC`` (repeatable) for a recording read by :func:`read_recording_args`.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The sub-command's parser.
+    """
+    parser.add_argument('--remap', action='append', metavar='NAME:=TOPIC',
+                        help="a rosbag2's topic read as the node's input NAME, as a ROS remapping (e.g. "
+                        'imu:=/imu/data; repeatable; without it a bag whose only sensor_msgs/Imu topic has another '
+                        'name is read as the IMU, with a note)')
+
+
+def read_recording_args(args: argparse.Namespace, command: str, max_events: int | None) -> Recording:
+    """The recording of ``args.input`` with ``args.remap`` (if any); its notes printed on stderr.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments (``input``, and ``remap`` from :func:`add_remap_option`).
+    command : str
+        The sub-command, for the notes (``'replay'``).
+    max_events : int or None
+        Most events read (the memory budget).
+
+    Returns
+    -------
+    Recording
+        The events and notes.
+    """
+    from ..io.recording import parse_remap, read_recording
+    recording = read_recording(args.input, max_events, parse_remap(getattr(args, 'remap', None)))
+    for note in recording.notes:
+        print(f'rollyaw {command}: note: {note}', file=sys.stderr)
+    return recording
 
 
 def vessel_from_args(args: argparse.Namespace) -> Vessel:

@@ -8,7 +8,7 @@ import sys
 
 from ..core.errors import excerpt
 from . import budget
-from .common import CliError
+from .common import CliError, add_remap_option, read_recording_args
 
 
 def _horizons(text):
@@ -37,10 +37,7 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
                    'empty), pitch_rad, omega_rad_per_s, amplitude_m, hs_m, tp_s, speed_m_per_s, wave_direction_rad, '
                    'roll_true_rad, yaw_true_rad]) or a rosbag2 directory / .mcap / .db3 file; writes the estimates, '
                    'the forecasts and the parametric-roll and quiet-window columns')
-    p.add_argument('--remap', action='append', metavar='NAME:=TOPIC',
-                   help="a rosbag2's topic read as the node's input NAME, as a ROS remapping (e.g. imu:=/imu/data; "
-                   'repeatable; without it a bag whose only sensor_msgs/Imu topic has another name is read as the '
-                   'IMU, with a note)')
+    add_remap_option(p)
     p.add_argument('--params', metavar='FILE', help="the node's parameters file (config/rollyaw.yaml format; "
                    'default: the node defaults)')
     p.add_argument('--horizons', default='1,5,10', help='forecast horizons, s, comma list (default 1,5,10)')
@@ -63,12 +60,9 @@ def cmd_replay(args: argparse.Namespace) -> None:
     """
     from ..app.parameters import load_params
     from ..app.replay import Replay, columns, score
-    from ..io.recording import parse_remap, read_recording
     horizons = _horizons(args.horizons)
     values, vessel = load_params(args.params)
-    recording = read_recording(args.input, budget.replay_max_events(), parse_remap(getattr(args, 'remap', None)))
-    for note in recording.notes:
-        print(f'rollyaw replay: note: {note}', file=sys.stderr)
+    recording = read_recording_args(args, 'replay', budget.replay_max_events())
     events = recording.events
     times = [e.t for e in events]
     span = max(times) - min(times) if times else 0.0

@@ -13,7 +13,15 @@ from ..identification.analyze import GM_METHODS
 from ..io.progress import add_progress_options, progress_bar, progress_choice
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
 from . import budget
-from .common import CliError, add_format_option, add_plot_output, number, write_columns
+from .common import (
+    CliError,
+    add_format_option,
+    add_plot_output,
+    add_remap_option,
+    number,
+    read_recording_args,
+    write_columns,
+)
 
 if TYPE_CHECKING:
     from ..identification.result import SeaStateEstimate
@@ -26,10 +34,7 @@ def _add_options(p):
                    help='CSV (t_s, roll_rad [, yaw_rad, hs_m, tp_s, ...], as rollyaw replay) or a rosbag2 '
                    '(directory / .mcap / .db3; the .../imu topic, and the sea-state topics replay reads, '
                    'if recorded, for the plot)')
-    p.add_argument('--remap', action='append', metavar='NAME:=TOPIC',
-                   help="a rosbag2's topic read as the node's input NAME, as a ROS remapping (e.g. imu:=/imu/data; "
-                   'repeatable; without it a bag whose only sensor_msgs/Imu topic has another name is read as the '
-                   'IMU, with a note)')
+    add_remap_option(p)
     p.add_argument('--window', type=number(60.0, 86400.0), default=1200.0, metavar='S',
                    help='analysis window, s (default 1200)')
     p.add_argument('--min-window', type=number(60.0, 86400.0), default=300.0, metavar='S',
@@ -87,10 +92,7 @@ def _samples(args, vessel=None):
     """
     from ..app.inputs import check_imu
     from ..app.sea_inputs import parse_spectrum
-    from ..io.recording import parse_remap, read_recording
-    recording = read_recording(args.input, budget.replay_max_events(), parse_remap(getattr(args, 'remap', None)))
-    for note in recording.notes:
-        print(f'rollyaw seastate: note: {note}', file=sys.stderr)
+    recording = read_recording_args(args, 'seastate', budget.replay_max_events())
     samples, sea, spectrum = [], {}, None
     for ev in sorted(recording.events, key=lambda e: e.t):
         if ev.kind == 'imu':
