@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from ..identification.parametric_roll import ParametricRollDetector, ParametricRollOptions
 from .levels import ERROR, OK, STALE, WARN
+from .parameters import defaults
 from .status import Status
 
 if TYPE_CHECKING:
@@ -59,7 +60,28 @@ class ParametricWatch:
     def __init__(self, threshold: float, score_threshold: float, by_rate: bool = True) -> None:
         self.detector = ParametricRollDetector(ParametricRollOptions(
             threshold=float(threshold), score_threshold=float(score_threshold), by_rate=bool(by_rate)))
+        self.unused = None            # a warning: a threshold parameter set but not used (from_parameters)
         self.samples = 0              # IMU samples with a pitch given to the detector
+
+    @classmethod
+    def from_parameters(cls, values: dict) -> ParametricWatch:
+        """The watch of the node's parameters, with :attr:`unused` the warning of :func:`unused_thresholds`.
+
+        Parameters
+        ----------
+        values : dict
+            The parameters (``parametric_roll_threshold``, ``parametric_roll_score_threshold``,
+            ``parametric_roll_by_rate``).
+
+        Returns
+        -------
+        ParametricWatch
+            The watch.
+        """
+        watch = cls(values['parametric_roll_threshold'], values['parametric_roll_score_threshold'],
+                    values['parametric_roll_by_rate'])
+        watch.unused = unused_thresholds(values, defaults())
+        return watch
 
     def add(self, t: float, roll: float, pitch: float) -> bool:
         """An IMU sample at ``t`` s: roll and pitch (rad); True when the alarm changed.

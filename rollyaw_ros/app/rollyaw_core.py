@@ -58,7 +58,7 @@ from .log_throttle import LogThrottle
 from .measured_sea import ResponseTracker
 from .model_arbiter import HORIZONS as ARBITER_HORIZONS
 from .model_arbiter import ModelArbiter
-from .parametric_watch import ParametricWatch, unused_thresholds
+from .parametric_watch import ParametricWatch
 from .quiet_flow import QuietFlow
 from .resonance import encounter_resonance, measured_resonance, resonance, spectral_resonance, underway_wave
 from .response import ResponseCache
@@ -181,8 +181,7 @@ class RollYawCore:
         self._reconfigure_filters(values)   # both kinds: the data-driven filter is spectral under any filter_model
         self.sea = SeaFlow(vessel, self.values, self._worker)
         self.guidance = GuidanceFlow(self.values, self._worker)
-        self.parametric = ParametricWatch(values['parametric_roll_threshold'],
-                                          values['parametric_roll_score_threshold'], values['parametric_roll_by_rate'])
+        self.parametric = ParametricWatch.from_parameters(values)
         self.quiet = QuietFlow(self.values)
         self.last_roll = None         # (t s, roll rad) of the latest decoded IMU sample
         self.response = None          # .response.Response at the current wave frequency
@@ -212,9 +211,8 @@ class RollYawCore:
         self._log('info', f'{vessel.name}: table {lo:g}-{hi:g} rad/s, case {values["case"]} (threshold '
                           f'{self.cache.threshold:g}), table groups {st.table_groups_text(self.cache.groups)}; '
                           f'waiting for {self.topics["frequency"]} and {self.topics["amplitude"]}')
-        unused = unused_thresholds(values, P.defaults())
-        if unused:
-            self._log('warning', unused)
+        if self.parametric.unused:
+            self._log('warning', self.parametric.unused)
 
     def _new_motion_tracker(self):
         p = self.values
@@ -1015,12 +1013,10 @@ class RollYawCore:
             self._update_resonance()
         if changed & {'parametric_roll_threshold', 'parametric_roll_score_threshold', 'parametric_roll_by_rate'}:
             alarm = self.parametric.alarm
-            self.parametric = ParametricWatch(p['parametric_roll_threshold'], p['parametric_roll_score_threshold'],
-                                              p['parametric_roll_by_rate'])
+            self.parametric = ParametricWatch.from_parameters(p)
             self._log('info', 'parametric-roll threshold changed: the detector restarts (warm-up)')
-            unused = unused_thresholds(p, P.defaults())
-            if unused:
-                self._log('warning', unused)
+            if self.parametric.unused:
+                self._log('warning', self.parametric.unused)
             if alarm:
                 self._emit('parametric_roll', False)
         if changed & {'quiescence_roll_limit', 'quiescence_roll_rate_limit', 'quiescence_window', 'quiescence_horizon',
