@@ -14,6 +14,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from rclpy.time import Time
 from sensor_msgs.msg import Imu, PointCloud2
 from std_msgs.msg import Bool, Float64
 
@@ -90,9 +91,13 @@ class Probe:
     def count(self, key):
         return len(self.got[key])
 
-    def statuses(self, name, since=0):
-        """Every DiagnosticStatus named ``name`` received after the ``since``-th diagnostics message."""
-        return [s for _, arr in self.got['diagnostics'][since:] for s in arr.status if s.name == name]
+    def statuses(self, name, since=0, stamped_from=None):
+        """Every DiagnosticStatus named ``name`` received after the ``since``-th diagnostics message (and, given
+        ``stamped_from`` in ns, only from arrays stamped at or after it).
+        """
+        return [s for _, arr in self.got['diagnostics'][since:]
+                if stamped_from is None or Time.from_msg(arr.header.stamp).nanoseconds >= stamped_from
+                for s in arr.status if s.name == name]
 
     def status(self, name):
         found = self.statuses(name)
