@@ -57,10 +57,10 @@ def _log_rows(quick):
     logger = get_logger('bench_shortcuts')
     values = dict(defaults(), vessel='baghfalaki2012_150m.yaml')
     core = RollYawCore(values, default_vessel(), worker='inline')
-    core._log('warning', 'first', key='bench')        # the first goes out; the ones timed are suppressed
+    core.log('warning', 'first', key='bench')        # the first goes out; the ones timed are suppressed
     logger.warning('first', throttle_duration_sec=3600.0)
     n = 200 if quick else 2000
-    ours = best_of(lambda: core._log('warning', 'rejected wave/frequency: ...', key='bench'), repeat=5, number=n)
+    ours = best_of(lambda: core.log('warning', 'rejected wave/frequency: ...', key='bench'), repeat=5, number=n)
     os.environ['RCUTILS_CONSOLE_OUTPUT_FORMAT'] = '{message}'
     stderr = os.dup(2)
     os.dup2(os.open(os.devnull, os.O_WRONLY), 2)

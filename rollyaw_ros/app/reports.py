@@ -48,7 +48,7 @@ def statuses(core: Any, t: float) -> list[tuple[str, st.Status]]:
                             extra=model_extra)
     if core.runner.measured:        # the data-driven model: a filter and a forecast, no vessel model yet
         f = core.runner.filter
-        why = core.contradiction or 'no sea state yet'
+        why = core.choice.contradiction or 'no sea state yet'
         model = st.Status(OK, f'data-driven model: the spectral filter on the measured response '
                               f'({core.runner.sea.describe()}), no vessel model in use: {why}',
                           model.values + (('roll_std_rad', math.sqrt(max(f.roll_var, 0.0))),
@@ -142,7 +142,7 @@ def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
         (key, text) pairs.
     """
     if core.runner.measured:
-        in_use = 'measured response (the data-driven model): ' + (core.contradiction or 'no sea state yet')
+        in_use = 'measured response (the data-driven model): ' + (core.choice.contradiction or 'no sea state yet')
     elif core.result is not None:
         in_use = 'vessel model at the sea state'
     else:
@@ -153,8 +153,9 @@ def motion_values(core: Any) -> tuple[tuple[str, object], ...]:
     scale = getattr(est.filter, 'estimate_scale', None) if est is not None else None
     calibration = (f"roll variance x {scale:.3g} (the filter's, matched to its innovations)" if scale is not None
                    else 'none (no filter, or the group filter)')
-    return (('model_in_use', in_use), ('motion_model', core.motion_note),
-            ('vessel_contradicted', core.contradiction or 'no'), ('model_arbiter', arbiter), ('forecast_blend', blend),
+    return (('model_in_use', in_use), ('motion_model', core.choice.note),
+            ('vessel_contradicted', core.choice.contradiction or 'no'), ('model_arbiter', arbiter),
+            ('forecast_blend', blend),
             ('estimate_calibration', calibration))
 
 

@@ -55,9 +55,9 @@ from .inputs import (
 )
 from .levels import ERROR, LEVEL_NAMES, WARN
 from .log_throttle import LogThrottle
-from .measured_sea import ResponseTracker
 from .model_arbiter import HORIZONS as ARBITER_HORIZONS
-from .model_arbiter import ModelArbiter
+from .model_choice import PARAMETERS as MOTION_PARAMETERS
+from .model_choice import ModelChoice
 from .parametric_watch import ParametricWatch
 from .quiet_flow import QuietFlow
 from .resonance import encounter_resonance, measured_resonance, resonance, spectral_resonance, underway_wave
@@ -75,6 +75,8 @@ if TYPE_CHECKING:
     from ..core.vessel import Vessel
     from ..estimation.estimator import Estimator
     from ..estimation.motion_filter import FilterState
+    from .measured_sea import ResponseTracker
+    from .model_arbiter import ModelArbiter
     from .sea_model import SeaResult
 
 IMU_QUEUE_MAX = 64         # queued IMU messages (queue_imu) delivered at once when this many wait
@@ -198,32 +200,18 @@ class RollYawCore:
         self.wave_direction = None    # rad, ENU: where the waves come from, None: never given (beam seas)
         self.pitch = None             # rad, ENU/FLU (bow down positive): the latest IMU pitch
         self.calibration = None       # .calibration.Calibration the model runs on (None: the vessel file as is)
-        self.contradiction = ''       # why the vessel file is not this ship, as the IMU estimate shows ('' if not)
-        self.arbiter_reason = ''      # why the arbiter keeps the data-driven model ('' if it does not)
-        self._held_result = None      # the vessel model's latest sea result while the data-driven model is in use
-        self._new_motion_tracker()
+        self.choice = ModelChoice(self.values)    # which model runs (data-driven or vessel) and why
         self._new_blend()
         self.calibration_note = 'no IMU estimate yet'     # why the latest estimate did or did not calibrate
         self._configure_forecast()
         self._set_flag(False)
         self._emit('parametric_roll', False)
         lo, hi = vessel.omega_range
-        self._log('info', f'{vessel.name}: table {lo:g}-{hi:g} rad/s, case {values["case"]} (threshold '
+        self.log('info', f'{vessel.name}: table {lo:g}-{hi:g} rad/s, case {values["case"]} (threshold '
                           f'{self.cache.threshold:g}), table groups {st.table_groups_text(self.cache.groups)}; '
                           f'waiting for {self.topics["frequency"]} and {self.topics["amplitude"]}')
         if self.parametric.unused:
-            self._log('warning', self.parametric.unused)
-
-    def _new_motion_tracker(self):
-        p = self.values
-        self.motion = (ResponseTracker(p['motion_window'], p['motion_period'], p['motion_min_window'])
-                       if p['motion_model'] == 'auto' else None)
-        self.motion_note = 'no IMU data yet' if self.motion is not None else 'motion_model off'
-        self._motion_retry = -math.inf
-        self.arbiter = (ModelArbiter(p['motion_arbiter_window'], p['motion_arbiter_margin'])
-                        if self.motion is not None and p['motion_arbiter_window'] > 0 else None)
-        if self.arbiter_reason:                  # the arbiter's verdict goes with it
-            self.arbiter_reason = ''
+            self.log('warning', self.parametric.unused)
 
     def _new_blend(self):
         window = self.values['forecast_blend_window']
@@ -238,8 +226,20 @@ class RollYawCore:
     def _emit(self, topic, value, t=None):
         self._outbox.append(Output(topic, value, t))
 
-    def _log(self, level, text, key=None):
-        """A log line; with ``key``, at most once per THROTTLE_S per key, with the count suppressed since."""
+    def log(self, level: str, text: str, key: object = None) -> None:
+        """A log line (an Output 'log'); with ``key`` at most once per THROTTLE_S per key.
+
+        The count suppressed since the last is added to the line.
+
+        Parameters
+        ----------
+        level : str
+            'debug', 'info', 'warning' or 'error'.
+        text : str
+            The line.
+        key : hashable, optional
+            The throttle's key (None: never throttled).
+        """
         if key is not None:
             more = self._throttle.due(key)
             if more is None:
@@ -253,9 +253,9 @@ class RollYawCore:
         """
         self.counters.reject(cls, reason)
         if quiet:
-            self._log('debug', f'rejected {reason}; keeping {keeping}')
+            self.log('debug', f'rejected {reason}; keeping {keeping}')
         else:
-            self._log('warning', f'rejected {reason}; keeping {keeping}', key=cls)
+            self.log('warning', f'rejected {reason}; keeping {keeping}', key=cls)
 
     def fault(self, where: str, exc: BaseException) -> None:
         """Count and log an internal fault of the caller's callback ``where`` (never fatal).
@@ -268,7 +268,7 @@ class RollYawCore:
             What it raised.
         """
         text = self.counters.fault(where, exc)
-        self._log('error', f'internal fault in {text}', key=('fault', where))
+        self.log('error', f'internal fault in {text}', key=('fault', where))
 
     # ------------------------------------------------------------------------------------------ inputs
     @_imu_first
@@ -304,7 +304,7 @@ class RollYawCore:
         self.input_clock.seen(name, t)
         result = self.sea.offer(name, value, t)
         if result is not None:
-            self._use_result(t, result)
+            self.use_result(t, result)
         if name == 'frequency' and self.response is not None and not self._rao_sent:
             self._emit('rao', self.response.rao_row)       # the RAO in use, once per frequency message
         return None
@@ -443,8 +443,7 @@ class RollYawCore:
         if not self.values['use_imu']:
             return None
         self.sea.add_imu(t, roll, yaw)
-        if self.motion is not None:
-            self.motion.add(t, roll, yaw)
+        self.choice.measure(t, roll, yaw)
         run = self.runner
         lockouts, inflations, resets = run.lockouts, run.inflations, run.resets
         accepted = run.measure(t, roll, yaw)
@@ -455,10 +454,10 @@ class RollYawCore:
         if self.arbiter is not None:
             self.arbiter.measure(t, roll, yaw)
         if run.inflations > inflations or run.resets > resets:
-            self._log('warning', f'filter covariance inflated or reset after IMU updates gated in a row '
+            self.log('warning', f'filter covariance inflated or reset after IMU updates gated in a row '
                                  f'(inflations {run.inflations}, resets {run.resets})', key='inflation')
         if run.lockouts > lockouts:
-            self._log('warning', f'filter diverged ({run.lockout_after} IMU updates in a row gated out): '
+            self.log('warning', f'filter diverged ({run.lockout_after} IMU updates in a row gated out): '
                                  'restarted from its prior', key='lockout')
         if accepted:
             self.counters.imu_accepted += 1
@@ -596,145 +595,20 @@ class RollYawCore:
         before = self.sea.underway
         self.sea.set_underway(*self.underway_state())
         if self.sea.underway != before and self.result is not None and not self.result.spectral:
-            self._use_result(t, self.result)              # a regular wave met at another encounter frequency
-        self._poll_motion(t)
+            self.use_result(t, self.result)              # a regular wave met at another encounter frequency
+        self.choice.poll_motion(self, t)
         estimate, results, error = self.sea.poll(t)
         if estimate is not None:
             self._emit('sea_state_estimate', estimate_row(estimate, self.sea.estimate_in_use(estimate, t)),
                        t=estimate.time_s)
             self._log_estimate(t, estimate)
             self._calibrate(t, estimate)
-        previous, self.contradiction = self.contradiction, self._vessel_contradicted(t)
-        if (previous and not self.contradiction and self.arbiter is not None and self.runner.measured
-                and self.sea.source.in_use(t) == 'imu'):
-            # One estimate no longer contradicting the file does not make it this ship: the vessel model runs as
-            # the arbiter's shadow and comes back when it forecasts better (no flicker between estimates).
-            self.arbiter_reason = self.contradiction = (f'the vessel file was contradicted ({previous}); its model '
-                                                        'runs as the shadow until it forecasts better')
-        for result in results:
-            if self.contradiction and self.motion is not None:
-                self._held_result = result    # the vessel model is not this ship: its sea state is not used
-                continue
-            self._use_result(t, result)
-        if self.contradiction and self.motion is not None and self.result is not None and not self.runner.measured:
-            self._back_to_measured(t)
-        self._arbitrate(t)
+        self.choice.take(self, t, results)
         if error:                                          # once per failure; the model status keeps it
-            self._log('warning', f'sea state not applied: {error}')
+            self.log('warning', f'sea state not applied: {error}')
         sea = self.result.sea if self.result is not None else None
         if self.guidance.update(t, sea, self.model):
             self._emit('guidance', self.guidance.rows(self._wave_direction_compass()))
-
-    def _vessel_contradicted(self, t):
-        """Why the vessel file is not this ship ('' if nothing says so): the IMU estimate the sea state comes
-        from finds the roll natural frequency so far from the file's that the GM it implies differs by more than
-        ``calibration_max_change`` (a verdict, not 'unknown'). The data-driven model then stays (or comes back):
-        the file's RAO, sea-state estimate and statistics would describe another ship.
-        """
-        if self.arbiter_reason:
-            return self.arbiter_reason
-        source = self.sea.source
-        est = source.latest
-        if source.in_use(t) != 'imu' or est is None or not est.valid or est.stability != 'warn':
-            return ''
-        change = float(est.gm_change)
-        if not (math.isfinite(change) and abs(change) > self.values['calibration_max_change']):
-            return ''
-        return (f'the IMU estimate gives GM {est.gm_m:.3g} m against the vessel file\'s {self.vessel.gm:.3g} m '
-                f'({change:+.0%}): the vessel file does not describe this ship')
-
-    def _back_to_measured(self, t):
-        response = self.motion.last if self.motion is not None else None
-        if response is None:
-            return
-        self._held_result = self._result_in_use
-        self._result_in_use = None
-        self.sea.result = None
-        self.response = None
-        self.runner.back_to_measured(t, response)
-        self.motion_note = f'back on {response.describe()}: {self.contradiction}'
-        self._log('warning', f'data-driven model again: {self.contradiction}')
-        self._update_resonance()
-
-    def _arbitrate(self, t):
-        """The model arbiter (:mod:`.model_arbiter`) while the sea state in use is the IMU estimate (the vessel
-        file's reading of the IMU: the case where the vessel model can be another ship's without the GM rule
-        seeing it; a sea state on the topics keeps the vessel model): keep the shadow of the model not in use, and
-        switch when it forecasts better by the margin. The data-driven model in use because of a GM contradiction
-        gets no vessel shadow: that rule says the vessel file is another ship.
-        """
-        arb, run = self.arbiter, self.runner
-        if arb is None:
-            return
-        if run.estimator is None:
-            arb.stop('no filter yet')
-            return
-        if self.sea.source.in_use(t) != 'imu':
-            if self.arbiter_reason:          # a sea state on the topics: the vessel model takes it (next result)
-                self.arbiter_reason = self.contradiction = ''
-            arb.stop('the sea state is not the IMU estimate: the vessel model runs on it')
-            return
-        if not run.measured:
-            response = self.motion.last
-            if response is None:
-                arb.stop('no measured response yet')
-                return
-            if arb.shadow_model != 'data':
-                arb.start(t, 'data', lambda t0: run.spectral_estimator(None, response, t0), response,
-                          self.motion.samples())
-            arb.follow(response, lambda shadow: shadow.set_sea(response))
-            if arb.shadow_wins():
-                arb.switches += 1
-                self.arbiter_reason = f'the data-driven model forecasts this ship better: {arb.summary()}'
-                self.contradiction = self.arbiter_reason
-                self._back_to_measured(t)
-                arb.stop('switched to the data-driven model')
-            return
-        held = self._held_result if self.arbiter_reason else None
-        if held is None:
-            arb.stop('the data-driven model runs: no vessel model to score' if not self.contradiction
-                     else 'the data-driven model runs: the vessel file is contradicted')
-            return
-        sea = self._filter_sea(held)
-        if arb.shadow_model != 'vessel':
-            arb.start(t, 'vessel', lambda t0: run.spectral_estimator(held.vessel, sea, t0), held,
-                      self.motion.samples())
-        arb.follow(held, lambda shadow: shadow.set_sea(sea, held.vessel))
-        if arb.shadow_wins():
-            self.arbiter_reason = ''
-            arb.switches += 1
-            self.contradiction = self._vessel_contradicted(t)
-            if not self.contradiction:
-                self._log('info', f'the vessel model again: it forecasts better ({arb.summary()})')
-                self._held_result = None
-                self._use_result(t, held)
-            arb.stop('switched to the vessel model')
-
-    def _poll_motion(self, t):
-        """The data-driven model: while no sea state is in use, the measured response is identified on the IMU
-        window every ``motion_period`` (the first after ``motion_min_window``) and the filter runs on it.
-        """
-        tracker = self.motion
-        if tracker is None or t < self._motion_retry or not tracker.due(t):
-            return
-        if self.result is not None and (self.arbiter is None or self.sea.source.in_use(t) != 'imu'):
-            return                           # the vessel model runs and nothing scores the data-driven one
-        response, why = tracker.identify(t)
-        if response is None:
-            self.motion_note = f'not identified: {why}'
-            self._motion_retry = t + 1.0
-            return
-        if self.result is not None:          # identified for the arbiter's shadow (_arbitrate)
-            self.motion_note = f'identified {response.describe()} (the shadow of the vessel model)'
-            return
-        first = self.runner.estimator is None
-        self.runner.set_measured(t, response, tracker.samples() if first else ())
-        self.motion_note = f'running on {response.describe()}' + (f'; {self.contradiction}' if self.contradiction
-                                                                   else '')
-        if first:
-            self._log('info', f'no sea state yet: the data-driven model runs on the measured response '
-                              f'({response.describe()}); it hands over when a sea state arrives')
-        self._update_resonance()
 
     def _wave_direction_compass(self):
         """Where the waves come from, compass deg (NaN without wave/direction)."""
@@ -758,7 +632,16 @@ class RollYawCore:
         """
         return self.sea.working() or self.guidance.busy() or (self.loading is not None and not self.loading.done())
 
-    def _use_result(self, t, result):
+    def use_result(self, t: float, result: SeaResult) -> None:
+        """Run the filter, the RAO in use and the resonance rule on the sea result ``result`` from ``t`` s.
+
+        Parameters
+        ----------
+        t : float
+            The time now, s.
+        result : SeaResult
+            A result of the sea state (:mod:`.sea_flow`).
+        """
         # Logged at the start, on a change between regular and spectral, and per spectral sea (a sweeping
         # regular wave changes at the input rate: the summary line reports it instead).
         previous = self._result_in_use
@@ -769,23 +652,35 @@ class RollYawCore:
             self.response = response
             self._emit('rao', response.rao_row)
             self._rao_sent = True
-        sea = self._filter_sea(result)
+        sea = self.filter_sea(result)
         started = self.runner.set_sea(t, sea=sea, vessel=result.vessel)
         omega = rao_frequency(sea, result.vessel)
         if self.blend is not None and self.blend.on_sea(omega):
             # debug, throttled: a sweeping wave restarts it every few seconds; the model status counts them
-            self._log('debug', f'forecast blend restarted: the sea moved to {omega:.3g} rad/s (the filter\'s '
+            self.log('debug', f'forecast blend restarted: the sea moved to {omega:.3g} rad/s (the filter\'s '
                                'forecast is published until the new sea is scored)', key='blend_restart')
         if result.spectral:
             self._emit('sea_statistics', statistics_row(result)[None])
         if started or new:
-            self._log('info', f'sea state: {result.sea.describe()}, equivalent roll damping {result.b44_eq:.4g} '
+            self.log('info', f'sea state: {result.sea.describe()}, equivalent roll damping {result.b44_eq:.4g} '
                               f'kg m^2/s; {self.runner.kind} filter running')
-        self._update_resonance()
+        self.update_resonance()
 
-    def _filter_sea(self, result):
-        """The sea the filter runs on: the result's, a regular wave met underway at its encounter frequency
-        (clamped to the table) with the amplitude that gives the roll amplitude at speed and heading.
+    def filter_sea(self, result: SeaResult) -> object:
+        """The sea the filter runs on for ``result``: its own, or its regular wave met underway.
+
+        Underway, a regular wave becomes one at its encounter frequency (clamped to the table) with the amplitude
+        that gives the roll amplitude at speed and heading.
+
+        Parameters
+        ----------
+        result : SeaResult
+            A result of the sea state.
+
+        Returns
+        -------
+        object
+            The sea (a :mod:`rollyaw_ros.core.seastate` sea state).
         """
         sea = result.sea
         if result.spectral or self.sea.underway == REST or sea.amplitude == 0:
@@ -801,8 +696,32 @@ class RollYawCore:
         """The :class:`~.sea_model.SeaResult` the filter runs on (None before the first sea state)."""
         return self._result_in_use
 
+    def release_result(self) -> SeaResult | None:
+        """Stop running on the sea result in use (the data-driven model takes over); returns it.
+
+        Returns
+        -------
+        SeaResult or None
+            The result that was in use.
+        """
+        held, self._result_in_use = self._result_in_use, None
+        self.sea.result = None
+        self.response = None
+        return held
+
+    @property
+    def motion(self) -> ResponseTracker | None:
+        """The data-driven model's tracker (:attr:`.model_choice.ModelChoice.motion`)."""
+        return self.choice.motion
+
+    @property
+    def arbiter(self) -> ModelArbiter | None:
+        """The model arbiter (:attr:`.model_choice.ModelChoice.arbiter`)."""
+        return self.choice.arbiter
+
     # ------------------------------------------------------------------------------------------ resonance
-    def _update_resonance(self):
+    def update_resonance(self) -> None:
+        """The resonance verdict (and the latched flag) of the sea and the model in use, logged on a change."""
         result, p = self.result, self.values
         if result is None and self.runner.measured:
             new = measured_resonance(self.runner.sea, p['roll_warning_angle'], p['roll_limit_angle'])
@@ -830,7 +749,7 @@ class RollYawCore:
         # once per THROTTLE_S (with the count of changes in between), not at the input rate.
         if old is None or old.level != new.level:
             level = {ERROR: 'error', WARN: 'warning'}.get(new.level, 'info')
-            self._log(level, f'resonance {LEVEL_NAMES[new.level]}: {new.message} at {where}',
+            self.log(level, f'resonance {LEVEL_NAMES[new.level]}: {new.message} at {where}',
                       key=('resonance', new.level))
         self._set_flag(new.level in (WARN, ERROR))
 
@@ -838,7 +757,7 @@ class RollYawCore:
         alarm = self.parametric.alarm
         self._emit('parametric_roll', alarm)
         s = self.parametric.state(t)
-        self._log('error' if alarm else 'info', ('parametric roll alarm: ' if alarm else
+        self.log('error' if alarm else 'info', ('parametric roll alarm: ' if alarm else
                                                  'parametric roll alarm cleared: ') + s.reason)
 
     def _set_flag(self, flag):
@@ -900,13 +819,13 @@ class RollYawCore:
         use = (source.in_use(t), source.held is not None, est.valid)
         if use != self._last_use:               # a change of the source in use or of the estimate's validity
             self._last_use = use
-            self._log('info', f'{source.describe(t)}; latest estimate: {est.reason or "valid"}')
+            self.log('info', f'{source.describe(t)}; latest estimate: {est.reason or "valid"}')
         alone = st.verdict_not_judged(est)                 # as the stability status: not passed on
         verdict = 'unknown' if alone else est.stability
         if verdict != self._last_verdict:
             self._last_verdict = verdict
             level = 'warning' if verdict == 'warn' else 'info'
-            self._log(level, f'stability {verdict.upper() if level == "warning" else verdict}: '
+            self.log(level, f'stability {verdict.upper() if level == "warning" else verdict}: '
                              + ('GM not judged from the roll alone (no heading): ' if alone else '')
                              + est.stability_message)
 
@@ -986,17 +905,16 @@ class RollYawCore:
         if 'filter_model' in changed and self.runner.kind != p['filter_model']:
             self._reconfigure_filters(p)
             self.runner.set_kind(t, p['filter_model'])
-            self._log('info', f"filter_model {p['filter_model']}: the filter restarts from its prior")
+            self.log('info', f"filter_model {p['filter_model']}: the filter restarts from its prior")
         elif changed & set(P.FILTER_FIELDS):
             self._reconfigure_filters(p)
-            self._log('info', 'filter noise/gate settings changed; the filter keeps its state')
+            self.log('info', 'filter noise/gate settings changed; the filter keeps its state')
         if changed & {'forecast_horizon', 'forecast_step'}:
             self._configure_forecast()
-        if changed & {'motion_model', 'motion_window', 'motion_min_window', 'motion_period', 'motion_arbiter_window',
-                      'motion_arbiter_margin'}:
-            self._new_motion_tracker()
+        if changed & MOTION_PARAMETERS:
+            self.choice = self.choice.renewed(p)
             if p['motion_model'] != 'auto' and self.runner.stop_measured():
-                self._log('info', 'motion_model off: the data-driven filter stops; nothing is published before a '
+                self.log('info', 'motion_model off: the data-driven filter stops; nothing is published before a '
                           'sea state')
         if changed & TABLE_PARAMETERS:
             self.guidance.invalidate()
@@ -1010,13 +928,13 @@ class RollYawCore:
         elif 'roll_sigma' in changed and self.blend is not None:
             self.blend.noise_var = p['roll_sigma'] ** 2
         if changed & RESONANCE_PARAMETERS:
-            self._update_resonance()
+            self.update_resonance()
         if changed & {'parametric_roll_threshold', 'parametric_roll_score_threshold', 'parametric_roll_by_rate'}:
             alarm = self.parametric.alarm
             self.parametric = ParametricWatch.from_parameters(p)
-            self._log('info', 'parametric-roll threshold changed: the detector restarts (warm-up)')
+            self.log('info', 'parametric-roll threshold changed: the detector restarts (warm-up)')
             if self.parametric.unused:
-                self._log('warning', self.parametric.unused)
+                self.log('warning', self.parametric.unused)
             if alarm:
                 self._emit('parametric_roll', False)
         if changed & {'quiescence_roll_limit', 'quiescence_roll_rate_limit', 'quiescence_window', 'quiescence_horizon',
@@ -1042,7 +960,7 @@ class RollYawCore:
         error = error or self._out_of_table(vessel)
         if error:
             self.vessel_load_error = error
-            self._log('error', f'{error}; keeping {self.vessel.name}')
+            self.log('error', f'{error}; keeping {self.vessel.name}')
             self._emit('set_parameter', ('vessel', self.vessel_value))
             return
         self.vessel_load_error = ''
@@ -1050,7 +968,7 @@ class RollYawCore:
         self._reset_calibration()
         self._apply_model(t)
         self._configure_sea({'vessel'}, t)
-        self._update_resonance()
+        self.update_resonance()
 
     @property
     def model_vessel(self) -> Vessel:
@@ -1069,7 +987,7 @@ class RollYawCore:
             self.calibration_note = why or 'the held calibration agrees within one sigma'
             return
         self.calibration, self.calibration_note = new, 'applied'
-        self._log('info', f'self-calibration: {new.describe()}')
+        self.log('info', f'self-calibration: {new.describe()}')
         self._emit('calibration', new.row()[None], t=new.t_s)
         self._use_model_vessel(t)
 
@@ -1077,7 +995,7 @@ class RollYawCore:
         """Back to the vessel file's model from a held self-calibration (a parameter no longer allows it)."""
         self._reset_calibration()
         self.calibration_note = f'dropped: {why}'
-        self._log('info', f'self-calibration dropped ({why}): the vessel file\'s model again')
+        self.log('info', f'self-calibration dropped ({why}): the vessel file\'s model again')
         self._use_model_vessel(t)
 
     def _use_model_vessel(self, t):
@@ -1085,7 +1003,7 @@ class RollYawCore:
         self._apply_model(t)
         result = self.sea.set_model_vessel(self.model, t)
         if result is not None:
-            self._use_result(t, result)
+            self.use_result(t, result)
 
     def _reset_calibration(self):
         if self.calibration is not None:
@@ -1098,9 +1016,9 @@ class RollYawCore:
         """
         for kind in ('spectral', 'group'):
             self.runner.reconfigure(P.filter_config(values, kind))
-        arbiter = getattr(self, 'arbiter', None)       # None before the first motion tracker
-        if arbiter is not None:
-            arbiter.reconfigure(P.filter_config(values, 'spectral'))
+        choice = getattr(self, 'choice', None)       # None before the model choice is built
+        if choice is not None and choice.arbiter is not None:
+            choice.arbiter.reconfigure(P.filter_config(values, 'spectral'))
 
     def _apply_model(self, t):
         p = self.values
@@ -1111,17 +1029,17 @@ class RollYawCore:
         if self.result is not None:            # the RAO in use, on the new cache (the sea side re-linearizes)
             self.response = self.cache.get(self.result.omega, self.result.b44_eq)
             self._emit('rao', self.response.rao_row)
-        self._log('info', f'model: {self.model.name}, case {p["case"]} (threshold {self.cache.threshold:g}), '
+        self.log('info', f'model: {self.model.name}, case {p["case"]} (threshold {self.cache.threshold:g}), '
                           f'table groups {st.table_groups_text(self.cache.groups)}')
 
     def _configure_sea(self, changed, t):
         result, restarted = self.sea.configure(changed, self.values, self.vessel, t)
         if restarted:
             names = ', '.join(sorted(changed & {'sea_window', 'vessel'}))
-            self._log('info', f'sea-state estimator restarted ({names} changed): a new '
+            self.log('info', f'sea-state estimator restarted ({names} changed): a new '
                               f'{self.values["sea_window"]:g} s window')
         if result is not None:
-            self._use_result(t, result)
+            self.use_result(t, result)
 
     def _configure_forecast(self):
         rows = P.forecast_rows(self.values['forecast_horizon'], self.values['forecast_step'])
