@@ -447,3 +447,19 @@ def test_ticks_at_epoch_times_keep_to_the_update_period_without_drift():
     rep.run(events, HORIZONS)
     k = np.arange(len(ticks))
     assert len(ticks) == 2401 and np.array_equal(np.asarray(ticks), t0 + k / values['update_rate'])
+
+
+def test_a_record_at_negative_times_replays_as_the_same_record_shifted():
+    # Times are the caller's clock: a record stamped relative to an event (-200 ... 0 s) is no error. Before, the
+    # data-driven model's identification refused its window end: "t_end must be a finite number >= 0 s".
+    values, vessel = load_params(None)
+    rng = np.random.default_rng(5)
+    roll = 0.1 * np.sin(0.6 * np.arange(201.0)) + 0.005 * rng.standard_normal(201)
+    out = []
+    for shift in (-200.0, 0.0):
+        events = [Event(shift + k, 'imu', (float(roll[k]), 0.1, math.nan)) for k in range(201)]
+        out.append(np.asarray(Replay(values, vessel).run(events, HORIZONS), dtype=float))
+    neg, pos = out
+    assert len(neg) > 100 and neg.shape == pos.shape
+    assert np.array_equal(neg[:, 0] + 200.0, pos[:, 0])
+    assert np.allclose(neg[:, 1:], pos[:, 1:], rtol=0, atol=1e-12, equal_nan=True)

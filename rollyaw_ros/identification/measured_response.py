@@ -158,7 +158,8 @@ def measured_response(t: ArrayLike, roll: ArrayLike, yaw: ArrayLike, t_end: floa
     Raises
     ------
     InputError
-        When t, roll and yaw differ in length, or t_end, window_s or min_window_s is not a finite number >= 0.
+        When t, roll and yaw differ in length, t_end is not finite, or window_s or min_window_s is not a finite
+        number >= 0.
     """
     t = np.asarray(t, dtype=float).ravel()
     roll = np.asarray(roll, dtype=float).ravel()
@@ -166,9 +167,11 @@ def measured_response(t: ArrayLike, roll: ArrayLike, yaw: ArrayLike, t_end: floa
     if not (t.size == roll.size == yaw.size):
         raise InputError(f'measured_response: t, roll and yaw must have one value per sample, got {t.size}, '
                          f'{roll.size}, {yaw.size}')
-    for name, v in (('t_end', t_end), ('window_s', window_s), ('min_window_s', min_window_s)):
-        if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v >= 0):
-            raise InputError(f'measured_response: {name} must be a finite number >= 0 s, got {v!r}')
+    for name, v, low in (('t_end', t_end, -math.inf), ('window_s', window_s, 0.0),
+                         ('min_window_s', min_window_s, 0.0)):   # t_end a time on the caller's clock: any sign
+        if not (isinstance(v, (int, float, np.floating, np.integer)) and math.isfinite(v) and v >= low):
+            raise InputError(f'measured_response: {name} must be a finite number' + (' >= 0 s' if low == 0 else
+                             ' (s)') + f', got {v!r}')
     t_end, window_s = float(t_end), float(window_s)
     keep = np.isfinite(t) & (t >= t_end - window_s) & (t <= t_end)
     order = np.argsort(t[keep], kind='stable')
