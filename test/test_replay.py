@@ -463,3 +463,17 @@ def test_a_record_at_negative_times_replays_as_the_same_record_shifted():
     assert len(neg) > 100 and neg.shape == pos.shape
     assert np.array_equal(neg[:, 0] + 200.0, pos[:, 0])
     assert np.allclose(neg[:, 1:], pos[:, 1:], rtol=0, atol=1e-12, equal_nan=True)
+
+
+def test_a_replay_without_rows_says_why(tmp_path):
+    # Before: "rows 0" and nothing else for a record too short for the data-driven model, or one whose roll is all
+    # missing.
+    short, empty = tmp_path / 'short.csv', tmp_path / 'empty.csv'
+    short.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},0.01,0.2\n' for k in range(20)))
+    empty.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},nan,0.2\n' for k in range(200)))
+    status, _, err = run_cli('replay', short, '--out', tmp_path / 'o1.csv')
+    assert status == 0 and 'rows 0' in err
+    assert ('no row written (20 IMU samples over 19 s): no sea state in the input; the data-driven model: 19 s of '
+            'IMU samples taken, of the motion_min_window 50 s it needs') in err
+    status, _, err = run_cli('replay', empty, '--out', tmp_path / 'o2.csv')
+    assert status == 0 and 'not identified: too short: 0 roll samples' in err

@@ -170,7 +170,12 @@ class ModelChoice:
             The time now, s.
         """
         tracker = self.motion
-        if tracker is None or t < self._retry or not tracker.due(t):
+        if tracker is None or t < self._retry:
+            return
+        if not tracker.due(t):
+            if tracker.identifications == 0 and math.isfinite(first := tracker.first_time()):
+                self.note = (f'collecting the IMU window: {max(t - first, 0.0):.0f} s of the motion_min_window '
+                             f'{tracker.min_window_s:g} s')
             return
         if core.result is not None and (self.arbiter is None or core.sea.source.in_use(t) != 'imu'):
             return                           # the vessel model runs and nothing scores the data-driven one

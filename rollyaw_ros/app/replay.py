@@ -158,6 +158,25 @@ class Replay:
         out['imu_invalid'] = counts['imu_invalid'] + counts['imu_out_of_bounds']
         return out
 
+    def silence(self) -> str:
+        """Why no filter ran (for a run that wrote no row): the sea state and the data-driven model's note.
+
+        Returns
+        -------
+        str
+            One line.
+        """
+        core = self.core
+        if core.runner.estimator is not None:
+            return 'a filter ran, but no IMU sample came after its start'
+        sea = 'no sea state in the input' if core.result is None else 'a sea state but no filter'
+        note, tracker = core.choice.note, core.choice.motion
+        if tracker is not None and tracker.identifications == 0 and (kept := tracker.samples()):
+            span = kept[-1][0] - kept[0][0]
+            if span < tracker.min_window_s:
+                note = f'{span:g} s of IMU samples taken, of the motion_min_window {tracker.min_window_s:g} s it needs'
+        return f'{sea}; the data-driven model: {note}'
+
     def summary(self) -> dict[str, int]:
         """Counts of the run: IMU updates accepted and gated, inflations, resets, recoveries, rejections."""
         run, c = self.core.runner, self.core.counters

@@ -84,6 +84,10 @@ def cmd_replay(args: argparse.Namespace) -> None:
             out.close()
     s = rep.summary()
     print('rollyaw replay: ' + ', '.join(f'{k} {v}' for k, v in s.items()) + f', rows {len(rows)}', file=sys.stderr)
+    if not rows:
+        imu = sum(e.kind == 'imu' for e in events)
+        print(f'rollyaw replay: no row written ({imu} IMU sample{"s" if imu != 1 else ""} over {span:g} s): '
+              f'{rep.silence()}', file=sys.stderr)
     if args.score:
         sc = score(rows, horizons)
         if sc is None:
