@@ -147,3 +147,9 @@ def test_rao_warns_once_when_the_linear_roll_is_not_physical(tmp_path):
     other = write_vessel(load_vessel(resolve_vessel_path('baghfalaki2012_150m.yaml')), tmp_path / 'my_ship.yaml')
     err = run_cli('rao', '--vessel', other, '--omega', '0.74', '--wave-amplitude', '1')[2]
     assert 'viscous_roll_damping block' in err and len(err.strip().splitlines()) == 1
+
+
+def test_spectrum_of_an_impossible_sea_is_one_error_line():
+    # Before: an OverflowError traceback (m0 = Hs^2 / 16 beyond the float range).
+    status, _, err = run_cli('spectrum', '--hs', '1e308', '--tp', '8')
+    assert status == 2 and 'Traceback' not in err and 'in [0, 30] m' in err and len(err.splitlines()) == 1

@@ -129,3 +129,20 @@ def test_the_quadratures_scalar_shape_is_the_array_shape_to_the_last_bits():
         got = np.array([_shape_at(float(x), gamma) for x in xs])
         np.testing.assert_allclose(got, want, rtol=1e-15, atol=0, err_msg=str(gamma))
         assert np.array_equal(got[xs <= 0], np.zeros((xs <= 0).sum()))
+
+
+def test_extreme_sea_states_are_refused_or_exactly_zero_never_nan():
+    # Found from the command line: `rollyaw spectrum --hs 1e308 --tp 8` ended in an OverflowError traceback (m0 =
+    # Hs^2/16), and `--tp 1e-300` printed NaN moments (x^-5 overflowing times exp(-1.25 x^-4) underflowing).
+    from rollyaw_ros.core.wave_spectra import MAX_SIGNIFICANT_HEIGHT_M, check_sea, jonswap_shape
+    for hs in (MAX_SIGNIFICANT_HEIGHT_M * 1.001, 1e308):
+        with pytest.raises(ValueError, match=r'in \[0, 30\] m'):
+            check_sea(hs, 8.0)
+        with pytest.raises(ValueError, match=r'in \[0, 30\] m'):
+            SpectralSea(hs, 8.0)
+    assert check_sea(MAX_SIGNIFICANT_HEIGHT_M, 8.0)[0] == MAX_SIGNIFICANT_HEIGHT_M
+    x = np.array([1e-300, 1e-80, 1e-60, 1e-20, 0.1, 1.0, 1e300])
+    shape = jonswap_shape(x, 3.3)
+    assert np.all(np.isfinite(shape)) and np.all(shape[:4] == 0.0) and shape[5] > 0
+    sea = SpectralSea(2.0, 1e-300, 3.3)
+    assert np.all(np.isfinite(sea.spectrum(np.linspace(0.3, 1.2, 50))))

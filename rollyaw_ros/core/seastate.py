@@ -12,9 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import InputError
-from .wave_spectra import check_sea, jonswap, jonswap_normalization
-
-MAX_SIGNIFICANT_HEIGHT_M = 30.0   # above the largest significant wave heights ever measured (~19-20 m)
+from .wave_spectra import MAX_SIGNIFICANT_HEIGHT_M, check_sea, jonswap, jonswap_normalization  # noqa: F401 - re-exported
 
 
 @dataclass(frozen=True)

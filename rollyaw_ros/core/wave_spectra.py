@@ -26,6 +26,7 @@ from .errors import InputError
 
 SIGMA_LOW, SIGMA_HIGH = 0.07, 0.09
 GAMMA_RANGE = (1.0, 20.0)          # accepted peak enhancement factors (DNV quotes 1-7 for real seas)
+MAX_SIGNIFICANT_HEIGHT_M = 30.0   # above the largest significant wave heights ever measured (~19-20 m)
 PM_ALPHA, PM_BETA = 8.1e-3, 0.74
 
 
@@ -35,7 +36,7 @@ def check_sea(hs: float, tp: float, gamma: float = 1.0) -> tuple[float, float, f
     Parameters
     ----------
     hs : float
-        Significant wave height, m (>= 0).
+        Significant wave height, m, in [0, :data:`MAX_SIGNIFICANT_HEIGHT_M`].
     tp : float
         Peak period, s (> 0).
     gamma : float
@@ -52,8 +53,9 @@ def check_sea(hs: float, tp: float, gamma: float = 1.0) -> tuple[float, float, f
         Naming the bad value (InputError is a ValueError).
     """
     hs, tp, gamma = float(hs), float(tp), float(gamma)
-    if not (math.isfinite(hs) and hs >= 0):
-        raise InputError(f'significant wave height Hs must be a finite number >= 0 m, got {hs!r}')
+    if not (math.isfinite(hs) and 0 <= hs <= MAX_SIGNIFICANT_HEIGHT_M):
+        raise InputError(f'significant wave height Hs must be a finite number in [0, {MAX_SIGNIFICANT_HEIGHT_M:g}] m '
+                         f'(above the largest ever measured), got {hs!r}')
     if not (math.isfinite(tp) and tp > 0):
         raise InputError(f'peak period Tp must be a finite number > 0 s, got {tp!r}')
     if not (math.isfinite(gamma) and GAMMA_RANGE[0] <= gamma <= GAMMA_RANGE[1]):
@@ -82,9 +84,10 @@ def jonswap_shape(x: ArrayLike, gamma: float) -> np.ndarray:
     pos = x > 0
     xp = x[pos]
     sigma = np.where(xp <= 1.0, SIGMA_LOW, SIGMA_HIGH)
-    r = np.exp(-(xp - 1.0) ** 2 / (2.0 * sigma ** 2))
-    with np.errstate(over='ignore', under='ignore'):
-        out[pos] = xp ** -5 * np.exp(-1.25 * xp ** -4) * gamma ** r
+    with np.errstate(over='ignore', under='ignore', invalid='ignore'):
+        r = np.exp(-(xp - 1.0) ** 2 / (2.0 * sigma ** 2))
+        v = xp ** -5 * np.exp(-1.25 * xp ** -4) * gamma ** r
+    out[pos] = np.where(np.isnan(v), 0.0, v)        # inf * 0 far below the peak (x^-4 beyond the float range): 0
     return out
 
 
