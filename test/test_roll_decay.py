@@ -314,6 +314,7 @@ def test_bad_arguments_are_refused(tmp_path):
                           (('--c44', '1e9', '--vessel', 'baghfalaki2012_150m.yaml'), 'give one of'),
                           (('--gm', '2'), '--gm and --volume go together'),
                           (('--amplitudes', '-5'), 'values must be > 0 deg'),
+                          (('--amplitudes', '1e308'), 'must be at most 90 deg'),    # before: inf and NaN rows
                           (('--scale', '0.5'), 'must be a finite number in'),
                           (('--plot', tmp_path / 'x.txt'), 'plot file must end in .png, .pdf or .svg')):
         status, out, err = run_cli('decay', '--input', path, '--no-progress', *argv)

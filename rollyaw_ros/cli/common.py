@@ -118,6 +118,31 @@ def parse_grid(text: str, option: str, unit: str, *, allow_zero: bool = False, m
     return values
 
 
+
+def roll_amplitudes(text: str) -> np.ndarray:
+    """``--amplitudes``: roll amplitudes, deg, a comma list or START:STOP:STEP, each in (0, 90].
+
+    Parameters
+    ----------
+    text : str
+        The argument.
+
+    Returns
+    -------
+    numpy.ndarray
+        The amplitudes, deg.
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For a malformed list or a value not in (0, 90] deg.
+    """
+    values = parse_grid(text, '--amplitudes', 'deg', max_count=1000)
+    if np.any(values > 90):
+        raise argparse.ArgumentTypeError('--amplitudes must be at most 90 deg')
+    return values
+
+
 def parse_omega(text: str) -> np.ndarray:
     """Wave frequencies in rad/s: 'START:STOP:STEP' or a comma list, every one > 0.
 

@@ -18,11 +18,7 @@ import sys
 import numpy as np
 
 from . import budget
-from .common import CliError, json_value, number, parse_grid, write_columns
-
-
-def _amplitudes(text):
-    return parse_grid(text, '--amplitudes', 'deg', max_count=1000)
+from .common import CliError, json_value, number, roll_amplitudes, write_columns
 
 
 def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAction) -> None:
@@ -45,7 +41,7 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
                    help='output format (default: the summary and an aligned table); json has everything')
     p.add_argument('--rows', choices=('amplitudes', 'peaks'), default='amplitudes',
                    help='the table (and csv) rows: the report at --amplitudes (default), or the extrema used')
-    p.add_argument('--amplitudes', type=_amplitudes, default=np.array([5.0, 10.0, 15.0]), metavar='DEG,...',
+    p.add_argument('--amplitudes', type=roll_amplitudes, default=np.array([5.0, 10.0, 15.0]), metavar='DEG,...',
                    help='roll amplitudes of the report, deg (comma list or START:STOP:STEP; default 5,10,15)')
     p.add_argument('--plot', metavar='FILE.png', help='figure: record, extrema and fits; decrement curve; '
                    'equivalent damping against amplitude (png, pdf or svg)')

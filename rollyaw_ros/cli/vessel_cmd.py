@@ -15,7 +15,7 @@ from ..core.errors import excerpt
 from ..io.files import MAX_G_M_PER_S2, MAX_LENGTH_M, MAX_RHO_KG_PER_M3
 from ..io.hull_file import MAX_I46_KG_M2
 from . import budget
-from .common import CliError, json_value, number, parse_grid, parse_omega, write_columns
+from .common import CliError, json_value, number, parse_grid, parse_omega, roll_amplitudes, write_columns
 from .strip_cmd import panels_option
 
 LENGTH = number(0.0, MAX_LENGTH_M, low_open=True)
@@ -41,13 +41,6 @@ def _degrees_pair(text):
     if len(values) != 2 or not 0 < values[0] < values[1] <= 60:
         raise argparse.ArgumentTypeError(f'--fit-range {excerpt(text)}: expected LOW,HIGH in deg, 0 < LOW < HIGH <= 60')
     return float(values[0]), float(values[1])
-
-
-def _amplitudes(text):
-    values = parse_grid(text, '--amplitudes', 'deg', max_count=1000)
-    if np.any(values > 90):
-        raise argparse.ArgumentTypeError('--amplitudes must be at most 90 deg')
-    return values
 
 
 def _name(text):
@@ -125,7 +118,7 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
     d.add_argument('--fit-range', type=_degrees_pair, default=(5.0, 15.0), metavar='LOW,HIGH',
                    help="roll amplitudes over which the bilge keels' damping is fitted by the vessel file's linear "
                    'plus quadratic terms, deg (default 5,15)')
-    d.add_argument('--amplitudes', type=_amplitudes, default=np.array([5.0, 10.0, 15.0]), metavar='DEG,...',
+    d.add_argument('--amplitudes', type=roll_amplitudes, default=np.array([5.0, 10.0, 15.0]), metavar='DEG,...',
                    help='roll amplitudes of the damping table, deg (default 5,10,15)')
     d.add_argument('--wave-amplitude', type=number(0.0, 30.0, low_open=True), default=1.0, metavar='M',
                    help='wave amplitude of the summary\'s RAO peak with the quadratic damping linearized, m '
