@@ -112,3 +112,53 @@ def test_anchor_key_and_tag_text_is_only_an_excerpt(loader):
 def test_merge_keys_may_override_without_a_duplicate_error(loader):
     doc = load_yaml('b: &b {m: 1}\nx:\n  <<: *b\n  m: 2\n', 'f', InputError, loader)
     assert doc['x'] == {'m': 2}
+
+
+# ------------------------------------------------------------------------------------------ ROS 2 parameter files
+RCL_CASES = ('1e6', '1.0e6', '1E6', '-.5e-3', '20', '20.0', '010', '-010', '08', '00', '0x1f', '0X1F', '-0x10',
+             '0x7fffffffffffffff', '0x8000000000000000', '9223372036854775808', '-9223372036854775808',
+             '99999999999999999999', '1e400', '1e-400', '1e-310', '0.0', '0e0', '1.', '.5', '+5', '-0', 'inf', 'INF',
+             '-Infinity', 'nan', '+nan', '.inf', '+.Inf', '-.INF', '.nan', '-.nan', '.iNf', '0x1p3', '0x1P3', '0x.8',
+             'y', 'N', 'on', 'Off', 'oN', 'yes', 'NO', 'True', 'tRue', '~', 'null', 'abc', '1_000', '1e', '12e',
+             '0x', '1e5.5', '1:30', '0o17', '0b101', '1,5', "'1e6'", '"20"', '!!str 5')
+
+
+def test_a_ros_parameters_file_is_typed_as_rcl_types_it(tmp_path):
+    """`rollyaw replay` reads the node's parameters file: with YAML 1.1's rules ``forecast_horizon: 1e3`` was the
+    string '1e3' (refused: "must be a number") where the node, through rcl, gets 1000.0; ``010`` was 10, rcl's 8.
+    The truth here is rcl itself: the same file given to a real rclpy context with ``--params-file``.
+    """
+    import rclpy
+    from rclpy.parameter import Parameter
+
+    from rollyaw_ros.io.safe_yaml import ROS_LOADERS
+    path = tmp_path / 'params.yaml'
+    path.write_text('t:\n  ros__parameters:\n' + ''.join(f'    p{i}: {c}\n' for i, c in enumerate(RCL_CASES)))
+    ctx = rclpy.Context()
+    rclpy.init(args=['--ros-args', '--params-file', str(path)], context=ctx)
+    try:
+        node = rclpy.create_node('t', context=ctx, automatically_declare_parameters_from_overrides=True,
+                                 start_parameter_services=False)
+        rcl = [node.get_parameter(f'p{i}') for i in range(len(RCL_CASES))]
+        node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)
+    assert all(p.type_ != Parameter.Type.NOT_SET for p in rcl)
+    for loader in ROS_LOADERS:
+        ours = load_yaml(path.read_text(), 'params.yaml', InputError, loader)['t']['ros__parameters']
+        for i, (case, theirs) in enumerate(zip(RCL_CASES, rcl)):
+            mine, want = ours[f'p{i}'], theirs.value
+            assert type(mine) is type(want) and (mine == want or (mine != mine and want != want)), (case, mine, want)
+    # keys stay names; a value-less key stays None (rcl refuses the file; the parameter checks refuse None)
+    assert load_yaml('010: y\non:\n', 'f', InputError, ROS_LOADERS[0]) == {'010': True, 'on': None}
+
+
+def test_replay_reads_a_parameters_file_as_the_node_does(tmp_path):
+    from rollyaw_ros.app.parameters import load_params
+    path = tmp_path / 'p.yaml'
+    path.write_text('rollyaw_node:\n  ros__parameters:\n    forecast_horizon: 3e1\n    update_rate: 1e1\n')
+    values, _ = load_params(str(path))
+    assert values['forecast_horizon'] == 30.0 and values['update_rate'] == 10.0
+    path.write_text('rollyaw_node:\n  ros__parameters:\n    forecast_horizon: "3e1"\n')
+    with pytest.raises(InputError, match='forecast_horizon must be a number'):
+        load_params(str(path))

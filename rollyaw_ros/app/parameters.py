@@ -550,9 +550,10 @@ def load_params(path: str | None) -> tuple[dict[str, Any], Vessel | None]:
     """
     from ..core.errors import InputError
     from ..io.files import keys_text, read_text_limited
-    from ..io.safe_yaml import load_yaml
+    from ..io.safe_yaml import ROS_LOADERS, load_yaml
     shown = path_text(path) if path else 'defaults'
-    doc = load_yaml(read_text_limited(path, InputError, 'parameters file'), shown, InputError) if path else {}
+    text = read_text_limited(path, InputError, 'parameters file') if path else ''
+    doc = load_yaml(text, shown, InputError, ROS_LOADERS[0]) if path else {}    # typed as the node's rcl types it
     values = defaults()
     if doc:
         if not isinstance(doc, dict):

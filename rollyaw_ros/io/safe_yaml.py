@@ -21,6 +21,10 @@ key or tag appears only as a short escaped excerpt).
 """
 from __future__ import annotations
 
+import math
+import re
+import sys
+
 import yaml
 from yaml.composer import Composer
 from yaml.constructor import ConstructorError, SafeConstructor
@@ -201,6 +205,127 @@ else:                                   # PyYAML built without libyaml: the same
 
 LOADERS = tuple(c for c in (CLoader, PyLoader) if c is not None)
 
+# ------------------------------------------------------------------------------------------ ROS 2 parameter files
+# rcl's parameter-file parser (rcl_yaml_param_parser, parse.c get_value) types a plain (unquoted, untagged) scalar
+# by its own rules, not YAML 1.1's: these words are booleans, a whole strtoll(value, base 0) an integer (0x1f
+# hexadecimal, 010 octal), a whole strtod(value) without a range error a double (1e6, 1.0e6, inf, 0x1p3), .nan
+# and [+-].inf the YAML forms; anything else a string (~ and null too). A quoted scalar is always a string.
+ROS_TRUE = frozenset('Y y yes Yes YES true True TRUE on On ON'.split())
+ROS_FALSE = frozenset('N n no No NO false False FALSE off Off OFF'.split())
+_ROS_INT = re.compile(r'[-+]?(?:0[xX][0-9a-fA-F]+|0[0-7]*|[1-9][0-9]*)')
+_ROS_FLOAT = re.compile(r'[-+]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?'
+                        r'|inf(?:inity)?|nan(?:\([0-9A-Za-z_]*\))?)', re.IGNORECASE)
+_ROS_HEX_FLOAT = re.compile(r'[-+]?0[xX](?:[0-9a-fA-F]+\.?[0-9a-fA-F]*|\.[0-9a-fA-F]+)(?:[pP][-+]?[0-9]+)?')
+_ROS_SPECIAL = {'.nan': math.nan, '.NaN': math.nan, '.NAN': math.nan, **{f'{sign}.{inf}': -math.inf if sign == '-'
+                else math.inf for sign in ('', '+', '-') for inf in ('inf', 'Inf', 'INF')}}
+_ROS_SCALAR = 'tag:rollyaw,2026:ros-scalar'
+_INT64 = 2 ** 63
+
+
+def ros_scalar(text: str) -> bool | int | float | str:
+    """The value rcl gives the plain YAML scalar ``text`` of a parameters file (rules above).
+
+    Parameters
+    ----------
+    text : str
+        The scalar as written (plain: not quoted, no tag).
+
+    Returns
+    -------
+    bool, int, float or str
+        As the node would get it.
+    """
+    if text in ROS_TRUE or text in ROS_FALSE:
+        return text in ROS_TRUE
+    if len(text) > MAX_NUMBER_CHARS:
+        return text
+    if _ROS_INT.fullmatch(text):
+        sign, digits = (-1, text[1:]) if text[0] == '-' else (1, text.lstrip('+'))
+        base = 16 if digits[:2] in ('0x', '0X') else 8 if digits[:1] == '0' and len(digits) > 1 else 10
+        value = sign * int(digits, base)
+        if -_INT64 <= value < _INT64:
+            return value                              # else strtoll's range error: strtod's turn
+    if text in _ROS_SPECIAL:
+        return _ROS_SPECIAL[text]
+    if _ROS_HEX_FLOAT.fullmatch(text):
+        mantissa = text.lstrip('+-')[2:].split('p')[0].split('P')[0]
+        value = float.fromhex(text if 'p' in text.lower() else text + 'p0')
+    elif _ROS_FLOAT.fullmatch(text):
+        mantissa = text.lstrip('+-').split('e')[0].split('E')[0]
+        if mantissa.lower().startswith(('inf', 'nan')):
+            return float(text.split('(')[0])
+        value = float(text)
+    else:
+        return text
+    nonzero = any(c not in '0.xX' for c in mantissa)
+    if math.isinf(value) or (nonzero and abs(value) < sys.float_info.min):
+        return text                                   # strtod's range error (overflow, underflow): a string
+    return value
+
+
+class _RosResolver(Resolver):
+    """YAML 1.1's resolution for everything but plain scalars with a value: those get rcl's types."""
+
+    def resolve(self, kind, value, implicit):
+        if kind is ScalarNode and implicit[0] and value:      # '' (no value at all) stays null
+            return _ROS_SCALAR
+        return Resolver.resolve(self, kind, value, implicit)
+
+
+class _RosConstructor(_Constructor):
+    """This module's constructor with rcl's plain-scalar types (:func:`ros_scalar`)."""
+
+    def construct_ros_scalar(self, node):
+        return ros_scalar(node.value)
+
+    def construct_mapping(self, node, deep=False):
+        for key, _ in node.value:                     # rcl's keys are names: strings, whatever they look like
+            if isinstance(key, ScalarNode) and key.tag == _ROS_SCALAR:
+                key.tag = 'tag:yaml.org,2002:str'
+        return super().construct_mapping(node, deep)
+
+
+_RosConstructor.add_constructor(_ROS_SCALAR, _RosConstructor.construct_ros_scalar)
+
+
+class RosPyLoader(_CountingComposer, Reader, Scanner, Parser, _RosConstructor, _RosResolver):
+    """:class:`PyLoader` typing plain scalars as rcl does (a ROS 2 parameters file).
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    """
+
+    def __init__(self, text: str) -> None:
+        Reader.__init__(self, text)
+        Scanner.__init__(self)
+        Parser.__init__(self)
+        _CountingComposer.__init__(self)
+        _RosConstructor.__init__(self)
+        _RosResolver.__init__(self)
+
+
+if CParser is not None:
+    class RosCLoader(_CountingComposer, CParser, _RosConstructor, _RosResolver):
+        """:class:`CLoader` typing plain scalars as rcl does (a ROS 2 parameters file).
+
+        Parameters
+        ----------
+        text : str
+            The document.
+        """
+
+        def __init__(self, text: str) -> None:
+            CParser.__init__(self, text)
+            _CountingComposer.__init__(self)
+            _RosConstructor.__init__(self)
+            _RosResolver.__init__(self)
+else:
+    RosCLoader = None
+
+ROS_LOADERS = tuple(c for c in (RosCLoader, RosPyLoader) if c is not None)
+
 
 def _describe(exc):
     """A YAMLError as 'at line L, column C: problem', without the file's text."""
@@ -228,7 +353,8 @@ def load_yaml(text: str, source: str, error_type: type[Exception], loader: type 
     error_type : type
         The exception raised on a fault.
     loader : type
-        One of :data:`LOADERS` (libyaml's when PyYAML has it).
+        One of :data:`LOADERS` (libyaml's when PyYAML has it), or of :data:`ROS_LOADERS` for a ROS 2
+        parameters file (plain scalars typed as rcl types them).
 
     Returns
     -------
