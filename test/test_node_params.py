@@ -101,7 +101,7 @@ def test_valid_changes_take_effect_without_restart(rig, vessel, tmp_path):
     ({'update_rate': 1000.0}, 'out of range'),
     ({'resonance_band': float('nan')}, 'out of range'),
     ({'forecast_step': 0.01}, 'more than 600 rows'),
-    ({'update_rate': 30}, 'Wrong parameter type'),       # an integer for a double
+    ({'update_rate': '30'}, 'Wrong parameter type'),     # a string for a double (a whole number is taken)
 ])
 def test_invalid_changes_are_refused_with_a_reason(rig, change, words):
     rig.sea(0.40, 0.5)
@@ -241,3 +241,34 @@ def test_whole_number_parameters_are_integers(rig):
         assert d[name].type == Parameter.Type.INTEGER.value and d[name].integer_range, name
         assert isinstance(rig.node.get_parameter(name).value, int)
     assert not _set(rig, components=6.0)[0].successful              # a double for an integer: refused by rclpy
+
+
+def test_a_whole_number_for_a_double_parameter_is_that_number(tmp_path):
+    """``update_rate: 10`` in a params file is rcl's INTEGER: rclpy alone refused it and the node did not start
+    ("Trying to set parameter 'update_rate' to '10' of type 'INTEGER', expecting type 'DOUBLE'"); so did
+    ``ros2 param set ... forecast_horizon 20`` at run time. The replay read the same file's 10 as 10.0.
+    """
+    import rclpy
+
+    from rollyaw_ros.ros.node import RollYawNode
+    path = tmp_path / 'params.yaml'
+    path.write_text('rollyaw_node:\n  ros__parameters:\n    update_rate: 10\n    forecast_horizon: 3e1\n'
+                    '    forecast_step: 1\n    diagnostic_period: 2\n')
+    ctx = rclpy.Context()
+    rclpy.init(args=['--ros-args', '--params-file', str(path)], context=ctx)
+    try:
+        node = RollYawNode(context=ctx)
+        try:
+            for name, want in (('update_rate', 10.0), ('forecast_horizon', 30.0), ('forecast_step', 1.0)):
+                p = node.get_parameter(name)
+                assert p.type_ == Parameter.Type.DOUBLE and p.value == want and node.core.values[name] == want
+            result = node.set_parameters([Parameter('forecast_horizon', value=20)])[0]
+            assert result.successful, result.reason
+            assert node.get_parameter('forecast_horizon').value == 20.0
+            assert isinstance(node.core.values['forecast_horizon'], float)
+            assert not node.set_parameters([Parameter('forecast_horizon', value=2000)])[0].successful  # range
+            assert not node.set_parameters([Parameter('forecast_horizon', value='20')])[0].successful   # a string
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=ctx)

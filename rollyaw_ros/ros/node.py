@@ -81,8 +81,7 @@ class RollYawNode(Node):
         self.status_names = {k: status_name(self.get_fully_qualified_name(), k) for k in STATUS_KINDS}
         self._my_timers = {}
         self._configure_timers(TIMERS)
-        self.add_on_set_parameters_callback(self._validate_parameters)
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        parameter_descriptors.add_callbacks(self, self._validate_parameters, self._apply_parameters)
         self._flush()
 
     def _wire(self):

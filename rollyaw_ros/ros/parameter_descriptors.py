@@ -4,9 +4,11 @@
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.parameter import Parameter
 
 from ..app.parameters import SPECS, defaults
 
@@ -55,5 +57,53 @@ def declare(node: Node) -> dict[str, Any]:
         {parameter name: its value after overrides} (``vessel_dirs`` as a list), in the parameters' units.
     """
     values = defaults()
+    # rclpy keeps the overrides from --params-file and -p in this attribute (Jazzy; no public accessor): a whole
+    # number given for a double parameter becomes that double before the declaration checks its type.
+    overrides = getattr(node, '_parameter_overrides', None)
+    if isinstance(overrides, dict):
+        overrides.update({p.name: p for p in whole_numbers_as_doubles(list(overrides.values()))})
     params = node.declare_parameters('', [(s.name, values[s.name], descriptor(s)) for s in SPECS])
     return {p.name: (list(p.value) if s.name == 'vessel_dirs' else p.value) for s, p in zip(SPECS, params)}
+
+
+DOUBLES = frozenset(name for name, value in defaults().items() if isinstance(value, float))
+
+
+def whole_numbers_as_doubles(parameters: list[Parameter]) -> list[Parameter]:
+    """``parameters`` with a whole number given for a double parameter turned into that double.
+
+    ``update_rate: 10`` in a params file, or ``ros2 param set /rollyaw_node update_rate 10``, is rcl's INTEGER;
+    rclpy alone refuses it ("Wrong parameter type") and at start-up the node would not start. The replay takes
+    the same file's 10 as 10.0; so does the node (at start-up in :func:`declare`, at run time as its
+    pre-set-parameters callback).
+
+    Parameters
+    ----------
+    parameters : list of rclpy.parameter.Parameter
+        The parameters to set.
+
+    Returns
+    -------
+    list of rclpy.parameter.Parameter
+        The same, those converted.
+    """
+    return [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+            if p.name in DOUBLES and p.type_ == Parameter.Type.INTEGER else p for p in parameters]
+
+
+def add_callbacks(node: Node, validate: Callable[[list[Parameter]], Any],
+                  apply: Callable[[list[Parameter]], None]) -> None:
+    """The node's parameter callbacks: whole numbers as doubles, then ``validate`` and, once set, ``apply``.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        The node.
+    validate : callable
+        Its on-set callback (a SetParametersResult).
+    apply : callable
+        Its post-set callback.
+    """
+    node.add_pre_set_parameters_callback(whole_numbers_as_doubles)
+    node.add_on_set_parameters_callback(validate)
+    node.add_post_set_parameters_callback(apply)
