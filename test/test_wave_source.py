@@ -173,3 +173,19 @@ def test_demo_chain_two_installed_processes(colcon_install, ros_context):
         probe.destroy()
     assert [p.returncode for p in procs] == [0, 0], outs
     assert 'resonance ERROR' in outs[0] or 'resonance WARN' in outs[0], outs[0]
+
+
+def test_a_whole_number_for_a_double_parameter_is_that_number(ros_context):
+    # As rollyaw_node: `-p frequency:=1` is rcl's INTEGER, which rclpy alone refuses for a double.
+    from rclpy.parameter import Parameter
+
+    from rollyaw_ros.ros.wave_source import WaveSource
+    node = WaveSource(context=ros_context, parameter_overrides=[Parameter('mode', value='fixed'),
+                                                                 Parameter('frequency', value=1)])
+    try:
+        p = node.get_parameter('frequency')
+        assert p.type_ == Parameter.Type.DOUBLE and p.value == 1.0
+        assert node.set_parameters([Parameter('amplitude', value=2)])[0].successful
+        assert node.get_parameter('amplitude').value == 2.0
+    finally:
+        node.destroy_node()

@@ -57,11 +57,7 @@ def declare(node: Node) -> dict[str, Any]:
         {parameter name: its value after overrides} (``vessel_dirs`` as a list), in the parameters' units.
     """
     values = defaults()
-    # rclpy keeps the overrides from --params-file and -p in this attribute (Jazzy; no public accessor): a whole
-    # number given for a double parameter becomes that double before the declaration checks its type.
-    overrides = getattr(node, '_parameter_overrides', None)
-    if isinstance(overrides, dict):
-        overrides.update({p.name: p for p in whole_numbers_as_doubles(list(overrides.values()))})
+    overrides_as_doubles(node, DOUBLES)
     params = node.declare_parameters('', [(s.name, values[s.name], descriptor(s)) for s in SPECS])
     return {p.name: (list(p.value) if s.name == 'vessel_dirs' else p.value) for s, p in zip(SPECS, params)}
 
@@ -69,18 +65,20 @@ def declare(node: Node) -> dict[str, Any]:
 DOUBLES = frozenset(name for name, value in defaults().items() if isinstance(value, float))
 
 
-def whole_numbers_as_doubles(parameters: list[Parameter]) -> list[Parameter]:
-    """``parameters`` with a whole number given for a double parameter turned into that double.
+def whole_numbers_as_doubles(parameters: list[Parameter], doubles: frozenset[str] = DOUBLES) -> list[Parameter]:
+    """``parameters`` with a whole number given for a double parameter (a name in ``doubles``) as that double.
 
     ``update_rate: 10`` in a params file, or ``ros2 param set /rollyaw_node update_rate 10``, is rcl's INTEGER;
     rclpy alone refuses it ("Wrong parameter type") and at start-up the node would not start. The replay takes
-    the same file's 10 as 10.0; so does the node (at start-up in :func:`declare`, at run time as its
-    pre-set-parameters callback).
+    the same file's 10 as 10.0; so do the nodes (at start-up, :func:`overrides_as_doubles`; at run time, this
+    as their pre-set-parameters callback).
 
     Parameters
     ----------
     parameters : list of rclpy.parameter.Parameter
         The parameters to set.
+    doubles : frozenset of str
+        The names of the double parameters (default: rollyaw_node's).
 
     Returns
     -------
@@ -88,7 +86,25 @@ def whole_numbers_as_doubles(parameters: list[Parameter]) -> list[Parameter]:
         The same, those converted.
     """
     return [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
-            if p.name in DOUBLES and p.type_ == Parameter.Type.INTEGER else p for p in parameters]
+            if p.name in doubles and p.type_ == Parameter.Type.INTEGER else p for p in parameters]
+
+
+def overrides_as_doubles(node: Node, doubles: frozenset[str]) -> None:
+    """The start-up overrides of ``node`` (``--params-file``, ``-p``) through :func:`whole_numbers_as_doubles`.
+
+    Call before declaring the parameters. rclpy keeps those overrides in ``Node._parameter_overrides`` (Jazzy; no
+    public accessor): nothing is converted without it.
+
+    Parameters
+    ----------
+    node : rclpy.node.Node
+        The node, its parameters not yet declared.
+    doubles : frozenset of str
+        The names of its double parameters.
+    """
+    overrides = getattr(node, '_parameter_overrides', None)
+    if isinstance(overrides, dict):
+        overrides.update({p.name: p for p in whole_numbers_as_doubles(list(overrides.values()), doubles)})
 
 
 def add_callbacks(node: Node, validate: Callable[[list[Parameter]], Any],

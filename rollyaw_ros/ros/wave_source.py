@@ -22,6 +22,7 @@ indefinite at 0.7 rad/s).
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import sys
@@ -51,6 +52,7 @@ from ..core.seastate import SpectralSea
 from ..core.statistics import response_statistics
 from ..core.vessel import VesselError
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
+from .parameter_descriptors import overrides_as_doubles, whole_numbers_as_doubles
 
 NODE_NAME = 'wave_source'
 
@@ -131,6 +133,8 @@ class WaveSource(Node):
     def __init__(self, node_name: str = NODE_NAME, **kwargs: Any) -> None:
         super().__init__(node_name, **kwargs)
         self._p = {}
+        doubles = frozenset(name for name, spec in PARAMETERS.items() if isinstance(spec[0], float))
+        overrides_as_doubles(self, doubles)          # `omega_start: 1` is 1.0, as rollyaw_node takes it
         for name, (default, text, extra, runtime) in PARAMETERS.items():
             desc = ParameterDescriptor(description=text, read_only=not runtime, **extra)
             self._p[name] = self.declare_parameter(name, default, desc).value
@@ -161,6 +165,7 @@ class WaveSource(Node):
             self.create_timer(1.0 / self._p['imu_rate'], self._on_imu)
         if self._p['log_period'] > 0:
             self.create_timer(self._p['log_period'], self._on_log)
+        self.add_pre_set_parameters_callback(functools.partial(whole_numbers_as_doubles, doubles=doubles))
         self.add_on_set_parameters_callback(self._validate)
         self.add_post_set_parameters_callback(self._apply)
         self.get_logger().info(f'{self._vessel.name}: {self._describe()}, simulated imu '
