@@ -101,7 +101,7 @@ def test_valid_changes_take_effect_without_restart(rig, vessel, tmp_path):
     ({'update_rate': 1000.0}, 'out of range'),
     ({'resonance_band': float('nan')}, 'out of range'),
     ({'forecast_step': 0.01}, 'more than 600 rows'),
-    ({'update_rate': '30'}, 'Wrong parameter type'),     # a string for a double (a whole number is taken)
+    ({'update_rate': 'thirty'}, 'Wrong parameter type'),  # a string for a double (one rcl reads as a number is taken)
 ])
 def test_invalid_changes_are_refused_with_a_reason(rig, change, words):
     rig.sea(0.40, 0.5)
@@ -243,10 +243,11 @@ def test_whole_number_parameters_are_integers(rig):
     assert not _set(rig, components=6.0)[0].successful              # a double for an integer: refused by rclpy
 
 
-def test_a_whole_number_for_a_double_parameter_is_that_number(tmp_path):
+def test_a_number_for_a_double_parameter_is_that_number(tmp_path):
     """``update_rate: 10`` in a params file is rcl's INTEGER: rclpy alone refused it and the node did not start
     ("Trying to set parameter 'update_rate' to '10' of type 'INTEGER', expecting type 'DOUBLE'"); so did
-    ``ros2 param set ... forecast_horizon 20`` at run time. The replay read the same file's 10 as 10.0.
+    ``ros2 param set ... forecast_horizon 20`` at run time, and ``ros2 param set ... threshold 1e-3`` (a STRING
+    after ros2cli's YAML 1.1). The replay read the same file's 10 as 10.0.
     """
     import rclpy
 
@@ -267,7 +268,12 @@ def test_a_whole_number_for_a_double_parameter_is_that_number(tmp_path):
             assert node.get_parameter('forecast_horizon').value == 20.0
             assert isinstance(node.core.values['forecast_horizon'], float)
             assert not node.set_parameters([Parameter('forecast_horizon', value=2000)])[0].successful  # range
-            assert not node.set_parameters([Parameter('forecast_horizon', value='20')])[0].successful   # a string
+            # ros2 param set reads its value as YAML 1.1: `... threshold 1e-3` arrives as the STRING '1e-3'
+            assert node.set_parameters([Parameter('threshold', value='1e-3')])[0].successful
+            assert node.get_parameter('threshold').value == 0.001 and node.core.values['threshold'] == 0.001
+            for text in ('abc', 'nan', 'true', ''):
+                result = node.set_parameters([Parameter('forecast_horizon', value=text)])[0]
+                assert not result.successful and node.get_parameter('forecast_horizon').value == 20.0, text
         finally:
             node.destroy_node()
     finally:

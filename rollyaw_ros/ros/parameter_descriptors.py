@@ -11,6 +11,7 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.parameter import Parameter
 
 from ..app.parameters import SPECS, defaults
+from ..io.safe_yaml import ros_scalar
 
 if TYPE_CHECKING:
     from rclpy.node import Node
@@ -65,13 +66,16 @@ def declare(node: Node) -> dict[str, Any]:
 DOUBLES = frozenset(name for name, value in defaults().items() if isinstance(value, float))
 
 
-def whole_numbers_as_doubles(parameters: list[Parameter], doubles: frozenset[str] = DOUBLES) -> list[Parameter]:
-    """``parameters`` with a whole number given for a double parameter (a name in ``doubles``) as that double.
+def numbers_as_doubles(parameters: list[Parameter], doubles: frozenset[str] = DOUBLES) -> list[Parameter]:
+    """``parameters`` with a number given for a double parameter (a name in ``doubles``) as that double.
 
-    ``update_rate: 10`` in a params file, or ``ros2 param set /rollyaw_node update_rate 10``, is rcl's INTEGER;
-    rclpy alone refuses it ("Wrong parameter type") and at start-up the node would not start. The replay takes
-    the same file's 10 as 10.0; so do the nodes (at start-up, :func:`overrides_as_doubles`; at run time, this
-    as their pre-set-parameters callback).
+    A whole number (``update_rate: 10`` in a params file, ``ros2 param set /rollyaw_node update_rate 10``) is
+    rcl's INTEGER, and ``ros2 param set ... threshold 1e-3`` or a ``ros2 param load`` of a dumped ``1e-05`` is a
+    STRING (ros2cli reads values as YAML 1.1, where a number without a decimal point is text): rclpy alone
+    refuses both ("Wrong parameter type"), and at start-up the node would not start. A string is taken when rcl
+    itself would read it, unquoted, as a number (:func:`rollyaw_ros.io.safe_yaml.ros_scalar`), as the replay
+    reads the same file; any other string is still refused by its type. Applied at start-up
+    (:func:`overrides_as_doubles`) and at run time (the nodes' pre-set-parameters callback).
 
     Parameters
     ----------
@@ -85,12 +89,21 @@ def whole_numbers_as_doubles(parameters: list[Parameter], doubles: frozenset[str
     list of rclpy.parameter.Parameter
         The same, those converted.
     """
-    return [Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
-            if p.name in doubles and p.type_ == Parameter.Type.INTEGER else p for p in parameters]
+    out = []
+    for p in parameters:
+        value = None
+        if p.name in doubles and p.type_ == Parameter.Type.INTEGER:
+            value = float(p.value)
+        elif p.name in doubles and p.type_ == Parameter.Type.STRING:
+            number = ros_scalar(p.value.strip())
+            if isinstance(number, (int, float)) and not isinstance(number, bool):
+                value = float(number)
+        out.append(Parameter(p.name, Parameter.Type.DOUBLE, value) if value is not None else p)
+    return out
 
 
 def overrides_as_doubles(node: Node, doubles: frozenset[str]) -> None:
-    """The start-up overrides of ``node`` (``--params-file``, ``-p``) through :func:`whole_numbers_as_doubles`.
+    """The start-up overrides of ``node`` (``--params-file``, ``-p``) through :func:`numbers_as_doubles`.
 
     Call before declaring the parameters. rclpy keeps those overrides in ``Node._parameter_overrides`` (Jazzy; no
     public accessor): nothing is converted without it.
@@ -104,12 +117,12 @@ def overrides_as_doubles(node: Node, doubles: frozenset[str]) -> None:
     """
     overrides = getattr(node, '_parameter_overrides', None)
     if isinstance(overrides, dict):
-        overrides.update({p.name: p for p in whole_numbers_as_doubles(list(overrides.values()), doubles)})
+        overrides.update({p.name: p for p in numbers_as_doubles(list(overrides.values()), doubles)})
 
 
 def add_callbacks(node: Node, validate: Callable[[list[Parameter]], Any],
                   apply: Callable[[list[Parameter]], None]) -> None:
-    """The node's parameter callbacks: whole numbers as doubles, then ``validate`` and, once set, ``apply``.
+    """The node's parameter callbacks: numbers as doubles, then ``validate`` and, once set, ``apply``.
 
     Parameters
     ----------
@@ -120,6 +133,6 @@ def add_callbacks(node: Node, validate: Callable[[list[Parameter]], Any],
     apply : callable
         Its post-set callback.
     """
-    node.add_pre_set_parameters_callback(whole_numbers_as_doubles)
+    node.add_pre_set_parameters_callback(numbers_as_doubles)
     node.add_on_set_parameters_callback(validate)
     node.add_post_set_parameters_callback(apply)

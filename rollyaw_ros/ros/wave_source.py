@@ -52,7 +52,7 @@ from ..core.seastate import SpectralSea
 from ..core.statistics import response_statistics
 from ..core.vessel import VesselError
 from ..io.vessel_file import NODE_VESSEL_FILE, load_vessel, resolve_vessel_path
-from .parameter_descriptors import overrides_as_doubles, whole_numbers_as_doubles
+from .parameter_descriptors import numbers_as_doubles, overrides_as_doubles
 
 NODE_NAME = 'wave_source'
 
@@ -165,7 +165,7 @@ class WaveSource(Node):
             self.create_timer(1.0 / self._p['imu_rate'], self._on_imu)
         if self._p['log_period'] > 0:
             self.create_timer(self._p['log_period'], self._on_log)
-        self.add_pre_set_parameters_callback(functools.partial(whole_numbers_as_doubles, doubles=doubles))
+        self.add_pre_set_parameters_callback(functools.partial(numbers_as_doubles, doubles=doubles))
         self.add_on_set_parameters_callback(self._validate)
         self.add_post_set_parameters_callback(self._apply)
         self.get_logger().info(f'{self._vessel.name}: {self._describe()}, simulated imu '
