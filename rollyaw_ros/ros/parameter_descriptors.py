@@ -71,7 +71,7 @@ def numbers_as_doubles(parameters: list[Parameter], doubles: frozenset[str] = DO
 
     A whole number (``update_rate: 10`` in a params file, ``ros2 param set /rollyaw_node update_rate 10``) is
     rcl's INTEGER, and ``ros2 param set ... threshold 1e-3`` or a ``ros2 param load`` of a dumped ``1e-05`` is a
-    STRING (ros2cli reads values as YAML 1.1, where a number without a decimal point is text): rclpy alone
+    STRING (ros2cli reads values as YAML 1.1, where an exponent without a decimal point is text): rclpy alone
     refuses both ("Wrong parameter type"), and at start-up the node would not start. A string is taken when rcl
     itself would read it, unquoted, as a number (:func:`rollyaw_ros.io.safe_yaml.ros_scalar`), as the replay
     reads the same file; any other string is still refused by its type. Applied at start-up
