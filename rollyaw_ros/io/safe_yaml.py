@@ -288,7 +288,7 @@ class _RosConstructor(_Constructor):
 _RosConstructor.add_constructor(_ROS_SCALAR, _RosConstructor.construct_ros_scalar)
 
 
-class RosPyLoader(_CountingComposer, Reader, Scanner, Parser, _RosConstructor, _RosResolver):
+class RosPyLoader(_RosConstructor, _RosResolver, PyLoader):
     """:class:`PyLoader` typing plain scalars as rcl does (a ROS 2 parameters file).
 
     Parameters
@@ -297,17 +297,9 @@ class RosPyLoader(_CountingComposer, Reader, Scanner, Parser, _RosConstructor, _
         The document.
     """
 
-    def __init__(self, text: str) -> None:
-        Reader.__init__(self, text)
-        Scanner.__init__(self)
-        Parser.__init__(self)
-        _CountingComposer.__init__(self)
-        _RosConstructor.__init__(self)
-        _RosResolver.__init__(self)
 
-
-if CParser is not None:
-    class RosCLoader(_CountingComposer, CParser, _RosConstructor, _RosResolver):
+if CLoader is not None:
+    class RosCLoader(_RosConstructor, _RosResolver, CLoader):
         """:class:`CLoader` typing plain scalars as rcl does (a ROS 2 parameters file).
 
         Parameters
@@ -315,15 +307,8 @@ if CParser is not None:
         text : str
             The document.
         """
-
-        def __init__(self, text: str) -> None:
-            CParser.__init__(self, text)
-            _CountingComposer.__init__(self)
-            _RosConstructor.__init__(self)
-            _RosResolver.__init__(self)
 else:
     RosCLoader = None
-
 ROS_LOADERS = tuple(c for c in (RosCLoader, RosPyLoader) if c is not None)
 
 
