@@ -477,3 +477,22 @@ def test_a_replay_without_rows_says_why(tmp_path):
             'IMU samples taken, of the motion_min_window 50 s it needs') in err
     status, _, err = run_cli('replay', empty, '--out', tmp_path / 'o2.csv')
     assert status == 0 and 'not identified: too short: 0 roll samples' in err
+
+
+def test_a_record_in_degrees_under_rad_columns_gets_a_hint(tmp_path):
+    # Found by replaying a record whose angles were degrees in roll_rad / yaw_rad: 524 of 600 samples refused as
+    # beyond their bounds, no row, and the only reason given was the survivors' "the IMU reports every 5 s".
+    path = tmp_path / 'degrees.csv'
+    path.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},{8 * math.sin(0.6 * k)},{120 + 2 * math.sin(0.6 * k)}\n'
+                                                       for k in range(600)))
+    status, _, err = run_cli('replay', path, '--out', tmp_path / 'o.csv')
+    assert status == 0 and 'roll_rad has an RMS of 5.65 rad (324 deg), more than any ship rolls' in err
+    assert 'name its columns roll_deg, yaw_deg' in err and 'IMU samples refused' in err
+    small = tmp_path / 'small.csv'                       # 1.2 "rad" = 69 deg amplitude: accepted, but said
+    small.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},{1.2 * math.sin(0.6 * k)},0.5\n' for k in range(200)))
+    assert any('more than any ship rolls' in n for n in read_csv(small).notes)
+    fine = tmp_path / 'fine.csv'                         # a heavy but real roll (20 deg amplitude): no note
+    fine.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},{0.35 * math.sin(0.6 * k)},0.5\n' for k in range(200)))
+    deg = tmp_path / 'deg.csv'                           # the same in roll_deg: read as degrees, no note
+    deg.write_text('t_s,roll_deg,yaw_deg\n' + ''.join(f'{k},{8 * math.sin(0.6 * k)},120\n' for k in range(200)))
+    assert read_csv(fine).notes == [] and read_csv(deg).notes == []

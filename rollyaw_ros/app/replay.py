@@ -175,7 +175,9 @@ class Replay:
             span = kept[-1][0] - kept[0][0]
             if span < tracker.min_window_s:
                 note = f'{span:g} s of IMU samples taken, of the motion_min_window {tracker.min_window_s:g} s it needs'
-        return f'{sea}; the data-driven model: {note}'
+        refused = self.rejected['imu_invalid']
+        return f'{sea}; the data-driven model: {note}' + (f' ({refused} IMU samples refused: not finite or beyond '
+                                                         'their bounds)' if refused else '')
 
     def summary(self) -> dict[str, int]:
         """Counts of the run: IMU updates accepted and gated, inflations, resets, recoveries, rejections."""

@@ -32,6 +32,7 @@ SEA_COLUMNS = {'omega_rad_per_s': 'frequency', 'amplitude_m': 'amplitude', 'hs_m
 OLD_COLUMNS = {'omega_rad_s': 'omega_rad_per_s'}       # read with a note (units rule: `_per_` divides)
 ANGLES = ('roll', 'yaw', 'pitch')        # read from <name>_rad, or <name>_deg in degrees
 READ_COLUMNS = {'t_s', 'roll_true_rad', 'yaw_true_rad', *(f'{a}_{u}' for a in ANGLES for u in ('rad', 'deg'))}
+ROLL_RMS_IMPLAUSIBLE_RAD = 0.5             # rad (29 deg RMS): no ship rolls so; a _rad column in degrees does
 BAG_TOPICS = {'wave/frequency': 'frequency', 'wave/amplitude': 'amplitude', 'wave/significant_height':
               'significant_height', 'wave/peak_period': 'peak_period', 'wave/hs': 'significant_height',
               'wave/tp': 'peak_period', 'wave/spectrum': 'spectrum', 'wave/direction': 'wave_direction', 'imu': 'imu',
@@ -165,7 +166,24 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
                 events.append(Event(t, 'imu', tuple(math.nan if v is None else v for v in (roll, yaw, pitch)), tr))
     except csv.Error:
         raise InputError(f'{shown}: not a valid CSV file (at line {reader.line_num})') from None
+    if angle['roll'][1] == 1.0:
+        notes += _degrees_hint(shown, angle['roll'][0], [e.value[0] for e in events if e.kind == 'imu'])
     return Recording(events, notes)
+
+
+def _degrees_hint(shown, column, roll):
+    """A note when a roll column in rad holds what looks like degrees: an RMS (about zero) above
+    :data:`ROLL_RMS_IMPLAUSIBLE_RAD`, which no ship rolls (the node refuses |roll| above 90 deg outright).
+    """
+    roll = np.asarray(roll, dtype=float)
+    roll = roll[np.isfinite(roll)]
+    if not roll.size:
+        return []
+    rms = float(np.sqrt(np.mean(roll * roll)))
+    if rms <= ROLL_RMS_IMPLAUSIBLE_RAD:
+        return []
+    return [f'{shown}: {column} has an RMS of {rms:.3g} rad ({math.degrees(rms):.0f} deg), more than any ship '
+            'rolls: if the record is in degrees, name its columns roll_deg, yaw_deg (and pitch_deg)']
 
 
 def read_bag(path: str | os.PathLike, max_events: int | None = None,
