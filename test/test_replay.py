@@ -496,3 +496,6 @@ def test_a_record_in_degrees_under_rad_columns_gets_a_hint(tmp_path):
     deg = tmp_path / 'deg.csv'                           # the same in roll_deg: read as degrees, no note
     deg.write_text('t_s,roll_deg,yaw_deg\n' + ''.join(f'{k},{8 * math.sin(0.6 * k)},120\n' for k in range(200)))
     assert read_csv(fine).notes == [] and read_csv(deg).notes == []
+    heading = tmp_path / 'heading.csv'                   # a heading of 120 deg in yaw_rad
+    heading.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},0.01,120\n' for k in range(20)))
+    assert [n for n in read_csv(heading).notes if 'yaw_rad reaches 120 rad, more than a turn' in n]

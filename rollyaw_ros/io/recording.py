@@ -33,6 +33,7 @@ OLD_COLUMNS = {'omega_rad_s': 'omega_rad_per_s'}       # read with a note (units
 ANGLES = ('roll', 'yaw', 'pitch')        # read from <name>_rad, or <name>_deg in degrees
 READ_COLUMNS = {'t_s', 'roll_true_rad', 'yaw_true_rad', *(f'{a}_{u}' for a in ANGLES for u in ('rad', 'deg'))}
 ROLL_RMS_IMPLAUSIBLE_RAD = 0.5             # rad (29 deg RMS): no ship rolls so; a _rad column in degrees does
+HEADING_IMPLAUSIBLE_RAD = 7.0              # rad: beyond [-pi, 2 pi) with a margin; a heading in degrees is there
 BAG_TOPICS = {'wave/frequency': 'frequency', 'wave/amplitude': 'amplitude', 'wave/significant_height':
               'significant_height', 'wave/peak_period': 'peak_period', 'wave/hs': 'significant_height',
               'wave/tp': 'peak_period', 'wave/spectrum': 'spectrum', 'wave/direction': 'wave_direction', 'imu': 'imu',
@@ -168,6 +169,12 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
         raise InputError(f'{shown}: not a valid CSV file (at line {reader.line_num})') from None
     if angle['roll'][1] == 1.0:
         notes += _degrees_hint(shown, angle['roll'][0], [e.value[0] for e in events if e.kind == 'imu'])
+    if has_yaw and angle['yaw'][1] == 1.0:
+        yaw = np.asarray([e.value[1] for e in events if e.kind == 'imu'], dtype=float)
+        top = float(np.nanmax(np.abs(yaw))) if np.isfinite(yaw).any() else 0.0
+        if top > HEADING_IMPLAUSIBLE_RAD:
+            notes.append(f'{shown}: {angle["yaw"][0]} reaches {top:.4g} rad, more than a turn: if the heading is in '
+                         'degrees, name the column yaw_deg (a heading unwrapped over several turns is read as it is)')
     return Recording(events, notes)
 
 
