@@ -471,7 +471,7 @@ def test_a_replay_without_rows_says_why(tmp_path):
     short, empty = tmp_path / 'short.csv', tmp_path / 'empty.csv'
     short.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},0.01,0.2\n' for k in range(20)))
     empty.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},nan,0.2\n' for k in range(200)))
-    status, _, err = run_cli('replay', short, '--out', tmp_path / 'o1.csv')
+    status, _, err = run_cli('replay', short, '--out', tmp_path / 'o1.csv', '--no-progress')
     assert status == 0 and 'rows 0' in err
     assert ('no row written (20 IMU samples over 19 s): no sea state in the input; the data-driven model: 19 s of '
             'IMU samples taken, of the motion_min_window 50 s it needs') in err
@@ -499,3 +499,16 @@ def test_a_record_in_degrees_under_rad_columns_gets_a_hint(tmp_path):
     heading = tmp_path / 'heading.csv'                   # a heading of 120 deg in yaw_rad
     heading.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{k},0.01,120\n' for k in range(20)))
     assert [n for n in read_csv(heading).notes if 'yaw_rad reaches 120 rad, more than a turn' in n]
+    ms = tmp_path / 'ms.csv'                             # times in milliseconds under t_s
+    ms.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{1000 * k},0.01,0.5\n' for k in range(20)))
+    assert [n for n in read_csv(ms).notes if 'the IMU rows are 1000 s apart (median)' in n]
+
+
+def test_replay_reports_its_progress_in_record_time():
+    # A record stamped in milliseconds under t_s replayed for minutes without a sign of life (899,000 s of
+    # record at 20 Hz ticks); the CLI now draws a bar from these calls (--no-progress: none).
+    values, vessel = load_params(None)
+    seen = []
+    events = [Event(10.0 * k, 'imu', (0.01, 0.2, math.nan)) for k in range(30)]
+    Replay(values, vessel).run(events, HORIZONS, progress=seen.append)
+    assert seen == [0.0, 100.0, 200.0]          # the first event, then every 2000 ticks (100 s at 20 Hz)

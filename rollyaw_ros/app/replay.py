@@ -29,6 +29,8 @@ if TYPE_CHECKING:
 # at 1) and the alarm, P(|roll| < quiescence_roll_limit for quiescence_window s from now), the expected wait.
 WATCH_COLUMNS = ('parametric_roll_indicator', 'parametric_roll', 'quiescent_probability', 'quiescent_wait_s')
 REJECTED = ('frequency', 'amplitude', 'significant_height', 'peak_period', 'spectrum', 'imu_invalid')
+PROGRESS_TICKS = 2000      # a progress call every this many ticks (100 s of record at 20 Hz) ...
+PROGRESS_EVENTS = 1000     # ... and every this many events
 
 
 class Replay:
@@ -61,6 +63,7 @@ class Replay:
         self.estimates = []
         self.log = log                 # callable(level, text) for the core's log lines, or None
         self.on_tick = on_tick         # callable(t, core) after each tick (an evaluation's probe), or None
+        self._progress = None          # callable(t) of the run in progress, or None
 
     def _tick(self, t):
         self.core.tick(t, outputs=False)
@@ -83,9 +86,11 @@ class Replay:
             self._tick(self.next_tick)
             self._ticks += 1
             self.next_tick = self._first_tick + self._ticks * self.period
+            if self._progress is not None and not self._ticks % PROGRESS_TICKS:
+                self._progress(self.next_tick)
 
     def run(self, events: Iterable[Event], horizons: Sequence[float], every: float = 0.0,
-            after: float = -math.inf) -> list[list[float]]:
+            after: float = -math.inf, progress: Callable[[float], None] | None = None) -> list[list[float]]:
         """The rows of the run: the state, the forecasts and the decision support at each usable IMU event.
 
         Rows (t, roll, roll_std, yaw, yaw_std, then per horizon roll_fc, roll_fc_std, yaw_fc, yaw_fc_std,
@@ -105,6 +110,9 @@ class Replay:
             Row spacing, s (0: a row at every usable IMU event).
         after : float
             The first row's earliest time, s.
+        progress : callable, optional
+            Called with the record time reached (s) every :data:`PROGRESS_TICKS` ticks and
+            :data:`PROGRESS_EVENTS` events.
 
         Returns
         -------
@@ -116,7 +124,10 @@ class Replay:
         out = []
         next_row = after
         heading = False                  # a heading measured yet (a record of the roll alone has none)
-        for ev in sorted(events, key=lambda e: e.t):     # stable: a row's sea inputs stay before its IMU
+        self._progress = progress
+        for k, ev in enumerate(sorted(events, key=lambda e: e.t)):   # stable: a row's sea inputs before its IMU
+            if progress is not None and not k % PROGRESS_EVENTS:
+                progress(ev.t)
             self._ticks_until(ev.t)
             if ev.kind != 'imu':
                 if ev.kind in ('velocity', 'odom'):

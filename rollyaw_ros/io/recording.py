@@ -34,6 +34,7 @@ ANGLES = ('roll', 'yaw', 'pitch')        # read from <name>_rad, or <name>_deg i
 READ_COLUMNS = {'t_s', 'roll_true_rad', 'yaw_true_rad', *(f'{a}_{u}' for a in ANGLES for u in ('rad', 'deg'))}
 ROLL_RMS_IMPLAUSIBLE_RAD = 0.5             # rad (29 deg RMS): no ship rolls so; a _rad column in degrees does
 HEADING_IMPLAUSIBLE_RAD = 7.0              # rad: beyond [-pi, 2 pi) with a margin; a heading in degrees is there
+SPARSE_IMU_S = 10.0                        # s: IMU rows this far apart (median) are most likely stamped in ms
 BAG_TOPICS = {'wave/frequency': 'frequency', 'wave/amplitude': 'amplitude', 'wave/significant_height':
               'significant_height', 'wave/peak_period': 'peak_period', 'wave/hs': 'significant_height',
               'wave/tp': 'peak_period', 'wave/spectrum': 'spectrum', 'wave/direction': 'wave_direction', 'imu': 'imu',
@@ -169,6 +170,10 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
         raise InputError(f'{shown}: not a valid CSV file (at line {reader.line_num})') from None
     if angle['roll'][1] == 1.0:
         notes += _degrees_hint(shown, angle['roll'][0], [e.value[0] for e in events if e.kind == 'imu'])
+    stamps = np.unique([e.t for e in events if e.kind == 'imu'])
+    if stamps.size > 2 and (step := float(np.median(np.diff(stamps)))) >= SPARSE_IMU_S:
+        notes.append(f'{shown}: the IMU rows are {step:.4g} s apart (median) and t_s is in seconds: if the times '
+                     'are milliseconds, divide them by 1000 (the data-driven model needs 1 Hz or faster)')
     if has_yaw and angle['yaw'][1] == 1.0:
         yaw = np.asarray([e.value[1] for e in events if e.kind == 'imu'], dtype=float)
         top = float(np.nanmax(np.abs(yaw))) if np.isfinite(yaw).any() else 0.0
