@@ -512,3 +512,12 @@ def test_replay_reports_its_progress_in_record_time():
     events = [Event(10.0 * k, 'imu', (0.01, 0.2, math.nan)) for k in range(30)]
     Replay(values, vessel).run(events, HORIZONS, progress=seen.append)
     assert seen == [0.0, 100.0, 200.0]          # the first event, then every 2000 ticks (100 s at 20 Hz)
+
+
+def test_the_replay_command_draws_its_bar_when_asked(tmp_path):
+    path = tmp_path / 'r.csv'
+    path.write_text('t_s,roll_rad,yaw_rad\n' + ''.join(f'{10 * k},0.01,0.2\n' for k in range(30)))
+    status, _, err = run_cli('replay', path, '--out', tmp_path / 'o.csv', '--progress')
+    assert status == 0 and 'rollyaw replay: record time' in err and '290/290' in err
+    status, _, err = run_cli('replay', path, '--out', tmp_path / 'o.csv', '--no-progress')
+    assert status == 0 and 'record time' not in err

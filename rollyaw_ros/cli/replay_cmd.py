@@ -4,9 +4,11 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import sys
 
 from ..core.errors import excerpt
+from ..io.progress import add_progress_options, progress_bar, progress_choice
 from . import budget
 from .common import CliError, add_remap_option, read_recording_args
 
@@ -44,7 +46,7 @@ def register(commands: argparse._SubParsersAction, plots: argparse._SubParsersAc
     p.add_argument('--out', metavar='FILE.csv', help='output CSV (default: standard output)')
     p.add_argument('--score', action='store_true', help='add RMS errors against roll_true_rad, yaw_true_rad '
                    '(stderr, JSON) when the input has them')
-    p.add_argument('--no-progress', action='store_true', help='no progress bar on stderr')
+    add_progress_options(p)
     p.set_defaults(func=cmd_replay)
 
 
@@ -70,13 +72,19 @@ def cmd_replay(args: argparse.Namespace) -> None:
     budget.check('replay', budget.replay(len(events), sum(e.kind == 'imu' for e in events), span,
                                          values['update_rate'], len(horizons)))
     rep = Replay(values, vessel)
-    bar = _progress_bar(not args.no_progress, min(times) if times else 0.0, span)
+    t0, done = (min(times) if times else 0.0), [0]
     try:
-        rows = rep.run(events, horizons, progress=bar.update if bar is not None else None)
+        with progress_bar('rollyaw replay: record time', max(1, math.ceil(span)), progress_choice(args),
+                          unit='s') as bar:
+            def seen(t):                     # the bar counts whole seconds of the record
+                step = int(t - t0) - done[0]
+                if step > 0:
+                    bar.advance(step)
+                    done[0] += step
+            rows = rep.run(events, horizons, progress=seen)
+            seen(t0 + span)                  # the last event's ticks are done
     finally:
         rep.close()
-        if bar is not None:
-            bar.stop()
     out = open(args.out, 'w', newline='') if args.out else sys.stdout
     try:
         writer = csv.writer(out, lineterminator='\n')
@@ -99,27 +107,3 @@ def cmd_replay(args: argparse.Namespace) -> None:
         else:
             print('rollyaw replay: score ' + json.dumps(sc), file=sys.stderr)
 
-
-class _Bar:
-    """A rich progress bar over the record's time span on stderr."""
-
-    def __init__(self, t0, span):
-        from rich.console import Console
-        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
-        self.t0 = t0
-        self.bar = Progress(TextColumn('rollyaw replay: record time'), BarColumn(),
-                            TextColumn('{task.completed:.0f} / {task.total:.0f} s'), TimeElapsedColumn(),
-                            TimeRemainingColumn(), console=Console(file=sys.stderr), transient=True)
-        self.task = self.bar.add_task('replay', total=max(span, 1e-9))
-        self.bar.start()
-
-    def update(self, t):
-        self.bar.update(self.task, completed=t - self.t0)
-
-    def stop(self):
-        self.bar.stop()
-
-
-def _progress_bar(enabled, t0, span):
-    """The progress bar of a replay (None with --no-progress or a record shorter than 10 minutes)."""
-    return _Bar(t0, span) if enabled and span > 600.0 else None
