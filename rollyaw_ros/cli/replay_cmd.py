@@ -72,17 +72,16 @@ def cmd_replay(args: argparse.Namespace) -> None:
     budget.check('replay', budget.replay(len(events), sum(e.kind == 'imu' for e in events), span,
                                          values['update_rate'], len(horizons)))
     rep = Replay(values, vessel)
-    t0, done = (min(times) if times else 0.0), [0]
+    t0, done, total = (min(times) if times else 0.0), [0], max(1, math.ceil(span))
     try:
-        with progress_bar('rollyaw replay: record time', max(1, math.ceil(span)), progress_choice(args),
-                          unit='s') as bar:
+        with progress_bar('rollyaw replay: record time', total, progress_choice(args), unit='s') as bar:
             def seen(t):                     # the bar counts whole seconds of the record
                 step = int(t - t0) - done[0]
                 if step > 0:
                     bar.advance(step)
                     done[0] += step
             rows = rep.run(events, horizons, progress=seen)
-            seen(t0 + span)                  # the last event's ticks are done
+            bar.advance(total - done[0])     # the last event's ticks are done
     finally:
         rep.close()
     out = open(args.out, 'w', newline='') if args.out else sys.stdout
