@@ -272,7 +272,7 @@ def test_a_number_for_a_double_parameter_is_that_number(tmp_path):
             assert node.set_parameters([Parameter('threshold', value='1e-3')])[0].successful
             assert node.get_parameter('threshold').value == 0.001 and node.core.values['threshold'] == 0.001
             result = node.set_parameters_atomically([Parameter('forecast_step', value=2),
-                                                     Parameter('threshold', value='2e-2')])    # ros2 param load
+                                                     Parameter('threshold', value='2e-2')])    # SetParametersAtomically
             assert result.successful and node.core.values['forecast_step'] == 2.0
             assert node.core.values['threshold'] == 0.02
             for text in ('abc', 'nan', 'true', ''):
