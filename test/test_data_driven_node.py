@@ -339,3 +339,24 @@ def test_a_filter_parameter_changed_at_runtime_reaches_the_arbiters_shadow(vesse
     rep.close()
     shadow, sigma = seen['after']
     assert shadow is seen['before'] and sigma == 0.02
+
+
+def test_the_model_status_says_what_the_start_up_waits_for(vessel):
+    # Before: 'no IMU data yet' for the first motion_min_window seconds while IMU samples came.
+    from rollyaw_ros.app.rollyaw_core import RollYawCore
+    values = defaults()
+    core = RollYawCore(values, vessel, worker='inline')
+    for k in range(21):
+        core.on_imu_angles(float(k), 0.02 * math.sin(0.6 * k), 0.1)
+        core.tick(float(k), outputs=False)
+    model = dict(core.statuses(20.0))['model']
+    note = dict(model.values)['motion_model']
+    assert note == f'collecting the IMU window: 20 s of the motion_min_window {values["motion_min_window"]:g} s'
+    # With a sea state in use the data-driven model is not what waits: the note is left as it was.
+    told = RollYawCore(values, vessel, worker='inline')
+    told.on_wave('frequency', 0.0, 0.5)
+    told.on_wave('amplitude', 0.0, 0.5)
+    for k in range(21):
+        told.on_imu_angles(float(k), 0.02 * math.sin(0.6 * k), 0.1)
+        told.tick(float(k), outputs=False)
+    assert told.result is not None and told.choice.note == 'no IMU data yet'

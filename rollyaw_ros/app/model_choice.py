@@ -173,7 +173,8 @@ class ModelChoice:
         if tracker is None or t < self._retry:
             return
         if not tracker.due(t):
-            if tracker.identifications == 0 and math.isfinite(first := tracker.first_time()):
+            if (core.result is None and tracker.identifications == 0
+                    and math.isfinite(first := tracker.first_time())):        # what the start-up waits for
                 self.note = (f'collecting the IMU window: {max(t - first, 0.0):.0f} s of the motion_min_window '
                              f'{tracker.min_window_s:g} s')
             return
