@@ -168,34 +168,38 @@ def read_csv(path: str | os.PathLike, max_events: int | None = None) -> Recordin
                 events.append(Event(t, 'imu', tuple(math.nan if v is None else v for v in (roll, yaw, pitch)), tr))
     except csv.Error:
         raise InputError(f'{shown}: not a valid CSV file (at line {reader.line_num})') from None
-    if angle['roll'][1] == 1.0:
-        notes += _degrees_hint(shown, angle['roll'][0], [e.value[0] for e in events if e.kind == 'imu'])
-    stamps = np.unique([e.t for e in events if e.kind == 'imu'])
-    if stamps.size > 2 and (step := float(np.median(np.diff(stamps)))) >= SPARSE_IMU_S:
-        notes.append(f'{shown}: the IMU rows are {step:.4g} s apart (median) and t_s is in seconds: if the times '
-                     'are milliseconds, divide them by 1000 (the data-driven model needs 1 Hz or faster)')
-    if has_yaw and angle['yaw'][1] == 1.0:
-        yaw = np.asarray([e.value[1] for e in events if e.kind == 'imu'], dtype=float)
-        top = float(np.nanmax(np.abs(yaw))) if np.isfinite(yaw).any() else 0.0
-        if top > HEADING_IMPLAUSIBLE_RAD:
-            notes.append(f'{shown}: {angle["yaw"][0]} reaches {top:.4g} rad, more than a turn: if the heading is in '
-                         'degrees, name the column yaw_deg (a heading unwrapped over several turns is read as it is)')
+    notes += _unit_notes(shown, angle, [(e.t, *e.value[:2]) for e in events if e.kind == 'imu'])
     return Recording(events, notes)
 
 
-def _degrees_hint(shown, column, roll):
-    """A note when a roll column in rad holds what looks like degrees: an RMS (about zero) above
-    :data:`ROLL_RMS_IMPLAUSIBLE_RAD`, which no ship rolls (the node refuses |roll| above 90 deg outright).
+def _unit_notes(shown, angle, imu):
+    """Notes on a record whose numbers look like other units than its columns say: a roll column in rad with an
+    RMS (about zero) above :data:`ROLL_RMS_IMPLAUSIBLE_RAD`, which no ship rolls (degrees; the node refuses |roll|
+    above 90 deg outright), a heading in rad beyond :data:`HEADING_IMPLAUSIBLE_RAD` (degrees), IMU rows
+    :data:`SPARSE_IMU_S` or more apart (milliseconds under ``t_s``). ``imu``: the (t, roll, yaw) of the IMU rows.
     """
-    roll = np.asarray(roll, dtype=float)
+    if not imu:
+        return []
+    t, roll, yaw = np.asarray(imu, dtype=float).T
+    notes = []
     roll = roll[np.isfinite(roll)]
-    if not roll.size:
-        return []
-    rms = float(np.sqrt(np.mean(roll * roll)))
-    if rms <= ROLL_RMS_IMPLAUSIBLE_RAD:
-        return []
-    return [f'{shown}: {column} has an RMS of {rms:.3g} rad ({math.degrees(rms):.0f} deg), more than any ship '
-            'rolls: if the record is in degrees, name its columns roll_deg, yaw_deg (and pitch_deg)']
+    if angle['roll'][1] == 1.0 and roll.size:
+        rms = float(np.sqrt(np.mean(roll * roll)))
+        if rms > ROLL_RMS_IMPLAUSIBLE_RAD:
+            notes.append(f'{shown}: {angle["roll"][0]} has an RMS of {rms:.3g} rad ({math.degrees(rms):.0f} deg), '
+                         'more than any ship rolls: if the record is in degrees, name its columns roll_deg, yaw_deg '
+                         '(and pitch_deg)')
+    stamps = np.unique(t)
+    if stamps.size > 2 and (step := float(np.median(np.diff(stamps)))) >= SPARSE_IMU_S:
+        notes.append(f'{shown}: the IMU rows are {step:.4g} s apart (median) and t_s is in seconds: if the times '
+                     'are milliseconds, divide them by 1000 (the data-driven model needs 1 Hz or faster)')
+    yaw = yaw[np.isfinite(yaw)]
+    if 'yaw' in angle and angle['yaw'][1] == 1.0 and yaw.size:
+        top = float(np.max(np.abs(yaw)))
+        if top > HEADING_IMPLAUSIBLE_RAD:
+            notes.append(f'{shown}: {angle["yaw"][0]} reaches {top:.4g} rad, more than a turn: if the heading is in '
+                         'degrees, name the column yaw_deg (a heading unwrapped over several turns is read as it is)')
+    return notes
 
 
 def read_bag(path: str | os.PathLike, max_events: int | None = None,
