@@ -142,19 +142,6 @@ class ModelChoice:
         new.contradiction, new.held = self.contradiction, self.held
         return new
 
-    def measure(self, t: float, roll: float, yaw: float) -> None:
-        """An IMU sample (rad) at ``t`` s to the tracker's window.
-
-        Parameters
-        ----------
-        t : float
-            Sample time, s.
-        roll, yaw : float
-            ENU roll and heading, rad.
-        """
-        if self.motion is not None:
-            self.motion.add(t, roll, yaw)
-
     # ------------------------------------------------------------------------------------------ the tick
     def poll_motion(self, core: Core, t: float) -> None:
         """Identify the data-driven model's response when due, and run the filter on it while no sea is in use.

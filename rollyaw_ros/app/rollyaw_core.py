@@ -443,7 +443,9 @@ class RollYawCore:
         if not self.values['use_imu']:
             return None
         self.sea.add_imu(t, roll, yaw)
-        self.choice.measure(t, roll, yaw)
+        motion = self.choice.motion
+        if motion is not None:
+            motion.add(t, roll, yaw)
         run = self.runner
         lockouts, inflations, resets = run.lockouts, run.inflations, run.resets
         accepted = run.measure(t, roll, yaw)
