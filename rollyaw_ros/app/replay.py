@@ -58,7 +58,6 @@ class Replay:
             values = dict(values, guidance_period=0.0)
         self.core = RollYawCore(values, vessel, worker='inline')
         self.period = 1.0 / values['update_rate']
-        self.next_tick = None
         self._first_tick, self._ticks = None, 0     # ticks at first + k period (no drift from adding the period)
         self.estimates = []
         self.log = log                 # callable(level, text) for the core's log lines, or None
@@ -80,14 +79,13 @@ class Replay:
                 self.log(*out.value)
 
     def _ticks_until(self, t):
-        if self.next_tick is None:
-            self.next_tick = self._first_tick = t
-        while self.next_tick <= t:
-            self._tick(self.next_tick)
+        if self._first_tick is None:
+            self._first_tick = t
+        while (tick := self._first_tick + self._ticks * self.period) <= t:
+            self._tick(tick)
             self._ticks += 1
-            self.next_tick = self._first_tick + self._ticks * self.period
             if self._progress is not None and not self._ticks % PROGRESS_TICKS:
-                self._progress(self.next_tick)
+                self._progress(self._first_tick + self._ticks * self.period)
 
     def run(self, events: Iterable[Event], horizons: Sequence[float], every: float = 0.0,
             after: float = -math.inf, progress: Callable[[float], None] | None = None) -> list[list[float]]:
