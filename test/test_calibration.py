@@ -2,6 +2,7 @@
 applying it end to end on an independent truth whose GM is not the vessel file's.
 """
 import math
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -10,9 +11,11 @@ import pytest
 from rollyaw_ros.app.parameters import defaults
 from rollyaw_ros.app.replay import Replay
 from rollyaw_ros.app.self_calibration import Calibration, evidence, replaces
+from rollyaw_ros.app.vessel_flow import VesselFlow, out_of_table
 from rollyaw_ros.core.natfreq import resonance_frequency
 from rollyaw_ros.identification.result import SeaStateEstimate
 from rollyaw_ros.io.recording import Event
+from rollyaw_ros.io.vessel_file import vessel_from_dict, vessel_to_dict, write_vessel
 from rollyaw_ros.truth.rk4_truth import Scenario, simulate
 
 GOOD = SeaStateEstimate(valid=True, time_s=600.0, gm_m=3.0, gm_sigma_m=0.05, stability='warn',
@@ -75,18 +78,67 @@ def test_the_core_calibrates_to_a_gm_the_vessel_file_does_not_have(vessel):
     rep = Replay(values, vessel)
     rep.run(events, [5.0])
     core = rep.core
-    assert core.calibration is not None, core.calibration_note
-    assert core.calibration.gm_m == pytest.approx(0.8 * vessel.gm, rel=0.05)
-    assert core.estimator.filter.vessel.gm == pytest.approx(core.calibration.gm_m)      # the filter's model
+    assert core.ship.calibration is not None, core.ship.note
+    assert core.ship.calibration.gm_m == pytest.approx(0.8 * vessel.gm, rel=0.05)
+    assert core.estimator.filter.vessel.gm == pytest.approx(core.ship.calibration.gm_m)      # the filter's model
     status = dict(core.statuses(480.0))
     assert status['stability'].level == 1                                                 # still a WARN
-    assert dict(status['model'].values)['model_gm_m'] == pytest.approx(core.calibration.gm_m)
+    assert dict(status['model'].values)['model_gm_m'] == pytest.approx(core.ship.calibration.gm_m)
     # turned off at runtime: the held calibration goes (until stop 35 it stayed in use), its row marked inactive
     core.drain()
     core.apply(480.0, {'self_calibration': False})
-    assert core.calibration is None and core.calibration_note == 'dropped: self_calibration is off'
+    assert core.ship.calibration is None and core.ship.note == 'dropped: self_calibration is off'
     assert [o for o in core.drain() if o.topic == 'calibration']
     core.tick(480.2)
     assert core.estimator.filter.vessel.gm == pytest.approx(vessel.gm)                  # the file's model again
     assert dict(dict(core.statuses(480.2))['model'].values)['model_gm_m'] == pytest.approx(vessel.gm)
     rep.close()
+
+
+def test_the_vessel_flow_switches_files_and_holds_the_calibration_alone(vessel, tmp_path):
+    """VesselFlow without the core: a file loaded within the wait is taken by take_pending, a file whose table
+    misses the current frequency is refused with why, a calibration changes the model once rebuilt and is dropped
+    when the parameters no longer allow it.
+    """
+    values = defaults()
+    flow = VesselFlow(values, vessel)
+    assert flow.model is vessel and flow.cache.vessel is vessel and not flow.switching
+    assert flow.check(values, {'case': 'B'}, 0.9) is None and not flow.switching      # no file named: nothing
+    path = write_vessel(vessel, tmp_path / 'copy.yaml')
+    merged = dict(values, vessel=str(path), vessel_dirs=[str(tmp_path)])
+    assert flow.check(merged, {'vessel': str(path)}, 0.9, refused=True) is None and not flow.switching
+    assert flow.check(merged, {'vessel': str(path)}, 0.9) is None
+    values.update(merged)
+    if flow.switching:
+        assert flow.take_pending() is None                                       # no calibration was held
+    else:                            # a loaded machine may need more than SYNC_WAIT_S: then it finishes behind
+        deadline = time.monotonic() + 20.0
+        while not flow.poll(0.9)[0] and time.monotonic() < deadline:
+            time.sleep(0.01)
+    assert flow.value == str(path) and flow.vessel.name == vessel.name and flow.vessel is not vessel
+    assert flow.model is vessel                            # the model changes when the caller rebuilds it
+    flow.rebuild()
+    assert flow.model is flow.vessel and flow.cache.vessel is flow.vessel
+    # a calibration: the model vessel follows it once rebuilt; a change of the rule's parameters drops it
+    estimate = replace(GOOD, gm_m=0.8 * vessel.gm, gm_sigma_m=0.01 * vessel.gm)
+    cal = flow.calibrate(estimate)
+    assert cal is not None and flow.note == 'applied' and flow.model is flow.vessel
+    flow.rebuild()
+    assert flow.model.gm == pytest.approx(0.8 * vessel.gm) and flow.cache.vessel is flow.model
+    assert flow.calibrate(estimate) is None and 'agrees' in flow.note                      # held, nothing new
+    assert flow.disallowed() is None
+    values['calibration_max_change'] = 0.1
+    assert 'beyond calibration_max_change' in flow.disallowed()
+    values['self_calibration'] = False
+    assert flow.disallowed() == 'self_calibration is off'
+    row = flow.reset_calibration('dropped: test')
+    assert row.shape == (1, len(cal.row())) and flow.calibration is None and flow.note == 'dropped: test'
+    assert flow.reset_calibration('again') is None
+    # a table that does not reach the current frequency is refused with the frequency and the table named
+    doc = vessel_to_dict(vessel)
+    cols = doc['coefficients']['columns']
+    doc['coefficients']['rows'] = [r for r in doc['coefficients']['rows'] if r[cols.index('omega')] <= 0.8]
+    narrow = vessel_from_dict(doc, source='narrow')
+    assert out_of_table(narrow, 0.5) is None and out_of_table(narrow, None) is None
+    assert '0.9 rad/s is outside the table' in out_of_table(narrow, 0.9)
+    flow.shutdown()

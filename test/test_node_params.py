@@ -175,8 +175,8 @@ def test_a_slow_vessel_file_loads_behind_while_the_state_keeps_coming(rig, vesse
     loading = rig.fresh_status('model', lambda s: 'vessel_loading' in values(s) or values(s)['vessel'] ==
                                'fine table', timeout=20)
     assert values(loading)['vessel_loading'] == str(path)     # reported while it loads
-    assert rig.until(lambda: rig.probe.count('state') >= n0 + 5 or rig.node.core.loading is None, timeout=20)
-    assert rig.node.core.loading is not None                      # 5 states published while the file was parsed
+    assert rig.until(lambda: rig.probe.count('state') >= n0 + 5 or rig.node.core.ship.loading is None, timeout=20)
+    assert rig.node.core.ship.loading is not None                      # 5 states published while the file was parsed
     st = rig.fresh_status('model', lambda s: values(s)['vessel'] == 'fine table', timeout=20)
     assert 'vessel_loading' not in values(st) and 'vessel_load_error' not in values(st)
     assert rig.node.core.estimator.filter.vessel.name == 'fine table'
@@ -225,7 +225,7 @@ def test_vessel_outside_vessel_dirs_is_refused_without_reading_it(rig, vessel, t
     for path in (fifo, good):
         result = _set(rig, vessel=str(path))[0]
         assert not result.successful and 'outside vessel_dirs' in result.reason, result.reason
-    assert rig.node.core.vessel.name == vessel.name and rig.node.core.loading is None
+    assert rig.node.core.vessel.name == vessel.name and rig.node.core.ship.loading is None
     refused = _set(rig, vessel_dirs=[str(tmp_path)])[0]
     assert not refused.successful and 'read-only' in refused.reason
     assert rig.node.get_parameter('vessel_dirs').value == ['config/vessels']

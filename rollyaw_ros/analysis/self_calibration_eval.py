@@ -125,9 +125,9 @@ def run_case(vessel: Vessel, cfg: CalibrationEvalConfig, hs: float, tp: float, g
         got = score(rows, [HORIZON]) if rows else None
         out[mode] = got['roll_fc_5_rms_rad'] if got else math.nan
         if mode == 'calibrated':
-            cal = rep.core.calibration
+            cal = rep.core.ship.calibration
             out['calibrated_gm_m'] = cal.gm_m if cal is not None else math.nan
-            out['calibration_note'] = rep.core.calibration_note
+            out['calibration_note'] = rep.core.ship.note
         if origins is None and rows:
             t = np.array([r[0] for r in rows])
             origins = np.round(t[t <= cfg.duration + 1e-6] * cfg.rate).astype(int)

@@ -216,10 +216,10 @@ def vessel_values(core: Any) -> tuple[tuple[str, object], ...]:
         (key, text) pairs (empty when neither).
     """
     out = ()
-    if core.loading is not None:
-        out += (('vessel_loading', core.loading.value),)
-    if core.vessel_load_error:
-        out += (('vessel_load_error', core.vessel_load_error),)
+    if core.ship.loading is not None:
+        out += (('vessel_loading', core.ship.loading.value),)
+    if core.ship.load_error:
+        out += (('vessel_load_error', core.ship.load_error),)
     return out
 
 
@@ -274,7 +274,7 @@ def calibration_values(core: Any) -> tuple[tuple[str, object], ...]:
     tuple
         (key, value) pairs (``model_gm_m`` in m).
     """
-    text = core.calibration.describe() if core.calibration is not None else 'none'
-    return (('self_calibration', text), ('self_calibration_note', core.calibration_note),
+    text = core.ship.calibration.describe() if core.ship.calibration is not None else 'none'
+    return (('self_calibration', text), ('self_calibration_note', core.ship.note),
             ('model_gm_m', core.model.gm))
 

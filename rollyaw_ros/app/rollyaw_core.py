@@ -8,15 +8,15 @@ parameters and timers into calls of it and its outputs back into messages) and `
   :meth:`~RollYawCore.on_imu_angles` (roll and heading already decoded); each is checked before any arithmetic
   (:mod:`.inputs`, :mod:`.sea_inputs`), a rejection counted and logged;
 * :meth:`~RollYawCore.tick`: the update timer -- finished heavy work is taken, pending sea-state and model
-  changes applied, the filter predicted; returns the state and the forecast rows (the roll forecast blended
-  with a linear predictor learnt online from the IMU roll where the scores say it helps,
-  :mod:`rollyaw_ros.estimation.forecast_blend`);
+  changes applied, the filter predicted; returns the state and the forecast rows (:mod:`.published_forecast`:
+  the roll forecast blended with a linear predictor learnt online from the IMU roll where the scores say it
+  helps);
 * :meth:`~RollYawCore.statuses` and :meth:`~RollYawCore.summary`: the diagnostics and the log line;
 * the decision support of issue 25: every IMU sample with a pitch feeds the parametric-roll detector
   (:mod:`.parametric_watch`), and the published forecast's joint Gaussian gives quiet-window probabilities at the ticks
   (:mod:`.quiet_flow`);
-* :meth:`~RollYawCore.validate` and :meth:`~RollYawCore.apply`: parameter changes (a vessel file parsed off the
-  caller's thread, :mod:`.vessel_loader`);
+* :meth:`~RollYawCore.validate` and :meth:`~RollYawCore.apply`: parameter changes (the vessel file and the model
+  vessel with its self-calibration, :mod:`.vessel_flow`; a new file parsed off the caller's thread);
 * :meth:`~RollYawCore.drain`: the outputs since the last call, in order (:class:`Output`).
 
 Heavy work (a spectral sea's statistics, the IMU sea-state estimate) runs in workers of the class the caller
@@ -36,7 +36,6 @@ import numpy as np
 from ..core.encounter import compass_heading_from_enu_yaw, encounter_angle_from_compass
 from ..core.errors import bounded
 from ..core.seastate import RegularWave
-from ..estimation.forecast_blend import ForecastBlend
 from ..estimation.motion_filter import rao_frequency
 from . import parameters as P
 from . import reports
@@ -59,29 +58,29 @@ from .model_arbiter import HORIZONS as ARBITER_HORIZONS
 from .model_choice import PARAMETERS as MOTION_PARAMETERS
 from .model_choice import ModelChoice
 from .parametric_watch import ParametricWatch
+from .published_forecast import PublishedForecast
 from .quiet_flow import QuietFlow
 from .resonance import encounter_resonance, measured_resonance, resonance, spectral_resonance, underway_wave
-from .response import ResponseCache
 from .runner import FilterRunner
 from .sea_estimate_worker import estimate_row
 from .sea_flow import SeaFlow
 from .sea_inputs import check_peak_period, check_significant_height, parse_spectrum
 from .sea_model import REST, statistics_row
-from .self_calibration import evidence, replaces
-from .vessel_loader import SYNC_WAIT_S, VesselLoader
+from .vessel_flow import VesselFlow
 from .workers import WORKERS
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
     from ..estimation.estimator import Estimator
+    from ..estimation.forecast_blend import ForecastBlend
     from ..estimation.motion_filter import FilterState
     from .measured_sea import ResponseTracker
     from .model_arbiter import ModelArbiter
+    from .response import ResponseCache
     from .sea_model import SeaResult
 
 IMU_QUEUE_MAX = 64         # queued IMU messages (queue_imu) delivered at once when this many wait
 THROTTLE_S = 2.0           # s: a repeated log line (per key) at most this often, with the count suppressed
-FORECAST_FIELDS = ('t_offset_s', 'roll_rad', 'roll_var_rad2', 'yaw_rad', 'yaw_var_rad2')
 MODEL_PARAMETERS = {'vessel', 'case', 'threshold'}
 RESONANCE_PARAMETERS = MODEL_PARAMETERS | {'resonance_band', 'roll_warning_angle', 'roll_limit_angle',
                                            'exceedance_warning_probability', 'exceedance_error_probability'}
@@ -167,7 +166,6 @@ class RollYawCore:
     def __init__(self, values: Mapping[str, Any], vessel: Vessel, worker: str = 'thread',
                  topics: Mapping[str, str] | None = None, monotonic: Callable[[], float] = time.monotonic) -> None:
         self.values = dict(values)
-        self.vessel, self.vessel_value = vessel, values['vessel']   # the parameter value it came from
         self.topics = dict(INPUTS, **(topics or {}))
         self._worker = WORKERS[worker]
         self._outbox = []
@@ -176,8 +174,7 @@ class RollYawCore:
         self.counters = InputCounters()
         self.input_clock = InputClock(INPUTS)
         case, threshold = P.case_and_threshold(values)
-        self.model = vessel          # the model vessel in use (model_vessel when it was last applied)
-        self.cache = ResponseCache(vessel, case, threshold)
+        self.ship = VesselFlow(self.values, vessel)     # the vessel file, a new one loading, the calibration
         self.runner = FilterRunner(self.counters, (vessel, case, threshold), P.filter_config(values),
                                    kind=values['filter_model'])
         self._reconfigure_filters(values)   # both kinds: the data-driven filter is spectral under any filter_model
@@ -191,19 +188,12 @@ class RollYawCore:
         self._flag = None             # the last rollyaw/resonance value
         self._rao_sent = False        # the RAO was published while handling the current frequency message
         self._result_in_use = None    # .sea_model.SeaResult the filter runs on
-        self.loader = VesselLoader()
-        self.loading = None           # .vessel_loader.Job of a vessel file still being parsed
-        self._pending_vessel = None   # loaded by validate(), applied by apply()
-        self.vessel_load_error = ''
         self._last_use = self._last_verdict = None
         self.speed = None             # m/s through the water (the latest of velocity / odom), None: never given
         self.wave_direction = None    # rad, ENU: where the waves come from, None: never given (beam seas)
         self.pitch = None             # rad, ENU/FLU (bow down positive): the latest IMU pitch
-        self.calibration = None       # .calibration.Calibration the model runs on (None: the vessel file as is)
         self.choice = ModelChoice(self.values)    # which model runs (data-driven or vessel) and why
-        self._new_blend()
-        self.calibration_note = 'no IMU estimate yet'     # why the latest estimate did or did not calibrate
-        self._configure_forecast()
+        self.forecast = PublishedForecast(self.values, self.runner, lambda: self.arbiter)
         self._set_flag(False)
         self._emit('parametric_roll', False)
         lo, hi = vessel.omega_range
@@ -212,10 +202,6 @@ class RollYawCore:
                           f'waiting for {self.topics["frequency"]} and {self.topics["amplitude"]}')
         if self.parametric.unused:
             self.log('warning', self.parametric.unused)
-
-    def _new_blend(self):
-        window = self.values['forecast_blend_window']
-        self.blend = ForecastBlend(self.values['roll_sigma'] ** 2, memory_s=window) if window > 0 else None
 
     # ------------------------------------------------------------------------------------------ outputs
     def drain(self) -> list[Output]:
@@ -449,8 +435,9 @@ class RollYawCore:
         run = self.runner
         lockouts, inflations, resets = run.lockouts, run.inflations, run.resets
         accepted = run.measure(t, roll, yaw)
-        if self.blend is not None and accepted is not False:     # not a sample the filter gated out
-            self.blend.add(t, roll)
+        blend = self.forecast.blend
+        if blend is not None and accepted is not False:     # not a sample the filter gated out
+            blend.add(t, roll)
         if accepted is None:
             return None
         if self.arbiter is not None:
@@ -475,9 +462,9 @@ class RollYawCore:
         """The update timer at ``t`` s: take finished work, apply pending changes, predict.
 
         Returns None before the first sea state, else ``(state, forecast)``: the filter's ``Estimator.state()``
-        tuple and the forecast rows (an array of :data:`FORECAST_FIELDS` columns, ``forecast_step`` apart;
-        reused). Without ``outputs`` (the replay, which reads the state at its IMU rows) neither is computed and
-        None returned.
+        tuple and the forecast rows (an array of :data:`.published_forecast.FORECAST_FIELDS` columns,
+        ``forecast_step`` apart; reused). Without ``outputs`` (the replay, which reads the state at its IMU rows)
+        neither is computed and None returned.
 
         Parameters
         ----------
@@ -499,23 +486,15 @@ class RollYawCore:
         run.tick(t)
         if self.arbiter is not None and self.arbiter.due(t):
             self.arbiter.keep(t, float(run.forecast_at(t, ARBITER_HORIZONS)[0][0]))
-        blend = self.blend
-        if blend is not None and blend.due(t):
-            blend.keep(t, *self._filter_forecast(t, 'forecast_at', blend.grid)[:2])
+        forecast = self.forecast
+        forecast.keep(t)
         if self.quiet.due(t):
-            rows = self.quiet.update(t, lambda h: self._joint_forecast(t, h), self.last_roll)
+            rows = self.quiet.update(t, lambda h: forecast.joint(t, h), self.last_roll)
             if rows is not None:
                 self._emit('quiescence', rows, t=t)
         if not outputs:
             return None
-        state = run.state(t)
-        buf = self.forecast_buf
-        if len(buf):
-            buf[:, 1], buf[:, 2], buf[:, 3], buf[:, 4] = self._filter_forecast(t, 'forecast',
-                                                                               self.values['forecast_step'], len(buf))
-            if blend is not None:
-                buf[:, 1], buf[:, 2] = blend.apply(t, buf[:, 0], buf[:, 1], buf[:, 2])
-        return state, buf
+        return run.state(t), forecast.fill(t)
 
     @_imu_first
     def state(self, t: float) -> FilterState | None:
@@ -552,45 +531,7 @@ class RollYawCore:
         tuple of numpy.ndarray or None
             rad, rad^2; None before the first sea state.
         """
-        if self.runner.estimator is None:
-            return None
-        roll, roll_var, yaw, yaw_var = self._filter_forecast(t, 'forecast_at', horizons)
-        if self.blend is not None:
-            roll, roll_var = self.blend.apply(t, horizons, roll, roll_var)
-        return roll, roll_var, yaw, yaw_var
-
-    def _joint_forecast(self, t, horizons):
-        """(mean rad (H,), covariance rad^2 (H, H)) of the roll at ``horizons``: the published forecast's.
-
-        The joint Gaussian of the filter the published forecast is made of (the filter in use's or the arbiter's
-        shadow's, as :meth:`_filter_forecast`) with the blend's mean and, at each horizon, the blend's calibrated
-        variance: the filter's correlations between horizons kept (the blend has none of its own), its covariance
-        scaled by D C D, D the square roots of the blend's variance factors. Without the blend the filter's.
-        """
-        out = self._shadow_forecast(t, lambda shadow: shadow.forecast_covariance(horizons))
-        mean, cov = out if out is not None else self.runner.estimator.forecast_covariance(horizons)
-        if self.blend is None:
-            return mean, cov
-        var = np.diag(cov).copy()
-        roll, roll_var = self.blend.apply(t, horizons, mean, var)
-        with np.errstate(invalid='ignore', divide='ignore'):
-            d = np.sqrt(np.where(var > 0, roll_var / var, 1.0))
-        return roll, cov * np.outer(d, d)
-
-    def _filter_forecast(self, t, how, *args):
-        """The filter forecast the published one is made of: the filter in use's (``runner.forecast`` or
-        ``forecast_at``), or the arbiter's shadow's where its scores say it forecasts this ship better
-        (:meth:`.model_arbiter.ModelArbiter.published_forecast`).
-        """
-        out = self._shadow_forecast(t, lambda shadow: getattr(shadow, how)(*args))
-        return out if out is not None else getattr(self.runner, how)(t, *args)
-
-    def _shadow_forecast(self, t, call):
-        """``call(shadow)`` when the published roll forecast is the arbiter's shadow's, else None."""
-        arb = self.arbiter
-        if arb is None:
-            return None
-        return arb.published_forecast(t, 'data' if self.runner.measured else 'vessel', call)
+        return self.forecast.at(t, horizons) if self.runner.estimator is not None else None
 
     def _poll(self, t):
         self._poll_vessel(t)
@@ -632,7 +573,8 @@ class RollYawCore:
 
         A test that steps the node's clock waits for this to end before the next tick (:mod:`.workers`).
         """
-        return self.sea.working() or self.guidance.busy() or (self.loading is not None and not self.loading.done())
+        loading = self.ship.loading
+        return self.sea.working() or self.guidance.busy() or (loading is not None and not loading.done())
 
     def use_result(self, t: float, result: SeaResult) -> None:
         """Run the filter, the RAO in use and the resonance rule on the sea result ``result`` from ``t`` s.
@@ -856,23 +798,8 @@ class RollYawCore:
                 return ''
             merged = dict(self.values, **changes)
             reasons, _ = P.check(merged, changes, load=False)
-            self._pending_vessel = None
-            if not reasons and 'vessel' in changes and merged['vessel'] != self.vessel_value:
-                job = self.loader.submit(merged['vessel'], merged['vessel_max_bytes'],
-                                         P.vessel_dirs_rule(merged['vessel_dirs']))
-                if job.wait(SYNC_WAIT_S):
-                    vessel, error = job.result()
-                    error = error or self._out_of_table(vessel)
-                    if error:
-                        reasons.append(error)
-                    else:
-                        self._pending_vessel = vessel
-                    self.loading = None
-                else:
-                    self.loading = job               # finished by _poll_vessel (the ticks)
-            elif 'vessel' in changes:
-                self.loading = None                  # back to the active vessel: a load under way is moot
-            return bounded('; '.join(reasons))
+            error = self.ship.check(merged, changes, self.runner.omega, refused=bool(reasons))
+            return bounded('; '.join(reasons + ([error] if error else [])))
         except Exception as exc:  # noqa: BLE001 - refuse rather than fail: the reason goes back to the caller
             return bounded(f'validation failed: {exc}')
 
@@ -895,11 +822,9 @@ class RollYawCore:
         changed = {k for k in changes if k in P.BY_NAME}
         self.values.update({k: changes[k] for k in changed})
         p = self.values
-        vessel_changed = self._pending_vessel is not None
+        vessel_changed = self.ship.switching
         if vessel_changed:
-            self.vessel, self.vessel_value = self._pending_vessel, p['vessel']
-            self._pending_vessel = None
-            self._reset_calibration()
+            self._emit_calibration(self.ship.take_pending())
         sea_changed = changed - ({'vessel'} if not vessel_changed else set())
         if changed & {'case', 'threshold'} or vessel_changed:
             self._apply_model(t)
@@ -912,7 +837,7 @@ class RollYawCore:
             self._reconfigure_filters(p)
             self.log('info', 'filter noise/gate settings changed; the filter keeps its state')
         if changed & {'forecast_horizon', 'forecast_step'}:
-            self._configure_forecast()
+            self.forecast.configure()
         if changed & MOTION_PARAMETERS:
             self.choice = self.choice.renewed(p)
             if p['motion_model'] != 'auto' and self.runner.stop_measured():
@@ -920,13 +845,13 @@ class RollYawCore:
                           'sea state')
         if changed & TABLE_PARAMETERS:
             self.guidance.invalidate()
-        if changed & {'self_calibration', 'calibration_max_change'} and self.calibration is not None:
-            held = abs(self.calibration.gm_factor - 1.0)
-            if not p['self_calibration'] or held > p['calibration_max_change']:
-                self._drop_calibration(t, 'self_calibration is off' if not p['self_calibration'] else
-                                       f"the held change {held:.3g} is beyond calibration_max_change")
+        why = self.ship.disallowed() if changed & {'self_calibration', 'calibration_max_change'} else None
+        if why:
+            self._emit_calibration(self.ship.reset_calibration(f'dropped: {why}'))
+            self.log('info', f'self-calibration dropped ({why}): the vessel file\'s model again')
+            self._use_model_vessel(t)
         if 'forecast_blend_window' in changed:
-            self._new_blend()
+            self.forecast.new_blend()
         elif 'roll_sigma' in changed and self.blend is not None:
             self.blend.noise_var = p['roll_sigma'] ** 2
         if changed & RESONANCE_PARAMETERS:
@@ -944,61 +869,30 @@ class RollYawCore:
             self.quiet.configure()
         return changed
 
-    def _out_of_table(self, vessel):
-        omega = self.runner.omega
-        if omega is None or bool(vessel.in_range(omega)):
-            return None
-        lo, hi = vessel.omega_range
-        return (f'vessel: the current wave frequency {omega:g} rad/s is outside the table of {vessel.name} '
-                f'[{lo:g}, {hi:g}] rad/s')
-
     def _poll_vessel(self, t):
         """Finish a vessel file loaded behind: apply it, or ask for the parameter back and report why not."""
-        job = self.loading
-        if job is None or not job.done():
-            return
-        self.loading = None
-        vessel, error = job.result()
-        error = error or self._out_of_table(vessel)
+        switched, row, error = self.ship.poll(self.runner.omega)
         if error:
-            self.vessel_load_error = error
             self.log('error', f'{error}; keeping {self.vessel.name}')
-            self._emit('set_parameter', ('vessel', self.vessel_value))
+            self._emit('set_parameter', ('vessel', self.ship.value))
+        if not switched:
             return
-        self.vessel_load_error = ''
-        self.vessel, self.vessel_value = vessel, job.value
-        self._reset_calibration()
+        self._emit_calibration(row)
         self._apply_model(t)
         self._configure_sea({'vessel'}, t)
         self.update_resonance()
 
-    @property
-    def model_vessel(self) -> Vessel:
-        """The vessel the model runs on: the vessel file's, or its self-calibration."""
-        return self.calibration.vessel(self.vessel) if self.calibration is not None else self.vessel
-
     def _calibrate(self, t, estimate):
         """Self-calibration from a new IMU estimate (the rule: :mod:`.self_calibration`)."""
-        p = self.values
-        if not p['self_calibration']:
-            self.calibration_note = 'self_calibration is off'
-            return
-        new, why = evidence(estimate, self.vessel.gm, self.model.gm, p['calibration_gm_sigma'],
-                            p['calibration_max_change'])
-        if new is None or not replaces(new, self.calibration):
-            self.calibration_note = why or 'the held calibration agrees within one sigma'
-            return
-        self.calibration, self.calibration_note = new, 'applied'
-        self.log('info', f'self-calibration: {new.describe()}')
-        self._emit('calibration', new.row()[None], t=new.t_s)
-        self._use_model_vessel(t)
+        new = self.ship.calibrate(estimate)
+        if new is not None:
+            self.log('info', f'self-calibration: {new.describe()}')
+            self._emit('calibration', new.row()[None], t=new.t_s)
+            self._use_model_vessel(t)
 
-    def _drop_calibration(self, t, why):
-        """Back to the vessel file's model from a held self-calibration (a parameter no longer allows it)."""
-        self._reset_calibration()
-        self.calibration_note = f'dropped: {why}'
-        self.log('info', f'self-calibration dropped ({why}): the vessel file\'s model again')
-        self._use_model_vessel(t)
+    def _emit_calibration(self, row):
+        if row is not None:
+            self._emit('calibration', row)
 
     def _use_model_vessel(self, t):
         """The model vessel (the file's, or its self-calibration) applied to the filter and the sea state in use."""
@@ -1006,11 +900,6 @@ class RollYawCore:
         result = self.sea.set_model_vessel(self.model, t)
         if result is not None:
             self.use_result(t, result)
-
-    def _reset_calibration(self):
-        if self.calibration is not None:
-            self._emit('calibration', self.calibration.row(active=False)[None])
-        self.calibration, self.calibration_note = None, 'reset: a new vessel file'
 
     def _reconfigure_filters(self, values):
         """Both filter kinds' configurations from ``values``: the kind in use and the spectral one, which the
@@ -1024,10 +913,8 @@ class RollYawCore:
 
     def _apply_model(self, t):
         p = self.values
-        case, threshold = P.case_and_threshold(p)
-        self.model = self.model_vessel
-        self.cache = ResponseCache(self.model, case, threshold)
-        self.runner.set_model(t, self.model, case, threshold)
+        self.ship.rebuild()
+        self.runner.set_model(t, self.model, *P.case_and_threshold(p))
         if self.result is not None:            # the RAO in use, on the new cache (the sea side re-linearizes)
             self.response = self.cache.get(self.result.omega, self.result.b44_eq)
             self._emit('rao', self.response.rao_row)
@@ -1043,11 +930,6 @@ class RollYawCore:
         if result is not None:
             self.use_result(t, result)
 
-    def _configure_forecast(self):
-        rows = P.forecast_rows(self.values['forecast_horizon'], self.values['forecast_step'])
-        self.forecast_buf = np.zeros((rows, len(FORECAST_FIELDS)))
-        self.forecast_buf[:, 0] = self.values['forecast_step'] * np.arange(1, rows + 1)
-
     # ------------------------------------------------------------------------------------------ read-only
     @property
     @_imu_first
@@ -1058,12 +940,37 @@ class RollYawCore:
         return self.runner.estimator
 
     @property
+    def vessel(self) -> Vessel:
+        """The vessel file's vessel in use (:class:`.vessel_flow.VesselFlow`)."""
+        return self.ship.vessel
+
+    @property
+    def model(self) -> Vessel:
+        """The model vessel in use: the file's or its self-calibration (:attr:`.vessel_flow.VesselFlow.model`)."""
+        return self.ship.model
+
+    @property
+    def cache(self) -> ResponseCache:
+        """The model's responses per wave frequency (:attr:`.vessel_flow.VesselFlow.cache`)."""
+        return self.ship.cache
+
+    @property
+    def blend(self) -> ForecastBlend | None:
+        """The published forecast's roll blend (:attr:`.published_forecast.PublishedForecast.blend`)."""
+        return self.forecast.blend
+
+    @property
+    def forecast_buf(self) -> np.ndarray:
+        """The published forecast rows' buffer (:attr:`.published_forecast.PublishedForecast.rows`)."""
+        return self.forecast.rows
+
+    @property
     def imu_queued(self) -> int:
         """IMU messages queued (:meth:`queue_imu`) and not yet taken."""
         return len(self._imu_queue)
 
     def shutdown(self) -> None:
         """Stop the vessel loader and every worker."""
-        self.loader.shutdown()
+        self.ship.shutdown()
         self.sea.shutdown()
         self.guidance.shutdown()

@@ -20,7 +20,7 @@ from sensor_msgs.msg import Imu
 
 from ..app.frames import quaternion_from_roll_yaw, roll_pitch_yaw  # noqa: F401 - re-exported for callers
 from ..app.inputs import check_imu
-from ..app.rollyaw_core import FORECAST_FIELDS  # noqa: F401 - re-exported: the forecast table's columns
+from ..app.published_forecast import FORECAST_FIELDS  # noqa: F401 - re-exported: the forecast table's columns
 from ..core.errors import bounded
 from .tables import Table, new_table_message, table_columns  # noqa: F401 - re-exported: the table topics
 

@@ -10,8 +10,8 @@ from sensor_msgs.msg import Imu, PointCloud2
 from std_msgs.msg import Bool, Float64, Float64MultiArray
 
 from ..app.guidance_flow import GUIDANCE_FIELDS
+from ..app.published_forecast import FORECAST_FIELDS
 from ..app.quiet_flow import QUIESCENCE_FIELDS
-from ..app.rollyaw_core import FORECAST_FIELDS
 from ..app.sea_estimate_worker import ESTIMATE_FIELDS
 from ..app.sea_model import SEA_STATISTICS_FIELDS
 from ..app.self_calibration import CALIBRATION_FIELDS
