@@ -84,3 +84,39 @@ def _spin_catching(executor, stop, spin):
         spin(executor, stop)
     except ExternalShutdownException:       # what main's caller takes as the normal end
         pass
+
+
+@pytest.mark.parametrize('sim_time', [False, True])
+def test_spin_stops_when_no_callback_is_ever_ready(ros_context, sim_time):
+    """A node whose timers never fire -- on ``use_sim_time`` with no ``/clock`` (a bag paused or played to its
+    end), or none at all -- and no input: the stop future still ends the loop at once. ``Executor.wake()``
+    alone did not (rclpy waits on until a callback is ready): the node outlived SIGINT and SIGTERM.
+    """
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from rclpy.task import Future
+
+    from rollyaw_ros.ros.main import spin_until_stopped
+    node = Node(f'spin_idle_{int(sim_time)}', context=ros_context,
+                parameter_overrides=[Parameter('use_sim_time', value=sim_time)])
+    fired = []
+    if sim_time:
+        node.create_timer(0.01, lambda: fired.append(1))      # on the ROS clock: never fires without /clock
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(node)
+    stop = Future()
+    try:
+        thread = threading.Thread(target=lambda: spin_until_stopped(executor, stop), daemon=True)
+        thread.start()
+        time.sleep(0.3)
+        assert thread.is_alive()                                # waiting, nothing to do
+        stop.set_result(0)
+        t0 = time.monotonic()
+        thread.join(5.0)
+        took = time.monotonic() - t0
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+    assert not thread.is_alive() and took < 1.0, took
+    assert not fired                                            # the timer was indeed idle

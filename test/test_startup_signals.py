@@ -6,6 +6,7 @@ DDS. Phases are proven by the executables' phase trace, not assumed from a sleep
 import os
 import signal
 import subprocess
+import time
 
 import pytest
 from colcon_support import ros2run_resolve
@@ -86,6 +87,29 @@ def test_two_installed_nodes_with_one_name_warn_once(colcon_install):
     assert len(warnings) == 1 and '[WARN]' in warnings[0], second_out
     assert '(2 with this name)' in warnings[0], warnings
     assert sum(NAMESAKE_WARNING in ln for ln in ended[0][1].splitlines()) <= 1, ended[0][1]
+
+
+@pytest.mark.parametrize('executable, sig', [('rollyaw_node', signal.SIGINT), ('rollyaw_node', signal.SIGTERM),
+                                             ('wave_source', signal.SIGINT)],
+                         ids=['rollyaw_node-SIGINT', 'rollyaw_node-SIGTERM', 'wave_source-SIGINT'])
+def test_an_executable_on_sim_time_without_a_clock_stops_with_0(colcon_install, executable, sig):
+    """``use_sim_time`` true and no ``/clock`` (a bag paused, or played to its end): no timer of the node fires,
+    no callback is ever ready -- and a signal still ends it at once with 0 (it did not: ``ros2 launch`` sent
+    SIGINT, then SIGTERM, then SIGKILL).
+    """
+    _, env = colcon_install
+    _, exe = ros2run_resolve(executable, env)
+    run = Traced([exe, '--ros-args', '-p', 'use_sim_time:=true'], env)
+    reached = run.wait_for_phase('spin')
+    time.sleep(0.5)                                   # spinning, idle: nothing is ready on a stopped clock
+    run.signal(sig)
+    code, out = run.finish(timeout=20.0)
+    took = time.monotonic() - run.t_sent
+    assert reached, out
+    assert code == 0 and took < 10.0, (code, took, out)
+    phases, during, _ = parse_trace(out)
+    assert during == 'spin' and phases == PHASES_SEEN['spin'], out
+    assert 'Traceback' not in out, out
 
 
 def test_node_whose_output_reader_went_away_still_stops_with_0(colcon_install):

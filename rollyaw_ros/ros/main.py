@@ -362,13 +362,21 @@ def _start_and_spin(rclpy, factory, name, startup_errors, args, stop, made):
     return 0
 
 
+def _nothing():
+    """The task that wakes the spin loop (:func:`spin_until_stopped`)."""
+
+
 def spin_until_stopped(executor: Any, stop: Any) -> None:
     """Spin ``executor`` until the future ``stop`` is done (a signal) or its context shuts down.
 
     Not rclpy's ``spin_until_future_complete``: in this rclpy (Jazzy) it adds a done-callback to the future at
     every wake-up, a list that only empties when the future completes -- 130 entries a second at the node's
     default load, about 470,000 an hour, all kept and walked by the garbage collector for as long as the node
-    runs (measured in ``test_main_spin.py``). One callback here wakes the executor when ``stop`` is set.
+    runs (measured in ``test_main_spin.py``). One callback here wakes the executor when ``stop`` is set, by
+    handing it a task that does nothing: ``Executor.wake()`` alone triggers the executor's guard condition, but
+    ``spin_once`` waits on until some callback is ready, so a node whose timers do not fire -- on
+    ``use_sim_time`` with no ``/clock`` coming (a bag paused or played to its end) and no input -- never
+    stopped on SIGINT or SIGTERM (``ros2 launch`` escalated to SIGKILL); a task is work, and ends the wait.
 
     Parameters
     ----------
@@ -377,7 +385,7 @@ def spin_until_stopped(executor: Any, stop: Any) -> None:
     stop : rclpy.task.Future
         Done when the process is to stop.
     """
-    stop.add_done_callback(lambda _: executor.wake())
+    stop.add_done_callback(lambda _: executor.create_task(_nothing))
     context = executor.context
     while context.ok() and not stop.done() and not stop.cancelled():
         executor.spin_once()
