@@ -21,6 +21,9 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>filterpy</exec_depend>
+  <!-- launch/rollyaw.launch.py only (ros2 launch); the node and the CLI run without them -->
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

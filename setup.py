@@ -93,6 +93,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/launch', sorted(glob('launch/*.launch.py'))),
         *tree('config', os.path.join('share', PACKAGE, 'config')),
     ],
     install_requires=['setuptools'],

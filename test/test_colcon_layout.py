@@ -1,15 +1,55 @@
 """The package builds with colcon as an ordinary ament_python package and its executables resolve the
 way ``ros2 run rollyaw_ros <executable>`` resolves them.
 """
+import ast
 import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from colcon_support import PACKAGE, ros2run_resolve
 
 EXECUTABLES = ('rollyaw', 'rollyaw_node', 'wave_source')
+ROOT = Path(__file__).resolve().parents[1]
+LAUNCH_FILE = ROOT / 'launch' / 'rollyaw.launch.py'
+
+
+def test_the_launch_file_names_what_the_package_installs():
+    """launch/rollyaw.launch.py, read (``launch`` and ``launch_ros`` are on no registry here; the file was run for
+    real with ``ros2 launch``, docs/node.md *Launch file*): it parses, starts the package's own executables,
+    its default parameter files are the installed ones, and its arguments are the docs' table.
+    """
+    tree = ast.parse(LAUNCH_FILE.read_text(), filename=str(LAUNCH_FILE))
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call)]
+    constants = {t.id: n.value.value for n in tree.body if isinstance(n, ast.Assign)
+                 and isinstance(n.value, ast.Constant) for t in n.targets}
+    keywords = {}
+    for call in calls:
+        for kw in call.keywords:
+            if isinstance(kw.value, ast.Constant):
+                keywords.setdefault(kw.arg, set()).add(kw.value.value)
+            elif isinstance(kw.value, ast.Name) and kw.value.id in constants:
+                keywords.setdefault(kw.arg, set()).add(constants[kw.value.id])
+    assert keywords['package'] == {PACKAGE}
+    setup_py = ast.parse((ROOT / 'setup.py').read_text())
+    entry_points = ast.literal_eval(next(n.value for n in setup_py.body if isinstance(n, ast.Assign)
+                                         and any(getattr(t, 'id', '') == 'ENTRY_POINTS' for t in n.targets)))
+    assert keywords['executable'] == {'rollyaw_node', 'wave_source'} <= set(entry_points)
+    assert keywords['name'] == {'rollyaw_node', 'wave_source'}          # the nodes' own default names
+    arguments = next(n.value for n in tree.body if isinstance(n, ast.Assign)
+                     and any(getattr(t, 'id', '') == 'ARGUMENTS' for t in n.targets))
+    names = [el.elts[0].value for el in arguments.elts]
+    assert len(names) == len(set(names)) == 7
+    files = [c.value for el in arguments.elts for c in ast.walk(el.elts[1])
+             if isinstance(c, ast.Constant) and str(c.value).endswith('.yaml')]
+    assert files == ['rollyaw.yaml', 'wave_source.yaml'] and all((ROOT / 'config' / f).is_file() for f in files)
+    docs = (ROOT / 'docs' / 'node.md').read_text()
+    table = docs[docs.index('### Launch file'):]
+    table = table[:table.index('\n\n', table.index('| Argument |'))]
+    assert [row.split('`')[1] for row in table.splitlines() if row.startswith('| `')] == names
+    assert f'ros2 launch {PACKAGE} {LAUNCH_FILE.name}' in (ROOT / 'README.md').read_text()
 
 
 def test_install_tree_is_ament_python(colcon_install):
@@ -20,6 +60,7 @@ def test_install_tree_is_ament_python(colcon_install):
     assert (prefix / 'share' / PACKAGE / 'package.xml').is_file()
     assert (prefix / 'share' / PACKAGE / 'config' / 'vessels' / 'baghfalaki2012_150m.yaml').is_file()
     assert (prefix / 'share' / PACKAGE / 'config' / 'vessels' / 'baghfalaki2012_table1.csv').is_file()
+    assert (prefix / 'share' / PACKAGE / 'launch' / LAUNCH_FILE.name).is_file(), 'ros2 launch cannot find it'
 
 
 @pytest.mark.parametrize('executable', EXECUTABLES)
