@@ -343,8 +343,20 @@
     # east-north-up world; yaw counter-clockwise from east). ned: the marine / aerospace convention (body
     # x forward, y right, z down, in a north-east-down world; heading clockwise from north), converted with
     # roll_ENU = roll_NED, pitch_ENU = -pitch_NED, yaw_ENU = pi/2 - heading_NED. The node's outputs are ENU.
-    # The IMU's header.frame_id is not used: its orientation must be that of the body frame (frame_id).
+    # The IMU's header.frame_id is not used (no TF): an IMU whose axes are not the ship's body axes is described
+    # by the three angles below.
     imu_convention: enu
+
+    # An IMU mounted rotated in the ship: its body axes are the ship's body axes (of imu_convention: FLU for
+    # enu, FRD for ned) turned by Rz(yaw) Ry(pitch) Rx(roll); the node takes the ship's attitude from the IMU's
+    # orientation q_WI as q_WI q_SI* before anything else. rad: roll and yaw in [-3.1416, 3.1416], pitch in
+    # [-1.5708, 1.5708]. Examples: 3.1416, 0.0, 0.0 an IMU mounted upside down; 0.0, 0.0, 1.5708 one whose x
+    # axis points to port (enu). 0.0, 0.0, 0.0: aligned (the orientation used as it is). Runtime-settable: the
+    # ship's attitude changes from the next IMU message on (the filter sees a step if the angles were wrong).
+    # Not applied to rollyaw replay's CSV angle columns, which are the ship's angles already.
+    imu_mounting_roll: 0.0
+    imu_mounting_pitch: 0.0
+    imu_mounting_yaw: 0.0
 
     # ---------------------------------------------------------------- output
     # header.frame_id of rollyaw/state (the body frame whose attitude it gives), rollyaw/forecast and

@@ -10,6 +10,7 @@ import yaml
 from rclpy.parameter import Parameter, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from scipy.spatial.transform import Rotation
 from std_msgs.msg import Float64
 from test_node_harness import ROOT_CONFIG, Rig, make_executor, rao_fields, spin_for, spin_until, stamp_s, values
 
@@ -150,6 +151,10 @@ def _feed(rigs, vessel):
         for rig, convention in rigs.items():
             if convention == 'ned':                              # the same attitude as a NED/FRD orientation
                 q = quaternion_from_roll_yaw(roll, 0.5 * math.pi - heading)
+            elif convention != 'enu':                            # an ENU IMU mounted turned by (r, p, y)
+                r, p, y = convention
+                q = tuple((Rotation.from_euler('ZYX', [heading, 0.0, roll])
+                           * Rotation.from_euler('ZYX', [y, p, r])).as_quat())
             else:
                 q = quaternion_from_roll_yaw(roll, heading)
             rig.probe.publish_imu(0.0, 0.0, raw=q)
@@ -180,6 +185,31 @@ def test_an_ned_imu_gives_the_same_estimate_as_the_enu_one(ros_context, vessel):
     finally:
         enu.close()
         ned.close()
+
+
+MOUNT = (math.pi, 0.2, 0.5 * math.pi)       # upside down, pitched up 0.2 rad, x axis to port
+
+
+def test_a_rotated_imu_with_its_mounting_gives_the_same_estimate_as_an_aligned_one(ros_context, vessel):
+    """An IMU mounted upside down, pitched and turned 90 deg: with imu_mounting_* set (here at runtime, as ros2
+    param set does) the node's filter gets the ship's angles, the aligned IMU's to rounding.
+    """
+    aligned = Rig(ros_context, namespace='aligned')
+    mounted = Rig(ros_context, namespace='mounted')
+    try:
+        result = mounted.node.set_parameters([Parameter('imu_mounting_roll', value=MOUNT[0]),
+                                              Parameter('imu_mounting_pitch', value=MOUNT[1]),
+                                              Parameter('imu_mounting_yaw', value=MOUNT[2])])
+        assert all(r.successful for r in result)
+        for rig in (aligned, mounted):
+            rig.sea(0.40, 0.5)
+        a, b = _feed({aligned: 'enu', mounted: MOUNT}, vessel)
+        assert len(a) == len(b) >= 25
+        np.testing.assert_allclose(b, a, atol=1e-9)
+        assert mounted.node.core.counters.imu_accepted == aligned.node.core.counters.imu_accepted >= 25
+    finally:
+        aligned.close()
+        mounted.close()
 
 
 # ------------------------------------------------------------------------------------------ 6. params file

@@ -12,7 +12,8 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import Imu
 
 from rollyaw_ros.app import parameters as P
-from rollyaw_ros.app.inputs import InputClock, check_amplitude, check_frequency
+from rollyaw_ros.app.frames import mounting, to_enu
+from rollyaw_ros.app.inputs import InputClock, check_amplitude, check_frequency, check_imu
 from rollyaw_ros.app.levels import ERROR, OK, WARN
 from rollyaw_ros.app.resonance import resonance
 from rollyaw_ros.app.response import ResponseCache
@@ -101,6 +102,41 @@ def test_ned_imu_convention_is_the_same_attitude_as_enu():
         o.x, o.y, o.z, o.w = quaternion_from_roll_yaw(0.0, heading)
         got = imu_roll_yaw(msg, convention='ned')[0][1]
         assert math.remainder(got - yaw, 2 * math.pi) == pytest.approx(0, abs=1e-12)
+
+
+@pytest.mark.parametrize('convention', ['enu', 'ned'])
+def test_a_rotated_imu_gives_the_ships_attitude(convention):
+    """An IMU mounted with its axes turned by R_SI (ZYX mounting angles, scipy as the independent reference)
+    measures R_WI = R_WS R_SI; with the mounting given, check_imu returns the ship's roll, heading and pitch, in
+    either convention, for random attitudes and mountings (upside down and 90 deg yaw among them).
+    """
+    rng = np.random.default_rng(11)
+    mounts = [(math.pi, 0.0, 0.0), (0.0, 0.0, 0.5 * math.pi), (0.0, 0.0, -math.pi)]
+    mounts += [tuple(m) for m in rng.uniform([-math.pi, -1.5, -math.pi], [math.pi, 1.5, math.pi], size=(30, 3))]
+    for mount in mounts:
+        correction = mounting(*mount)
+        r_si = Rotation.from_euler('ZYX', [mount[2], mount[1], mount[0]])
+        for roll, pitch, yaw in rng.uniform([-1.2, -0.6, -3.1], [1.2, 0.6, 3.1], size=(20, 3)):
+            r_ws = Rotation.from_euler('ZYX', [yaw, pitch, roll])
+            q_wi = (r_ws * r_si).as_quat()                                   # what the rotated IMU reports
+            got, bad = check_imu(q_wi, [0.0] * 9, convention, with_pitch=True, mount=correction)
+            assert bad is None, bad
+            r_e, p_e, y_e = to_enu(roll, pitch, yaw, convention)
+            want = (r_e, y_e, p_e)                                           # check_imu's order
+            assert got[0] == pytest.approx(r_e, abs=1e-9) and got[2] == pytest.approx(p_e, abs=1e-9)
+            assert math.remainder(got[1] - y_e, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+            aligned, refused = check_imu(q_wi, [0.0] * 9, convention, with_pitch=True)   # not the ship's
+            assert refused is not None or max(abs(math.remainder(a - b, 2 * math.pi))
+                                              for a, b in zip(aligned, want)) > 1e-3
+    assert mounting(0.0, 0.0, 0.0) is None                             # aligned: the orientation as it is
+    # 90 deg of mounting yaw (x axis to port): the ship's roll is the IMU's pitch, sign and all
+    q = Rotation.from_euler('ZYX', [0.5 * math.pi, 0.0, 0.0])
+    ship = Rotation.from_euler('ZYX', [0.0, 0.0, 0.1])                # 0.1 rad of roll, heading east
+    (r_raw, _, p_raw), _ = check_imu((ship * q).as_quat(), [0.0] * 9, 'enu', with_pitch=True)
+    (r, y, p), _ = check_imu((ship * q).as_quat(), [0.0] * 9, 'enu', with_pitch=True,
+                             mount=mounting(0.0, 0.0, 0.5 * math.pi))
+    assert abs(r_raw) < 1e-9 and p_raw == pytest.approx(-0.1, abs=1e-9)
+    assert (r, y, p) == pytest.approx((0.1, 0.0, 0.0), abs=1e-9)
 
 
 def test_state_message_fills_roll_yaw_axes_and_marks_unused_fields():

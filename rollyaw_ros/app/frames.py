@@ -63,6 +63,53 @@ def roll_pitch_yaw(x: float, y: float, z: float, w: float) -> tuple[float, float
     return roll, pitch, yaw
 
 
+def mounting(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float] | None:
+    """The correction for an IMU mounted rotated in the ship, or None when it is aligned (all three 0).
+
+    The IMU's body axes relative to the ship's body axes (both of the IMU's convention: FLU for 'enu', FRD for
+    'ned') as ZYX Euler angles: the IMU frame is the ship frame turned by Rz(yaw) Ry(pitch) Rx(roll). The
+    returned quaternion q_SI* turns a measured orientation q_WI (world <- IMU) into the ship's, q_WS = q_WI q_SI*
+    (:func:`unmount`).
+
+    Parameters
+    ----------
+    roll, pitch, yaw : float
+        The mounting angles, rad.
+
+    Returns
+    -------
+    tuple of float or None
+        (x, y, z, w) of q_SI*, None for an aligned IMU.
+    """
+    if roll == 0.0 and pitch == 0.0 and yaw == 0.0:
+        return None
+    x, y, z, w = quaternion_from_roll_yaw(roll, yaw, pitch)
+    return -x, -y, -z, w
+
+
+def unmount(x: float, y: float, z: float, w: float,
+            correction: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+    """The ship's orientation q_WI q_SI* from the IMU's (x, y, z, w) and :func:`mounting`'s correction.
+
+    Parameters
+    ----------
+    x, y, z, w : float
+        The IMU's orientation quaternion.
+    correction : tuple of float
+        (x, y, z, w) of q_SI*.
+
+    Returns
+    -------
+    tuple of float
+        (x, y, z, w) of the ship's orientation (the norm of the input's).
+    """
+    bx, by, bz, bw = correction
+    return (w * bx + x * bw + y * bz - z * by,
+            w * by - x * bz + y * bw + z * bx,
+            w * bz + x * by - y * bx + z * bw,
+            w * bw - x * bx - y * by - z * bz)
+
+
 def to_enu(roll: float, pitch: float, yaw: float, convention: str) -> tuple[float, float, float]:
     """(roll, pitch, yaw) of the ENU/FLU convention from Euler angles given in ``convention`` ('enu' or 'ned').
 

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..core.errors import bounded, excerpt
-from .frames import roll_pitch_yaw, to_enu  # noqa: F401 - roll_pitch_yaw re-exported
+from .frames import roll_pitch_yaw, to_enu, unmount  # noqa: F401 - roll_pitch_yaw re-exported
 
 if TYPE_CHECKING:
     from ..core.vessel import Vessel
@@ -207,13 +207,15 @@ def check_wave_direction(value: object, convention: str = 'enu',
 
 
 def check_imu(quaternion: Sequence[float], orientation_covariance: Sequence[float], convention: str = 'enu',
-              topic: str = 'imu',
-              with_pitch: bool = False) -> tuple[tuple[float, ...] | None, tuple[str, str] | None]:
+              topic: str = 'imu', with_pitch: bool = False,
+              mount: tuple[float, float, float, float] | None = None,
+              ) -> tuple[tuple[float, ...] | None, tuple[str, str] | None]:
     """``((roll, yaw), None)`` in rad, ENU (REP 103), from an IMU orientation, or (None, (class, reason)).
 
     The orientation (x, y, z, w) and its 9-element row-major covariance given in ``convention`` ('enu' or
-    'ned', see :mod:`.frames`). With ``with_pitch``, ``((roll, yaw, pitch), None)`` (ENU/FLU pitch: positive
-    bow down).
+    'ned', see :mod:`.frames`), of the IMU's own axes: ``mount`` turns it into the ship's (an IMU mounted
+    rotated, :func:`.frames.mounting`). With ``with_pitch``, ``((roll, yaw, pitch), None)`` (ENU/FLU pitch:
+    positive bow down).
 
     Parameters
     ----------
@@ -227,6 +229,8 @@ def check_imu(quaternion: Sequence[float], orientation_covariance: Sequence[floa
         The topic's resolved name, for the reason.
     with_pitch : bool
         Also return the pitch.
+    mount : tuple of float, optional
+        :func:`.frames.mounting`'s correction (None: the IMU is aligned with the ship).
 
     Returns
     -------
@@ -254,6 +258,8 @@ def check_imu(quaternion: Sequence[float], orientation_covariance: Sequence[floa
         return bad('imu_invalid', 'orientation is the zero quaternion')
     if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
         return bad('imu_invalid', f'orientation quaternion norm {norm:.3g} is not 1')
+    if mount is not None:
+        x, y, z, w = unmount(x, y, z, w, mount)
     roll, pitch, yaw = to_enu(*roll_pitch_yaw(x, y, z, w), convention)
     why = check_angles(roll, yaw, pitch, topic)
     if why is not None:

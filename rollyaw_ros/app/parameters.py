@@ -273,6 +273,14 @@ SPECS = (
          'forward y left z up, in an east-north-up world, yaw counter-clockwise from east) or ned (body x '
          'forward y right z down, in a north-east-down world, heading clockwise from north)',
          choices=CONVENTIONS),
+    Spec('imu_mounting_roll', 0.0, 'rad', 'The imu mounted rotated in the ship: its body axes are the ship\'s '
+         'turned by Rz(imu_mounting_yaw) Ry(imu_mounting_pitch) Rx(imu_mounting_roll), in imu_convention\'s body '
+         'frame; the node takes the ship\'s attitude from the imu\'s (3.1416: mounted upside down)',
+         -math.pi, math.pi),
+    Spec('imu_mounting_pitch', 0.0, 'rad', 'The imu\'s mounting pitch in the ship (imu_mounting_roll)',
+         -0.5 * math.pi, 0.5 * math.pi),
+    Spec('imu_mounting_yaw', 0.0, 'rad', 'The imu\'s mounting yaw in the ship (imu_mounting_roll; 1.5708: its x '
+         'axis to port in enu)', -math.pi, math.pi),
     Spec('frame_id', 'base_link', '-', 'header.frame_id of rollyaw/state, rollyaw/forecast and rollyaw/rao'),
     Spec('hardware_id', '', '-', 'hardware_id of the diagnostic statuses: the unit (ship) this node serves '
          "(empty: the vessel's name)"),

@@ -40,6 +40,7 @@ from ..estimation.motion_filter import rao_frequency
 from . import parameters as P
 from . import reports
 from . import status as st
+from .frames import mounting
 from .guidance_flow import TABLE_PARAMETERS, GuidanceFlow
 from .inputs import (
     INPUTS,
@@ -82,6 +83,7 @@ if TYPE_CHECKING:
 IMU_QUEUE_MAX = 64         # queued IMU messages (queue_imu) delivered at once when this many wait
 THROTTLE_S = 2.0           # s: a repeated log line (per key) at most this often, with the count suppressed
 MODEL_PARAMETERS = {'vessel', 'case', 'threshold'}
+MOUNTING = ('imu_mounting_roll', 'imu_mounting_pitch', 'imu_mounting_yaw')
 RESONANCE_PARAMETERS = MODEL_PARAMETERS | {'resonance_band', 'roll_warning_angle', 'roll_limit_angle',
                                            'exceedance_warning_probability', 'exceedance_error_probability'}
 
@@ -170,6 +172,7 @@ class RollYawCore:
         self._worker = WORKERS[worker]
         self._outbox = []
         self._imu_queue = []          # (t, orientation, covariance) of queued IMU messages (queue_imu)
+        self._mount = mounting(*(values[k] for k in MOUNTING))     # None: the IMU is aligned with the ship
         self._throttle = LogThrottle(THROTTLE_S, monotonic)
         self.counters = InputCounters()
         self.input_clock = InputClock(INPUTS)
@@ -388,7 +391,7 @@ class RollYawCore:
 
     def _take_imu(self, t, orientation, covariance):
         angles, bad = check_imu(orientation, covariance, self.values['imu_convention'], self.topics['imu'],
-                                with_pitch=True)
+                                with_pitch=True, mount=self._mount)
         if bad:
             self._reject(*bad, keeping='the last good state')
             return None
@@ -843,6 +846,9 @@ class RollYawCore:
             if p['motion_model'] != 'auto' and self.runner.stop_measured():
                 self.log('info', 'motion_model off: the data-driven filter stops; nothing is published before a '
                           'sea state')
+        if changed & set(MOUNTING):
+            self._mount = mounting(*(p[k] for k in MOUNTING))
+            self.log('info', 'imu mounting changed: the ship\'s attitude from the next imu message on')
         if changed & TABLE_PARAMETERS:
             self.guidance.invalidate()
         why = self.ship.disallowed() if changed & {'self_calibration', 'calibration_max_change'} else None
