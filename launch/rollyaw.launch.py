@@ -44,7 +44,7 @@ def generate_launch_description():
     """The launch description: the arguments, rollyaw_node, and wave_source when ``demo`` is true."""
     arg = LaunchConfiguration
     common = {'namespace': arg('namespace'), 'output': 'screen', 'emulate_tty': True,
-              'arguments': ['--ros-args', '--log-level', arg('log_level')]}
+              'ros_arguments': ['--log-level', arg('log_level')]}
     sim_time = {'use_sim_time': arg('use_sim_time')}
     return LaunchDescription([
         *(DeclareLaunchArgument(name, default_value=default, description=text) for name, default, text in ARGUMENTS),
