@@ -18,7 +18,7 @@ spectrum) and compared with the best linear predictor of the same noisy samples:
 Scored like kf-eval: against the noisy sample at the target, origins from 128 s of each 600 s run.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python scripts/structured_model_study.py [--peaks 0.5,0.74,1.0]
-        [--seed 0] [--runs 4] [--orders 2,4,6] [--components 14,24]
+        [--seed 0] [--runs 4] [--orders 2,4,6] [--components 14,24] [--package-truth jonswap-0.75 [--sections 0,2,3]]
 """
 from __future__ import annotations
 
@@ -153,6 +153,100 @@ def structured(sf, wp, order, rng):
     return a, np.outer(b, b), hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
 
 
+def fitted_cascade(spectrum, grid, sections, w_start, rng):
+    """(A, Qc, H, log-fit RMS) of a low-pass resonator (frequency and damping free) followed by ``sections``
+    band-pass ones, the output's spectrum fitted to ``spectrum`` on ``grid`` (the roll itself, not its excitation).
+    """
+    keep = spectrum > 1e-3 * spectrum.max()
+
+    def model(params):
+        w, lam = np.exp(params[1]), np.exp(params[2])
+        g = np.exp(params[0]) / (w ** 2 - grid ** 2 + 2j * lam * w * grid)
+        for j in range(sections):
+            wj, lj = np.exp(params[3 + 2 * j]), np.exp(params[4 + 2 * j])
+            g = g * (1j * grid / (wj ** 2 - grid ** 2 + 2j * lj * wj * grid))
+        return np.abs(g) ** 2
+
+    def residual(params):
+        return np.log(model(params)[keep]) - np.log(spectrum[keep])
+
+    best = None
+    for _ in range(8):
+        start = [np.log(np.sqrt(spectrum.max())) + rng.normal(0, 1), np.log(w_start) + rng.normal(0, 0.05),
+                 np.log(0.06) + rng.normal(0, 0.3)]
+        for j in range(sections):
+            start += [np.log(w_start * (1 + 0.15 * (j - (sections - 1) / 2))) + rng.normal(0, 0.05),
+                      np.log(0.15) + rng.normal(0, 0.3)]
+        fit = so.least_squares(residual, start)
+        best = fit if best is None or fit.cost < best.cost else best
+    params = best.x
+    n = 2 + 2 * sections
+    a, b = np.zeros((n, n)), np.zeros(n)
+    # the chain: white noise -> band-pass sections -> the low-pass resonator, whose position is the output
+    a[0, 1], a[1, 0], a[1, 1] = 1.0, -np.exp(params[1]) ** 2, -2 * np.exp(params[2]) * np.exp(params[1])
+    for j in range(sections):
+        wj, lj = np.exp(params[3 + 2 * j]), np.exp(params[4 + 2 * j])
+        i = 2 + 2 * j
+        a[i, i + 1], a[i + 1, i], a[i + 1, i + 1] = 1.0, -wj ** 2, -2 * lj * wj
+        if j == 0:
+            b[i + 1] = np.exp(params[0])
+        else:
+            a[i + 1, i - 1] = 1.0
+    if sections:
+        a[1, n - 1] = 1.0
+    else:
+        b[1] = np.exp(params[0])
+    hrow = np.zeros(n)
+    hrow[0] = 1.0
+    return a, np.outer(b, b), hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
+
+
+def package_truth_study(name, seed, runs, sections, components):
+    """The same comparison on the package's own kf-eval truth ``name`` (truth/rk4_truth.py: the coupled roll
+    and yaw of the default vessel, quadratic roll damping): every filter is given the truth's roll spectrum
+    estimated from a 20,000 s noise-free record (Welch), as the BLP is given that record's noisy samples.
+    """
+    from scipy.signal import welch
+
+    from rollyaw_ros.analysis.scenarios import SCENARIOS, simulate_scenario
+    from rollyaw_ros.io.vessel_file import default_vessel
+    rng = np.random.default_rng(seed)
+    vessel, sc = default_vessel(), SCENARIOS[name]
+    long = simulate_scenario(vessel, sc, 20000.0, 1.0 / DT, 1, rng, NOISE, NOISE, 1)
+    roll, z_long = long.roll[:, 0], long.roll_meas[:, 0]
+    f, pxx = welch(roll - roll.mean(), fs=1.0 / DT, nperseg=1024)
+    grid = 2 * np.pi * f[1:]
+    sr = pxx[1:] / (2 * np.pi)                      # one-sided, per rad/s
+    sr = np.interp(GRID, grid, sr)                  # on the fine grid (the bank's cells are narrower than Welch's)
+    grid = GRID
+    coef = {h: np.linalg.lstsq(lagged(z_long, s)[0], z_long[LAGS - 1 + s:], rcond=None)[0]
+            for h, s in HORIZONS.items()}
+    models = {f'phasor{k}': phasor_bank(sr, k) for k in components}
+    fits = {}
+    peak = float(grid[np.argmax(sr)])
+    for m in sections:
+        a, qc, hrow, fits[m] = fitted_cascade(sr, grid, m, peak, rng)
+        models[f'cascade{2 + 2 * m}'] = (a, qc, hrow)
+    errors = {k: {h: [] for h in HORIZONS} for k in [*models, 'blp', 'zero']}
+    first = int(128.0 / DT)
+    test = simulate_scenario(vessel, sc, 600.0, 1.0 / DT, runs, rng, NOISE, NOISE, 1)
+    for r in range(runs):
+        z = test.roll_meas[:, r]
+        for h, s in HORIZONS.items():
+            x, idx = lagged(z, s)
+            keep = idx >= first
+            errors['blp'][h].append(x[keep] @ coef[h] - z[idx[keep]])
+            errors['zero'][h].append(z[first:] - z_long.mean())
+        for k, (a, qc, hrow) in models.items():
+            out = kalman_forecasts(z - z_long.mean(), a, qc, hrow, list(HORIZONS.values()))
+            for h, s in HORIZONS.items():
+                e = out[s][first:] + z_long.mean() - z[first:]
+                errors[k][h].append(e[np.isfinite(e)])
+    rms = {k: {h: float(np.degrees(np.sqrt(np.mean(np.concatenate(v) ** 2)))) for h, v in d.items()}
+           for k, d in errors.items()}
+    return rms, fits
+
+
 def study(wp, seed, runs, orders, components):
     """RMS errors (deg) per model and horizon for the sea peaked at ``wp`` rad/s."""
     rng = np.random.default_rng(seed)
@@ -194,17 +288,34 @@ def main():
     ap.add_argument('--runs', type=int, default=4, help='600 s runs per sea')
     ap.add_argument('--orders', default='2,4,6', help='shaping-filter orders (even)')
     ap.add_argument('--components', default='14,24', help='phasor bank sizes')
+    ap.add_argument('--package-truth', default='', help="kf-eval scenarios of the package's own truth "
+                    "(e.g. jonswap-0.5,jonswap-0.75,jonswap-1.0) instead of the linear one")
+    ap.add_argument('--sections', default='0,2,3', help='band-pass sections after the resonator (package truth)')
     args = ap.parse_args()
+    components = [int(v) for v in args.components.split(',')]
+    if args.package_truth:
+        for i, name in enumerate(args.package_truth.split(',')):
+            rms, fits = package_truth_study(name, args.seed + i, args.runs,
+                                            [int(v) for v in args.sections.split(',')], components)
+            print(f'# {name} (rollyaw_ros.truth.rk4_truth, default vessel), seed {args.seed + i}, {args.runs} x 600 s '
+                  'from 128 s; cascade fits (log-spectrum RMS): '
+                  + ', '.join(f'{2 + 2 * m} states {f:.3f}' for m, f in fits.items()))
+            _table(rms)
+        return
     for i, wp in enumerate(float(v) for v in args.peaks.split(',')):
         rms, fits = study(wp, args.seed + i, args.runs, [int(v) for v in args.orders.split(',')],
                           [int(v) for v in args.components.split(',')])
         print(f'# sea peak {wp:g} rad/s (roll natural frequency {W0:g}), seed {args.seed + i}, '
               f'{args.runs} x 600 s from 128 s; shaping fits (log-spectrum RMS): '
               + ', '.join(f'order {o} {f:.3f}' for o, f in fits.items()))
-        print('model      | 5 s deg | / BLP | 10 s deg | / BLP')
-        for name, d in rms.items():
-            print(f'{name:10s} | {d[5.0]:7.3f} | {d[5.0] / rms["blp"][5.0]:5.3f} | {d[10.0]:8.3f} | '
-                  f'{d[10.0] / rms["blp"][10.0]:5.3f}')
+        _table(rms)
+
+
+def _table(rms):
+    print('model      | 5 s deg | / BLP | 10 s deg | / BLP')
+    for name, d in rms.items():
+        print(f'{name:10s} | {d[5.0]:7.3f} | {d[5.0] / rms["blp"][5.0]:5.3f} | {d[10.0]:8.3f} | '
+              f'{d[10.0] / rms["blp"][10.0]:5.3f}')
 
 
 if __name__ == '__main__':
