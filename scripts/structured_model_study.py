@@ -1,5 +1,6 @@
 """Issue 26, *Closing the gap*: how much of the forecast's distance to the best linear predictor is the shape of
-the wave components (docs/kalman.md). A study, not the product: numpy and scipy only, nothing of the package.
+the wave components (docs/kalman.md). A study, not the product: none of the package's filters or models is used
+(numpy and scipy; ``--package-truth`` takes the package's independent truth simulator and its vessel data).
 
 On a LINEAR roll truth -- phi'' + 2 zeta w0 phi' + w0^2 phi = f, f with the spectrum w^4 S_JONSWAP (the roll
 moment of long beam waves goes with the wave slope), a sum of 3000 random-phase sines, IMU noise 0.5 deg at
