@@ -137,21 +137,32 @@ def structured(sf, wp, order, rng):
         fit = so.least_squares(residual, start)
         best = fit if best is None or fit.cost < best.cost else best
     params = best.x
-    n = 2 + 2 * sections
+    bands = [(np.exp(params[1 + 2 * j]), np.exp(params[2 + 2 * j])) for j in range(sections)]
+    a, qc, hrow = realize(W0, ZETA, bands, np.exp(params[0]))
+    return a, qc, hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
+
+
+def realize(w, lam, bands, gain):
+    """(A, Qc, H) of white noise of intensity gain^2 -> the band-pass sections ``bands`` [(w_j, l_j)] -> the
+    low-pass resonator (w, lam), whose position is the output: states [x, x', (y_j, y_j') per section].
+    """
+    n = 2 + 2 * len(bands)
     a, b = np.zeros((n, n)), np.zeros(n)
-    a[0, 1], a[1, 0], a[1, 1] = 1.0, -W0 ** 2, -2 * ZETA * W0
-    for j in range(sections):
-        wj, lj = np.exp(params[1 + 2 * j]), np.exp(params[2 + 2 * j])
+    a[0, 1], a[1, 0], a[1, 1] = 1.0, -w ** 2, -2 * lam * w
+    for j, (wj, lj) in enumerate(bands):
         i = 2 + 2 * j
         a[i, i + 1], a[i + 1, i], a[i + 1, i + 1] = 1.0, -wj ** 2, -2 * lj * wj
         if j == 0:
-            b[i + 1] = np.exp(params[0])       # white noise into the first section
+            b[i + 1] = gain                    # white noise into the first section
         else:
             a[i + 1, i - 1] = 1.0              # the previous section's output (its velocity state)
-    a[1, n - 1] = 1.0                          # the last section's output is the roll moment
+    if bands:
+        a[1, n - 1] = 1.0                      # the last section's output drives the resonator
+    else:
+        b[1] = gain
     hrow = np.zeros(n)
     hrow[0] = 1.0
-    return a, np.outer(b, b), hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
+    return a, np.outer(b, b), hrow
 
 
 def fitted_cascade(spectrum, grid, sections, w_start, rng):
@@ -181,25 +192,9 @@ def fitted_cascade(spectrum, grid, sections, w_start, rng):
         fit = so.least_squares(residual, start)
         best = fit if best is None or fit.cost < best.cost else best
     params = best.x
-    n = 2 + 2 * sections
-    a, b = np.zeros((n, n)), np.zeros(n)
-    # the chain: white noise -> band-pass sections -> the low-pass resonator, whose position is the output
-    a[0, 1], a[1, 0], a[1, 1] = 1.0, -np.exp(params[1]) ** 2, -2 * np.exp(params[2]) * np.exp(params[1])
-    for j in range(sections):
-        wj, lj = np.exp(params[3 + 2 * j]), np.exp(params[4 + 2 * j])
-        i = 2 + 2 * j
-        a[i, i + 1], a[i + 1, i], a[i + 1, i + 1] = 1.0, -wj ** 2, -2 * lj * wj
-        if j == 0:
-            b[i + 1] = np.exp(params[0])
-        else:
-            a[i + 1, i - 1] = 1.0
-    if sections:
-        a[1, n - 1] = 1.0
-    else:
-        b[1] = np.exp(params[0])
-    hrow = np.zeros(n)
-    hrow[0] = 1.0
-    return a, np.outer(b, b), hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
+    bands = [(np.exp(params[3 + 2 * j]), np.exp(params[4 + 2 * j])) for j in range(sections)]
+    a, qc, hrow = realize(np.exp(params[1]), np.exp(params[2]), bands, np.exp(params[0]))
+    return a, qc, hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
 
 
 def package_truth_study(name, seed, runs, sections, components):
