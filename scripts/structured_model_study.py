@@ -197,7 +197,7 @@ def fitted_cascade(spectrum, grid, sections, w_start, rng):
     return a, qc, hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
 
 
-def package_truth_study(name, seed, runs, sections, components):
+def package_truth_study(name, seed, runs, sections, components, spectrum='truth'):
     """The same comparison on the package's own kf-eval truth ``name`` (truth/rk4_truth.py: the coupled roll
     and yaw of the default vessel, quadratic roll damping): every filter is given the truth's roll spectrum
     estimated from a 20,000 s noise-free record (Welch), as the BLP is given that record's noisy samples.
@@ -205,9 +205,10 @@ def package_truth_study(name, seed, runs, sections, components):
     from scipy.signal import welch
 
     from rollyaw_ros.analysis.scenarios import SCENARIOS, simulate_scenario
-    from rollyaw_ros.io.vessel_file import default_vessel
+    from rollyaw_ros.io.vessel_file import default_vessel, node_vessel
     rng = np.random.default_rng(seed)
     vessel, sc = default_vessel(), SCENARIOS[name]
+    model_vessel = node_vessel()                  # the paper vessel with its viscous block: the node's model
     long = simulate_scenario(vessel, sc, 20000.0, 1.0 / DT, 1, rng, NOISE, NOISE, 1)
     roll, z_long = long.roll[:, 0], long.roll_meas[:, 0]
     f, pxx = welch(roll - roll.mean(), fs=1.0 / DT, nperseg=1024)
@@ -215,6 +216,16 @@ def package_truth_study(name, seed, runs, sections, components):
     sr = pxx[1:] / (2 * np.pi)                      # one-sided, per rad/s
     sr = np.interp(GRID, grid, sr)                  # on the fine grid (the bank's cells are narrower than Welch's)
     grid = GRID
+    if spectrum == 'model':                         # what the package's model says instead: |Z4c|^2 S of the told sea
+        import rollyaw_ros.core as ry
+        _, hs, tp, gamma = sc.told(0.0)
+        sea = ry.SpectralSea(hs=hs, tp=tp, gamma=gamma)
+        lo, hi = vessel.omega_range
+        inside = (grid >= lo) & (grid <= hi)
+        eq, _ = ry.equivalent_vessel(model_vessel, sea)
+        rao = ry.compute_rao(eq.coefficients(grid[inside]))
+        sr = np.full(len(grid), 1e-12 * float(sr.max()))
+        sr[inside] = np.maximum(np.abs(rao.Z4c) ** 2 * sea.spectrum(grid[inside]), 1e-12 * float(sr.max()))
     coef = {h: np.linalg.lstsq(lagged(z_long, s)[0], z_long[LAGS - 1 + s:], rcond=None)[0]
             for h, s in HORIZONS.items()}
     models = {f'phasor{k}': phasor_bank(sr, k) for k in components}
@@ -287,12 +298,15 @@ def main():
     ap.add_argument('--package-truth', default='', help="kf-eval scenarios of the package's own truth "
                     "(e.g. jonswap-0.5,jonswap-0.75,jonswap-1.0) instead of the linear one")
     ap.add_argument('--sections', default='0,2,3', help='band-pass sections after the resonator (package truth)')
+    ap.add_argument('--spectrum', choices=('truth', 'model'), default='truth',
+                    help="package truth: the filters' roll spectrum from the truth's long record, or the node's "
+                         "model (|Z4c|^2 S of the told sea, the viscous vessel linearized at it)")
     args = ap.parse_args()
     components = [int(v) for v in args.components.split(',')]
     if args.package_truth:
         for i, name in enumerate(args.package_truth.split(',')):
             rms, fits = package_truth_study(name, args.seed + i, args.runs,
-                                            [int(v) for v in args.sections.split(',')], components)
+                                            [int(v) for v in args.sections.split(',')], components, args.spectrum)
             print(f'# {name} (rollyaw_ros.truth.rk4_truth, default vessel), seed {args.seed + i}, {args.runs} x 600 s '
                   'from 128 s; cascade fits (log-spectrum RMS): '
                   + ', '.join(f'{2 + 2 * m} states {f:.3f}' for m, f in fits.items()))
