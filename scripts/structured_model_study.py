@@ -19,7 +19,8 @@ spectrum) and compared with the best linear predictor of the same noisy samples:
 Scored like kf-eval: against the noisy sample at the target, origins from 128 s of each 600 s run.
 
     OPENBLAS_NUM_THREADS=1 .venv/bin/python scripts/structured_model_study.py [--peaks 0.5,0.74,1.0]
-        [--seed 0] [--runs 4] [--orders 2,4,6] [--components 14,24] [--package-truth jonswap-0.75 [--sections 0,2,3]]
+        [--seed 0] [--runs 4] [--orders 2,4,6] [--components 14,24]
+        [--package-truth jonswap-0.75 [--sections 0,2,3] [--spectrum truth|model]]
 """
 from __future__ import annotations
 
