@@ -116,31 +116,7 @@ def phasor_bank(sr, k):
 
 def structured(sf, wp, order, rng):
     """(A, Qc, H, the log-spectrum fit's RMS) of the roll mechanics driven by an ``order`` shaping filter."""
-    sections = order // 2
-    keep = sf > 1e-3 * sf.max()
-
-    def model(params):
-        g = np.full(len(GRID), np.exp(params[0]), complex)
-        for j in range(sections):
-            wj, lj = np.exp(params[1 + 2 * j]), np.exp(params[2 + 2 * j])
-            g *= 1j * GRID / (wj ** 2 - GRID ** 2 + 2j * lj * wj * GRID)
-        return np.abs(g) ** 2
-
-    def residual(params):
-        return np.log(model(params)[keep]) - np.log(sf[keep])
-
-    best = None
-    for _ in range(6):
-        start = [np.log(np.sqrt(sf.max())) + rng.normal(0, 1)]
-        for j in range(sections):
-            start += [np.log(wp * (1 + 0.1 * (j - (sections - 1) / 2))) + rng.normal(0, 0.05),
-                      np.log(0.1) + rng.normal(0, 0.3)]
-        fit = so.least_squares(residual, start)
-        best = fit if best is None or fit.cost < best.cost else best
-    params = best.x
-    bands = [(np.exp(params[1 + 2 * j]), np.exp(params[2 + 2 * j])) for j in range(sections)]
-    a, qc, hrow = realize(W0, ZETA, bands, np.exp(params[0]))
-    return a, qc, hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
+    return fit_chain(sf, GRID, order // 2, wp, rng, resonator=(W0, ZETA), restarts=6, spacing=0.1, damping=0.1)
 
 
 def realize(w, lam, bands, gain):
@@ -166,17 +142,25 @@ def realize(w, lam, bands, gain):
     return a, np.outer(b, b), hrow
 
 
-def fitted_cascade(spectrum, grid, sections, w_start, rng):
-    """(A, Qc, H, log-fit RMS) of a low-pass resonator (frequency and damping free) followed by ``sections``
-    band-pass ones, the output's spectrum fitted to ``spectrum`` on ``grid`` (the roll itself, not its excitation).
+def fit_chain(spectrum, grid, sections, w_start, rng, resonator=None, restarts=8, spacing=0.15, damping=0.15):
+    """(A, Qc, H, log-fit RMS) of :func:`realize`'s chain, fitted to ``spectrum`` on ``grid`` by least squares on
+    the logarithm, the best of ``restarts`` random starts (band-pass sections started ``spacing`` apart about
+    ``w_start`` with damping ``damping``). With ``resonator`` (w, lam) fixed, the fit is of the band-pass sections
+    alone (the excitation) and the resonator is put after them; without, the resonator is fitted too, and the
+    spectrum is the chain's output's.
     """
     keep = spectrum > 1e-3 * spectrum.max()
+    free = resonator is None
+    first = 3 if free else 1                       # params: gain [, log w, log lam], (log w_j, log l_j) per section
 
     def model(params):
-        w, lam = np.exp(params[1]), np.exp(params[2])
-        g = np.exp(params[0]) / (w ** 2 - grid ** 2 + 2j * lam * w * grid)
+        if free:
+            w, lam = np.exp(params[1]), np.exp(params[2])
+            g = np.exp(params[0]) / (w ** 2 - grid ** 2 + 2j * lam * w * grid)
+        else:
+            g = np.full(len(grid), np.exp(params[0]), complex)
         for j in range(sections):
-            wj, lj = np.exp(params[3 + 2 * j]), np.exp(params[4 + 2 * j])
+            wj, lj = np.exp(params[first + 2 * j]), np.exp(params[first + 1 + 2 * j])
             g = g * (1j * grid / (wj ** 2 - grid ** 2 + 2j * lj * wj * grid))
         return np.abs(g) ** 2
 
@@ -184,17 +168,19 @@ def fitted_cascade(spectrum, grid, sections, w_start, rng):
         return np.log(model(params)[keep]) - np.log(spectrum[keep])
 
     best = None
-    for _ in range(8):
-        start = [np.log(np.sqrt(spectrum.max())) + rng.normal(0, 1), np.log(w_start) + rng.normal(0, 0.05),
-                 np.log(0.06) + rng.normal(0, 0.3)]
+    for _ in range(restarts):
+        start = [np.log(np.sqrt(spectrum.max())) + rng.normal(0, 1)]
+        if free:
+            start += [np.log(w_start) + rng.normal(0, 0.05), np.log(0.06) + rng.normal(0, 0.3)]
         for j in range(sections):
-            start += [np.log(w_start * (1 + 0.15 * (j - (sections - 1) / 2))) + rng.normal(0, 0.05),
-                      np.log(0.15) + rng.normal(0, 0.3)]
+            start += [np.log(w_start * (1 + spacing * (j - (sections - 1) / 2))) + rng.normal(0, 0.05),
+                      np.log(damping) + rng.normal(0, 0.3)]
         fit = so.least_squares(residual, start)
         best = fit if best is None or fit.cost < best.cost else best
     params = best.x
-    bands = [(np.exp(params[3 + 2 * j]), np.exp(params[4 + 2 * j])) for j in range(sections)]
-    a, qc, hrow = realize(np.exp(params[1]), np.exp(params[2]), bands, np.exp(params[0]))
+    bands = [(np.exp(params[first + 2 * j]), np.exp(params[first + 1 + 2 * j])) for j in range(sections)]
+    w, lam = (np.exp(params[1]), np.exp(params[2])) if free else resonator
+    a, qc, hrow = realize(w, lam, bands, np.exp(params[0]))
     return a, qc, hrow, float(np.sqrt(np.mean(residual(params) ** 2)))
 
 
@@ -233,7 +219,7 @@ def package_truth_study(name, seed, runs, sections, components, spectrum='truth'
     fits = {}
     peak = float(grid[np.argmax(sr)])
     for m in sections:
-        a, qc, hrow, fits[m] = fitted_cascade(sr, grid, m, peak, rng)
+        a, qc, hrow, fits[m] = fit_chain(sr, grid, m, peak, rng)
         models[f'cascade{2 + 2 * m}'] = (a, qc, hrow)
     errors = {k: {h: [] for h in HORIZONS} for k in [*models, 'blp', 'zero']}
     first = int(128.0 / DT)
